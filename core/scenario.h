@@ -109,6 +109,70 @@ struct PropertyChange {
   std::optional<double> rolling_resistance;
 };
 
+// Steering degree of freedom (SMAC-87 / m-smac cards 25-26, HVOSM-like; design note C2;
+// docs/extensions.md). While free, the front road-wheel angle delta obeys
+//   I_s delta'' = -t_p (F_s,LF + F_s,RF) - friction - stops,
+// the front tires' aligning torque (pneumatic trail x side force) steering the wheels toward
+// their direction of travel, against a Coulomb friction torque (driver restraint and system
+// friction) and the steering stops.
+struct SteeringSystem {
+  enum class Mode {
+    Off,          // the steer table alone (the plain model)
+    Free,         // free from t = 0, starting at the steer table's first value
+    AfterTable,   // the steer table until its last entry, then free from that angle
+    FromContact,  // the steer table until the first contact, then free from the current angle
+  };
+  Mode mode = Mode::Off;
+  // Defaults: the m-smac sample input (design note C2), the trail ours.
+  double inertia = 56.5;                // kg m^2 at the road wheels (XIPS 500 lb s^2 in)
+  double friction_torque = 113.0;       // N m, Coulomb, at the road wheels (CPSP 1000 lb in)
+  double max_angle = 25.0 * kDegToRad;  // rad, the stops (OMGPS)
+  double pneumatic_trail = 0.0381;      // m (1.5 in; design note C2: typical 1-2 in)
+  bool active() const { return mode != Mode::Off; }
+};
+
+// Dynamic weight transfer after a frontal or rear impact (the seed's planned extension;
+// docs/extensions.md): at the end of the primary collision the pitch of the body leaves the
+// front and rear axle loads changed by +dW and -dW, with dW = m a_x h / L from the mean
+// longitudinal collision deceleration a_x over the contact, and the change decays linearly to
+// zero over `duration`.
+struct WeightTransfer {
+  bool enabled = false;
+  double cg_height = 0.55;  // m, CG height above the road
+  double duration = 0.3;    // s, linear decay to zero after separation
+};
+
+// An articulated vehicle's trailer (SMAC-87 tractor-semitrailer option, EDSMAC4 hitch;
+// design note C1; docs/extensions.md). The trailer is a second rigid body joined to the
+// vehicle at the hitch by an exact point constraint (no spring), with an articulation friction
+// moment and stops. Trailer axes: x forward, y right, origin at the trailer CG.
+struct Trailer {
+  std::string description;
+  double mass = 0;         // kg
+  double yaw_inertia = 0;  // kg m^2, about the trailer CG
+  double length = 0;       // m, front face to rear face
+  double width = 0;        // m
+  double cg_to_front = 0;  // m, trailer CG to its front face
+  double hitch_x = 0;      // m, hitch (king-pin or ball) x in the trailer axes (> 0, ahead of CG)
+  double tractor_hitch_x = 0;  // m, the same hitch point x in the vehicle axes (< 0 behind CG)
+  double axle_x = 0;           // m, trailer axle x in the trailer axes (< 0, behind the CG)
+  double track = 0;            // m
+  // Trailer tires LT, RT.
+  std::array<std::optional<double>, 2> cornering_stiffness{};  // N/rad; unset: default for load
+  std::array<double, 2> friction_multiplier{1.0, 1.0};
+  std::array<TimeTable, 2> brake;  // fraction 0..1 of the available friction, LT, RT
+  // Articulation (gamma = vehicle heading - trailer heading): a Coulomb friction moment, and
+  // stops whose moment rises linearly from 0 at stop_start to stop_moment at stop_end (m-smac
+  // cards 22/23: Gam1, Gam2, NF, NS) and keeps rising at the same rate beyond.
+  double articulation_friction = 0;           // N m
+  double stop_start = 70.0 * kDegToRad;       // rad
+  double stop_end = 80.0 * kDegToRad;         // rad
+  double stop_moment = 1.0e6;                 // N m
+  double jackknife_angle = 90.0 * kDegToRad;  // rad, flagged (and warned) when exceeded
+  std::optional<Structure> structure;         // crush properties; none: cannot be struck
+  double cg_to_rear() const { return length - cg_to_front; }
+};
+
 struct Vehicle {
   std::string id;
   std::string description;
@@ -122,6 +186,9 @@ struct Vehicle {
   std::optional<Structure> structure;
   Controls controls;
   std::vector<PropertyChange> changes;  // sorted by time
+  SteeringSystem steering;              // off unless the case has a steering block
+  WeightTransfer weight_transfer;       // off unless the case asks for it
+  std::optional<Trailer> trailer;       // an articulated vehicle
 };
 
 // A region of the road with its own friction coefficient.
@@ -150,10 +217,33 @@ struct StartState {
   double speed = 0;     // m/s, CG speed
   double sideslip = 0;  // rad, from the vehicle x axis to the CG velocity, + to the right
   double yaw_rate = 0;  // rad/s, + clockwise seen from above
+  // Articulated vehicles: vehicle heading minus trailer heading, and its rate.
+  double articulation = 0;       // rad
+  double articulation_rate = 0;  // rad/s
 };
 
-// Numerical settings of a run ("Options" in the model/state/options/report split).
-struct SimulationSettings {
+// An impulsive constraint between interlocked structures (SMAC-87's generalised SNAG; design
+// note B9; docs/extensions.md): over a time window, a material point of one vehicle is held to
+// the coincident point of another vehicle (or to the point of the road where it was when the
+// window opened) by a linear spring-damper, and the relative heading by a torsional one, each
+// solved implicitly, equal and opposite on the two bodies, and each limited to a maximum
+// impulse after which it releases.
+struct ImpulsiveConstraint {
+  std::string name;
+  int vehicle = 0;                 // index of the first vehicle
+  int other = -1;                  // index of the second vehicle, -1: a point fixed in space
+  Vec2 point{0, 0};                // m, the material point in the first vehicle's axes
+  std::optional<double> start;     // s; unset: at the first contact of the two (or of vehicle)
+  double duration = 0;             // s, the window
+  double stiffness = 0;            // N/m, resists relative displacement
+  double damping = 0;              // N s/m, resists relative velocity
+  double max_impulse = 0;          // N s, linear capacity (0: no linear part)
+  double angular_stiffness = 0;    // N m/rad
+  double angular_damping = 0;      // N m s/rad
+  double max_angular_impulse = 0;  // N m s (0: no angular part)
+};
+settings of a run("Options" in the model / state / options / report split)
+    .struct SimulationSettings {
   double max_time = 10.0;           // s
   double dt_trajectory = 0.01;      // s, before contact and after the separation window
   double dt_collision = 0.001;      // s, while vehicles are in contact
@@ -236,6 +326,7 @@ struct Scenario {
   std::vector<Vehicle> vehicles;
   std::vector<StartState> start;  // one per vehicle, same order
   SimulationSettings simulation;
+  std::vector<ImpulsiveConstraint> constraints;
   Evidence evidence;
 
   // Index of the vehicle with this id, or -1.
