@@ -5,6 +5,7 @@ add_library(smacfit_core
   units.cpp
   tire.cpp
   terrain.cpp
+  joints.cpp
   simulate.cpp
   collision.cpp
   crash3.cpp

@@ -247,8 +247,8 @@ struct ImpulsiveConstraint {
   double angular_damping = 0;      // N m s/rad
   double max_angular_impulse = 0;  // N m s (0: no angular part)
 };
-settings of a run("Options" in the model / state / options / report split)
-    .struct SimulationSettings {
+// Numerical settings of a run ("Options" in the model/state/options/report split).
+struct SimulationSettings {
   double max_time = 10.0;           // s
   double dt_trajectory = 0.01;      // s, before contact and after the separation window
   double dt_collision = 0.001;      // s, while vehicles are in contact

@@ -41,6 +41,10 @@ struct WheelState {
 enum class Phase { Trajectory, Collision, Separation };
 
 // A view of the run after each step, given to an observer (trace writers, tests).
+//
+// The per-body arrays hold the vehicles first, in the case's order (entry i is vehicle i),
+// then the trailers of articulated vehicles: trailer_body[i] is the entry of vehicle i's
+// trailer, or -1. Without trailers every array has one entry per vehicle.
 struct StepRecord {
   double time = 0;  // s, at the end of the step
   double dt = 0;    // s, the step just taken (0 for the initial record)
@@ -52,6 +56,8 @@ struct StepRecord {
   const std::vector<double>* collision_moment = nullptr;  // N m about the CG, per vehicle
   const std::vector<Periphery>* peripheries = nullptr;    // crush state, per vehicle
   bool contact = false;  // some pair of vehicles was in contact during the step
+  int vehicle_count = 0;
+  const std::vector<int>* trailer_body = nullptr;  // per vehicle
 };
 
 class StepObserver {
@@ -97,6 +103,33 @@ struct VehicleOutcome {
   double delta_v = 0;       // m/s, |impulse| / mass
   double pdof = 0;          // rad, direction the impulse comes from, vehicle axes, CRASH sense
   std::array<SideCrush, 4> crush{};  // per Side
+  // Steer degree of freedom: when the steering became free (-1: never), and the road-wheel
+  // angle at the end of the run.
+  double steering_free_from = -1;  // s
+  double final_steer = 0;          // rad
+};
+
+// The trailer of an articulated vehicle at the end of the run.
+struct TrailerOutcome {
+  int vehicle = 0;              // the towing vehicle's index
+  VehicleOutcome body;          // the trailer body (id "<vehicle> trailer"); at_rest as its vehicle
+  double articulation = 0;      // rad, final vehicle heading minus trailer heading
+  double max_articulation = 0;  // rad, largest |articulation| reached
+  bool jackknifed = false;      // |articulation| exceeded the trailer's jackknife angle
+  double jackknife_time = 0;    // s, when it first did
+  double max_hitch_gap = 0;     // m, largest distance between the two hitch points (drift)
+};
+
+// An impulsive constraint as it acted.
+struct ConstraintOutcome {
+  std::string name;
+  bool opened = false;         // its window opened during the run
+  double opened_at = 0;        // s
+  double closed_at = 0;        // s, window end or release
+  bool released = false;       // a capacity was used up before the window ended
+  double linear_impulse = 0;   // N s, sum of the magnitudes of the linear step impulses
+  double angular_impulse = 0;  // N m s, likewise
+  double work = 0;             // J, work of the constraint on the pair (negative: absorbed)
 };
 
 // One period of contact between two vehicles (gaps shorter than 10 ms are bridged).
@@ -114,6 +147,7 @@ struct CollisionEnergy {
   double crush = 0;        // absorbed by the structures
   double restitution = 0;  // returned by the structures as they unload
   double friction = 0;     // dissipated by sliding between the structures
+  double constraint = 0;   // absorbed by impulsive constraints (minus their work)
 };
 
 enum class RunStatus {
@@ -131,8 +165,11 @@ struct SimulationResult {
   bool contact = false;
   std::vector<ContactInterval> contacts;
   CollisionEnergy energy;
-  std::vector<Periphery> peripheries;  // final crush state per vehicle (empty: no structure)
-  std::vector<std::string> warnings;   // modelling notes the user should see
+  std::vector<TrailerOutcome> trailers;
+  std::vector<ConstraintOutcome> constraints;  // one per scenario constraint, same order
+  // Final crush state per body (vehicles, then trailers; empty: no pair can collide).
+  std::vector<Periphery> peripheries;
+  std::vector<std::string> warnings;  // modelling notes the user should see
 };
 
 // Engine switches that are not part of the case format.
@@ -140,6 +177,12 @@ struct EngineOptions {
   // Legacy (pre-SMAC-87 TRAJ correction) kinematics: every wheel sees the CG velocity instead
   // of its own rigid-body velocity. Only for comparison tests; never correct.
   bool cg_velocity_for_all_wheels = false;
+  // How a trailer is held at the hitch: the exact point constraint (the model), or a stiff,
+  // damped spring between the two hitch points as in the seed's check of its articulated
+  // option (PIN = the heavier body's weight per inch, CFW = 0.5 sqrt(PIN * its mass)). The
+  // spring needs a much smaller step; only for comparison tests and benchmarks.
+  enum class Hitch { Constraint, Spring };
+  Hitch hitch = Hitch::Constraint;
 };
 
 // Initial state of a vehicle from its start entry.

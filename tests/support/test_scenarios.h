@@ -79,6 +79,36 @@ inline FrictionZone half_plane_zone(double friction, const Vec2& from, const Vec
   return zone;
 }
 
+// A two-axle tractor (8000 kg, rear axle at the tandem centre) towing a loaded 14.6 m van
+// semitrailer (20000 kg) by a fifth wheel 0.3 m ahead of the tractor's rear axle; the king-pin
+// 1 m behind the trailer's front face, the trailer axle (tandem centre) 11 m behind it. Default
+// cornering stiffness, no articulation friction, no structure.
+inline Vehicle tractor_semitrailer(const std::string& id = "T1") {
+  Vehicle tractor;
+  tractor.id = id;
+  tractor.mass = 8000.0;
+  tractor.yaw_inertia = 30000.0;
+  tractor.geometry.length = 6.0;
+  tractor.geometry.width = 2.5;
+  tractor.geometry.cg_to_front = 2.0;
+  tractor.geometry.wheelbase = 4.5;
+  tractor.geometry.cg_to_front_axle = 1.5;
+  tractor.geometry.track_front = 2.0;
+  tractor.geometry.track_rear = 1.85;
+  Trailer trailer;
+  trailer.mass = 20000.0;
+  trailer.yaw_inertia = 20000.0 * (14.6 * 14.6 + 2.6 * 2.6) / 12.0;  // uniform box
+  trailer.length = 14.6;
+  trailer.width = 2.6;
+  trailer.cg_to_front = 7.0;
+  trailer.hitch_x = 6.0;
+  trailer.tractor_hitch_x = -2.7;
+  trailer.axle_x = -5.0;
+  trailer.track = 1.85;
+  tractor.trailer = trailer;
+  return tractor;
+}
+
 // ---- Collision scenarios -------------------------------------------------------------------
 
 // A uniform crushable structure: the same Kv (N/m^2) on all four sides and the given

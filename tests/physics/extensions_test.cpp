@@ -1,0 +1,293 @@
+// The SMAC-87 extensions (docs/extensions.md): articulated vehicles, the steer degree of
+// freedom, impulsive constraints, weight transfer after impact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/simulate.h"
+#include "tests/support/test_scenarios.h"
+
+namespace smacfit {
+namespace {
+
+using testing::tractor_semitrailer;
+
+SimulationResult run_ok(const Scenario& scenario, StepObserver* observer = nullptr,
+                        const EngineOptions& options = {}) {
+  SimulationResult result = simulate(scenario, observer, options);
+  EXPECT_EQ(result.status, RunStatus::Completed) << result.message;
+  return result;
+}
+
+TEST(Articulated, LockedStopOfTheCombinationIsVSquaredOverTwoMuG) {
+  Vehicle truck = tractor_semitrailer();
+  testing::brake_all(&truck, 1.0);
+  for (TimeTable& table : truck.trailer->brake) {
+    table.times = {0.0};
+    table.values = {1.0};
+  }
+  const double speed = 20.0;
+  const double mu = 0.7;
+  Scenario scenario = testing::single_vehicle(truck, speed, mu);
+  scenario.vehicles[0].tires.rolling_resistance = 0.0;
+  const SimulationResult result = run_ok(scenario);
+  ASSERT_EQ(result.trailers.size(), 1u);
+  const double expected = speed * speed / (2.0 * mu * kGravity);
+  EXPECT_TRUE(result.vehicles[0].at_rest);
+  EXPECT_NEAR(result.vehicles[0].final_state.position.x(), expected, 0.01 * expected);
+  EXPECT_NEAR(result.trailers[0].articulation, 0.0, 1e-9);
+  EXPECT_LT(result.trailers[0].max_hitch_gap, 1e-3);
+}
+
+// A trailer of negligible mass (1e-6 of the tractor's) neither loads the tractor nor pulls on
+// it: the tractor's braked spin-out is the plain vehicle's to within a millimetre.
+TEST(Articulated, NegligibleTrailerLeavesTheVehicleAsThePlainModel) {
+  Vehicle plain = testing::mid_size_car();
+  testing::brake_wheels(&plain, {Wheel::LR, Wheel::RR}, 1.0);
+  testing::steer_constant(&plain, 8.0 * kDegToRad);
+  Vehicle towing = plain;
+  Trailer trailer = *tractor_semitrailer().trailer;
+  const double scale = 1e-6 * plain.mass / trailer.mass;
+  trailer.mass *= scale;
+  trailer.yaw_inertia *= scale;
+  trailer.tractor_hitch_x = -2.0;
+  towing.trailer = trailer;
+  const SimulationResult alone = run_ok(testing::single_vehicle(plain, 20.0));
+  const SimulationResult towed = run_ok(testing::single_vehicle(towing, 20.0));
+  const VehicleState& a = alone.vehicles[0].final_state;
+  const VehicleState& b = towed.vehicles[0].final_state;
+  EXPECT_GT(alone.vehicles[0].path_length, 20.0);
+  EXPECT_NEAR(a.position.x(), b.position.x(), 1e-3);
+  EXPECT_NEAR(a.position.y(), b.position.y(), 1e-3);
+  EXPECT_NEAR(a.heading, b.heading, 1e-4);
+  EXPECT_NEAR(alone.vehicles[0].rest_time, towed.vehicles[0].rest_time, 0.011);
+}
+
+// Records the linear and angular momentum (about the earth origin) of all bodies at every step.
+class MomentumTrace : public StepObserver {
+ public:
+  explicit MomentumTrace(std::vector<double> masses, std::vector<double> inertias)
+      : masses_(std::move(masses)), inertias_(std::move(inertias)) {}
+  void record(const StepRecord& step) override {
+    Vec2 linear{0, 0};
+    double angular = 0;
+    for (std::size_t i = 0; i < step.states->size(); ++i) {
+      const VehicleState& s = (*step.states)[i];
+      linear += masses_[i] * s.velocity;
+      angular += masses_[i] * (s.position.x() * s.velocity.y() - s.position.y() * s.velocity.x()) +
+                 inertias_[i] * s.yaw_rate;
+    }
+    linear_.push_back(linear);
+    angular_.push_back(angular);
+  }
+  std::vector<Vec2> linear_;
+  std::vector<double> angular_;
+
+ private:
+  std::vector<double> masses_;
+  std::vector<double> inertias_;
+};
+
+// With no tire forces the hitch, the articulation friction and the stops are internal: the
+// combination's linear and angular momentum stay constant to round-off while it tumbles.
+TEST(Articulated, HitchConservesMomentumOfTheCombination) {
+  Vehicle truck = tractor_semitrailer();
+  truck.trailer->articulation_friction = 3000.0;
+  truck.trailer->stop_start = 15.0 * kDegToRad;
+  truck.trailer->stop_end = 25.0 * kDegToRad;
+  truck.trailer->stop_moment = 2.0e5;
+  Scenario scenario = testing::single_vehicle(truck, 15.0, 0.0);
+  scenario.vehicles[0].tires.rolling_resistance = 0.0;
+  scenario.start[0].yaw_rate = 40.0 * kDegToRad;
+  scenario.start[0].articulation = 10.0 * kDegToRad;
+  scenario.start[0].articulation_rate = -60.0 * kDegToRad;
+  scenario.simulation.max_time = 4.0;
+  const Trailer& t = *truck.trailer;
+  MomentumTrace trace({truck.mass, t.mass}, {truck.yaw_inertia, t.yaw_inertia});
+  const SimulationResult result = run_ok(scenario, &trace);
+  ASSERT_GT(trace.linear_.size(), 100u);
+  const Vec2 p0 = trace.linear_.front();
+  const double l0 = trace.angular_.front();
+  for (std::size_t k = 0; k < trace.linear_.size(); ++k) {
+    ASSERT_LT((trace.linear_[k] - p0).norm(), 1e-12 * p0.norm()) << "step " << k;
+    ASSERT_NEAR(trace.angular_[k], l0, 1e-11 * std::abs(l0) + 1e-6) << "step " << k;
+  }
+  // It did articulate into the stops and back.
+  EXPECT_GT(result.trailers[0].max_articulation, 15.0 * kDegToRad);
+  EXPECT_LT(result.trailers[0].max_hitch_gap, 5e-3);
+}
+
+// A single-period sine lane change of a tractor-semitrailer at 25 m/s: 2 deg peak road-wheel
+// angle over 2.5 s, then straight, 6 s in all.
+Scenario lane_change(double dt) {
+  Vehicle truck = tractor_semitrailer();
+  TimeTable& steer = truck.controls.steer;
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 2.5 * k / 50.0;
+    steer.times.push_back(t);
+    steer.values.push_back(2.0 * kDegToRad * std::sin(2.0 * kPi * t / 2.5));
+  }
+  Scenario scenario = testing::single_vehicle(truck, 25.0);
+  scenario.vehicles[0].tires.rolling_resistance = 0.0;
+  scenario.simulation.max_time = 6.0;
+  testing::set_time_step(&scenario, dt);
+  return scenario;
+}
+
+// The trailer's path and the articulation angle at every step.
+struct ArticulatedPath : StepObserver {
+  void record(const StepRecord& step) override {
+    const int trailer = (*step.trailer_body)[0];
+    const VehicleState& tractor = (*step.states)[0];
+    const VehicleState& body = (*step.states)[trailer];
+    time.push_back(step.time);
+    trailer_y.push_back(body.position.y());
+    articulation.push_back(tractor.heading - body.heading);
+  }
+  double at(const std::vector<double>& series, double t) const {
+    for (std::size_t k = 0; k < time.size(); ++k) {
+      if (time[k] >= t - 1e-9) return series[k];
+    }
+    return series.back();
+  }
+  std::vector<double> time, trailer_y, articulation;
+};
+
+double peak(const std::vector<double>& series) {
+  double out = 0;
+  for (double v : series) out = std::max(out, std::abs(v));
+  return out;
+}
+
+// Largest distance between two trailer paths sampled at the same times (m).
+double path_difference(const ArticulatedPath& a, const ArticulatedPath& b) {
+  double out = 0;
+  for (std::size_t k = 0; k < a.time.size(); ++k) {
+    out = std::max(out, std::abs(a.trailer_y[k] - b.at(b.trailer_y, a.time[k])));
+  }
+  return out;
+}
+
+// The seed's own check of its articulated option: the same lane change with the exact hitch
+// and with the two bodies coupled by a stiff damped spring at the hitch (PIN = heaviest weight
+// per inch, CFW = 0.5 sqrt(PIN m)) agree within 2 % in path and articulation angle. The spring
+// needs the smaller step: it diverges at 0.02 s, where the exact hitch is still within 2 %
+// (measured: trailer lateral offset 4.72 m, peak articulation 3.45 deg; spring at 1 ms and
+// hitch at 10 ms differ by 0.15 % and 0.45 %).
+TEST(Articulated, LaneChangeMatchesTheSpringCoupledBodies) {
+  ArticulatedPath exact;
+  run_ok(lane_change(0.01), &exact);
+  EngineOptions spring;
+  spring.hitch = EngineOptions::Hitch::Spring;
+  ArticulatedPath coupled;
+  run_ok(lane_change(0.001), &coupled, spring);
+  const double offset = peak(exact.trailer_y);
+  EXPECT_GT(offset, 4.0);  // a full lane change
+  EXPECT_LT(path_difference(exact, coupled), 0.02 * offset);
+  EXPECT_NEAR(peak(exact.articulation), peak(coupled.articulation),
+              0.02 * peak(coupled.articulation));
+
+  // Step size: at 20 ms the exact hitch is still within 2 %; the spring runs away.
+  ArticulatedPath coarse;
+  run_ok(lane_change(0.02), &coarse);
+  EXPECT_LT(path_difference(coarse, coupled), 0.02 * offset);
+  EXPECT_NEAR(peak(coarse.articulation), peak(coupled.articulation),
+              0.02 * peak(coupled.articulation));
+  EXPECT_EQ(simulate(lane_change(0.02), nullptr, spring).status, RunStatus::NumericalFailure);
+}
+
+// Earth velocity of the point at `local` (body axes) of a body.
+Vec2 velocity_of(const VehicleState& s, const Vec2& local) {
+  const double c = std::cos(s.heading);
+  const double n = std::sin(s.heading);
+  const Vec2 arm{c * local.x() - n * local.y(), n * local.x() + c * local.y()};
+  return s.velocity + s.yaw_rate * Vec2{-arm.y(), arm.x()};
+}
+
+// A steady low-speed turn (2 m/s, 5 deg of steer, lateral acceleration 0.08 m/s^2, so the tire
+// slip is negligible) follows the kinematic off-tracking relation of a tractor-semitrailer:
+// with the tractor's rear axle on radius R, the hitch (c ahead of it) is on sqrt(R^2 + c^2)
+// and the trailer axle (L2 behind the hitch) on sqrt(R_h^2 - L2^2); the trailer tracks inside
+// by R - R_t (about 1.2 m here).
+TEST(Articulated, SteadyTurnFollowsTheOffTrackingRelation) {
+  Vehicle truck = tractor_semitrailer();
+  testing::steer_constant(&truck, 5.0 * kDegToRad);
+  Scenario scenario = testing::single_vehicle(truck, 2.0);
+  scenario.vehicles[0].tires.rolling_resistance = 0.0;
+  scenario.simulation.max_time = 90.0;
+  const SimulationResult result = run_ok(scenario);
+  ASSERT_FALSE(result.vehicles[0].at_rest);
+  const VehicleState& tractor = result.vehicles[0].final_state;
+  const VehicleState& trailer = result.trailers[0].body.final_state;
+  const Trailer& t = *truck.trailer;
+  const double b = truck.geometry.cg_to_rear_axle();
+  // Steady state: both bodies turn at the same rate.
+  EXPECT_NEAR(trailer.yaw_rate, tractor.yaw_rate, 1e-4 * std::abs(tractor.yaw_rate));
+  const double rear_radius = velocity_of(tractor, {-b, 0.0}).norm() / std::abs(tractor.yaw_rate);
+  const double axle_radius =
+      velocity_of(trailer, {t.axle_x, 0.0}).norm() / std::abs(trailer.yaw_rate);
+  const double c = t.tractor_hitch_x + b;  // hitch ahead of the rear axle
+  const double l2 = t.hitch_x - t.axle_x;
+  const double hitch_radius = std::sqrt(rear_radius * rear_radius + c * c);
+  const double expected_axle_radius = std::sqrt(hitch_radius * hitch_radius - l2 * l2);
+  const double expected_off_tracking = rear_radius - expected_axle_radius;
+  EXPECT_GT(expected_off_tracking, 1.0);
+  EXPECT_NEAR(rear_radius - axle_radius, expected_off_tracking, 0.02 * expected_off_tracking);
+  // And the steady articulation is the angle between the rear-axle and trailer-axle radii.
+  // The trailer-axle radius lags the hitch radius by atan(L2 / R_t), which leads the rear-axle
+  // radius by atan(c / R).
+  const double expected_articulation =
+      std::atan2(l2, expected_axle_radius) - std::atan2(c, rear_radius);
+  EXPECT_NEAR(result.trailers[0].articulation, expected_articulation, 0.02 * expected_articulation);
+}
+
+// Locking the tractor's rear wheels in a turn jackknifes the combination: the articulation
+// grows until the stops hold it (within the stop band; stop moment 1e6 N m at 80 deg), and the
+// jackknife angle is flagged with a warning.
+TEST(Articulated, StopsHoldAJackknifeAndItIsFlagged) {
+  Vehicle truck = tractor_semitrailer();
+  testing::steer_constant(&truck, 3.0 * kDegToRad);
+  testing::brake_wheels(&truck, {Wheel::LR, Wheel::RR}, 1.0);
+  truck.trailer->jackknife_angle = 45.0 * kDegToRad;
+  Scenario scenario = testing::single_vehicle(truck, 22.0);
+  const SimulationResult result = run_ok(scenario);
+  const TrailerOutcome& trailer = result.trailers[0];
+  EXPECT_TRUE(trailer.jackknifed);
+  EXPECT_GT(trailer.max_articulation, truck.trailer->stop_start);
+  EXPECT_LT(trailer.max_articulation, truck.trailer->stop_end);
+  bool warned = false;
+  for (const std::string& warning : result.warnings)
+    warned = warned || warning.find("jackknife") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_TRUE(result.vehicles[0].at_rest);
+  EXPECT_TRUE(trailer.body.at_rest);
+}
+
+// Articulation friction is Coulomb: without tires, a relative rotation slower than the
+// friction can stop within a step is held (stick), and the articulation never moves again
+// while the combination tumbles on.
+TEST(Articulated, ArticulationFrictionSticks) {
+  Vehicle truck = tractor_semitrailer();
+  truck.trailer->articulation_friction = 50000.0;
+  Scenario scenario = testing::single_vehicle(truck, 10.0, 0.0);
+  scenario.vehicles[0].tires.rolling_resistance = 0.0;
+  scenario.start[0].articulation_rate = 20.0 * kDegToRad;
+  scenario.start[0].yaw_rate = 10.0 * kDegToRad;
+  scenario.simulation.max_time = 3.0;
+  ArticulatedPath path;
+  run_ok(scenario, &path);
+  // The relative rotation stops (to the convergence of the joint iterations, 1e-9 rad per step).
+  std::size_t stuck = 0;
+  while (stuck + 1 < path.articulation.size() &&
+         std::abs(path.articulation[stuck + 1] - path.articulation[stuck]) > 1e-9) {
+    ++stuck;
+  }
+  ASSERT_LT(path.time[stuck], 1.0);
+  EXPECT_GT(path.articulation[stuck], 0.0);
+  for (std::size_t k = stuck; k < path.articulation.size(); ++k) {
+    EXPECT_NEAR(path.articulation[k], path.articulation[stuck], 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace smacfit
