@@ -131,15 +131,20 @@ struct SteeringSystem {
   bool active() const { return mode != Mode::Off; }
 };
 
-// Dynamic weight transfer after a frontal or rear impact (the seed's planned extension;
-// docs/extensions.md): at the end of the primary collision the pitch of the body leaves the
-// front and rear axle loads changed by +dW and -dW, with dW = m a_x h / L from the mean
-// longitudinal collision deceleration a_x over the contact, and the change decays linearly to
-// zero over `duration`.
+// Dynamic weight transfer from the pitch response to a frontal or rear impact (the seed's
+// planned extension; docs/extensions.md). The body pitches on its suspension, a damped
+// oscillator driven by the pitching moment of the longitudinal collision force acting `arm`
+// below the CG: with q = I_pitch * theta,
+//   q'' + 2 zeta Omega q' + Omega^2 q = -F_x,collision * arm,
+// and the suspension moves dW = (Omega^2 q + 2 zeta Omega q') / wheelbase of load from the rear
+// axle to the front (each axle's change shared equally by its two tires; no axle goes below
+// zero load). The pitch inertia cancels out. A frontal impact (F_x < 0) loads the front; the
+// change outlasts the contact and decays with the suspension's damping after separation.
 struct WeightTransfer {
   bool enabled = false;
-  double cg_height = 0.55;  // m, CG height above the road
-  double duration = 0.3;    // s, linear decay to zero after separation
+  double arm = 0.2;            // m, CG height above the collision force's line of action
+  double frequency = 1.2;      // Hz, pitch natural frequency of the sprung mass
+  double damping_ratio = 0.3;  // of the pitch mode
 };
 
 // An articulated vehicle's trailer (SMAC-87 tractor-semitrailer option, EDSMAC4 hitch;
@@ -242,8 +247,8 @@ struct ImpulsiveConstraint {
   double angular_damping = 0;      // N m s/rad
   double max_angular_impulse = 0;  // N m s (0: no angular part)
 };
-settings of a run("Options" in the model / state / options / report split)
-    .struct SimulationSettings {
+// Numerical settings of a run ("Options" in the model/state/options/report split).
+struct SimulationSettings {
   double max_time = 10.0;           // s
   double dt_trajectory = 0.01;      // s, before contact and after the separation window
   double dt_collision = 0.001;      // s, while vehicles are in contact

@@ -106,6 +106,48 @@ constexpr std::array kUnits = {
     UnitEntry{Dimension::InverseArea, "1/m^2", 1.0},
     UnitEntry{Dimension::InverseArea, "1/cm^2", 1.0e4},
     UnitEntry{Dimension::InverseArea, "1/in^2", 1.0 / (kInch * kInch)},
+
+    UnitEntry{Dimension::Torque, "N m", 1.0},
+    UnitEntry{Dimension::Torque, "Nm", 1.0},
+    UnitEntry{Dimension::Torque, "kN m", 1000.0},
+    UnitEntry{Dimension::Torque, "lb in", kPoundForce* kInch},
+    UnitEntry{Dimension::Torque, "lbf in", kPoundForce* kInch},
+    UnitEntry{Dimension::Torque, "lb ft", kPoundForce* kFoot},
+    UnitEntry{Dimension::Torque, "lbf ft", kPoundForce* kFoot},
+
+    UnitEntry{Dimension::Damping, "N s/m", 1.0},
+    UnitEntry{Dimension::Damping, "kN s/m", 1000.0},
+    UnitEntry{Dimension::Damping, "lb s/in", kPoundForce / kInch},
+    UnitEntry{Dimension::Damping, "lbf s/in", kPoundForce / kInch},
+    UnitEntry{Dimension::Damping, "lb s/ft", kPoundForce / kFoot},
+    UnitEntry{Dimension::Damping, "lbf s/ft", kPoundForce / kFoot},
+
+    UnitEntry{Dimension::RotationalStiffness, "N m/rad", 1.0},
+    UnitEntry{Dimension::RotationalStiffness, "N m/deg", 1.0 / kDegree},
+    UnitEntry{Dimension::RotationalStiffness, "kN m/rad", 1000.0},
+    UnitEntry{Dimension::RotationalStiffness, "lb in/rad", kPoundForce* kInch},
+    UnitEntry{Dimension::RotationalStiffness, "lbf in/rad", kPoundForce* kInch},
+    UnitEntry{Dimension::RotationalStiffness, "lb ft/rad", kPoundForce* kFoot},
+    UnitEntry{Dimension::RotationalStiffness, "lbf ft/rad", kPoundForce* kFoot},
+    UnitEntry{Dimension::RotationalStiffness, "lb in/deg", kPoundForce* kInch / kDegree},
+
+    UnitEntry{Dimension::RotationalDamping, "N m s/rad", 1.0},
+    UnitEntry{Dimension::RotationalDamping, "lb in s/rad", kPoundForce* kInch},
+    UnitEntry{Dimension::RotationalDamping, "lb ft s/rad", kPoundForce* kFoot},
+
+    UnitEntry{Dimension::Impulse, "N s", 1.0},
+    UnitEntry{Dimension::Impulse, "kN s", 1000.0},
+    UnitEntry{Dimension::Impulse, "lb s", kPoundForce},
+    UnitEntry{Dimension::Impulse, "lbf s", kPoundForce},
+
+    UnitEntry{Dimension::AngularImpulse, "N m s", 1.0},
+    UnitEntry{Dimension::AngularImpulse, "kN m s", 1000.0},
+    UnitEntry{Dimension::AngularImpulse, "lb in s", kPoundForce* kInch},
+    UnitEntry{Dimension::AngularImpulse, "lbf in s", kPoundForce* kInch},
+    UnitEntry{Dimension::AngularImpulse, "lb ft s", kPoundForce* kFoot},
+    UnitEntry{Dimension::AngularImpulse, "lbf ft s", kPoundForce* kFoot},
+
+    UnitEntry{Dimension::Frequency, "Hz", 1.0},
 };
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -198,6 +240,20 @@ std::string dimension_name(Dimension dimension) {
       return "inverse length (1/m)";
     case Dimension::InverseArea:
       return "inverse area (1/m^2)";
+    case Dimension::Torque:
+      return "torque (N m)";
+    case Dimension::Damping:
+      return "damping (N s/m)";
+    case Dimension::RotationalStiffness:
+      return "rotational stiffness (N m/rad)";
+    case Dimension::RotationalDamping:
+      return "rotational damping (N m s/rad)";
+    case Dimension::Impulse:
+      return "impulse (N s)";
+    case Dimension::AngularImpulse:
+      return "angular impulse (N m s)";
+    case Dimension::Frequency:
+      return "frequency (Hz)";
   }
   return "unknown dimension";
 }
@@ -233,6 +289,7 @@ std::vector<std::string_view> accepted_units(Dimension dimension) {
     if (entry.dimension == dimension) units.push_back(entry.symbol);
   }
   if (dimension == Dimension::YawInertia) units.insert(units.begin() + 1, "kg*m^2");
+  if (dimension == Dimension::Torque) units.insert(units.begin() + 1, "N*m");
   return units;
 }
 

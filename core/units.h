@@ -12,21 +12,28 @@ namespace smacfit {
 
 // The dimension a case-file field expects.
 enum class Dimension {
-  Dimensionless,       // friction coefficients, fractions
-  Length,              // m
-  Mass,                // kg
-  Time,                // s
-  Speed,               // m/s
-  Force,               // N
-  Angle,               // rad (plain numbers: deg)
-  AngularRate,         // rad/s (plain numbers: deg/s)
-  YawInertia,          // kg m^2
-  CorneringStiffness,  // N/rad
-  ForcePerLength,      // N/m  (CRASH3 A)
-  ForcePerArea,        // N/m^2 (CRASH3 B, SMAC Kv)
-  InverseSpeed,        // s/m (friction decrement with speed)
-  InverseLength,       // 1/m (restitution c1)
-  InverseArea,         // 1/m^2 (restitution c2)
+  Dimensionless,        // friction coefficients, fractions
+  Length,               // m
+  Mass,                 // kg
+  Time,                 // s
+  Speed,                // m/s
+  Force,                // N
+  Angle,                // rad (plain numbers: deg)
+  AngularRate,          // rad/s (plain numbers: deg/s)
+  YawInertia,           // kg m^2
+  CorneringStiffness,   // N/rad
+  ForcePerLength,       // N/m  (CRASH3 A)
+  ForcePerArea,         // N/m^2 (CRASH3 B, SMAC Kv)
+  InverseSpeed,         // s/m (friction decrement with speed)
+  InverseLength,        // 1/m (restitution c1)
+  InverseArea,          // 1/m^2 (restitution c2)
+  Torque,               // N m (steering friction, articulation moments)
+  Damping,              // N s/m (linear damper of a constraint)
+  RotationalStiffness,  // N m/rad (torsional spring of a constraint)
+  RotationalDamping,    // N m s/rad (torsional damper of a constraint)
+  Impulse,              // N s (linear capacity of a constraint)
+  AngularImpulse,       // N m s (angular capacity of a constraint)
+  Frequency,            // Hz (pitch natural frequency of the weight transfer)
 };
 
 // Human-readable name of the dimension with its SI unit, e.g. "length (m)".

@@ -276,8 +276,21 @@ class MapFields {
   std::vector<std::string> known_;
 };
 
-// Which group keys a per-wheel map accepts besides LF RF LR RR.
+// Which group keys a per-wheel map accepts besides the wheel names (LF RF LR RR, or a trailer's
+// LT RT): none, `front`/`rear` (a vehicle's four wheels only), or `all`.
 enum class WheelGroups { None, Axles, All };
+
+// A trailer's wheels, the index of each in the Trailer arrays.
+constexpr std::array<std::string_view, 2> kTrailerWheelNames = {"LT", "RT"};
+
+template <std::size_t N>
+std::string wheel_list(const std::array<std::string_view, N>& wheels) {
+  std::string text;
+  for (const std::string_view wheel : wheels) {
+    text += (text.empty() ? "" : ", ") + std::string(wheel);
+  }
+  return text;
+}
 
 std::optional<int> wheel_index(std::string_view name) {
   for (int wheel = 0; wheel < kWheelCount; ++wheel) {
@@ -319,6 +332,7 @@ class CaseParser {
     if (const auto start = map.required("start")) read_start(*start);
     if (const auto simulation = map.optional("simulation")) read_simulation(*simulation);
     validate_simulation(map.self());
+    if (const auto constraints = map.optional("constraints")) read_constraints(*constraints);
     if (const auto evidence = map.optional("evidence")) read_evidence(*evidence);
     if (const auto fit = map.optional("fit")) read_fit(*fit);
     map.finish();
@@ -478,16 +492,19 @@ class CaseParser {
     return table;
   }
 
-  // A map keyed by wheel (and `front`/`rear` or `all` where allowed); group keys are applied
-  // first, wheel keys override them whatever their order in the file.
-  template <class T, class ReadValue>
-  std::array<std::optional<T>, kWheelCount> read_per_wheel(const Field& field, WheelGroups groups,
-                                                           ReadValue read_value) {
-    std::array<std::optional<T>, kWheelCount> values{};
-    std::string expected = "a map of wheels {LF, RF, LR, RR}";
-    if (groups == WheelGroups::Axles)
-      expected = "a map {front, rear} or of wheels {LF, RF, LR, RR}";
-    if (groups == WheelGroups::All) expected = "a map {all} or of wheels {LF, RF, LR, RR}";
+  // A map keyed by wheel (`wheels`: a vehicle's kWheelNames or a trailer's kTrailerWheelNames;
+  // and `front`/`rear` or `all` where allowed); group keys are applied first, wheel keys
+  // override them whatever their order in the file.
+  template <class T, std::size_t N, class ReadValue>
+  std::array<std::optional<T>, N> read_per_wheel(const Field& field,
+                                                 const std::array<std::string_view, N>& wheels,
+                                                 WheelGroups groups, ReadValue read_value) {
+    static_assert(N <= static_cast<std::size_t>(kWheelCount));
+    std::array<std::optional<T>, N> values{};
+    const std::string wheel_map = "wheels {" + wheel_list(wheels) + "}";
+    std::string expected = "a map of " + wheel_map;
+    if (groups == WheelGroups::Axles) expected = "a map {front, rear} or of " + wheel_map;
+    if (groups == WheelGroups::All) expected = "a map {all} or of " + wheel_map;
     if (!expect_map(field, expected)) return values;
     MapFields map(reporter_, field);
     if (groups == WheelGroups::All) {
@@ -499,15 +516,15 @@ class CaseParser {
       for (const bool front : {true, false}) {
         if (const auto axle = map.optional(front ? "front" : "rear")) {
           if (const std::optional<T> value = read_value(*axle)) {
-            for (int wheel = 0; wheel < kWheelCount; ++wheel) {
-              if (is_front(wheel) == front) values[static_cast<std::size_t>(wheel)] = value;
+            for (std::size_t wheel = 0; wheel < N; ++wheel) {
+              if (is_front(static_cast<int>(wheel)) == front) values[wheel] = value;
             }
           }
         }
       }
     }
-    for (std::size_t wheel = 0; wheel < kWheelCount; ++wheel) {
-      if (const auto specific = map.optional(kWheelNames[wheel])) {
+    for (std::size_t wheel = 0; wheel < N; ++wheel) {
+      if (const auto specific = map.optional(wheels[wheel])) {
         if (const std::optional<T> value = read_value(*specific)) values[wheel] = value;
       }
     }
@@ -515,21 +532,27 @@ class CaseParser {
     return values;
   }
 
-  std::array<std::optional<double>, kWheelCount> read_wheel_quantities(const Field& field,
-                                                                       WheelGroups groups,
-                                                                       Dimension dimension,
-                                                                       bool strictly_positive) {
-    return read_per_wheel<double>(field, groups,
-                                  [&](const Field& value_field) -> std::optional<double> {
-                                    const auto quantity = read_quantity(value_field, dimension);
-                                    if (!quantity) return std::nullopt;
-                                    if (strictly_positive) {
-                                      require_positive(*quantity, dimension);
-                                    } else {
-                                      require_non_negative(*quantity, dimension);
-                                    }
-                                    return quantity->value;
-                                  });
+  // A quantity > 0 (`strictly_positive`) or >= 0, as one wheel's value.
+  std::optional<double> read_wheel_quantity(const Field& field, Dimension dimension,
+                                            bool strictly_positive) {
+    const auto quantity = read_quantity(field, dimension);
+    if (!quantity) return std::nullopt;
+    if (strictly_positive) {
+      require_positive(*quantity, dimension);
+    } else {
+      require_non_negative(*quantity, dimension);
+    }
+    return quantity->value;
+  }
+
+  template <std::size_t N = kWheelCount>
+  std::array<std::optional<double>, N> read_wheel_quantities(
+      const Field& field, WheelGroups groups, Dimension dimension, bool strictly_positive,
+      const std::array<std::string_view, N>& wheels = kWheelNames) {
+    return read_per_wheel<double>(
+        field, wheels, groups, [&](const Field& value_field) -> std::optional<double> {
+          return read_wheel_quantity(value_field, dimension, strictly_positive);
+        });
   }
 
   // The index of the vehicle named by the required `vehicle` key, or nullopt (reported).
@@ -695,6 +718,13 @@ class CaseParser {
     }
     if (const auto controls = map.optional("controls")) read_controls(*controls, vehicle.controls);
     if (const auto changes = map.optional("changes")) read_changes(*changes, vehicle.changes);
+    if (const auto steering = map.optional("steering")) read_steering(*steering, vehicle.steering);
+    if (const auto transfer = map.optional("weight_transfer")) {
+      read_weight_transfer(*transfer, vehicle.weight_transfer);
+    }
+    if (const auto trailer = map.optional("trailer")) {
+      vehicle.trailer = read_trailer(*trailer, vehicle.geometry);
+    }
     map.finish();
   }
 
@@ -702,7 +732,8 @@ class CaseParser {
   // its outline is a rectangle (length along its x axis, width), the CG taken at its centre
   // unless cg_to_front is given; without a structure it is rigid.
   void read_fixed_object(MapFields& map, Vehicle& vehicle) {
-    for (const char* key : {"mass", "yaw_inertia", "tires", "controls", "changes"}) {
+    for (const char* key : {"mass", "yaw_inertia", "tires", "controls", "changes", "steering",
+                            "weight_transfer", "trailer"}) {
       if (const auto field = map.optional(key)) {
         error(*field, "a fixed object (fixed: true) is immovable and takes no " + std::string(key));
       }
@@ -955,17 +986,24 @@ class CaseParser {
       controls.steer = read_table(*steer, Dimension::Angle, [](const Quantity&) {});
     }
     if (const auto brake = map.optional("brake")) {
-      const auto tables = read_per_wheel<TimeTable>(
-          *brake, WheelGroups::All, [&](const Field& table_field) -> std::optional<TimeTable> {
-            return read_table(table_field, Dimension::Dimensionless, [&](const Quantity& value) {
-              require(value, value.value >= 0 && value.value <= 1, "must be in [0, 1]");
-            });
-          });
+      const auto tables = read_brake_tables(*brake, kWheelNames);
       for (std::size_t wheel = 0; wheel < kWheelCount; ++wheel) {
         if (tables[wheel]) controls.brake[wheel] = *tables[wheel];
       }
     }
     map.finish();
+  }
+
+  // Brake tables [[t, fraction], ...] per wheel key or `all`, fractions in [0, 1].
+  template <std::size_t N>
+  std::array<std::optional<TimeTable>, N> read_brake_tables(
+      const Field& field, const std::array<std::string_view, N>& wheels) {
+    return read_per_wheel<TimeTable>(
+        field, wheels, WheelGroups::All, [&](const Field& table_field) -> std::optional<TimeTable> {
+          return read_table(table_field, Dimension::Dimensionless, [&](const Quantity& value) {
+            require(value, value.value >= 0 && value.value <= 1, "must be in [0, 1]");
+          });
+        });
   }
 
   void read_changes(const Field& field, std::vector<PropertyChange>& changes) {
@@ -1010,6 +1048,254 @@ class CaseParser {
     map.finish();
   }
 
+  // ---- vehicle extensions: steering, weight transfer, trailer (SMAC-87) -------------------
+
+  void read_steering(const Field& field, SteeringSystem& steering) {
+    if (!expect_map(field, "a map {mode, inertia, friction_torque, max_angle, pneumatic_trail}")) {
+      return;
+    }
+    MapFields map(reporter_, field);
+    if (const auto mode = map.required("mode")) {
+      if (const auto text = read_text(*mode)) {
+        if (*text == "off") {
+          steering.mode = SteeringSystem::Mode::Off;
+        } else if (*text == "free") {
+          steering.mode = SteeringSystem::Mode::Free;
+        } else if (*text == "after_table") {
+          steering.mode = SteeringSystem::Mode::AfterTable;
+        } else if (*text == "from_contact") {
+          steering.mode = SteeringSystem::Mode::FromContact;
+        } else {
+          error(*mode,
+                "unknown mode '" + *text + "'; expected off, free, after_table or from_contact");
+        }
+      }
+    }
+    read_positive(map, "inertia", Dimension::YawInertia, &steering.inertia);
+    if (const auto friction = optional_quantity(map, "friction_torque", Dimension::Torque)) {
+      require_non_negative(*friction, Dimension::Torque);
+      steering.friction_torque = friction->value;
+    }
+    if (const auto max_angle = optional_quantity(map, "max_angle", Dimension::Angle)) {
+      require(*max_angle, max_angle->value > 0 && max_angle->value < 90.0 * kDegToRad,
+              "must be > 0 deg and < 90 deg");
+      steering.max_angle = max_angle->value;
+    }
+    if (const auto trail = optional_quantity(map, "pneumatic_trail", Dimension::Length)) {
+      require(*trail, trail->value >= 0 && trail->value < 0.3, "must be >= 0 m and < 0.3 m");
+      steering.pneumatic_trail = trail->value;
+    }
+    map.finish();
+  }
+
+  // The block's presence enables the transfer unless it says `enabled: false`.
+  void read_weight_transfer(const Field& field, WeightTransfer& transfer) {
+    if (!expect_map(field, "a map {enabled, arm, frequency, damping_ratio}")) return;
+    MapFields map(reporter_, field);
+    transfer.enabled = true;
+    if (const auto enabled = map.optional("enabled")) {
+      transfer.enabled = read_bool(*enabled).value_or(true);
+    }
+    // Negative: the collision force acts above the CG (an underride), pitching the other way.
+    if (const auto arm = optional_quantity(map, "arm", Dimension::Length)) {
+      require(*arm, std::abs(arm->value) < 3.0, "must be > -3 m and < 3 m");
+      transfer.arm = arm->value;
+    }
+    read_positive(map, "frequency", Dimension::Frequency, &transfer.frequency);
+    if (const auto ratio = optional_quantity(map, "damping_ratio", Dimension::Dimensionless)) {
+      require_non_negative(*ratio, Dimension::Dimensionless);
+      transfer.damping_ratio = ratio->value;
+    }
+    map.finish();
+  }
+
+  // `geometry` is the towing vehicle's, already read: the hitch must lie on it.
+  std::optional<Trailer> read_trailer(const Field& field, const Geometry& geometry) {
+    if (!expect_map(field,
+                    "a trailer {mass, yaw_inertia, geometry, hitch, tires, controls, "
+                    "articulation, structure}")) {
+      return std::nullopt;
+    }
+    MapFields map(reporter_, field);
+    Trailer trailer;
+    if (const auto description = map.optional("description")) {
+      trailer.description = read_text(*description).value_or("");
+    }
+    if (const auto mass = required_quantity(map, "mass", Dimension::Mass)) {
+      require_positive(*mass, Dimension::Mass);
+      trailer.mass = mass->value;
+    }
+    if (const auto inertia = required_quantity(map, "yaw_inertia", Dimension::YawInertia)) {
+      require_positive(*inertia, Dimension::YawInertia);
+      trailer.yaw_inertia = inertia->value;
+    }
+    std::optional<double> axle_x;
+    if (const auto trailer_geometry = map.required("geometry")) {
+      axle_x = read_trailer_geometry(*trailer_geometry, trailer);
+    }
+    if (const auto hitch = map.required("hitch")) read_hitch(*hitch, geometry, axle_x, trailer);
+    if (const auto tires = map.optional("tires")) read_trailer_tires(*tires, trailer);
+    if (const auto controls = map.optional("controls")) read_trailer_controls(*controls, trailer);
+    if (const auto articulation = map.optional("articulation")) {
+      read_articulation(*articulation, trailer);
+    }
+    if (const auto structure = map.optional("structure")) {
+      trailer.structure = read_structure(*structure);
+    }
+    map.finish();
+    return trailer;
+  }
+
+  // Returns the axle x when it was read (and is < 0), for the hitch's check.
+  std::optional<double> read_trailer_geometry(const Field& field, Trailer& trailer) {
+    if (!expect_map(field, "a map {length, width, cg_to_front, axle_x, track}")) {
+      return std::nullopt;
+    }
+    constexpr Dimension kLength = Dimension::Length;
+    MapFields map(reporter_, field);
+    const auto length = required_quantity(map, "length", kLength);
+    const auto width = required_quantity(map, "width", kLength);
+    const auto cg_to_front = required_quantity(map, "cg_to_front", kLength);
+    const auto axle_x = required_quantity(map, "axle_x", kLength);
+    const auto track = required_quantity(map, "track", kLength);
+    const bool length_ok = length && require_positive(*length, kLength);
+    if (width) require_positive(*width, kLength);
+    if (cg_to_front) {
+      if (length_ok) {
+        require(*cg_to_front, cg_to_front->value > 0 && cg_to_front->value < length->value,
+                "must be > 0 m and < length (" + si_text(length->value, kLength) + ")");
+      } else {
+        require_positive(*cg_to_front, kLength);
+      }
+    }
+    const bool axle_ok =
+        axle_x && require(*axle_x, axle_x->value < 0, "must be < 0 m (behind the trailer CG)");
+    if (track) require_positive(*track, kLength);
+    if (length) trailer.length = length->value;
+    if (width) trailer.width = width->value;
+    if (cg_to_front) trailer.cg_to_front = cg_to_front->value;
+    if (axle_x) trailer.axle_x = axle_x->value;
+    if (track) trailer.track = track->value;
+    map.finish();
+    if (!axle_ok) return std::nullopt;
+    return axle_x->value;
+  }
+
+  void read_hitch(const Field& field, const Geometry& geometry, std::optional<double> axle_x,
+                  Trailer& trailer) {
+    if (!expect_map(field, "a map {x, trailer_x}")) return;
+    constexpr Dimension kLength = Dimension::Length;
+    MapFields map(reporter_, field);
+    if (const auto x = required_quantity(map, "x", kLength)) {
+      // Checked against the vehicle's outline only when its geometry was valid.
+      if (geometry.length > 0 && geometry.cg_to_front > 0 &&
+          geometry.cg_to_front < geometry.length) {
+        const double rearmost = -geometry.cg_to_rear() - 2.0;
+        require(*x, x->value > rearmost && x->value < geometry.cg_to_front,
+                "must lie on the vehicle, at most 2 m behind its rear bumper: > " +
+                    si_text(rearmost, kLength) + " and < cg_to_front (" +
+                    si_text(geometry.cg_to_front, kLength) + ")");
+      }
+      trailer.tractor_hitch_x = x->value;
+    }
+    if (const auto trailer_x = required_quantity(map, "trailer_x", kLength)) {
+      if (axle_x) {
+        require(*trailer_x, trailer_x->value > 0 && trailer_x->value > *axle_x,
+                "must be > 0 m and > axle_x (" + si_text(*axle_x, kLength) + ")");
+      } else {
+        require_positive(*trailer_x, kLength);
+      }
+      trailer.hitch_x = trailer_x->value;
+    }
+    map.finish();
+  }
+
+  // A trailer wheel quantity: one value for both wheels, or a map {LT, RT} or {all}.
+  std::array<std::optional<double>, 2> read_trailer_wheel_quantities(const Field& field,
+                                                                     Dimension dimension,
+                                                                     bool strictly_positive) {
+    if (field.node.IsMap()) {
+      return read_wheel_quantities(field, WheelGroups::All, dimension, strictly_positive,
+                                   kTrailerWheelNames);
+    }
+    if (!field.node.IsScalar()) {
+      error(field, "expected one value for both wheels, or a map {all} or of wheels {" +
+                       wheel_list(kTrailerWheelNames) + "}; got " + node_kind(field.node));
+      return {};
+    }
+    const std::optional<double> value = read_wheel_quantity(field, dimension, strictly_positive);
+    return {value, value};
+  }
+
+  void read_trailer_tires(const Field& field, Trailer& trailer) {
+    if (!expect_map(field, "a map {cornering_stiffness, friction_multiplier}")) return;
+    MapFields map(reporter_, field);
+    if (const auto stiffness = map.optional("cornering_stiffness")) {
+      trailer.cornering_stiffness =
+          read_trailer_wheel_quantities(*stiffness, Dimension::CorneringStiffness, true);
+    }
+    if (const auto multiplier = map.optional("friction_multiplier")) {
+      const auto values =
+          read_trailer_wheel_quantities(*multiplier, Dimension::Dimensionless, false);
+      for (std::size_t wheel = 0; wheel < values.size(); ++wheel) {
+        if (values[wheel]) trailer.friction_multiplier[wheel] = *values[wheel];
+      }
+    }
+    map.finish();
+  }
+
+  void read_trailer_controls(const Field& field, Trailer& trailer) {
+    if (!expect_map(field, "a map {brake}")) return;
+    MapFields map(reporter_, field);
+    if (const auto brake = map.optional("brake")) {
+      const auto tables = read_brake_tables(*brake, kTrailerWheelNames);
+      for (std::size_t wheel = 0; wheel < tables.size(); ++wheel) {
+        if (tables[wheel]) trailer.brake[wheel] = *tables[wheel];
+      }
+    }
+    map.finish();
+  }
+
+  void read_articulation(const Field& field, Trailer& trailer) {
+    if (!expect_map(field, "a map {friction, stops, stop_moment, jackknife}")) return;
+    MapFields map(reporter_, field);
+    if (const auto friction = optional_quantity(map, "friction", Dimension::Torque)) {
+      require_non_negative(*friction, Dimension::Torque);
+      trailer.articulation_friction = friction->value;
+    }
+    if (const auto stops = map.optional("stops")) {
+      if (stops->node.IsSequence() && stops->node.size() == 2) {
+        const auto start = read_quantity(element(*stops, 0), Dimension::Angle);
+        const auto end = read_quantity(element(*stops, 1), Dimension::Angle);
+        if (start) {
+          require(*start, start->value > 0 && start->value < kPi, "must be > 0 deg and < 180 deg");
+          trailer.stop_start = start->value;
+        }
+        if (end) {
+          if (start) {
+            require(*end, end->value > start->value && end->value <= kPi,
+                    "must be > the start (" + si_text(start->value, Dimension::Angle) +
+                        ") and <= 180 deg");
+          } else {
+            require(*end, end->value > 0 && end->value <= kPi, "must be > 0 deg and <= 180 deg");
+          }
+          trailer.stop_end = end->value;
+        }
+      } else {
+        error(*stops,
+              "expected [start, end] (angles where the stop moment begins and reaches "
+              "stop_moment), got " +
+                  node_kind(stops->node));
+      }
+    }
+    if (const auto moment = optional_quantity(map, "stop_moment", Dimension::Torque)) {
+      require_positive(*moment, Dimension::Torque);
+      trailer.stop_moment = moment->value;
+    }
+    read_positive(map, "jackknife", Dimension::Angle, &trailer.jackknife_angle);
+    map.finish();
+  }
+
   // ---- start -----------------------------------------------------------------------------
 
   void read_start(const Field& field) {
@@ -1019,7 +1305,7 @@ class CaseParser {
       const std::string& id = scenario_.vehicles[i].id;
       if (id.empty()) continue;
       if (const auto state = map.optional(id)) {
-        read_start_state(*state, scenario_.start[i]);
+        read_start_state(*state, scenario_.vehicles[i], scenario_.start[i]);
         const StartState& start = scenario_.start[i];
         if (scenario_.vehicles[i].fixed && (start.speed != 0.0 || start.yaw_rate != 0.0)) {
           error(*state, "vehicle '" + id + "' is a fixed object: its speed and yaw_rate must be 0");
@@ -1032,7 +1318,7 @@ class CaseParser {
     if (vehicles_listed_) map.finish("vehicle id");
   }
 
-  void read_start_state(const Field& field, StartState& state) {
+  void read_start_state(const Field& field, const Vehicle& vehicle, StartState& state) {
     if (!expect_map(field, "a map {x, y, heading, speed, sideslip, yaw_rate}")) return;
     MapFields map(reporter_, field);
     if (const auto x = optional_quantity(map, "x", Dimension::Length)) state.x = x->value;
@@ -1049,6 +1335,147 @@ class CaseParser {
     }
     if (const auto yaw_rate = optional_quantity(map, "yaw_rate", Dimension::AngularRate)) {
       state.yaw_rate = yaw_rate->value;
+    }
+    // Articulated vehicles: vehicle heading minus trailer heading, and its rate.
+    const auto articulation = optional_quantity(map, "articulation", Dimension::Angle);
+    const auto rate = optional_quantity(map, "articulation_rate", Dimension::AngularRate);
+    for (const auto& quantity : {articulation, rate}) {
+      if (quantity && !vehicle.trailer) {
+        error(*quantity,
+              "only for a vehicle with a trailer (vehicle '" + vehicle.id + "' has none)");
+      }
+    }
+    if (articulation) state.articulation = articulation->value;
+    if (rate) state.articulation_rate = rate->value;
+    map.finish();
+  }
+
+  // ---- constraints -----------------------------------------------------------------------
+
+  void read_constraints(const Field& field) {
+    if (!expect_sequence(field, "a list of constraints")) return;
+    for (std::size_t i = 0; i < field.node.size(); ++i) read_constraint(element(field, i), i);
+  }
+
+  void read_constraint(const Field& field, std::size_t index) {
+    if (!expect_map(field,
+                    "a constraint {name, between, point, start, duration, linear, angular}")) {
+      return;
+    }
+    MapFields map(reporter_, field);
+    ImpulsiveConstraint constraint;
+    constraint.name = "constraint " + std::to_string(index + 1);
+    if (const auto name = map.optional("name")) {
+      if (const auto text = read_text(*name)) constraint.name = *text;
+    }
+    bool between_ok = false;
+    if (const auto between = map.required("between")) {
+      between_ok = read_between(*between, constraint);
+    }
+    const auto point_field = map.required("point");
+    const std::optional<Vec2> point = point_field ? read_point(*point_field) : std::nullopt;
+    if (point) constraint.point = *point;
+    if (const auto start = map.optional("start")) {
+      // "contact" (the default) leaves the start to the first contact.
+      if (!(start->node.IsScalar() && start->node.Scalar() == "contact")) {
+        if (const auto time = read_quantity(*start, Dimension::Time)) {
+          require_non_negative(*time, Dimension::Time);
+          constraint.start = time->value;
+        }
+      }
+    }
+    if (const auto duration = required_quantity(map, "duration", Dimension::Time)) {
+      require_positive(*duration, Dimension::Time);
+      constraint.duration = duration->value;
+    }
+    const auto linear = map.optional("linear");
+    const auto angular = map.optional("angular");
+    if (!linear && !angular) error(field, "needs linear or angular (or both)");
+    if (linear) {
+      read_constraint_part(*linear,
+                           {Dimension::ForcePerLength, Dimension::Damping, Dimension::Impulse},
+                           &constraint.stiffness, &constraint.damping, &constraint.max_impulse);
+    }
+    if (angular) {
+      read_constraint_part(
+          *angular,
+          {Dimension::RotationalStiffness, Dimension::RotationalDamping, Dimension::AngularImpulse},
+          &constraint.angular_stiffness, &constraint.angular_damping,
+          &constraint.max_angular_impulse);
+    }
+    map.finish();
+    if (between_ok && point) scenario_.constraints.push_back(std::move(constraint));
+  }
+
+  // `between: [vehicle, vehicle]` or `[vehicle, ground]`; false when it is not usable.
+  bool read_between(const Field& field, ImpulsiveConstraint& constraint) {
+    if (!field.node.IsSequence() || field.node.size() != 2) {
+      error(field,
+            "expected [vehicle, vehicle] or [vehicle, ground], got " + node_kind(field.node));
+      return false;
+    }
+    std::array<std::optional<int>, 2> indices;  // -1: ground
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Field item = element(field, i);
+      const auto id = read_text(item);
+      if (!id) continue;
+      if (*id == "ground") {
+        if (i == 0) {
+          error(item, "ground may only be the second: [vehicle, ground]");
+        } else {
+          indices[i] = -1;
+        }
+        continue;
+      }
+      const int vehicle = scenario_.vehicle_index(*id);
+      if (vehicle < 0) {
+        if (vehicles_listed_) {
+          error(item, "no vehicle '" + *id + "' in vehicles" + defined_vehicles());
+        }
+        continue;
+      }
+      if (i == 1 && indices[0] == vehicle) {
+        error(item, "the same vehicle '" + *id +
+                        "' twice; a constraint joins two vehicles, or a vehicle and ground");
+        continue;
+      }
+      indices[i] = vehicle;
+    }
+    if (!indices[0] || !indices[1]) return false;
+    constraint.vehicle = *indices[0];
+    constraint.other = *indices[1];
+    return true;
+  }
+
+  struct PartDimensions {
+    Dimension stiffness;
+    Dimension damping;
+    Dimension max_impulse;
+  };
+
+  // A linear or angular part {stiffness, damping, max_impulse}: a spring and/or damper (one of
+  // them > 0) with a capacity.
+  void read_constraint_part(const Field& field, const PartDimensions& dimensions, double* stiffness,
+                            double* damping, double* max_impulse) {
+    if (!expect_map(field, "a map {stiffness, damping, max_impulse}")) return;
+    MapFields map(reporter_, field);
+    const auto spring = optional_quantity(map, "stiffness", dimensions.stiffness);
+    const auto damper = optional_quantity(map, "damping", dimensions.damping);
+    if (spring) {
+      require_non_negative(*spring, dimensions.stiffness);
+      *stiffness = spring->value;
+    }
+    if (damper) {
+      require_non_negative(*damper, dimensions.damping);
+      *damping = damper->value;
+    }
+    // Both zero (given as 0 or left out); a value already reported is not reported again.
+    const bool spring_zero = spring ? spring->value == 0 : !map.has("stiffness");
+    const bool damper_zero = damper ? damper->value == 0 : !map.has("damping");
+    if (spring_zero && damper_zero) error(field, "needs stiffness or damping (or both) > 0");
+    if (const auto capacity = required_quantity(map, "max_impulse", dimensions.max_impulse)) {
+      require_positive(*capacity, dimensions.max_impulse);
+      *max_impulse = capacity->value;
     }
     map.finish();
   }

@@ -1,5 +1,6 @@
 #include "tools/case_summary.h"
 
+#include <array>
 #include <iomanip>
 #include <sstream>
 #include <string_view>
@@ -48,33 +49,54 @@ bool same_table(const TimeTable& a, const TimeTable& b) {
   return a.times == b.times && a.values == b.values;
 }
 
+// The trailer's wheels, as the case names them.
+constexpr std::array<std::string_view, 2> kTrailerWheelNames = {"LT", "RT"};
+
+// " LF 40000 N/rad, RF default, ...": cornering stiffnesses per wheel.
+template <std::size_t N>
+std::string stiffness_per_wheel(const std::array<std::optional<double>, N>& values,
+                                const std::array<std::string_view, N>& wheels) {
+  std::string text;
+  for (std::size_t wheel = 0; wheel < N; ++wheel) {
+    text += std::string(wheel > 0 ? "," : "") + " " + std::string(wheels[wheel]) + " ";
+    text += values[wheel] ? number(*values[wheel]) + " N/rad" : std::string("default");
+  }
+  return text;
+}
+
+// " LF 1, RF 1, ...": a dimensionless value per wheel.
+template <std::size_t N>
+std::string number_per_wheel(const std::array<double, N>& values,
+                             const std::array<std::string_view, N>& wheels) {
+  std::string text;
+  for (std::size_t wheel = 0; wheel < N; ++wheel) {
+    text += std::string(wheel > 0 ? "," : "") + " " + std::string(wheels[wheel]) + " " +
+            number(values[wheel]);
+  }
+  return text;
+}
+
 void describe_tires(std::ostringstream& out, const TireProperties& tires) {
-  out << "    tires (LF, RF, LR, RR):\n      cornering stiffness:";
-  for (std::size_t wheel = 0; wheel < kWheelCount; ++wheel) {
-    out << (wheel > 0 ? "," : "") << " " << kWheelNames[wheel] << " ";
-    const std::optional<double>& stiffness = tires.cornering_stiffness[wheel];
-    out << (stiffness ? number(*stiffness) + " N/rad" : std::string("default"));
-  }
-  out << "\n      friction multiplier:";
-  for (std::size_t wheel = 0; wheel < kWheelCount; ++wheel) {
-    out << (wheel > 0 ? "," : "") << " " << kWheelNames[wheel] << " "
-        << number(tires.friction_multiplier[wheel]);
-  }
-  out << "\n      rolling resistance: " << number(tires.rolling_resistance)
+  out << "    tires (LF, RF, LR, RR):\n      cornering stiffness:"
+      << stiffness_per_wheel(tires.cornering_stiffness, kWheelNames)
+      << "\n      friction multiplier:" << number_per_wheel(tires.friction_multiplier, kWheelNames)
+      << "\n      rolling resistance: " << number(tires.rolling_resistance)
       << " of the tire load\n";
 }
 
-void describe_structure(std::ostringstream& out, const std::optional<Structure>& structure) {
+// `indent` is that of the structure line: a vehicle's, or deeper for its trailer's.
+void describe_structure(std::ostringstream& out, const std::optional<Structure>& structure,
+                        const std::string& indent = "    ") {
   if (!structure) {
-    out << "    structure: none given (no crush stiffness)\n";
+    out << indent << "structure: none given (no crush stiffness)\n";
     return;
   }
-  out << "    structure:\n";
+  out << indent << "structure:\n";
   for (std::size_t side = 0; side < kSideNames.size(); ++side) {
     const auto& kv = structure->kv[side];
     const auto& crash3 = structure->crash3[side];
     if (!kv && !crash3) continue;
-    out << "      " << kSideNames[side] << ":";
+    out << indent << "  " << kSideNames[side] << ":";
     if (kv) {
       out << " kv " << number(*kv) << " N/m^2";
     } else {
@@ -87,15 +109,40 @@ void describe_structure(std::ostringstream& out, const std::optional<Structure>&
     out << "\n";
   }
   const Restitution& restitution = structure->restitution;
-  out << "      restitution C = c0 - c1 d + c2 d^2: c0 " << number(restitution.c0) << ", c1 "
+  out << indent << "  restitution C = c0 - c1 d + c2 d^2: c0 " << number(restitution.c0) << ", c1 "
       << number(restitution.c1) << " 1/m, c2 " << number(restitution.c2) << " 1/m^2\n";
+}
+
+template <std::size_t N>
+bool any_table(const std::array<TimeTable, N>& tables) {
+  bool any = false;
+  for (const TimeTable& t : tables) any = any || !t.empty();
+  return any;
+}
+
+// One line for all wheels when their tables agree, else one per wheel with a table.
+template <std::size_t N>
+void describe_brakes(std::ostringstream& out, const std::array<TimeTable, N>& brakes,
+                     const std::array<std::string_view, N>& wheels, const std::string& indent) {
+  const auto fraction = [](double value) { return number(value); };
+  bool all_same = true;
+  for (const TimeTable& brake : brakes) all_same = all_same && same_table(brake, brakes[0]);
+  if (all_same) {
+    out << indent
+        << "brake (fraction of available friction), all wheels: " << table(brakes[0], fraction)
+        << "\n";
+    return;
+  }
+  for (std::size_t wheel = 0; wheel < N; ++wheel) {
+    if (brakes[wheel].empty()) continue;
+    out << indent << "brake (fraction of available friction), " << wheels[wheel] << ": "
+        << table(brakes[wheel], fraction) << "\n";
+  }
 }
 
 void describe_controls(std::ostringstream& out, const Controls& controls) {
   const auto degree_value = [](double radians) { return number(radians * kRadToDeg) + " deg"; };
-  const auto fraction = [](double value) { return number(value); };
-  bool any_brake = false;
-  for (const TimeTable& brake : controls.brake) any_brake = any_brake || !brake.empty();
+  const bool any_brake = any_table(controls.brake);
   if (controls.steer.empty() && !any_brake) {
     out << "    controls: none (free rolling, wheels straight)\n";
     return;
@@ -104,21 +151,70 @@ void describe_controls(std::ostringstream& out, const Controls& controls) {
   if (!controls.steer.empty()) {
     out << "      steer (front road-wheel angle): " << table(controls.steer, degree_value) << "\n";
   }
-  if (!any_brake) return;
-  bool all_same = true;
-  for (const TimeTable& brake : controls.brake) {
-    all_same = all_same && same_table(brake, controls.brake[0]);
+  if (any_brake) describe_brakes(out, controls.brake, kWheelNames, "      ");
+}
+
+// Shown only when the steering is free at some time (mode off: the steer table alone).
+void describe_steering(std::ostringstream& out, const SteeringSystem& steering) {
+  if (!steering.active()) return;
+  out << "    steering: ";
+  switch (steering.mode) {
+    case SteeringSystem::Mode::Free:
+      out << "free from t = 0 (free)";
+      break;
+    case SteeringSystem::Mode::AfterTable:
+      out << "the steer table, free after its last entry (after_table)";
+      break;
+    case SteeringSystem::Mode::FromContact:
+      out << "the steer table, free from the first contact (from_contact)";
+      break;
+    case SteeringSystem::Mode::Off:
+      break;
   }
-  if (all_same) {
-    out << "      brake (fraction of available friction), all wheels: "
-        << table(controls.brake[0], fraction) << "\n";
-    return;
+  out << "\n      inertia " << number(steering.inertia) << " kg m^2, friction torque "
+      << number(steering.friction_torque) << " N m, stops at +-" << degrees(steering.max_angle)
+      << ", pneumatic trail " << length(steering.pneumatic_trail) << "\n";
+}
+
+void describe_weight_transfer(std::ostringstream& out, const WeightTransfer& transfer) {
+  if (!transfer.enabled) return;
+  out << "    weight transfer (pitch): arm " << length(transfer.arm)
+      << " (CG above the collision force), natural frequency " << number(transfer.frequency)
+      << " Hz, damping ratio " << number(transfer.damping_ratio) << "\n";
+}
+
+void describe_trailer(std::ostringstream& out, const Trailer& trailer) {
+  out << "    trailer";
+  if (!trailer.description.empty()) out << " - " << trailer.description;
+  out << "\n      mass " << number(trailer.mass) << " kg, yaw inertia "
+      << number(trailer.yaw_inertia) << " kg m^2\n";
+  out << "      geometry: length " << length(trailer.length) << ", width " << length(trailer.width)
+      << ", CG to front " << length(trailer.cg_to_front) << ", CG to rear "
+      << length(trailer.cg_to_rear()) << "\n                axle x " << length(trailer.axle_x)
+      << ", track " << length(trailer.track) << "\n";
+  out << "      hitch: x " << length(trailer.tractor_hitch_x) << " in the vehicle axes, "
+      << length(trailer.hitch_x) << " in the trailer axes\n";
+  // Static equilibrium of the trailer on its hitch and axle.
+  const double span = trailer.hitch_x - trailer.axle_x;
+  if (span > 0) {
+    const double weight = trailer.mass * kGravity;
+    const double axle_load = weight * trailer.hitch_x / span;
+    out << "      static loads: trailer axle " << number(axle_load) << " N, hitch "
+        << number(weight - axle_load) << " N (of the trailer's weight " << number(weight)
+        << " N)\n";
   }
-  for (std::size_t wheel = 0; wheel < kWheelCount; ++wheel) {
-    if (controls.brake[wheel].empty()) continue;
-    out << "      brake (fraction of available friction), " << kWheelNames[wheel] << ": "
-        << table(controls.brake[wheel], fraction) << "\n";
+  out << "      tires (LT, RT):\n        cornering stiffness:"
+      << stiffness_per_wheel(trailer.cornering_stiffness, kTrailerWheelNames)
+      << "\n        friction multiplier:"
+      << number_per_wheel(trailer.friction_multiplier, kTrailerWheelNames) << "\n";
+  if (any_table(trailer.brake)) {
+    describe_brakes(out, trailer.brake, kTrailerWheelNames, "      ");
   }
+  out << "      articulation: friction " << number(trailer.articulation_friction)
+      << " N m; stop moment from 0 at " << degrees(trailer.stop_start) << " to "
+      << number(trailer.stop_moment) << " N m at " << degrees(trailer.stop_end)
+      << "; jackknife beyond " << degrees(trailer.jackknife_angle) << "\n";
+  describe_structure(out, trailer.structure, "      ");
 }
 
 void describe_changes(std::ostringstream& out, const std::vector<PropertyChange>& changes) {
@@ -176,6 +272,9 @@ void describe_vehicle(std::ostringstream& out, const Vehicle& vehicle) {
   describe_structure(out, vehicle.structure);
   describe_controls(out, vehicle.controls);
   describe_changes(out, vehicle.changes);
+  describe_steering(out, vehicle.steering);
+  describe_weight_transfer(out, vehicle.weight_transfer);
+  if (vehicle.trailer) describe_trailer(out, *vehicle.trailer);
 }
 
 void describe_surface(std::ostringstream& out, const Surface& surface) {
@@ -205,7 +304,35 @@ void describe_start(std::ostringstream& out, const Scenario& scenario) {
     const StartState& s = scenario.start[i];
     out << "  " << scenario.vehicles[i].id << ": x " << length(s.x) << ", y " << length(s.y)
         << ", heading " << degrees(s.heading) << ", speed " << speed(s.speed) << ", sideslip "
-        << degrees(s.sideslip) << ", yaw rate " << degrees_per_second(s.yaw_rate) << "\n";
+        << degrees(s.sideslip) << ", yaw rate " << degrees_per_second(s.yaw_rate);
+    if (scenario.vehicles[i].trailer) {
+      out << ", articulation " << degrees(s.articulation) << ", articulation rate "
+          << degrees_per_second(s.articulation_rate);
+    }
+    out << "\n";
+  }
+}
+
+// Shown only when the case has constraints.
+void describe_constraints(std::ostringstream& out, const Scenario& scenario) {
+  if (scenario.constraints.empty()) return;
+  out << "Constraints:\n";
+  for (const ImpulsiveConstraint& c : scenario.constraints) {
+    const std::string first = vehicle_id(scenario, c.vehicle);
+    out << "  \"" << c.name << "\": " << first << " to "
+        << (c.other < 0 ? std::string("ground") : vehicle_id(scenario, c.other)) << " at "
+        << point(c.point) << " m in " << first << "'s axes, "
+        << (c.start ? "from " + seconds(*c.start) : std::string("from the first contact"))
+        << " for " << seconds(c.duration) << "\n";
+    if (c.max_impulse > 0) {
+      out << "    linear: stiffness " << number(c.stiffness) << " N/m, damping "
+          << number(c.damping) << " N s/m, releases beyond " << number(c.max_impulse) << " N s\n";
+    }
+    if (c.max_angular_impulse > 0) {
+      out << "    angular: stiffness " << number(c.angular_stiffness) << " N m/rad, damping "
+          << number(c.angular_damping) << " N m s/rad, releases beyond "
+          << number(c.max_angular_impulse) << " N m s\n";
+    }
   }
 }
 
@@ -331,6 +458,7 @@ std::string describe_case(const CaseFile& case_file) {
   for (const Vehicle& vehicle : scenario.vehicles) describe_vehicle(out, vehicle);
   describe_start(out, scenario);
   describe_simulation(out, scenario.simulation);
+  describe_constraints(out, scenario);
   describe_evidence(out, scenario);
   describe_fit(out, case_file.fit);
   return out.str();

@@ -114,6 +114,66 @@ TEST(Units, InverseArea) {
   expect_si("1 1/in^2", Dimension::InverseArea, 1550.0031000062002);
 }
 
+TEST(Units, Torque) {
+  expect_si("113 N m", Dimension::Torque, 113.0);
+  expect_si("113 N*m", Dimension::Torque, 113.0);
+  expect_si("113 Nm", Dimension::Torque, 113.0);
+  expect_si("2 kN m", Dimension::Torque, 2000.0);
+  expect_si("1 lb in", Dimension::Torque, 0.11298482902761668);
+  expect_si("1 lbf in", Dimension::Torque, 0.11298482902761668);
+  expect_si("1000 lb in", Dimension::Torque, 112.98482902761668);
+  expect_si("1 lb ft", Dimension::Torque, 1.3558179483314003);
+  expect_si("1 lbf ft", Dimension::Torque, 1.3558179483314003);
+}
+
+TEST(Units, Damping) {
+  expect_si("500 N s/m", Dimension::Damping, 500.0);
+  expect_si("500 N*s/m", Dimension::Damping, 500.0);
+  expect_si("3 kN s/m", Dimension::Damping, 3000.0);
+  expect_si("1 lb s/in", Dimension::Damping, 175.12683524647636);
+  expect_si("1 lbf s/in", Dimension::Damping, 175.12683524647636);
+  expect_si("1 lb s/ft", Dimension::Damping, 14.593902937206362);
+  expect_si("1 lbf s/ft", Dimension::Damping, 14.593902937206362);
+}
+
+TEST(Units, RotationalStiffness) {
+  expect_si("5000 N m/rad", Dimension::RotationalStiffness, 5000.0);
+  expect_si("1 N m/deg", Dimension::RotationalStiffness, 57.29577951308232);
+  expect_si("4 kN m/rad", Dimension::RotationalStiffness, 4000.0);
+  expect_si("1 lb in/rad", Dimension::RotationalStiffness, 0.11298482902761668);
+  expect_si("1 lbf in/rad", Dimension::RotationalStiffness, 0.11298482902761668);
+  expect_si("1 lb ft/rad", Dimension::RotationalStiffness, 1.3558179483314003);
+  expect_si("2000 lbf ft/rad", Dimension::RotationalStiffness, 2711.635896662801);
+  expect_si("1 lb in/deg", Dimension::RotationalStiffness, 6.473553852289629);
+}
+
+TEST(Units, RotationalDamping) {
+  expect_si("300 N m s/rad", Dimension::RotationalDamping, 300.0);
+  expect_si("1 lb in s/rad", Dimension::RotationalDamping, 0.11298482902761668);
+  expect_si("1 lb ft s/rad", Dimension::RotationalDamping, 1.3558179483314003);
+}
+
+TEST(Units, Impulse) {
+  expect_si("8000 N s", Dimension::Impulse, 8000.0);
+  expect_si("8 kN s", Dimension::Impulse, 8000.0);
+  expect_si("1 lb s", Dimension::Impulse, 4.4482216152605);  // lb is lbf in an impulse
+  expect_si("1 lbf s", Dimension::Impulse, 4.4482216152605);
+}
+
+TEST(Units, AngularImpulse) {
+  expect_si("2500 N m s", Dimension::AngularImpulse, 2500.0);
+  expect_si("2.5 kN m s", Dimension::AngularImpulse, 2500.0);
+  expect_si("1 lb in s", Dimension::AngularImpulse, 0.11298482902761668);
+  expect_si("1 lbf in s", Dimension::AngularImpulse, 0.11298482902761668);
+  expect_si("1 lb ft s", Dimension::AngularImpulse, 1.3558179483314003);
+  expect_si("1 lbf ft s", Dimension::AngularImpulse, 1.3558179483314003);
+}
+
+TEST(Units, Frequency) {
+  expect_si("1.2 Hz", Dimension::Frequency, 1.2);
+  expect_si("1.2Hz", Dimension::Frequency, 1.2);
+}
+
 TEST(Units, DimensionlessTakesNoUnit) {
   expect_si("0.75", Dimension::Dimensionless, 0.75);
   const std::string error = expect_error("0.75 m", Dimension::Dimensionless);
@@ -158,6 +218,15 @@ TEST(Units, WrongDimensionNamesExpectedDimensionAndAcceptedUnits) {
   expect_error("100 lb/in^2", Dimension::ForcePerLength);
   expect_error("8600 lb", Dimension::CorneringStiffness);
   expect_error("1 N", Dimension::Mass);
+  // The moment-like dimensions are told apart by their units.
+  const std::string torque_error = expect_error("100 N m/rad", Dimension::Torque);
+  EXPECT_NE(torque_error.find("torque (N m)"), std::string::npos) << torque_error;
+  EXPECT_NE(torque_error.find("rotational stiffness"), std::string::npos) << torque_error;
+  expect_error("100 N m", Dimension::AngularImpulse);
+  expect_error("100 N m s", Dimension::RotationalDamping);
+  expect_error("100 N s", Dimension::Damping);
+  expect_error("100 N s/m", Dimension::Impulse);
+  expect_error("100 N/m", Dimension::RotationalStiffness);
 }
 
 TEST(Units, MalformedStrings) {
@@ -189,6 +258,19 @@ TEST(Units, LookupHelpers) {
     EXPECT_NE(std::find(units.begin(), units.end(), unit), units.end()) << unit;
   }
   EXPECT_TRUE(accepted_units(Dimension::Dimensionless).empty());
+  EXPECT_EQ(display_unit(Dimension::Torque), "N m");
+  EXPECT_EQ(display_unit(Dimension::Damping), "N s/m");
+  EXPECT_EQ(display_unit(Dimension::RotationalStiffness), "N m/rad");
+  EXPECT_EQ(display_unit(Dimension::RotationalDamping), "N m s/rad");
+  EXPECT_EQ(display_unit(Dimension::Impulse), "N s");
+  EXPECT_EQ(display_unit(Dimension::AngularImpulse), "N m s");
+  EXPECT_EQ(display_unit(Dimension::Frequency), "Hz");
+  EXPECT_EQ(dimension_name(Dimension::Impulse), "impulse (N s)");
+  const auto torque_units = accepted_units(Dimension::Torque);
+  for (const char* unit : {"N m", "N*m", "Nm", "kN m", "lb in", "lbf ft"}) {
+    EXPECT_NE(std::find(torque_units.begin(), torque_units.end(), unit), torque_units.end())
+        << unit;
+  }
 }
 
 }  // namespace
