@@ -15,3 +15,7 @@ add_executable(fit_bench fit_bench.cpp)
 target_link_libraries(fit_bench PRIVATE smacfit::io benchmark::benchmark smacfit_warnings)
 target_include_directories(fit_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fit_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Articulated vehicles: exact hitch vs the seed's spring coupling. Run: build/bench/articulated_bench
+add_executable(articulated_bench articulated_bench.cpp)
+target_link_libraries(articulated_bench PRIVATE smacfit::core benchmark::benchmark smacfit_warnings)
+target_include_directories(articulated_bench PRIVATE ${PROJECT_SOURCE_DIR})

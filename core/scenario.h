@@ -29,6 +29,15 @@ enum class Wheel : int { LF = 0, RF = 1, LR = 2, RR = 3 };
 inline constexpr int kWheelCount = 4;
 inline constexpr std::array<std::string_view, kWheelCount> kWheelNames = {"LF", "RF", "LR", "RR"};
 inline constexpr bool is_front(int wheel) { return wheel < 2; }
+// A trailer's wheels in tire-mark evidence (MarkEvidence::wheel): LT and RT.
+inline constexpr int kTrailerWheelLT = 4;
+inline constexpr int kTrailerWheelRT = 5;
+// Name of a mark's wheel index: LF RF LR RR, LT RT (a trailer's), or CG for -1.
+inline constexpr std::string_view mark_wheel_name(int wheel) {
+  if (wheel == kTrailerWheelLT) return "LT";
+  if (wheel == kTrailerWheelRT) return "RT";
+  return wheel >= 0 && wheel < 4 ? kWheelNames[wheel] : std::string_view("CG");
+}
 inline constexpr bool is_left(int wheel) { return wheel % 2 == 0; }
 
 // A piecewise-linear table of values against time. Before the first entry the first value
@@ -282,7 +291,7 @@ using PositionEvidence = RestEvidence;  // a point the vehicle passed through (h
 
 struct MarkEvidence {
   int vehicle = 0;
-  int wheel = -1;            // wheel index, or -1 for the CG
+  int wheel = -1;  // wheel index, kTrailerWheelLT/RT for a trailer's wheel, or -1 for the CG
   std::vector<Vec2> points;  // m
   double sigma = 0.2;        // m
 };

@@ -1549,6 +1549,50 @@ std::string validate_for_engine(const Scenario& scenario) {
                         change.rolling_resistance);
     }
   }
+  for (const Vehicle& v : scenario.vehicles) {
+    if (v.steering.active() && !(v.steering.inertia > 0 && v.steering.friction_torque >= 0 &&
+                                 v.steering.max_angle > 0 && v.steering.pneumatic_trail >= 0)) {
+      out << v.id << ": steering: need inertia > 0, friction_torque >= 0, max_angle > 0, "
+          << "pneumatic_trail >= 0; ";
+    }
+    if (v.weight_transfer.enabled &&
+        !(v.weight_transfer.frequency > 0 && v.weight_transfer.damping_ratio >= 0)) {
+      out << v.id << ": weight_transfer: need frequency > 0 and damping_ratio >= 0; ";
+    }
+    if (!v.trailer) continue;
+    const Trailer& t = *v.trailer;
+    if (v.fixed) out << v.id << ": a fixed object cannot tow a trailer; ";
+    if (!(t.mass > 0) || !(t.yaw_inertia > 0) || !(t.length > 0) || !(t.width > 0) ||
+        !(t.track > 0)) {
+      out << v.id << ": trailer: mass, yaw_inertia, length, width and track must be > 0; ";
+    }
+    if (!(t.axle_x < 0) || !(t.hitch_x > 0)) {
+      out << v.id << ": trailer: need axle_x < 0 < hitch.trailer_x; ";
+    }
+    if (!(t.stop_start > 0 && t.stop_end > t.stop_start && t.stop_moment > 0 &&
+          t.articulation_friction >= 0)) {
+      out << v.id << ": trailer: need 0 < stops[0] < stops[1], stop_moment > 0, friction >= 0; ";
+    }
+  }
+  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
+  for (std::size_t k = 0; k < scenario.constraints.size(); ++k) {
+    const ImpulsiveConstraint& c = scenario.constraints[k];
+    const std::string where = "constraints[" + std::to_string(k) + "]: ";
+    if (c.vehicle < 0 || c.vehicle >= vehicle_count || c.other >= vehicle_count ||
+        c.other == c.vehicle || c.other < -1) {
+      out << where << "needs two different vehicles (or a vehicle and the ground); ";
+      continue;
+    }
+    if (scenario.vehicles[c.vehicle].fixed) out << where << "the first body cannot be fixed; ";
+    if (!(c.duration > 0)) out << where << "duration must be > 0; ";
+    if (!(c.max_impulse > 0) && !(c.max_angular_impulse > 0)) {
+      out << where << "needs a linear or an angular part; ";
+    }
+    if (!(c.stiffness >= 0 && c.damping >= 0 && c.angular_stiffness >= 0 &&
+          c.angular_damping >= 0)) {
+      out << where << "stiffness and damping must be >= 0; ";
+    }
+  }
   const Surface& surface = scenario.surface;
   if (!(surface.friction >= 0 && std::isfinite(surface.friction))) {
     out << "surface.friction: must be finite and >= 0; ";

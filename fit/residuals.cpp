@@ -12,7 +12,9 @@ namespace {
 // paths of the wheels that have marks, and the closest approach of the outlines.
 class PathRecorder : public StepObserver {
  public:
-  PathRecorder(std::size_t vehicles, std::vector<std::array<bool, kWheelCount>> wheels_needed)
+  // Wheels: 0..3 the vehicle's, kTrailerWheelLT/RT its trailer's.
+  static constexpr int kMarkWheels = 6;
+  PathRecorder(std::size_t vehicles, std::vector<std::array<bool, kMarkWheels>> wheels_needed)
       : cg_(vehicles),
         heading_(vehicles),
         wheels_(vehicles),
@@ -20,24 +22,39 @@ class PathRecorder : public StepObserver {
         gap_state_(vehicles) {}
 
   void record(const StepRecord& step) override {
+    // Per-body arrays: the vehicles first, then the trailers (StepRecord).
     const auto& states = *step.states;
-    for (std::size_t i = 0; i < states.size(); ++i) {
+    const std::size_t vehicles = static_cast<std::size_t>(step.vehicle_count);
+    for (std::size_t i = 0; i < vehicles; ++i) {
       cg_[i].push_back(states[i].position);
       heading_[i].push_back(states[i].heading);
-      for (int w = 0; w < kWheelCount; ++w) {
-        if (wheels_needed_[i][w]) wheels_[i][w].push_back((*step.wheels)[i][w].position);
+      for (int w = 0; w < kMarkWheels; ++w) {
+        if (!wheels_needed_[i][w]) continue;
+        // A trailer's LT, RT are the LR, RR wheels of its body.
+        const int body = w < kWheelCount ? static_cast<int>(i) : (*step.trailer_body)[i];
+        const int wheel = w < kWheelCount ? w : w - 2;
+        wheels_[i][w].push_back((*step.wheels)[body][wheel].position);
       }
     }
     if (step.peripheries != nullptr && step.peripheries->size() == states.size() &&
         states.size() >= 2) {
+      // The closest approach of any two bodies that can collide (a trailer with its own
+      // vehicle cannot).
+      const auto owner = [&](std::size_t body) -> std::size_t {
+        for (std::size_t v = 0; v < vehicles; ++v) {
+          if ((*step.trailer_body)[v] == static_cast<int>(body)) return v;
+        }
+        return body;
+      };
       const auto& p = *step.peripheries;
       for (std::size_t i = 0; i < states.size(); ++i) {
         for (std::size_t j = i + 1; j < states.size(); ++j) {
+          if (owner(i) == owner(j)) continue;
           const double gap = outline_gap(p[i], states[i].position, states[i].heading, p[j],
                                          states[j].position, states[j].heading);
           if (gap < min_gap_) {
             min_gap_ = gap;
-            gap_state_ = states;
+            gap_state_.assign(states.begin(), states.begin() + static_cast<long>(vehicles));
             gap_time_ = step.time;
           }
         }
@@ -47,8 +64,8 @@ class PathRecorder : public StepObserver {
 
   std::vector<std::vector<Vec2>> cg_;
   std::vector<std::vector<double>> heading_;
-  std::vector<std::array<std::vector<Vec2>, kWheelCount>> wheels_;
-  std::vector<std::array<bool, kWheelCount>> wheels_needed_;
+  std::vector<std::array<std::vector<Vec2>, kMarkWheels>> wheels_;
+  std::vector<std::array<bool, kMarkWheels>> wheels_needed_;
   double min_gap_ = std::numeric_limits<double>::infinity();
   std::vector<VehicleState> gap_state_;
   double gap_time_ = 0;
@@ -153,7 +170,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
   const Scenario scenario = apply_parameters(base_, parameters_, values);
   const Evidence& evidence = evidence_source.evidence;
 
-  std::vector<std::array<bool, kWheelCount>> wheels_needed(scenario.vehicles.size());
+  std::vector<std::array<bool, PathRecorder::kMarkWheels>> wheels_needed(scenario.vehicles.size());
   for (auto& needed : wheels_needed) needed.fill(false);
   for (const MarkEvidence& m : evidence.marks) {
     if (m.wheel >= 0) wheels_needed[m.vehicle][m.wheel] = true;
@@ -204,7 +221,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
   }
   for (const MarkEvidence& m : evidence.marks) {
     ResidualBlock block;
-    const std::string wheel = m.wheel >= 0 ? std::string(kWheelNames[m.wheel]) : "CG";
+    const std::string wheel(mark_wheel_name(m.wheel));
     block.evidence = "mark " + id(m.vehicle) + " " + wheel;
     const std::vector<Vec2>& path =
         m.wheel >= 0 ? recorder.wheels_[m.vehicle][m.wheel] : recorder.cg_[m.vehicle];

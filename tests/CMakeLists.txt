@@ -23,6 +23,7 @@ smacfit_test(crash_cli_test cli/crash_cli_test.cpp)
 add_dependencies(crash_cli_test smacfit)
 smacfit_test(collision_test physics/collision_test.cpp)
 smacfit_test(extensions_test physics/extensions_test.cpp)
+smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp)
 smacfit_test(fit_test fit/fit_test.cpp)
 
 # Scene diagrams and HTML reports: the SVG parsed with expat, the screenshots read with libpng;

@@ -1609,8 +1609,17 @@ class CaseParser {
         } else if (const auto index = wheel_index(*name)) {
           item.wheel = *index;
           wheel_ok = true;
+        } else if (*name == "LT" || *name == "RT") {
+          // A trailer's wheel: only for a vehicle with a trailer.
+          if (vehicle && !scenario_.vehicles[*vehicle].trailer) {
+            error(*wheel, "wheel '" + *name + "' is a trailer's; vehicle " +
+                              scenario_.vehicles[*vehicle].id + " has no trailer");
+          } else {
+            item.wheel = *name == "LT" ? kTrailerWheelLT : kTrailerWheelRT;
+            wheel_ok = true;
+          }
         } else {
-          error(*wheel, "unknown wheel '" + *name + "'; expected LF, RF, LR, RR or CG");
+          error(*wheel, "unknown wheel '" + *name + "'; expected LF, RF, LR, RR, LT, RT or CG");
         }
       }
     }

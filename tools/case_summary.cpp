@@ -374,9 +374,7 @@ void describe_evidence(std::ostringstream& out, const Scenario& scenario) {
   describe_positions(out, scenario, evidence.rest, "rest");
   describe_positions(out, scenario, evidence.positions, "position");
   for (const MarkEvidence& mark : evidence.marks) {
-    out << "  mark " << vehicle_id(scenario, mark.vehicle) << " "
-        << (mark.wheel < 0 ? std::string_view("CG")
-                           : kWheelNames[static_cast<std::size_t>(mark.wheel)])
+    out << "  mark " << vehicle_id(scenario, mark.vehicle) << " " << mark_wheel_name(mark.wheel)
         << ": " << points(mark.points) << " (sigma " << length(mark.sigma) << ")\n";
   }
   for (const CrushEvidence& crush : evidence.crush) {

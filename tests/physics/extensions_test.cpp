@@ -117,23 +117,6 @@ TEST(Articulated, HitchConservesMomentumOfTheCombination) {
   EXPECT_LT(result.trailers[0].max_hitch_gap, 5e-3);
 }
 
-// A single-period sine lane change of a tractor-semitrailer at 25 m/s: 2 deg peak road-wheel
-// angle over 2.5 s, then straight, 6 s in all.
-Scenario lane_change(double dt) {
-  Vehicle truck = tractor_semitrailer();
-  TimeTable& steer = truck.controls.steer;
-  for (int k = 0; k <= 50; ++k) {
-    const double t = 2.5 * k / 50.0;
-    steer.times.push_back(t);
-    steer.values.push_back(2.0 * kDegToRad * std::sin(2.0 * kPi * t / 2.5));
-  }
-  Scenario scenario = testing::single_vehicle(truck, 25.0);
-  scenario.vehicles[0].tires.rolling_resistance = 0.0;
-  scenario.simulation.max_time = 6.0;
-  testing::set_time_step(&scenario, dt);
-  return scenario;
-}
-
 // The trailer's path and the articulation angle at every step.
 struct ArticulatedPath : StepObserver {
   void record(const StepRecord& step) override {
@@ -176,11 +159,11 @@ double path_difference(const ArticulatedPath& a, const ArticulatedPath& b) {
 // hitch at 10 ms differ by 0.15 % and 0.45 %).
 TEST(Articulated, LaneChangeMatchesTheSpringCoupledBodies) {
   ArticulatedPath exact;
-  run_ok(lane_change(0.01), &exact);
+  run_ok(testing::lane_change(0.01), &exact);
   EngineOptions spring;
   spring.hitch = EngineOptions::Hitch::Spring;
   ArticulatedPath coupled;
-  run_ok(lane_change(0.001), &coupled, spring);
+  run_ok(testing::lane_change(0.001), &coupled, spring);
   const double offset = peak(exact.trailer_y);
   EXPECT_GT(offset, 4.0);  // a full lane change
   EXPECT_LT(path_difference(exact, coupled), 0.02 * offset);
@@ -189,11 +172,12 @@ TEST(Articulated, LaneChangeMatchesTheSpringCoupledBodies) {
 
   // Step size: at 20 ms the exact hitch is still within 2 %; the spring runs away.
   ArticulatedPath coarse;
-  run_ok(lane_change(0.02), &coarse);
+  run_ok(testing::lane_change(0.02), &coarse);
   EXPECT_LT(path_difference(coarse, coupled), 0.02 * offset);
   EXPECT_NEAR(peak(coarse.articulation), peak(coupled.articulation),
               0.02 * peak(coupled.articulation));
-  EXPECT_EQ(simulate(lane_change(0.02), nullptr, spring).status, RunStatus::NumericalFailure);
+  EXPECT_EQ(simulate(testing::lane_change(0.02), nullptr, spring).status,
+            RunStatus::NumericalFailure);
 }
 
 // Earth velocity of the point at `local` (body axes) of a body.

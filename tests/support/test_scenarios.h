@@ -209,4 +209,21 @@ class TraceRecorder : public StepObserver {
   std::vector<TraceRecord> records;
 };
 
+// A single-period sine lane change of a tractor-semitrailer at 25 m/s: 2 deg peak road-wheel
+// angle over 2.5 s, then straight, 6 s in all.
+inline Scenario lane_change(double dt) {
+  Vehicle truck = tractor_semitrailer();
+  TimeTable& steer = truck.controls.steer;
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 2.5 * k / 50.0;
+    steer.times.push_back(t);
+    steer.values.push_back(2.0 * kDegToRad * std::sin(2.0 * kPi * t / 2.5));
+  }
+  Scenario scenario = single_vehicle(truck, 25.0);
+  scenario.vehicles[0].tires.rolling_resistance = 0.0;
+  scenario.simulation.max_time = 6.0;
+  set_time_step(&scenario, dt);
+  return scenario;
+}
+
 }  // namespace smacfit::testing

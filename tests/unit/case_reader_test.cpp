@@ -1132,13 +1132,17 @@ TEST(CaseReaderErrors, UnknownWheelName) {
   text += R"(evidence:
   marks:
     - {vehicle: V1, wheel: LT, points: [[0, 0], [1, 1]]}
+    - {vehicle: V1, wheel: XT, points: [[0, 0], [1, 1]]}
 )";
   const CaseReadResult result = read(text);
-  EXPECT_EQ(result.diagnostics.size(), 2u) << all_diagnostics(result);
+  EXPECT_EQ(result.diagnostics.size(), 3u) << all_diagnostics(result);
   expect_diagnostic(result, "vehicles[0].tires.friction_multiplier.XR", position_of(text, "XR"),
                     "unknown wheel 'XR'");
+  // LT, RT are a trailer's wheels: only for a vehicle with a trailer.
   expect_diagnostic(result, "evidence.marks[0].wheel", position_of(text, "LT"),
-                    "unknown wheel 'LT'; expected LF, RF, LR, RR or CG");
+                    "wheel 'LT' is a trailer's; vehicle V1 has no trailer");
+  expect_diagnostic(result, "evidence.marks[1].wheel", position_of(text, "XT"),
+                    "unknown wheel 'XT'; expected LF, RF, LR, RR, LT, RT or CG");
 }
 
 TEST(CaseReaderErrors, UnknownSide) {

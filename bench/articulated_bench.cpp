@@ -1,0 +1,38 @@
+// Articulated vehicles. The targets: trailers do not slow plain simulations (compare
+// smacfit_collision_bench and smacfit_bench with the figures before trailers existed), and the
+// articulated lane change runs much faster with the exact hitch than with the seed's spring
+// coupling, which needs a smaller step (tests/physics/extensions_test.cpp: the spring runs away
+// at 0.02 s; both agree within 2 % with the hitch at 0.02 s and the spring at 0.001 s).
+#include <benchmark/benchmark.h>
+
+#include "core/simulate.h"
+#include "tests/support/test_scenarios.h"
+
+namespace smacfit {
+namespace {
+
+// The 6 s lane change of testing::lane_change at step state.range(0) microseconds.
+void run_lane_change(benchmark::State& state, EngineOptions::Hitch hitch) {
+  const Scenario scenario = testing::lane_change(static_cast<double>(state.range(0)) * 1e-6);
+  EngineOptions options;
+  options.hitch = hitch;
+  for (auto _ : state) {
+    const SimulationResult result = simulate(scenario, nullptr, options);
+    benchmark::DoNotOptimize(result.trailers[0].articulation);
+  }
+}
+
+void BM_LaneChangeExactHitch(benchmark::State& state) {
+  run_lane_change(state, EngineOptions::Hitch::Constraint);
+}
+BENCHMARK(BM_LaneChangeExactHitch)->Arg(20000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+void BM_LaneChangeSpringHitch(benchmark::State& state) {
+  run_lane_change(state, EngineOptions::Hitch::Spring);
+}
+BENCHMARK(BM_LaneChangeSpringHitch)->Arg(10000)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace smacfit
+
+BENCHMARK_MAIN();
