@@ -401,6 +401,7 @@ class Engine {
   std::vector<Vec2> collision_force_;  // N, the collision part of force_
   std::vector<double> collision_moment_;  // N m, the collision part of moment_
   std::vector<bool> at_rest_;
+  std::vector<int> rest_group_;  // per body, update_rest's grouping (kept to avoid allocation)
   std::vector<VehicleOutcome> outcomes_;
   std::vector<SteeringState> steering_;  // per vehicle
   std::vector<PitchState> pitch_;        // per vehicle
@@ -477,6 +478,7 @@ Engine::Engine(const Scenario& scenario, StepObserver* observer, const EngineOpt
   collision_force_.assign(n, Vec2::Zero());
   collision_moment_.assign(n, 0.0);
   at_rest_.assign(n, false);
+  rest_group_.assign(n, 0);
   outcomes_.resize(n);
   steering_.resize(vehicle_count_);
   pitch_.resize(vehicle_count_);
@@ -1229,25 +1231,49 @@ bool Engine::constraint_holds(int body) const {
   return false;
 }
 
-// A vehicle and its trailer come to rest together: when every body of the vehicle meets the
-// rest criterion and none is pushed or held by an open impulsive constraint.
+// Rest is decided per group of bodies that move together: a vehicle with its trailer, joined
+// with every body it is in contact with this step. A group comes to rest when each of its
+// bodies meets the rest criterion (fixed objects always do) and no open impulsive constraint
+// holds one of them. So a body pushed by a moving body keeps moving, and two slow bodies left
+// pressed against each other (or a car against a wall) come to rest together instead of being
+// held awake by the static contact force between them.
 void Engine::update_rest(double t) {
   const SimulationSettings& sim = scenario_.simulation;
-  for (int v = 0; v < vehicle_count_; ++v) {
+  const std::size_t n = states_.size();
+  for (std::size_t i = 0; i < n; ++i) rest_group_[i] = owner_[i];
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (const PairState& pair : pairs_) {
+      if (!pair.in_contact) continue;
+      const int low = std::min(rest_group_[pair.a], rest_group_[pair.b]);
+      const int high = std::max(rest_group_[pair.a], rest_group_[pair.b]);
+      if (low == high) continue;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (rest_group_[i] == high) rest_group_[i] = low;
+      }
+      merged = true;
+    }
+  }
+  for (std::size_t g = 0; g < n; ++g) {
     bool rest = true;
     bool any_moving = false;
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      if (owner_[i] != v || at_rest_[i]) continue;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (rest_group_[i] != static_cast<int>(g) || at_rest_[i]) continue;
       any_moving = true;
       const VehicleState& state = states_[i];
-      const bool pushed = !collision_force_[i].isZero(0.0);
-      rest = rest && (bodies_[i]->fixed || (!pushed && state.speed() < sim.rest_speed &&
+      rest = rest && (bodies_[i]->fixed || (state.speed() < sim.rest_speed &&
                                             std::abs(state.yaw_rate) < sim.rest_yaw_rate));
     }
     if (!any_moving || !rest) continue;
-    if (!constraints_.empty() && constraint_holds(v)) continue;
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      if (owner_[i] != v) continue;
+    bool held = false;
+    for (std::size_t i = 0; i < n && !constraints_.empty(); ++i) {
+      held =
+          held || (rest_group_[i] == static_cast<int>(g) && constraint_holds(static_cast<int>(i)));
+    }
+    if (held) continue;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (rest_group_[i] != static_cast<int>(g) || at_rest_[i]) continue;
       VehicleState& state = states_[i];
       at_rest_[i] = true;
       state.velocity.setZero();

@@ -325,6 +325,45 @@ RoundTrip friction_polygon() {
   return c;
 }
 
+// 6. An articulated vehicle: a tractor-semitrailer (testing::tractor_semitrailer, all axles
+// braked at 0.6 from t = 0) strikes the left side of a car crossing from its right (heading
+// -90), braked at 0.8. Evidence: rest of both (the tractor's CG), crush of the car's left side,
+// and the tire mark of the trailer's left wheel (LT), six points from its recorded path.
+RoundTrip articulated() {
+  RoundTrip c;
+  c.name = "tractor-semitrailer";
+  Vehicle truck = testing::tractor_semitrailer("T1");
+  testing::brake_all(&truck, 0.6);
+  for (TimeTable& table : truck.trailer->brake) {
+    table.times = {0.0};
+    table.values = {0.6};
+  }
+  Structure front;
+  for (auto& kv : front.kv) kv = 2.0e6;
+  truck.structure = front;
+  Vehicle car = crash3_car("V2");
+  testing::brake_all(&car, 0.8);
+  c.truth = collision(truck, 12.0, car, 3.05, 0.6, -90, 5.0, 10.0);
+  c.unknowns = {speed_of(0, "T1"), speed_of(1, "V2")};
+  c.start = {8.0, 8.0};
+  fill_evidence(&c, [&](const SimulationResult& r, const TraceRecorder& trace, Evidence* e) {
+    EXPECT_TRUE(r.contact);
+    e->rest = {rest_from(r, 0), rest_from(r, 1)};
+    e->crush = {crush_from(c.truth, r, 1, Side::Left)};
+    // The trailer body comes after the two vehicles; its LR wheel is the trailer's LT.
+    MarkEvidence mark;
+    mark.vehicle = 0;
+    mark.wheel = kTrailerWheelLT;
+    const std::size_t every = trace.records.size() / 8;
+    for (std::size_t i = every; i < trace.records.size() && mark.points.size() < 6; i += every) {
+      mark.points.push_back(trace.records[i].wheels[2][static_cast<int>(Wheel::LR)].position);
+    }
+    EXPECT_EQ(mark.points.size(), 6u);
+    e->marks = {mark};
+  });
+  return c;
+}
+
 // What a round trip hands the fitter: the case with the wrong start values and its evidence.
 struct Prepared {
   Scenario base;
@@ -359,7 +398,8 @@ Prepared prepare(const RoundTrip& c, const Evidence& evidence) {
 }
 
 std::vector<RoundTrip> all_round_trips() {
-  return {front_to_side(), rear_end(), head_on_offset(), spin_out(), friction_polygon()};
+  return {front_to_side(), rear_end(),         head_on_offset(),
+          spin_out(),      friction_polygon(), articulated()};
 }
 
 // Speeds back within 0.5 %; angles within 0.05 deg (1 % of the default heading sigma).
@@ -382,8 +422,9 @@ void expect_recovered(const RoundTrip& c, const Prepared& p, const FitSummary& s
 
 // Noise-free evidence drawn from a simulation: the fitter, started from the CRASH3 estimate or
 // the case's wrong start values, gives the true speeds (and heading) back within 0.5 %, in all
-// five configurations (front-to-side, rear-end, head-on offset, spin-out with marks, a friction
-// polygon), and says it converged with a cost near zero.
+// six configurations (front-to-side, rear-end, head-on offset, spin-out with marks, a friction
+// polygon, a tractor-semitrailer with a trailer-wheel mark), and says it converged with a cost
+// near zero.
 TEST(FitRoundTrip, NoiseFreeEvidenceGivesTheTruthBack) {
   for (const RoundTrip& c : all_round_trips()) {
     SCOPED_TRACE(c.name);
