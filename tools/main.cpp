@@ -65,7 +65,7 @@ void print_simulation_summary(const CaseFile& case_file, const SimulationResult&
   if (result.contact) {
     std::cout << "\nContacts:";
     for (const ContactInterval& c : result.contacts) {
-      std::cout << "  " << result.vehicles[c.vehicle_a].id << "-" << result.vehicles[c.vehicle_b].id
+      std::cout << "  " << body_id(result, c.vehicle_a) << "-" << body_id(result, c.vehicle_b)
                 << " " << std::setprecision(3) << c.start << " to " << c.end << " s;";
     }
     std::cout << std::setprecision(2) << "\n\nvehicle    delta-V (m/s)  PDOF (deg)  "

@@ -1,5 +1,6 @@
 #include "tools/report_data.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -69,6 +70,24 @@ nlohmann::json vehicle_geometry_json(const Vehicle& v, const StartState& start) 
             {"speed", start.speed}}}};
 }
 
+// An articulated vehicle's trailer: its geometry in trailer axes (x forward, y right, origin at
+// its CG), the hitch in both bodies' axes, its wheels LT, RT and its start articulation.
+nlohmann::json trailer_geometry_json(const Vehicle& v, const StartState& start) {
+  const Trailer& t = *v.trailer;
+  return {{"id", v.id + " trailer"},
+          {"description", t.description},
+          {"mass", t.mass},
+          {"length", t.length},
+          {"width", t.width},
+          {"cg_to_front", t.cg_to_front},
+          {"axle_x", t.axle_x},
+          {"track", t.track},
+          {"hitch", {{"x", t.tractor_hitch_x}, {"trailer_x", t.hitch_x}}},
+          {"wheels", {{"LT", {t.axle_x, -0.5 * t.track}}, {"RT", {t.axle_x, 0.5 * t.track}}}},
+          {"jackknife", degrees(t.jackknife_angle)},
+          {"start", {{"articulation", degrees(start.articulation)}}}};
+}
+
 nlohmann::json rest_evidence_json(const Scenario& scenario, const RestEvidence& r) {
   return {{"vehicle", scenario.vehicles[r.vehicle].id},
           {"x", r.position.x()},
@@ -89,7 +108,11 @@ nlohmann::json scene_json(const CaseFile& case_file, const Scenario& scenario) {
   for (const FrictionZone& zone : scenario.surface.zones) zones.push_back(zone_json(zone));
   nlohmann::json vehicles = nlohmann::json::array();
   for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
-    vehicles.push_back(vehicle_geometry_json(scenario.vehicles[i], scenario.start[i]));
+    nlohmann::json vehicle = vehicle_geometry_json(scenario.vehicles[i], scenario.start[i]);
+    if (scenario.vehicles[i].trailer) {
+      vehicle["trailer"] = trailer_geometry_json(scenario.vehicles[i], scenario.start[i]);
+    }
+    vehicles.push_back(vehicle);
   }
   nlohmann::json rest = nlohmann::json::array();
   for (const RestEvidence& r : measured.evidence.rest)
@@ -101,7 +124,7 @@ nlohmann::json scene_json(const CaseFile& case_file, const Scenario& scenario) {
   nlohmann::json marks = nlohmann::json::array();
   for (const MarkEvidence& m : measured.evidence.marks) {
     marks.push_back({{"vehicle", measured.vehicles[m.vehicle].id},
-                     {"wheel", m.wheel < 0 ? std::string("CG") : std::string(kWheelNames[m.wheel])},
+                     {"wheel", std::string(mark_wheel_name(m.wheel))},
                      {"points", points_json(m.points)},
                      {"sigma", m.sigma}});
   }
@@ -121,12 +144,13 @@ nlohmann::json history_json(const Scenario& scenario, const HistoryRecorder& his
     t.push_back(round_to(s.time, 1e-6));
     contact.push_back(s.contact ? 1 : 0);
   }
-  nlohmann::json vehicles = nlohmann::json::array();
-  for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+  // The series of one body; with `towing`, the body is that vehicle's trailer and its
+  // articulation (the vehicle's heading minus the trailer's) is added.
+  auto body_series = [&](std::size_t i, const std::string& id, std::optional<std::size_t> towing) {
     nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array();
     nlohmann::json heading = nlohmann::json::array(), speed = nlohmann::json::array();
     nlohmann::json yaw_rate = nlohmann::json::array(), force = nlohmann::json::array();
-    nlohmann::json delta_v = nlohmann::json::array();
+    nlohmann::json delta_v = nlohmann::json::array(), articulation = nlohmann::json::array();
     for (const HistoryRecorder::Sample& s : samples) {
       const VehicleState& state = s.states[i];
       x.push_back(round_to(state.position.x(), 1e-4));
@@ -136,15 +160,30 @@ nlohmann::json history_json(const Scenario& scenario, const HistoryRecorder& his
       yaw_rate.push_back(round_to(degrees(state.yaw_rate), 1e-3));
       force.push_back(round_to(s.collision_force[i], 1.0));
       delta_v.push_back(round_to(s.delta_v[i], 1e-4));
+      if (towing) {
+        articulation.push_back(round_to(degrees(s.states[*towing].heading - state.heading), 1e-3));
+      }
     }
-    vehicles.push_back({{"id", scenario.vehicles[i].id},
-                        {"x", x},
-                        {"y", y},
-                        {"heading", heading},
-                        {"speed", speed},
-                        {"yaw_rate", yaw_rate},
-                        {"collision_force", force},
-                        {"delta_v", delta_v}});
+    nlohmann::json series = {{"id", id},
+                             {"x", x},
+                             {"y", y},
+                             {"heading", heading},
+                             {"speed", speed},
+                             {"yaw_rate", yaw_rate},
+                             {"collision_force", force},
+                             {"delta_v", delta_v}};
+    if (towing) series["articulation"] = articulation;
+    return series;
+  };
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+    nlohmann::json vehicle = body_series(i, scenario.vehicles[i].id, std::nullopt);
+    const int trailer = history.trailer_body(i);
+    if (trailer >= 0) {
+      vehicle["trailer"] =
+          body_series(static_cast<std::size_t>(trailer), scenario.vehicles[i].id + " trailer", i);
+    }
+    vehicles.push_back(vehicle);
   }
   return {{"interval", history.interval()}, {"t", t}, {"contact", contact}, {"vehicles", vehicles}};
 }
@@ -154,6 +193,27 @@ nlohmann::json history_json(const Scenario& scenario, const HistoryRecorder& his
 Periphery final_periphery(const Scenario& scenario, const SimulationResult& result, std::size_t i) {
   if (i < result.peripheries.size()) return result.peripheries[i];
   return make_periphery(scenario.vehicles[i], scenario.simulation.vector_spacing, {});
+}
+
+// The same for the trailer of vehicle i, body `body` of the run.
+Periphery final_trailer_periphery(const Scenario& scenario, const SimulationResult& result,
+                                  std::size_t i, std::size_t body) {
+  if (body < result.peripheries.size()) return result.peripheries[body];
+  const Trailer& trailer = *scenario.vehicles[i].trailer;
+  Vehicle outline;
+  outline.geometry.length = trailer.length;
+  outline.geometry.width = trailer.width;
+  outline.geometry.cg_to_front = trailer.cg_to_front;
+  outline.structure = trailer.structure;
+  return make_periphery(outline, scenario.simulation.vector_spacing, {});
+}
+
+// The trailer outcome of vehicle i, if it has one.
+const TrailerOutcome* trailer_outcome(const SimulationResult& result, std::size_t i) {
+  for (const TrailerOutcome& t : result.trailers) {
+    if (t.vehicle == static_cast<int>(i)) return &t;
+  }
+  return nullptr;
 }
 
 std::vector<Vec2> vehicle_axes_points(const Periphery& periphery) {
@@ -169,6 +229,53 @@ nlohmann::json outline_state_json(const Periphery& periphery, double time, const
           {"points", points_json(outline_points(periphery, pose))}};
 }
 
+// The times (s) at which an articulated vehicle and its trailer are drawn besides start and
+// rest: the first contact of either body and the end of the combination's last contact.
+struct CombinationTimes {
+  std::optional<double> first_contact;
+  std::optional<double> separation;
+};
+
+CombinationTimes combination_times(const SimulationResult& result, const HistoryRecorder& history,
+                                   std::size_t i, const TrailerOutcome& trailer) {
+  CombinationTimes times;
+  for (const std::size_t body : {i, static_cast<std::size_t>(history.trailer_body(i))}) {
+    if (const auto& first = history.first_contact(body)) {
+      times.first_contact = std::min(times.first_contact.value_or(first->first), first->first);
+    }
+  }
+  for (const VehicleOutcome* outcome : {&result.vehicles[i], &trailer.body}) {
+    if (!outcome->separation.valid) continue;
+    times.separation =
+        std::max(times.separation.value_or(outcome->separation.time), outcome->separation.time);
+  }
+  return times;
+}
+
+// Outline states of body `body` at the combination's times.
+void add_combination_states(const HistoryRecorder& history, std::size_t body,
+                            const CombinationTimes& times, const Periphery& undeformed,
+                            const Periphery& deformed, nlohmann::json* states) {
+  if (times.first_contact) {
+    if (const auto state = history.state_at(body, *times.first_contact)) {
+      (*states)["first_contact"] = outline_state_json(undeformed, *times.first_contact, *state);
+    }
+  }
+  if (times.separation) {
+    if (const auto state = history.state_at(body, *times.separation)) {
+      (*states)["separation"] = outline_state_json(deformed, *times.separation, *state);
+    }
+  }
+}
+
+nlohmann::json outline_json_of(const Periphery& undeformed, const Periphery& deformed,
+                               const std::string& id, const nlohmann::json& states) {
+  return {{"id", id},
+          {"undeformed", points_json(vehicle_axes_points(undeformed))},
+          {"deformed", points_json(vehicle_axes_points(deformed))},
+          {"states", states}};
+}
+
 nlohmann::json outlines_json(const Scenario& scenario, const SimulationResult& result,
                              const HistoryRecorder& history) {
   nlohmann::json vehicles = nlohmann::json::array();
@@ -179,6 +286,31 @@ nlohmann::json outlines_json(const Scenario& scenario, const SimulationResult& r
     undeformed.free_length = undeformed.undeformed;
     nlohmann::json states = {
         {"start", outline_state_json(undeformed, 0.0, initial_state(scenario.start[i]))}};
+    const TrailerOutcome* trailer = trailer_outcome(result, i);
+    const int body = history.trailer_body(i);
+    if (trailer != nullptr && body >= 0) {
+      // An articulated vehicle: both bodies at the same times, those of the combination.
+      const CombinationTimes times = combination_times(result, history, i, *trailer);
+      add_combination_states(history, i, times, undeformed, deformed, &states);
+      states["rest"] = outline_state_json(deformed, outcome.rest_time, outcome.final_state);
+      const std::size_t b = static_cast<std::size_t>(body);
+      const Periphery trailer_deformed = final_trailer_periphery(scenario, result, i, b);
+      Periphery trailer_undeformed = trailer_deformed;
+      trailer_undeformed.free_length = trailer_undeformed.undeformed;
+      nlohmann::json trailer_states = nlohmann::json::object();
+      if (const auto start = history.state_at(b, 0.0)) {
+        trailer_states["start"] = outline_state_json(trailer_undeformed, 0.0, *start);
+      }
+      add_combination_states(history, b, times, trailer_undeformed, trailer_deformed,
+                             &trailer_states);
+      trailer_states["rest"] =
+          outline_state_json(trailer_deformed, trailer->body.rest_time, trailer->body.final_state);
+      nlohmann::json vehicle = outline_json_of(undeformed, deformed, outcome.id, states);
+      vehicle["trailer"] =
+          outline_json_of(trailer_undeformed, trailer_deformed, trailer->body.id, trailer_states);
+      vehicles.push_back(vehicle);
+      continue;
+    }
     if (const auto& first = history.first_contact(i)) {
       states["first_contact"] = outline_state_json(undeformed, first->first, first->second);
     }
@@ -187,10 +319,7 @@ nlohmann::json outlines_json(const Scenario& scenario, const SimulationResult& r
           outline_state_json(deformed, outcome.separation.time, outcome.separation.state);
     }
     states["rest"] = outline_state_json(deformed, outcome.rest_time, outcome.final_state);
-    vehicles.push_back({{"id", outcome.id},
-                        {"undeformed", points_json(vehicle_axes_points(undeformed))},
-                        {"deformed", points_json(vehicle_axes_points(deformed))},
-                        {"states", states}});
+    vehicles.push_back(outline_json_of(undeformed, deformed, outcome.id, states));
   }
   return {{"vehicles", vehicles}, {"alternatives", nlohmann::json::array()}};
 }
@@ -199,17 +328,24 @@ nlohmann::json outlines_json(const Scenario& scenario, const SimulationResult& r
 
 HistoryRecorder::HistoryRecorder(const Scenario& scenario, StepObserver* next,
                                  HistorySampling sampling)
-    : scenario_(scenario),
-      next_(next),
-      sampling_(sampling),
-      force_(scenario.vehicles.size(), Vec2::Zero()),
-      impulse_(scenario.vehicles.size(), Vec2::Zero()),
-      first_contact_(scenario.vehicles.size()) {}
+    : scenario_(scenario), next_(next), sampling_(sampling) {
+  // The bodies as the engine numbers them: the vehicles, then their trailers in order.
+  for (const Vehicle& vehicle : scenario.vehicles) {
+    mass_.push_back(vehicle.fixed || !(vehicle.mass > 0) ? 0.0 : vehicle.mass);
+  }
+  for (const Vehicle& vehicle : scenario.vehicles) {
+    trailer_body_.push_back(vehicle.trailer ? static_cast<int>(mass_.size()) : -1);
+    if (vehicle.trailer) mass_.push_back(vehicle.trailer->mass > 0 ? vehicle.trailer->mass : 0.0);
+  }
+  force_.assign(mass_.size(), Vec2::Zero());
+  impulse_.assign(mass_.size(), Vec2::Zero());
+  first_contact_.resize(mass_.size());
+}
 
 void HistoryRecorder::record(const StepRecord& step) {
   if (next_ != nullptr) next_->record(step);
   const std::vector<VehicleState>& states = *step.states;
-  const std::size_t n = states.size();
+  const std::size_t n = std::min(states.size(), mass_.size());
   if (have_last_) {
     const double dt = step.time - last_.time;
     for (std::size_t i = 0; i < n; ++i) impulse_[i] += force_[i] * dt;
@@ -221,18 +357,23 @@ void HistoryRecorder::record(const StepRecord& step) {
   sample.collision_force.resize(n);
   sample.delta_v.resize(n);
   bool force_now = false;
+  bool event = have_last_ && last_contact_ && !step.contact;  // a contact ended: separation
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 force = step.collision_force ? (*step.collision_force)[i] : Vec2::Zero();
     force_[i] = force;
     sample.collision_force[i] = force.norm();
-    const Vehicle& vehicle = scenario_.vehicles[i];
-    sample.delta_v[i] =
-        vehicle.fixed || !(vehicle.mass > 0) ? 0.0 : impulse_[i].norm() / vehicle.mass;
+    sample.delta_v[i] = mass_[i] > 0 ? impulse_[i].norm() / mass_[i] : 0.0;
     if (!force.isZero(0.0)) {
       force_now = true;
-      if (!first_contact_[i]) first_contact_[i] = std::make_pair(step.time, states[i]);
+      if (!first_contact_[i]) {
+        first_contact_[i] = std::make_pair(step.time, states[i]);
+        event = true;
+      }
     }
   }
+  // Only articulated runs need the other bodies' states at these times (trailer outlines).
+  if (event && states.size() > scenario_.vehicles.size()) events_.emplace_back(step.time, states);
+  last_contact_ = step.contact;
   const double since = samples_.empty() ? 0.0 : step.time - samples_.back().time;
   const bool keep =
       samples_.empty() || since >= sampling_.interval - kTimeEpsilon ||
@@ -248,6 +389,33 @@ std::vector<HistoryRecorder::Sample> HistoryRecorder::samples() const {
   std::vector<Sample> all = samples_;
   if (have_last_ && !last_kept_) all.push_back(last_);
   return all;
+}
+
+std::optional<VehicleState> HistoryRecorder::state_at(std::size_t i, double time) const {
+  for (const auto& [t, states] : events_) {
+    if (std::abs(t - time) <= kTimeEpsilon && i < states.size()) return states[i];
+  }
+  if (have_last_ && std::abs(last_.time - time) <= kTimeEpsilon && i < last_.states.size()) {
+    return last_.states[i];
+  }
+  const auto later =
+      std::lower_bound(samples_.begin(), samples_.end(), time - kTimeEpsilon,
+                       [](const Sample& sample, double t) { return sample.time < t; });
+  if (later == samples_.end() || i >= later->states.size()) return std::nullopt;
+  if (std::abs(later->time - time) <= kTimeEpsilon) return later->states[i];
+  if (later == samples_.begin()) return std::nullopt;
+  // Between two samples: linear in every component.
+  const Sample& a = *(later - 1);
+  const Sample& b = *later;
+  const double f = (time - a.time) / (b.time - a.time);
+  const VehicleState& sa = a.states[i];
+  const VehicleState& sb = b.states[i];
+  VehicleState state;
+  state.position = sa.position + f * (sb.position - sa.position);
+  state.heading = sa.heading + f * (sb.heading - sa.heading);
+  state.velocity = sa.velocity + f * (sb.velocity - sa.velocity);
+  state.yaw_rate = sa.yaw_rate + f * (sb.yaw_rate - sa.yaw_rate);
+  return state;
 }
 
 std::string drawing_length_unit(const std::string& case_text) {
@@ -316,6 +484,15 @@ void add_fit_report_data(const CaseFile& case_file, const ParameterSet& paramete
       nlohmann::json rest = outline_state_json(final_periphery(scenario, alternative, i),
                                                outcome.rest_time, outcome.final_state);
       rest["id"] = outcome.id;
+      if (const TrailerOutcome* trailer = trailer_outcome(alternative, i)) {
+        const std::size_t body = alternative.vehicles.size() +
+                                 static_cast<std::size_t>(trailer - alternative.trailers.data());
+        nlohmann::json trailer_rest =
+            outline_state_json(final_trailer_periphery(scenario, alternative, i, body),
+                               trailer->body.rest_time, trailer->body.final_state);
+        trailer_rest["id"] = trailer->body.id;
+        rest["trailer"] = trailer_rest;
+      }
       vehicles.push_back(rest);
     }
     alternatives.push_back({{"cost", m.cost}, {"vehicles", vehicles}});

@@ -3,7 +3,8 @@
 // (docs/case-format.md, "Results"): `scene` (the road, the vehicles' geometry, the measured
 // evidence and the length unit of the drawing), `history` (the sampled time history of the run)
 // and `outlines` (every vehicle's outline at start, first contact, separation and rest, and for
-// a fit the alternatives' rest outlines). `smacfit report` redraws a saved result from these
+// a fit the alternatives' rest outlines); an articulated vehicle's trailer under `trailer` in
+// each of them. `smacfit report` redraws a saved result from these
 // alone. SI units, angles in degrees, like the rest of the result.
 #pragma once
 
@@ -28,8 +29,9 @@ struct HistorySampling {
 };
 
 // Records a run for the report while passing every step on to `next` (e.g. a trace writer).
-// Besides the samples it keeps, from every step, each vehicle's collision impulse (for the
-// delta-V build-up) and its pose at the start of its first contact.
+// Besides the samples it keeps, from every step, each body's collision impulse (for the
+// delta-V build-up) and its pose at the start of its first contact. Bodies are indexed as in
+// StepRecord: the vehicles, then the trailers of articulated vehicles (trailer_body()).
 class HistoryRecorder : public StepObserver {
  public:
   HistoryRecorder(const Scenario& scenario, StepObserver* next = nullptr,
@@ -39,31 +41,42 @@ class HistoryRecorder : public StepObserver {
   struct Sample {
     double time = 0;  // s
     bool contact = false;
-    std::vector<VehicleState> states;
+    std::vector<VehicleState> states;     // per body
     std::vector<double> collision_force;  // N, magnitude of the earth-frame collision force
     std::vector<double> delta_v;          // m/s, |collision impulse so far| / mass
   };
   // The samples, ending with the last record seen.
   std::vector<Sample> samples() const;
-  // Time and state at the start of vehicle i's first contact (the first record whose collision
+  // Time and state at the start of body i's first contact (the first record whose collision
   // force, which acts over the step from that record on, is non-zero), if it touched anything.
   const std::optional<std::pair<double, VehicleState>>& first_contact(std::size_t i) const {
     return first_contact_[i];
   }
+  // State of body i at a record time: exact at the samples, at every body's first contact and
+  // at the end of every contact (a separation), else interpolated between the samples; none
+  // outside the run.
+  std::optional<VehicleState> state_at(std::size_t i, double time) const;
+  // The body of vehicle i's trailer, or -1.
+  int trailer_body(std::size_t i) const { return trailer_body_[i]; }
   double interval() const { return sampling_.interval; }
 
  private:
   const Scenario& scenario_;
   StepObserver* next_;
   HistorySampling sampling_;
+  std::vector<int> trailer_body_;  // per vehicle
+  std::vector<double> mass_;       // kg per body; 0: no delta-V (a fixed object)
   std::vector<Sample> samples_;
   Sample last_;                // the previous record, sampled or not
   bool have_last_ = false;     // a record has been seen
   bool last_kept_ = false;     // the previous record is the last sample
-  bool last_force_ = false;    // some vehicle felt a collision force at the previous record
-  std::vector<Vec2> force_;    // N, collision force of the previous record, per vehicle
-  std::vector<Vec2> impulse_;  // N s, per vehicle
+  bool last_force_ = false;    // some body felt a collision force at the previous record
+  bool last_contact_ = false;  // the previous record's step had a contact
+  std::vector<Vec2> force_;    // N, collision force of the previous record, per body
+  std::vector<Vec2> impulse_;  // N s, per body
   std::vector<std::optional<std::pair<double, VehicleState>>> first_contact_;
+  // Every body's state at the records of first contacts and contact ends.
+  std::vector<std::pair<double, std::vector<VehicleState>>> events_;
 };
 
 // "m", or "ft" when the case text writes more of its lengths in feet than in metres (plain

@@ -8,6 +8,18 @@ namespace smacfit {
 
 const char* program_version() { return SMACFIT_VERSION; }
 
+const std::string& body_id(const SimulationResult& result, int body) {
+  static const std::string kUnknown = "?";
+  const int vehicles = static_cast<int>(result.vehicles.size());
+  if (body >= 0 && body < vehicles) return result.vehicles[body].id;
+  // The trailer bodies follow the vehicles in the order of their vehicles, as result.trailers.
+  const int trailer = body - vehicles;
+  if (trailer >= 0 && trailer < static_cast<int>(result.trailers.size())) {
+    return result.trailers[trailer].body.id;
+  }
+  return kUnknown;
+}
+
 namespace {
 
 nlohmann::json vector_json(const Vec2& v) { return nlohmann::json::array({v.x(), v.y()}); }
@@ -29,54 +41,120 @@ nlohmann::json crush_json(const VehicleOutcome& outcome) {
   return crush;
 }
 
+// The result fields of one body (a vehicle or a trailer): rest, path, and if it touched
+// anything its separation, delta-V, PDOF, impulse and crush.
+nlohmann::json body_json(const VehicleOutcome& outcome) {
+  const VehicleState& s = outcome.final_state;
+  nlohmann::json body = {
+      {"id", outcome.id},
+      {"at_rest", outcome.at_rest},
+      {"rest",
+       {{"x", s.position.x()},
+        {"y", s.position.y()},
+        {"heading", s.heading * kRadToDeg},
+        {"time", outcome.rest_time}}},
+      {"path_length", outcome.path_length},
+  };
+  if (outcome.contact) {
+    const SeparationState& sep = outcome.separation;
+    body["separation"] = {{"time", sep.time},
+                          {"speed", sep.speed()},
+                          {"direction", sep.direction() * kRadToDeg},
+                          {"yaw_rate", sep.state.yaw_rate * kRadToDeg},
+                          {"x", sep.state.position.x()},
+                          {"y", sep.state.position.y()},
+                          {"heading", sep.state.heading * kRadToDeg}};
+    body["delta_v"] = outcome.delta_v;
+    body["pdof"] = outcome.pdof * kRadToDeg;
+    body["impulse"] = vector_json(outcome.impulse);
+    body["crush"] = crush_json(outcome);
+  }
+  return body;
+}
+
+nlohmann::json trailer_json(const TrailerOutcome& trailer) {
+  nlohmann::json entry = body_json(trailer.body);
+  entry["articulation"] = trailer.articulation * kRadToDeg;
+  entry["max_articulation"] = trailer.max_articulation * kRadToDeg;
+  entry["jackknifed"] = trailer.jackknifed;
+  if (trailer.jackknifed) entry["jackknife_time"] = trailer.jackknife_time;
+  entry["max_hitch_gap"] = trailer.max_hitch_gap;
+  return entry;
+}
+
+nlohmann::json constraint_json(const ConstraintOutcome& c) {
+  auto time = [&](double t) { return c.opened ? nlohmann::json(t) : nlohmann::json(nullptr); };
+  return {{"name", c.name},
+          {"opened", c.opened},
+          {"opened_at", time(c.opened_at)},
+          {"closed_at", time(c.closed_at)},
+          {"released", c.released},
+          {"linear_impulse", c.linear_impulse},
+          {"angular_impulse", c.angular_impulse},
+          {"work", c.work}};
+}
+
+nlohmann::json points_json(const std::vector<Vec2>& points) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Vec2& p : points) list.push_back(vector_json(p));
+  return list;
+}
+
+// The outline object of one body: undeformed in its own axes, deformed at separation and rest.
+void add_outline(const Periphery& periphery, const VehicleOutcome& outcome, nlohmann::json* body) {
+  Periphery undeformed = periphery;
+  undeformed.free_length = undeformed.undeformed;
+  (*body)["undeformed_vehicle_axes"] = points_json(outline_points(undeformed, BodyPose{}));
+  auto at = [&](const VehicleState& s, double time) {
+    const BodyPose pose{s.position, s.heading, s.velocity, s.yaw_rate};
+    return nlohmann::json{{"time", time},
+                          {"x", s.position.x()},
+                          {"y", s.position.y()},
+                          {"heading", s.heading * kRadToDeg},
+                          {"points", points_json(outline_points(periphery, pose))}};
+  };
+  if (outcome.separation.valid) {
+    (*body)["separation"] = at(outcome.separation.state, outcome.separation.time);
+  }
+  (*body)["rest"] = at(outcome.final_state, outcome.rest_time);
+}
+
 }  // namespace
 
 nlohmann::json simulation_result_json(const CaseFile& case_file, const SimulationResult& result) {
+  const Scenario& scenario = case_file.scenario;
   nlohmann::json vehicles = nlohmann::json::array();
-  for (const VehicleOutcome& outcome : result.vehicles) {
-    const VehicleState& s = outcome.final_state;
-    nlohmann::json vehicle = {
-        {"id", outcome.id},
-        {"at_rest", outcome.at_rest},
-        {"rest",
-         {{"x", s.position.x()},
-          {"y", s.position.y()},
-          {"heading", s.heading * kRadToDeg},
-          {"time", outcome.rest_time}}},
-        {"path_length", outcome.path_length},
-    };
-    if (outcome.contact) {
-      const SeparationState& sep = outcome.separation;
-      vehicle["separation"] = {{"time", sep.time},
-                               {"speed", sep.speed()},
-                               {"direction", sep.direction() * kRadToDeg},
-                               {"yaw_rate", sep.state.yaw_rate * kRadToDeg},
-                               {"x", sep.state.position.x()},
-                               {"y", sep.state.position.y()},
-                               {"heading", sep.state.heading * kRadToDeg}};
-      vehicle["delta_v"] = outcome.delta_v;
-      vehicle["pdof"] = outcome.pdof * kRadToDeg;
-      vehicle["impulse"] = vector_json(outcome.impulse);
-      vehicle["crush"] = crush_json(outcome);
+  for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
+    const VehicleOutcome& outcome = result.vehicles[i];
+    nlohmann::json vehicle = body_json(outcome);
+    if (i < scenario.vehicles.size() && scenario.vehicles[i].steering.active()) {
+      vehicle["steering"] = {
+          {"free_from", outcome.steering_free_from >= 0 ? nlohmann::json(outcome.steering_free_from)
+                                                        : nlohmann::json(nullptr)},
+          {"final_angle", outcome.final_steer * kRadToDeg}};
     }
     vehicles.push_back(vehicle);
   }
+  for (const TrailerOutcome& trailer : result.trailers) {
+    if (trailer.vehicle >= 0 && trailer.vehicle < static_cast<int>(vehicles.size())) {
+      vehicles[trailer.vehicle]["trailer"] = trailer_json(trailer);
+    }
+  }
   nlohmann::json contacts = nlohmann::json::array();
   for (const ContactInterval& c : result.contacts) {
-    contacts.push_back(
-        {{"vehicles", {result.vehicles[c.vehicle_a].id, result.vehicles[c.vehicle_b].id}},
-         {"start", c.start},
-         {"end", c.end}});
+    contacts.push_back({{"vehicles", {body_id(result, c.vehicle_a), body_id(result, c.vehicle_b)}},
+                        {"start", c.start},
+                        {"end", c.end}});
   }
-  return {
+  nlohmann::json energy = {{"crush", result.energy.crush},
+                           {"friction", result.energy.friction},
+                           {"restitution", result.energy.restitution}};
+  nlohmann::json json = {
       {"format", "smacfit-result/1"},
       {"command", "simulate"},
       {"contact", result.contact},
       {"contacts", contacts},
-      {"energy",
-       {{"crush", result.energy.crush},
-        {"friction", result.energy.friction},
-        {"restitution", result.energy.restitution}}},
+      {"energy", energy},
       {"vehicles", vehicles},
       {"warnings", result.warnings},
       {"run",
@@ -85,37 +163,32 @@ nlohmann::json simulation_result_json(const CaseFile& case_file, const Simulatio
         {"end_time", result.end_time},
         {"steps", result.steps}}},
   };
+  if (!scenario.constraints.empty()) {
+    json["energy"]["constraint"] = result.energy.constraint;
+    nlohmann::json constraints = nlohmann::json::array();
+    for (const ConstraintOutcome& c : result.constraints) constraints.push_back(constraint_json(c));
+    json["constraints"] = constraints;
+  }
+  return json;
 }
 
 nlohmann::json outline_json(const SimulationResult& result) {
-  auto points_json = [](const std::vector<Vec2>& points) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const Vec2& p : points) list.push_back(vector_json(p));
-    return list;
-  };
+  const std::size_t vehicle_count = result.vehicles.size();
   nlohmann::json vehicles = nlohmann::json::array();
-  for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
+  for (std::size_t i = 0; i < vehicle_count; ++i) {
     const VehicleOutcome& outcome = result.vehicles[i];
     nlohmann::json vehicle = {{"id", outcome.id}};
-    if (i < result.peripheries.size()) {
-      const Periphery& periphery = result.peripheries[i];
-      Periphery undeformed = periphery;
-      undeformed.free_length = undeformed.undeformed;
-      vehicle["undeformed_vehicle_axes"] = points_json(outline_points(undeformed, BodyPose{}));
-      auto at = [&](const VehicleState& s, double time) {
-        const BodyPose pose{s.position, s.heading, s.velocity, s.yaw_rate};
-        return nlohmann::json{{"time", time},
-                              {"x", s.position.x()},
-                              {"y", s.position.y()},
-                              {"heading", s.heading * kRadToDeg},
-                              {"points", points_json(outline_points(periphery, pose))}};
-      };
-      if (outcome.separation.valid) {
-        vehicle["separation"] = at(outcome.separation.state, outcome.separation.time);
-      }
-      vehicle["rest"] = at(outcome.final_state, outcome.rest_time);
-    }
+    if (i < result.peripheries.size()) add_outline(result.peripheries[i], outcome, &vehicle);
     vehicles.push_back(vehicle);
+  }
+  for (std::size_t k = 0; k < result.trailers.size(); ++k) {
+    const TrailerOutcome& trailer = result.trailers[k];
+    if (trailer.vehicle < 0 || trailer.vehicle >= static_cast<int>(vehicle_count)) continue;
+    nlohmann::json body = {{"id", trailer.body.id}};
+    const std::size_t index = vehicle_count + k;
+    if (index < result.peripheries.size())
+      add_outline(result.peripheries[index], trailer.body, &body);
+    vehicles[trailer.vehicle]["trailer"] = body;
   }
   return {{"format", "smacfit-outline/1"}, {"frame", "SAE earth axes, m"}, {"vehicles", vehicles}};
 }

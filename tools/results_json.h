@@ -3,19 +3,25 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "core/simulate.h"
 #include "tools/case_reader.h"
 
 namespace smacfit {
 
-// Result of `smacfit simulate`.
+// Result of `smacfit simulate`. SMAC-87 extensions: per vehicle its `trailer` (articulated
+// vehicles) and `steering` (a steering block), and the case's `constraints`.
 nlohmann::json simulation_result_json(const CaseFile& case_file, const SimulationResult& result);
 
 // `--outline`: the deformed outline of every vehicle (free surface of its radial vectors) at
 // the end of its last contact and at the end of the run, in earth axes, plus the undeformed
-// outline in vehicle axes.
+// outline in vehicle axes; an articulated vehicle's trailer likewise under `trailer`.
 nlohmann::json outline_json(const SimulationResult& result);
+
+// The id of body `body` of a result, as contacts, peripheries and StepRecord index them:
+// vehicles first, then the trailers ("<vehicle> trailer") in the order of their vehicles.
+const std::string& body_id(const SimulationResult& result, int body);
 
 // Program version, e.g. "0.1.0".
 const char* program_version();

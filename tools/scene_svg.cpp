@@ -126,17 +126,68 @@ struct VehicleInfo {
   std::string id;
   std::string description;
   bool fixed = false;
+  bool is_trailer = false;
   std::string colour;
   double length = 0;
   double width = 0;
   double cg_to_front = 0;
-  std::array<Pt, 4> wheels{};
+  std::vector<Pt> wheels;  // vehicle axes, m: LF, RF, LR, RR (a trailer: LT, RT)
+  std::vector<std::string> wheel_names;
   // History (m, rad).
   std::vector<double> x, y, heading;
   // Outlines.
   std::vector<Pt> undeformed, deformed;  // vehicle axes, m
   std::map<std::string, OutlineState> states;
+  // An articulated vehicle: its trailer (drawn in the vehicle's colour); a trailer: the hitch's
+  // x in its axes.
+  std::vector<VehicleInfo> trailer;  // none or one
+  double hitch_x = 0;
 };
+
+// A vehicle and its trailer, if it has one.
+std::vector<const VehicleInfo*> bodies(const VehicleInfo& v) {
+  std::vector<const VehicleInfo*> list = {&v};
+  for (const VehicleInfo& t : v.trailer) list.push_back(&t);
+  return list;
+}
+
+// Geometry of a vehicle or trailer entry of `scene.vehicles`.
+void read_geometry(const json& v, VehicleInfo* info) {
+  info->id = text_of(v, "id");
+  info->description = text_of(v, "description");
+  info->length = number(v, "length");
+  info->width = number(v, "width");
+  info->cg_to_front = number(v, "cg_to_front");
+  const json& wheels = member(v, "wheels");
+  for (std::size_t w = 0; w < info->wheel_names.size(); ++w) {
+    const std::vector<Pt> p =
+        points_of(json::array({member(wheels, info->wheel_names[w].c_str())}));
+    info->wheels.push_back(p.empty() ? Pt{} : p[0]);
+  }
+}
+
+// The history series (`history.vehicles` entry) of a vehicle or trailer.
+void read_history(const json& hv, std::size_t samples, VehicleInfo* v) {
+  v->x = numbers_of(member(hv, "x"));
+  v->y = numbers_of(member(hv, "y"));
+  v->heading = numbers_of(member(hv, "heading"));
+  for (double& h : v->heading) h *= kDegToRad;
+  if (v->x.size() != samples || v->y.size() != samples || v->heading.size() != samples) {
+    v->x.clear();
+    v->y.clear();
+    v->heading.clear();
+  }
+}
+
+// The outlines (`outlines.vehicles` entry) of a vehicle or trailer.
+void read_outlines(const json& ov, VehicleInfo* v) {
+  v->undeformed = points_of(member(ov, "undeformed"));
+  v->deformed = points_of(member(ov, "deformed"));
+  const json& states = member(ov, "states");
+  if (states.is_object()) {
+    for (const auto& [name, state] : states.items()) v->states[name] = state_of(state);
+  }
+}
 
 struct Evidence {
   struct Rest {
@@ -168,6 +219,7 @@ struct Alternative {
   int number = 0;
   double cost = 0;
   std::vector<std::pair<std::size_t, OutlineState>> rests;
+  std::vector<std::pair<std::size_t, OutlineState>> trailer_rests;  // by the towing vehicle
 };
 
 // Keeps the part of `polygon` for which `inside` holds, where the boundary is a straight line
@@ -253,6 +305,7 @@ class SceneWriter {
                const OutlineState& state, int weight) const;
   void crush(std::ostream& out, const VehicleInfo& v, const std::string& state_name,
              const OutlineState& state) const;
+  void trailer_outlines(std::ostream& out, const VehicleInfo& v, bool draw_start) const;
   void axes_glyph(std::ostream& out) const;
   void scale_bar(std::ostream& out) const;
   void legend(std::ostream& out) const;
@@ -328,17 +381,19 @@ void SceneWriter::read(const json& result) {
   if (vehicles.is_array()) {
     for (const json& v : vehicles) {
       VehicleInfo info;
-      info.id = text_of(v, "id");
-      info.description = text_of(v, "description");
+      info.wheel_names.assign(kWheels.begin(), kWheels.end());
+      read_geometry(v, &info);
       info.fixed = member(v, "fixed").is_boolean() && member(v, "fixed").get<bool>();
       info.colour = info.fixed ? "#555555" : kColours[vehicles_.size() % kColours.size()];
-      info.length = number(v, "length");
-      info.width = number(v, "width");
-      info.cg_to_front = number(v, "cg_to_front");
-      const json& wheels = member(v, "wheels");
-      for (std::size_t w = 0; w < kWheels.size(); ++w) {
-        const std::vector<Pt> p = points_of(json::array({member(wheels, kWheels[w])}));
-        if (!p.empty()) info.wheels[w] = p[0];
+      const json& trailer = member(v, "trailer");
+      if (trailer.is_object() && !info.fixed) {
+        VehicleInfo t;
+        t.is_trailer = true;
+        t.wheel_names = {"LT", "RT"};
+        read_geometry(trailer, &t);
+        t.colour = info.colour;
+        t.hitch_x = number(member(trailer, "hitch"), "trailer_x");
+        info.trailer.push_back(t);
       }
       index[info.id] = vehicles_.size();
       vehicles_.push_back(info);
@@ -353,15 +408,8 @@ void SceneWriter::read(const json& result) {
       const auto it = index.find(text_of(hv, "id"));
       if (it == index.end()) continue;
       VehicleInfo& v = vehicles_[it->second];
-      v.x = numbers_of(member(hv, "x"));
-      v.y = numbers_of(member(hv, "y"));
-      v.heading = numbers_of(member(hv, "heading"));
-      for (double& h : v.heading) h *= kDegToRad;
-      if (v.x.size() != t_.size() || v.y.size() != t_.size() || v.heading.size() != t_.size()) {
-        v.x.clear();
-        v.y.clear();
-        v.heading.clear();
-      }
+      read_history(hv, t_.size(), &v);
+      if (!v.trailer.empty()) read_history(member(hv, "trailer"), t_.size(), &v.trailer[0]);
     }
   }
 
@@ -372,13 +420,12 @@ void SceneWriter::read(const json& result) {
       const auto it = index.find(text_of(ov, "id"));
       if (it == index.end()) continue;
       VehicleInfo& v = vehicles_[it->second];
-      v.undeformed = points_of(member(ov, "undeformed"));
-      v.deformed = points_of(member(ov, "deformed"));
-      const json& states = member(ov, "states");
-      if (states.is_object()) {
-        for (const auto& [name, state] : states.items()) v.states[name] = state_of(state);
-      }
+      read_outlines(ov, &v);
+      if (!v.trailer.empty()) read_outlines(member(ov, "trailer"), &v.trailer[0]);
       if (v.states.count("first_contact") > 0) any_contact_ = true;
+      if (!v.trailer.empty() && v.trailer[0].states.count("first_contact") > 0) {
+        any_contact_ = true;
+      }
     }
   }
   const json& alternatives = member(outlines, "alternatives");
@@ -392,7 +439,11 @@ void SceneWriter::read(const json& result) {
       if (!list.is_array()) continue;
       for (const json& r : list) {
         const auto it = index.find(text_of(r, "id"));
-        if (it != index.end()) alternative.rests.emplace_back(it->second, state_of(r));
+        if (it == index.end()) continue;
+        alternative.rests.emplace_back(it->second, state_of(r));
+        if (member(r, "trailer").is_object() && !vehicles_[it->second].trailer.empty()) {
+          alternative.trailer_rests.emplace_back(it->second, state_of(member(r, "trailer")));
+        }
       }
       alternatives_.push_back(alternative);
     }
@@ -463,10 +514,12 @@ void SceneWriter::layout() {
     min_y = std::min(min_y, p.y);
     max_y = std::max(max_y, p.y);
   };
-  for (const VehicleInfo& v : vehicles_) {
-    for (std::size_t i = 0; i < v.x.size(); ++i) add({v.x[i], v.y[i]});
-    for (const auto& [name, state] : v.states) {
-      for (const Pt& p : state.points) add(p);
+  for (const VehicleInfo& vehicle : vehicles_) {
+    for (const VehicleInfo* v : bodies(vehicle)) {
+      for (std::size_t i = 0; i < v->x.size(); ++i) add({v->x[i], v->y[i]});
+      for (const auto& [name, state] : v->states) {
+        for (const Pt& p : state.points) add(p);
+      }
     }
   }
   for (const Evidence::Rest& r : evidence_.rest) {
@@ -478,6 +531,9 @@ void SceneWriter::layout() {
   }
   for (const Alternative& a : alternatives_) {
     for (const auto& [vehicle, state] : a.rests) {
+      for (const Pt& p : state.points) add(p);
+    }
+    for (const auto& [vehicle, state] : a.trailer_rests) {
       for (const Pt& p : state.points) add(p);
     }
   }
@@ -517,8 +573,13 @@ void SceneWriter::layout() {
 
   // The legend, two columns.
   legend_.clear();
+  bool articulated = false;
   for (const VehicleInfo& v : vehicles_) {
     std::string text = v.id + (v.fixed ? " (fixed object)" : "");
+    if (!v.trailer.empty()) {
+      articulated = true;
+      text += " with trailer";
+    }
     if (!v.description.empty()) {
       text +=
           ": " + (v.description.size() > 58 ? v.description.substr(0, 55) + "..." : v.description);
@@ -533,6 +594,9 @@ void SceneWriter::layout() {
                                     : "simulated outline at start (t = 0)"});
     if (any_contact_) legend_.push_back({"outline-2", "#333", "simulated outline at separation"});
     legend_.push_back({"outline-3", "#333", "simulated outline at rest (end of run)"});
+  }
+  if (articulated) {
+    legend_.push_back({"hitch", "#333", "trailer hitch (drawn with each trailer outline)"});
   }
   if (!evidence_.rest.empty()) {
     legend_.push_back({"dashed", "#333", "measured rest position (evidence)"});
@@ -712,25 +776,33 @@ void SceneWriter::evidence(std::ostream& out) const {
 
 void SceneWriter::paths(std::ostream& out) const {
   out << "<g class=\"paths\">\n";
-  for (const VehicleInfo& v : vehicles_) {
-    if (v.fixed || v.x.empty()) continue;
-    for (std::size_t w = 0; w < kWheels.size(); ++w) {
-      std::vector<Pt> path;
-      path.reserve(v.x.size());
-      for (std::size_t i = 0; i < v.x.size(); ++i) {
-        path.push_back(Pose{v.x[i], v.y[i], v.heading[i]}.earth(v.wheels[w]));
+  for (const VehicleInfo& vehicle : vehicles_) {
+    if (vehicle.fixed || vehicle.x.empty()) continue;
+    // A trailer's paths (wheels LT, RT and CG, the CG path dashed) come after its vehicle's.
+    for (const VehicleInfo* body : bodies(vehicle)) {
+      const VehicleInfo& b = *body;
+      if (b.x.empty()) continue;
+      for (std::size_t w = 0; w < b.wheels.size(); ++w) {
+        std::vector<Pt> path;
+        path.reserve(b.x.size());
+        for (std::size_t i = 0; i < b.x.size(); ++i) {
+          path.push_back(Pose{b.x[i], b.y[i], b.heading[i]}.earth(b.wheels[w]));
+        }
+        out << "<polyline class=\"wheel-path\" data-vehicle=\"" << xml_escape(b.id)
+            << "\" data-wheel=\"" << b.wheel_names[w] << "\" points=\"" << pts(path)
+            << "\" fill=\"none\" stroke=\"" << b.colour
+            << "\" stroke-opacity=\"0.45\" stroke-width=\"" << px(0.8) << "\"/>\n";
       }
-      out << "<polyline class=\"wheel-path\" data-vehicle=\"" << xml_escape(v.id)
-          << "\" data-wheel=\"" << kWheels[w] << "\" points=\"" << pts(path)
-          << "\" fill=\"none\" stroke=\"" << v.colour
-          << "\" stroke-opacity=\"0.45\" stroke-width=\"" << px(0.8) << "\"/>\n";
+      std::vector<Pt> cg;
+      cg.reserve(b.x.size());
+      for (std::size_t i = 0; i < b.x.size(); ++i) cg.push_back({b.x[i], b.y[i]});
+      out << "<polyline class=\"cg-path" << (b.is_trailer ? " trailer" : "") << "\" data-vehicle=\""
+          << xml_escape(b.id) << "\" points=\"" << pts(cg) << "\" fill=\"none\" stroke=\""
+          << b.colour << "\" stroke-width=\"" << px(1.6);
+      if (b.is_trailer) out << "\" stroke-dasharray=\"" << px(6) << ' ' << px(3);
+      out << "\"/>\n";
     }
-    std::vector<Pt> cg;
-    cg.reserve(v.x.size());
-    for (std::size_t i = 0; i < v.x.size(); ++i) cg.push_back({v.x[i], v.y[i]});
-    out << "<polyline class=\"cg-path\" data-vehicle=\"" << xml_escape(v.id) << "\" points=\""
-        << pts(cg) << "\" fill=\"none\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(1.6)
-        << "\"/>\n";
+    const VehicleInfo& v = vehicle;
     // Time dots.
     out << "<g class=\"time-ticks\" data-vehicle=\"" << xml_escape(v.id) << "\" data-interval=\""
         << num(tick_interval_) << "\" fill=\"" << v.colour << "\">";
@@ -766,6 +838,15 @@ void SceneWriter::alternatives(std::ostream& out) const {
           << "\" fill=\"none\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(1.2)
           << "\" stroke-dasharray=\"" << px(1.5) << ' ' << px(2.5) << "\"/>\n";
       label(out, u({state.pose.x, state.pose.y}), "alt " + std::to_string(a.number), 9, v.colour);
+    }
+    for (const auto& [vehicle, state] : a.trailer_rests) {
+      const VehicleInfo& t = vehicles_[vehicle].trailer.front();
+      if (state.points.empty()) continue;
+      out << "<polygon class=\"outline alternative trailer\" data-vehicle=\"" << xml_escape(t.id)
+          << "\" data-state=\"alternative-rest\" data-alternative=\"" << a.number
+          << "\" data-cost=\"" << num(a.cost) << "\" points=\"" << pts(state.points)
+          << "\" fill=\"none\" stroke=\"" << t.colour << "\" stroke-width=\"" << px(1.2)
+          << "\" stroke-dasharray=\"" << px(1.5) << ' ' << px(2.5) << "\"/>\n";
     }
   }
   out << "</g>\n";
@@ -812,12 +893,13 @@ void SceneWriter::outline(std::ostream& out, const VehicleInfo& v, const std::st
                           const OutlineState& state, int weight) const {
   static constexpr std::array<double, 4> kStroke = {0.9, 1.0, 1.5, 2.4};
   static constexpr std::array<double, 4> kFill = {0.0, 0.06, 0.12, 0.28};
-  out << "<polygon class=\"outline simulated\" data-vehicle=\"" << xml_escape(v.id)
-      << "\" data-state=\"" << state_name << "\" data-time=\"" << num(state.time)
-      << "\" data-heading=\"" << num(state.pose.heading * kRadToDeg) << "\" points=\""
-      << pts(state.points) << "\" fill=\"" << (v.fixed ? "#bbbbbb" : v.colour)
-      << "\" fill-opacity=\"" << (v.fixed ? 0.6 : kFill[weight]) << "\" stroke=\"" << v.colour
-      << "\" stroke-width=\"" << px(kStroke[weight]) << "\" stroke-linejoin=\"round\"/>\n";
+  out << "<polygon class=\"outline simulated" << (v.is_trailer ? " trailer" : "")
+      << "\" data-vehicle=\"" << xml_escape(v.id) << "\" data-state=\"" << state_name
+      << "\" data-time=\"" << num(state.time) << "\" data-heading=\""
+      << num(state.pose.heading * kRadToDeg) << "\" points=\"" << pts(state.points) << "\" fill=\""
+      << (v.fixed ? "#bbbbbb" : v.colour) << "\" fill-opacity=\"" << (v.fixed ? 0.6 : kFill[weight])
+      << "\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(kStroke[weight])
+      << "\" stroke-linejoin=\"round\"/>\n";
   if (!v.fixed && (weight == 0 || weight == 3)) {
     out << "<polygon class=\"heading-mark\" points=\"" << pts(heading_mark(v, state.pose))
         << "\" fill=\"" << v.colour << "\" fill-opacity=\"" << (weight >= 3 ? 0.8 : 0.35)
@@ -856,9 +938,18 @@ void SceneWriter::outlines(std::ostream& out) const {
       outline(out, v, "rest", rest, 3);
       if (first.present) crush(out, v, "rest", rest);
     }
+    if (!v.trailer.empty()) {
+      trailer_outlines(out, v, draw_start);
+    }
   }
   // Labels on top of every outline.
   for (const VehicleInfo& v : vehicles_) {
+    for (const VehicleInfo& t : v.trailer) {
+      const auto rest = t.states.find("rest");
+      if (rest == t.states.end()) continue;
+      const Pt c = u({rest->second.pose.x, rest->second.pose.y});
+      label(out, {c.x, c.y + 4 / scale_}, t.id, 10, t.colour, "middle", "bold");
+    }
     const auto rest = v.states.find("rest");
     if (rest != v.states.end()) {
       const Pt c = u({rest->second.pose.x, rest->second.pose.y});
@@ -873,6 +964,30 @@ void SceneWriter::outlines(std::ostream& out) const {
     }
   }
   out << "</g>\n";
+}
+
+// The trailer of vehicle v at every state the vehicle is drawn in (an articulated vehicle's
+// outline states are those of the combination: both bodies at the same times), each with the
+// hitch point.
+void SceneWriter::trailer_outlines(std::ostream& out, const VehicleInfo& v, bool draw_start) const {
+  const VehicleInfo& t = v.trailer.front();
+  const auto draw = [&](const char* key, const std::string& name, int weight, bool shade) {
+    const auto it = t.states.find(key);
+    if (it == t.states.end()) return;
+    const OutlineState& state = it->second;
+    outline(out, t, name, state, weight);
+    if (shade) crush(out, t, name, state);
+    const Pt h = u(state.pose.earth({t.hitch_x, 0.0}));
+    out << "<circle class=\"hitch\" data-vehicle=\"" << xml_escape(t.id) << "\" data-state=\""
+        << name << "\" cx=\"" << num(h.x) << "\" cy=\"" << num(h.y) << "\" r=\"" << px(3.2)
+        << "\" fill=\"#ffffff\" stroke=\"" << t.colour << "\" stroke-width=\"" << px(1.4)
+        << "\"/>\n";
+  };
+  const bool touched = t.states.count("first_contact") > 0;
+  if (draw_start) draw("start", "start", 0, false);
+  draw("first_contact", "first-contact", 1, false);
+  draw("separation", "separation", 2, true);
+  draw("rest", "rest", 3, touched);
 }
 
 void SceneWriter::axes_glyph(std::ostream& out) const {
@@ -979,6 +1094,9 @@ void SceneWriter::legend(std::ostream& out) const {
     } else if (e.glyph == "alternative") {
       rect("fill=\"none\" stroke=\"#333\" stroke-opacity=\"0.45\" stroke-width=\"" + px(1.2) +
            "\" stroke-dasharray=\"" + px(1.5) + " " + px(2.5) + "\"");
+    } else if (e.glyph == "hitch") {
+      out << "<circle cx=\"" << num(gx + gw / 2) << "\" cy=\"" << num(gy + gh / 2) << "\" r=\""
+          << px(3.2) << "\" fill=\"#ffffff\" stroke=\"#333\" stroke-width=\"" << px(1.4) << "\"/>";
     } else if (e.glyph == "zone") {
       rect("fill=\"" + e.colour + "\" stroke=\"#b8a878\" stroke-width=\"" + px(0.8) + "\"");
     }

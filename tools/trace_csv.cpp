@@ -1,11 +1,15 @@
 #include "tools/trace_csv.h"
 
 #include <algorithm>
+#include <array>
 #include <iomanip>
+#include <string_view>
 
 namespace smacfit {
 
 namespace {
+constexpr std::array<std::string_view, 2> kTrailerWheels = {"LT", "RT"};
+
 const char* phase_name(Phase phase) {
   switch (phase) {
     case Phase::Trajectory:
@@ -33,6 +37,19 @@ TraceCsv::TraceCsv(const Scenario& scenario) {
       out_ << ',' << w << "steer_deg," << w << "slip_deg," << w << "Fx_N," << w << "Fy_N," << w
            << "mu";
     }
+    // An articulated vehicle's trailer follows its vehicle: CG speed instead of u and v, the
+    // articulation (vehicle heading minus trailer heading), and its two wheels LT, RT.
+    if (v.trailer) {
+      const std::string t = p + "trailer.";
+      out_ << ',' << t << "X_m," << t << "Y_m," << t << "heading_deg," << t << "speed_mps," << t
+           << "r_degps," << t << "articulation_deg," << t << "Fcx_N," << t << "Fcy_N," << t
+           << "Mc_Nm," << t << "crush_max_m";
+      for (std::string_view wheel : kTrailerWheels) {
+        const std::string w = t + std::string(wheel) + ".";
+        out_ << ',' << w << "steer_deg," << w << "slip_deg," << w << "Fx_N," << w << "Fy_N," << w
+             << "mu";
+      }
+    }
   }
   out_ << '\n';
 }
@@ -40,27 +57,48 @@ TraceCsv::TraceCsv(const Scenario& scenario) {
 void TraceCsv::record(const StepRecord& step) {
   out_ << step.time << ',' << phase_name(step.phase) << ',' << (step.contact ? 1 : 0);
   const auto& states = *step.states;
-  for (std::size_t i = 0; i < states.size(); ++i) {
+  const std::size_t vehicles =
+      step.vehicle_count > 0 ? static_cast<std::size_t>(step.vehicle_count) : states.size();
+  for (std::size_t i = 0; i < vehicles; ++i) {
     const VehicleState& s = states[i];
     out_ << ',' << s.position.x() << ',' << s.position.y() << ',' << s.heading * kRadToDeg << ','
          << s.forward_velocity() << ',' << s.lateral_velocity() << ',' << s.yaw_rate * kRadToDeg
          << ',' << ((*step.at_rest)[i] ? 1 : 0);
-    // Collision force and moment acting during the step from this time (zero without contact),
-    // and the deepest dynamic crush of any radial vector so far.
-    const Vec2 force = step.collision_force ? (*step.collision_force)[i] : Vec2::Zero();
-    const double moment = step.collision_moment ? (*step.collision_moment)[i] : 0.0;
-    double crush = 0.0;
-    if (step.peripheries != nullptr && i < step.peripheries->size()) {
-      const Periphery& p = (*step.peripheries)[i];
-      for (int k = 0; k < p.count(); ++k) crush = std::max(crush, p.undeformed[k] - p.deepest[k]);
-    }
-    out_ << ',' << force.x() << ',' << force.y() << ',' << moment << ',' << crush;
-    for (const WheelState& w : (*step.wheels)[i]) {
-      out_ << ',' << w.steer * kRadToDeg << ',' << w.slip_angle * kRadToDeg << ','
-           << w.longitudinal_force << ',' << w.lateral_force << ',' << w.friction;
-    }
+    write_collision(step, i);
+    for (const WheelState& w : (*step.wheels)[i]) write_wheel(w);
+    const int body = step.trailer_body != nullptr && i < step.trailer_body->size()
+                         ? (*step.trailer_body)[i]
+                         : -1;
+    if (body < 0) continue;
+    const VehicleState& t = states[body];
+    out_ << ',' << t.position.x() << ',' << t.position.y() << ',' << t.heading * kRadToDeg << ','
+         << t.speed() << ',' << t.yaw_rate * kRadToDeg << ','
+         << (s.heading - t.heading) * kRadToDeg;
+    write_collision(step, static_cast<std::size_t>(body));
+    // The trailer's tires are its body's rear wheels (its "front axle" is the hitch).
+    const auto& wheels = (*step.wheels)[body];
+    write_wheel(wheels[static_cast<int>(Wheel::LR)]);
+    write_wheel(wheels[static_cast<int>(Wheel::RR)]);
   }
   out_ << '\n';
+}
+
+// Collision force and moment acting during the step from this time (zero without contact),
+// and the deepest dynamic crush of any radial vector so far.
+void TraceCsv::write_collision(const StepRecord& step, std::size_t body) {
+  const Vec2 force = step.collision_force ? (*step.collision_force)[body] : Vec2::Zero();
+  const double moment = step.collision_moment ? (*step.collision_moment)[body] : 0.0;
+  double crush = 0.0;
+  if (step.peripheries != nullptr && body < step.peripheries->size()) {
+    const Periphery& p = (*step.peripheries)[body];
+    for (int k = 0; k < p.count(); ++k) crush = std::max(crush, p.undeformed[k] - p.deepest[k]);
+  }
+  out_ << ',' << force.x() << ',' << force.y() << ',' << moment << ',' << crush;
+}
+
+void TraceCsv::write_wheel(const WheelState& w) {
+  out_ << ',' << w.steer * kRadToDeg << ',' << w.slip_angle * kRadToDeg << ','
+       << w.longitudinal_force << ',' << w.lateral_force << ',' << w.friction;
 }
 
 }  // namespace smacfit

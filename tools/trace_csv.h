@@ -1,4 +1,5 @@
-// `--trace OUT.csv`: the time history of a run, one row per step, for plotting.
+// `--trace OUT.csv`: the time history of a run, one row per step, for plotting. An articulated
+// vehicle's columns are followed by its trailer's (`<id>.trailer.*`).
 #pragma once
 
 #include <sstream>
@@ -17,6 +18,8 @@ class TraceCsv : public StepObserver {
   std::string text() const { return out_.str(); }
 
  private:
+  void write_collision(const StepRecord& step, std::size_t body);
+  void write_wheel(const WheelState& wheel);
   std::ostringstream out_;
 };
 

@@ -158,6 +158,37 @@ TEST_F(BrowserTest, SimulateReportRunsWithoutErrorsAndTheSliderMovesTheVehicles)
   EXPECT_NE(dom_.find("id=\"histories\""), std::string::npos);
 }
 
+// SMAC-87 extensions: the trailer moves with the slider, and the page lists the trailer's
+// articulation, the free steering and the constraint.
+TEST_F(BrowserTest, ArticulatedReportMovesTheTrailerAndListsTheExtensions) {
+  write_file(path("truck.yaml"), articulated_case());
+  ASSERT_EQ(smacfit("simulate " + path("truck.yaml") + " --json " + path("r.json") + " --html " +
+                    path("r.html")),
+            0)
+      << err();
+  const json result = selftest(path("r.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump(1);
+  const json& checks = result["checks"];
+  EXPECT_TRUE(checks["animated"].get<bool>());
+  EXPECT_EQ(checks["moving_outlines"], 3);  // tractor, trailer, car
+  EXPECT_EQ(checks["moving_trailers"], 1);
+  EXPECT_TRUE(checks["slider_moves_trailers"].get<bool>()) << checks.dump(1);
+  EXPECT_EQ(checks["trailer_rows"], 1);
+  EXPECT_EQ(checks["constraint_rows"], 1);
+  // Speed, yaw rate, force and delta-V of the three bodies (the trailer is struck), and the
+  // articulation.
+  EXPECT_EQ(checks["chart_series"].get<int>(), 13);
+  for (const char* section : {"id=\"trailers\"", "id=\"steering\"", "id=\"constraints\""}) {
+    EXPECT_NE(dom_.find(section), std::string::npos) << section;
+  }
+  const json run = json::parse(read_file(path("r.json")));
+  char max_articulation[32];
+  std::snprintf(max_articulation, sizeof max_articulation, ">%.1f<",
+                run["vehicles"][0]["trailer"]["max_articulation"].get<double>());
+  EXPECT_NE(dom_.find(max_articulation), std::string::npos) << max_articulation;
+}
+
 TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   write_file(path("skid.yaml"), skid_case(false));
   const int status = smacfit("fit " + path("skid.yaml") + " --monte-carlo 6 --threads 2 --html " +

@@ -58,6 +58,53 @@ inline std::string skid_case(bool feet) {
   return out.str();
 }
 
+// A car into the right side of a braking tractor-semitrailer (testing::tractor_semitrailer()'s
+// geometry with structures), which strikes the trailer only and twice; the car's steering is
+// freed at its contact and a ground snag holds its front for 50 ms: every SMAC-87 output.
+inline std::string articulated_case() {
+  return R"(format: smacfit/1
+name: Car into the side of a semitrailer (report test)
+vehicles:
+  - id: T1
+    description: tractor
+    mass: 8000
+    yaw_inertia: 30000
+    geometry: {length: 6.0, width: 2.5, cg_to_front: 2.0, wheelbase: 4.5, cg_to_front_axle: 1.5,
+               track_front: 2.0, track_rear: 1.85}
+    structure: {kv: 1.0e6}
+    controls:
+      brake: {all: [[0, 0], [1.0, 0.8]]}
+    trailer:
+      description: van semitrailer
+      mass: 20000
+      yaw_inertia: 366527
+      geometry: {length: 14.6, width: 2.6, cg_to_front: 7.0, axle_x: -5.0, track: 1.85}
+      hitch: {x: -2.7, trailer_x: 6.0}
+      controls:
+        brake: {all: [[0, 0], [1.0, 0.8]]}
+      structure: {kv: 5.0e5}
+  - id: V2
+    description: car
+    mass: 1500
+    yaw_inertia: 2500
+    geometry: {length: 4.6, width: 1.8, cg_to_front: 2.1, wheelbase: 2.7, cg_to_front_axle: 1.2,
+               track: 1.5}
+    structure: {kv: 7.0e5}
+    steering: {mode: from_contact}
+start:
+  T1: {x: 0, y: 0, heading: 0, speed: 15, articulation: 2}
+  V2: {x: -5, y: 6, heading: -90, speed: 12}
+constraints:
+  - name: snag
+    between: [V2, ground]
+    point: [2.1, 0]
+    duration: 0.05
+    linear: {stiffness: 1.0e6, max_impulse: 2000}
+simulation:
+  max_time: 5
+)";
+}
+
 // A fresh directory for one test, removed afterwards, where smacfit runs.
 class ReportTestDir : public CliHarness {
  protected:

@@ -127,8 +127,32 @@
         contactStart: states.first_contact ? states.first_contact.time : Infinity,
         dvFinal: dvFinal,
       });
+      // An articulated vehicle's trailer (SMAC-87 extension): its outline and the hitch point.
+      const ht = hv.trailer;
+      const gt = geometry.trailer;
+      if (ht && gt) {
+        const ot = o.trailer || {};
+        const tstates = ot.states || {};
+        const tpolygon = svgEl('polygon', {
+          class: 'moving-outline moving-trailer', 'data-vehicle': ht.id, fill: colourOf(i),
+          'fill-opacity': 0.25, stroke: colourOf(i), 'stroke-width': 2 / pxPerUnit,
+        });
+        const hitch = svgEl('circle', {
+          class: 'moving-hitch', 'data-vehicle': ht.id, r: 3.2 / pxPerUnit, fill: '#ffffff',
+          stroke: colourOf(i), 'stroke-width': 1.4 / pxPerUnit,
+        });
+        moving.insertBefore(tpolygon, polygon);
+        moving.appendChild(hitch);
+        movers.push({
+          id: ht.id, index: i, hv: ht, geometry: gt, polygon: tpolygon, hitch: hitch, trailer: true,
+          undeformed: ot.undeformed || [], deformed: ot.deformed || [],
+          contactStart: tstates.first_contact ? tstates.first_contact.time : Infinity,
+          dvFinal: ht.delta_v.length ? ht.delta_v[ht.delta_v.length - 1] : 0,
+        });
+      }
     }
   }
+  const articulated = movers.some((m) => m.trailer);
   function earth(x, y, c, s, p) {
     return [(x + c * p[0] - s * p[1]) * unitsPerMetre, (y + s * p[0] + c * p[1]) * unitsPerMetre];
   }
@@ -155,12 +179,21 @@
       }
       m.polygon.setAttribute('points', pointsText(local.map((p) => earth(x, y, c, s, p))));
       const g = m.geometry;
-      const chevron = [[0.8 * g.cg_to_front, 0], [0.35 * g.cg_to_front, 0.22 * g.width],
-                       [0.35 * g.cg_to_front, -0.22 * g.width]];
-      m.mark.setAttribute('points', pointsText(chevron.map((p) => earth(x, y, c, s, p))));
-      const centre = earth(x, y, c, s, [0, 0]);
-      m.label.setAttribute('x', centre[0].toFixed(3));
-      m.label.setAttribute('y', (centre[1] + 4 / pxPerUnit).toFixed(3));
+      if (m.mark) {
+        const chevron = [[0.8 * g.cg_to_front, 0], [0.35 * g.cg_to_front, 0.22 * g.width],
+                         [0.35 * g.cg_to_front, -0.22 * g.width]];
+        m.mark.setAttribute('points', pointsText(chevron.map((p) => earth(x, y, c, s, p))));
+      }
+      if (m.label) {
+        const centre = earth(x, y, c, s, [0, 0]);
+        m.label.setAttribute('x', centre[0].toFixed(3));
+        m.label.setAttribute('y', (centre[1] + 4 / pxPerUnit).toFixed(3));
+      }
+      if (m.hitch) {
+        const h = earth(x, y, c, s, [(g.hitch || {}).trailer_x || 0, 0]);
+        m.hitch.setAttribute('cx', h[0].toFixed(3));
+        m.hitch.setAttribute('cy', h[1].toFixed(3));
+      }
       const row = readoutRows[m.id];
       if (row) {
         row.x.textContent = fmt(x, 2);
@@ -170,6 +203,9 @@
         row.yaw.textContent = fmt(valueAt(m.hv.yaw_rate, t), 1);
         row.force.textContent = fmt(valueAt(m.hv.collision_force, t) / 1000, 1);
         row.dv.textContent = fmt(valueAt(m.hv.delta_v, t), 2);
+        if (row.articulation) {
+          row.articulation.textContent = m.hv.articulation ? fmt(valueAt(m.hv.articulation, t), 1) : '';
+        }
       }
     }
   }
@@ -266,13 +302,18 @@
     const rows = movers.map((m) => {
       const r = { x: cell(''), y: cell(''), heading: cell(''), speed: cell(''), yaw: cell(''),
                   force: cell(''), dv: cell('') };
+      if (articulated) r.articulation = cell('');
       readoutRows[m.id] = r;
       const name = el('td', { class: 'text' }, [swatch(m.index), document.createTextNode(m.id)]);
-      return el('tr', {}, [name, r.x, r.y, r.heading, r.speed, r.yaw, r.force, r.dv]);
+      const cells = [name, r.x, r.y, r.heading, r.speed, r.yaw, r.force, r.dv];
+      if (articulated) cells.push(r.articulation);
+      return el('tr', { class: m.trailer ? 'trailer' : '' }, cells);
     });
     const box = document.getElementById('scene-readout');
-    box.appendChild(table(['at the slider time', 'X (m)', 'Y (m)', 'heading (deg)', 'speed (m/s)',
-                           'yaw rate (deg/s)', 'collision force (kN)', 'delta-V (m/s)'], rows));
+    const headers = ['at the slider time', 'X (m)', 'Y (m)', 'heading (deg)', 'speed (m/s)',
+                     'yaw rate (deg/s)', 'collision force (kN)', 'delta-V (m/s)'];
+    if (articulated) headers.push('articulation (deg)');
+    box.appendChild(table(headers, rows));
   }
 
   // ---- time histories ------------------------------------------------------------------
@@ -344,8 +385,10 @@
       for (let i = 0; i < times.length; ++i) {
         points.push(X(times[i]).toFixed(2) + ',' + Y(s.values[i] * scale).toFixed(2));
       }
-      svg.appendChild(svgEl('polyline', { class: 'series', 'data-vehicle': s.name, points: points.join(' '),
-                                          fill: 'none', stroke: s.colour, 'stroke-width': 1.6 }));
+      const line = { class: 'series', 'data-vehicle': s.name, points: points.join(' '),
+                     fill: 'none', stroke: s.colour, 'stroke-width': 1.6 };
+      if (s.dashed) line['stroke-dasharray'] = '5 3';
+      svg.appendChild(svgEl('polyline', line));
     }
     const cursor = svgEl('line', { class: 'cursor', y1: m.top, y2: height - m.bottom, stroke: '#111',
                                    'stroke-dasharray': '3 3' });
@@ -366,19 +409,41 @@
     });
     const series = (key) => moversData.map((hv) => ({ name: hv.id, colour: colourOf(vehicleIndex[hv.id]),
                                                      values: hv[key] }));
-    chart(grid, 'Speed of the CG', 'm/s', series('speed'), 1);
-    chart(grid, 'Yaw rate, + clockwise', 'deg/s', series('yaw_rate'), 1);
-    chart(grid, 'Collision force', 'kN', series('collision_force'), 0.001);
-    chart(grid, 'Delta-V build-up', 'm/s', series('delta_v'), 1);
+    // Trailers (dashed, in their vehicle's colour) where a collision acts on them.
+    const withTrailers = (key) => {
+      const list = series(key);
+      for (const hv of moversData) {
+        if (!hv.trailer) continue;
+        if (key !== 'speed' && key !== 'yaw_rate' && !hv.trailer.collision_force.some((f) => f > 0)) continue;
+        list.push({ name: hv.trailer.id, colour: colourOf(vehicleIndex[hv.id]), values: hv.trailer[key],
+                    dashed: true });
+      }
+      return list;
+    };
+    chart(grid, 'Speed of the CG', 'm/s', withTrailers('speed'), 1);
+    chart(grid, 'Yaw rate, + clockwise', 'deg/s', withTrailers('yaw_rate'), 1);
+    chart(grid, 'Collision force', 'kN', withTrailers('collision_force'), 0.001);
+    chart(grid, 'Delta-V build-up', 'm/s', withTrailers('delta_v'), 1);
+    const articulations = moversData.filter((hv) => hv.trailer && hv.trailer.articulation).map((hv) => ({
+      name: hv.id, colour: colourOf(vehicleIndex[hv.id]), values: hv.trailer.articulation }));
+    if (articulations.length) {
+      chart(grid, 'Articulation, vehicle minus trailer heading', 'deg', articulations, 1);
+    }
   }
 
   // ---- results per vehicle -------------------------------------------------------------
   const outcome = section('vehicles', isFit ? 'Vehicles at the best fit' : 'Vehicles');
-  const vehicleRows = (data.vehicles || []).map((v) => {
-    const i = vehicleIndex[v.id];
+  const bodyRows = [];
+  for (const v of data.vehicles || []) {
+    bodyRows.push({ v: v, index: vehicleIndex[v.id] });
+    if (v.trailer) bodyRows.push({ v: v.trailer, index: vehicleIndex[v.id], trailer: true });
+  }
+  const vehicleRows = bodyRows.map((b) => {
+    const v = b.v;
+    const i = b.index;
     const sep = v.separation || null;
     const cells = [el('td', { class: 'text' }, [swatch(i), document.createTextNode(v.id)])];
-    if (isFit) cells.push(cell(fmt(v.impact_speed, 2)));
+    if (isFit) cells.push(cell(b.trailer ? '' : fmt(v.impact_speed, 2)));
     cells.push(cell(v.delta_v === undefined ? 'no contact' : fmt(v.delta_v, 2)));
     cells.push(cell(v.pdof === undefined ? '' : fmt(v.pdof, 1)));
     cells.push(cell(sep ? fmt(sep.time, 3) : ''));
@@ -389,7 +454,7 @@
     cells.push(cell(v.rest ? fmt(v.rest.y, 2) : ''));
     cells.push(cell(v.rest ? fmt(v.rest.heading, 1) : ''));
     cells.push(cell(v.at_rest === false ? 'still moving' : 'at rest', 'text'));
-    return el('tr', {}, cells);
+    return el('tr', b.trailer ? { class: 'trailer' } : {}, cells);
   });
   const headers = ['vehicle'];
   if (isFit) headers.push('impact speed (m/s)');
@@ -402,7 +467,47 @@
   if (!isFit && data.energy && data.contact) {
     outcome.appendChild(el('p', { text: 'Collision energy: ' + fmt(data.energy.crush, 0) + ' J absorbed in crush, ' +
       fmt(data.energy.friction, 0) + ' J by inter-vehicle friction, ' + fmt(data.energy.restitution, 0) +
-      ' J returned by restitution.' }));
+      ' J returned by restitution' + (data.energy.constraint === undefined ? '.' :
+        ', ' + fmt(data.energy.constraint, 0) + ' J absorbed by impulsive constraints.') }));
+  }
+
+  // ---- SMAC-87 extensions: trailers, free steering, impulsive constraints -------------------
+  const trailerRows = (data.vehicles || []).filter((v) => v.trailer).map((v) => {
+    const t = v.trailer;
+    return el('tr', { class: 'trailer-result' }, [
+      el('td', { class: 'text' }, [swatch(vehicleIndex[v.id]), document.createTextNode(t.id)]),
+      cell(fmt(t.articulation, 1)), cell(fmt(t.max_articulation, 1)),
+      cell(t.jackknifed ? 'yes, at ' + fmt(t.jackknife_time, 3) + ' s' : 'no', 'text'),
+      cell(fmt(1000 * t.max_hitch_gap, 2)),
+    ]);
+  });
+  if (trailerRows.length) {
+    const trailers = section('trailers', 'Trailers');
+    trailers.appendChild(table(['trailer', 'final articulation (deg)', 'max |articulation| (deg)',
+                                'jackknifed', 'max hitch gap (mm)'], trailerRows));
+    trailers.appendChild(el('p', { class: 'key', text: 'Articulation: the vehicle\'s heading minus the ' +
+      'trailer\'s (clockwise +). Jackknifed: the articulation exceeded the trailer\'s jackknife angle. ' +
+      'Hitch gap: the largest distance between the two bodies\' hitch points (numerical drift).' }));
+  }
+  const steeringRows = (data.vehicles || []).filter((v) => v.steering).map((v) => el('tr', {}, [
+    el('td', { class: 'text' }, [swatch(vehicleIndex[v.id]), document.createTextNode(v.id)]),
+    cell(v.steering.free_from === null ? 'never' : fmt(v.steering.free_from, 3)),
+    cell(fmt(v.steering.final_angle, 1)),
+  ]));
+  if (steeringRows.length) {
+    const steering = section('steering', 'Free steering');
+    steering.appendChild(table(['vehicle', 'free from (s)', 'final road-wheel angle (deg)'], steeringRows));
+  }
+  if (data.constraints) {
+    const constraints = section('constraints', 'Impulsive constraints');
+    constraints.appendChild(table(['constraint', 'window (s)', 'linear impulse (N s)',
+                                   'angular impulse (N m s)', 'work (J)', 'released'],
+      data.constraints.map((c) => el('tr', { class: 'constraint' }, [
+        cell(c.name, 'text'),
+        cell(c.opened ? fmt(c.opened_at, 3) + ' to ' + fmt(c.closed_at, 3) : 'never opened', 'text'),
+        cell(fmt(c.linear_impulse, 0)), cell(fmt(c.angular_impulse, 0)), cell(fmt(c.work, 0)),
+        cell(c.released ? 'yes (capacity used up)' : 'no', 'text'),
+      ]))));
   }
 
   // ---- fit: unknowns, residuals, CRASH3, alternatives ----------------------------------
@@ -556,13 +661,19 @@
       slider.value = String(t0 + f * (t1 - t0));
       slider.dispatchEvent(new Event('input'));
       const first = moving ? moving.querySelector('polygon.moving-outline') : null;
+      const trailer = moving ? moving.querySelector('polygon.moving-trailer') : null;
       samples.push({ time: currentTime(), readout: readout.textContent,
-                     points: first ? first.getAttribute('points') : '' });
+                     points: first ? first.getAttribute('points') : '',
+                     trailer: trailer ? trailer.getAttribute('points') : '' });
     }
     result.checks.slider_times = samples.map((s) => s.time);
     result.checks.readouts = samples.map((s) => s.readout);
     result.checks.slider_moves_vehicles = samples[0].points !== '' && samples[0].points !== samples[2].points;
     result.checks.moving_outlines = moving ? moving.querySelectorAll('polygon.moving-outline').length : 0;
+    result.checks.moving_trailers = moving ? moving.querySelectorAll('polygon.moving-trailer').length : 0;
+    result.checks.slider_moves_trailers = samples[0].trailer !== '' && samples[0].trailer !== samples[2].trailer;
+    result.checks.trailer_rows = document.querySelectorAll('tr.trailer-result').length;
+    result.checks.constraint_rows = document.querySelectorAll('tr.constraint').length;
     result.checks.chart_series = document.querySelectorAll('.chart polyline.series').length;
     result.checks.histograms = document.querySelectorAll('svg.histogram').length;
     result.checks.residual_rows = document.querySelectorAll('tr.residual').length;
