@@ -373,7 +373,7 @@ class Engine {
   void update_pitch(double dt);
   void track_articulation(double t);
   bool check_numerics(double t, std::string* message) const;
-  void update_rest(double t);
+  void update_rest(double t, double dt);
   void wake(int vehicle);
   double choose_step(double t) const;
   void notify(double t, double dt) const;
@@ -696,7 +696,13 @@ bool Engine::collision_forces(double t, std::string* failure) {
     Periphery& b = peripheries_[pair.b];
     const VehicleState& sa = states_[pair.a];
     const VehicleState& sb = states_[pair.b];
-    if (outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading) > 0.0) {
+    // Two bodies that came to rest pressed together (or a body at rest against a fixed object)
+    // are in static contact: the residual pressure between them is balanced by their tires and
+    // moves neither, so the contact is over (update_rest).
+    const bool static_contact = (at_rest_[pair.a] || bodies_[pair.a]->fixed) &&
+                                (at_rest_[pair.b] || bodies_[pair.b]->fixed);
+    if (static_contact ||
+        outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading) > 0.0) {
       if (pair.interval >= 0 && contacts_[pair.interval].end < 0) {
         contacts_[pair.interval].end = t;  // the outlines have separated
       }
@@ -1234,10 +1240,11 @@ bool Engine::constraint_holds(int body) const {
 // Rest is decided per group of bodies that move together: a vehicle with its trailer, joined
 // with every body it is in contact with this step. A group comes to rest when each of its
 // bodies meets the rest criterion (fixed objects always do) and no open impulsive constraint
-// holds one of them. So a body pushed by a moving body keeps moving, and two slow bodies left
-// pressed against each other (or a car against a wall) come to rest together instead of being
-// held awake by the static contact force between them.
-void Engine::update_rest(double t) {
+// holds one of them; a body under a contact force must also be in equilibrium (its net force
+// over the step `dt` cannot take it back above the thresholds). So a body pushed by a moving
+// body keeps moving, and two slow bodies left pressed against each other (or a car against a
+// wall) come to rest together instead of being held awake by the static contact force.
+void Engine::update_rest(double t, double dt) {
   const SimulationSettings& sim = scenario_.simulation;
   const std::size_t n = states_.size();
   for (std::size_t i = 0; i < n; ++i) rest_group_[i] = owner_[i];
@@ -1262,8 +1269,18 @@ void Engine::update_rest(double t) {
       if (rest_group_[i] != static_cast<int>(g) || at_rest_[i]) continue;
       any_moving = true;
       const VehicleState& state = states_[i];
-      rest = rest && (bodies_[i]->fixed || (state.speed() < sim.rest_speed &&
-                                            std::abs(state.yaw_rate) < sim.rest_yaw_rate));
+      bool slow = state.speed() < sim.rest_speed && std::abs(state.yaw_rate) < sim.rest_yaw_rate;
+      if (slow && !collision_force_[i].isZero(0.0)) {
+        // Pushed: at rest only in equilibrium, when the net force and moment of the step
+        // (tires and contact) could not bring it back above the thresholds within the step;
+        // a body passing through zero velocity in the middle of a collision is not at rest.
+        const Vehicle& body = *bodies_[i];
+        const double net_force = (force_[i] + collision_force_[i]).norm();
+        const double net_moment = std::abs(moment_[i] + collision_moment_[i]);
+        slow = net_force * dt / body.mass < sim.rest_speed &&
+               net_moment * dt / body.yaw_inertia < sim.rest_yaw_rate;
+      }
+      rest = rest && (bodies_[i]->fixed || slow);
     }
     if (!any_moving || !rest) continue;
     bool held = false;
@@ -1344,7 +1361,7 @@ SimulationResult Engine::run() {
   long segment_steps = 0;
   double last_dt = 0.0;
   bool was_in_contact = false;
-  update_rest(t);
+  update_rest(t, sim.dt_trajectory);
   while (true) {
     apply_due_changes(t);
     if (t >= sim.max_time - kTimeTolerance) break;
@@ -1416,7 +1433,7 @@ SimulationResult Engine::run() {
       result.end_time = t;
       return result;
     }
-    update_rest(t);
+    update_rest(t, dt);
   }
 
   // A contact still open at the end: separation is the end state.

@@ -439,7 +439,74 @@ void describe_fit(std::ostringstream& out, const FitSpec& fit) {
   }
 }
 
+std::string_view steering_mode_name(SteeringSystem::Mode mode) {
+  switch (mode) {
+    case SteeringSystem::Mode::Off:
+      return "off";
+    case SteeringSystem::Mode::Free:
+      return "free";
+    case SteeringSystem::Mode::AfterTable:
+      return "after_table";
+    case SteeringSystem::Mode::FromContact:
+      return "from_contact";
+  }
+  return "?";
+}
+
 }  // namespace
+
+std::string describe_extension_results(const Scenario& scenario, const SimulationResult& result) {
+  std::ostringstream out;
+  for (std::size_t i = 0; i < scenario.vehicles.size() && i < result.vehicles.size(); ++i) {
+    const Vehicle& vehicle = scenario.vehicles[i];
+    const VehicleOutcome& outcome = result.vehicles[i];
+    if (vehicle.steering.active()) {
+      const SteeringSystem& st = vehicle.steering;
+      out << vehicle.id << " steering (" << steering_mode_name(st.mode) << "; inertia "
+          << number(st.inertia) << " kg m^2, friction " << number(st.friction_torque)
+          << " N m, stops +-" << degrees(st.max_angle) << ", trail " << length(st.pneumatic_trail)
+          << "): "
+          << (outcome.steering_free_from >= 0 ? "free from " + seconds(outcome.steering_free_from)
+                                              : std::string("never free"))
+          << ", final road-wheel angle " << degrees(outcome.final_steer) << "\n";
+    }
+    if (vehicle.weight_transfer.enabled) {
+      const WeightTransfer& w = vehicle.weight_transfer;
+      out << vehicle.id << " weight transfer after impact: pitch mode " << number(w.frequency)
+          << " Hz, damping ratio " << number(w.damping_ratio) << ", force line " << length(w.arm)
+          << " below the CG\n";
+    }
+  }
+  for (const TrailerOutcome& trailer : result.trailers) {
+    const VehicleState& s = trailer.body.final_state;
+    out << trailer.body.id << ": " << (trailer.body.at_rest ? "at rest" : "still moving") << " at "
+        << point(s.position) << " m, heading " << degrees(s.heading) << "; articulation "
+        << degrees(trailer.articulation) << " (largest " << degrees(trailer.max_articulation)
+        << "), hitch gap at most " << length(trailer.max_hitch_gap);
+    if (trailer.jackknifed) out << "; JACKKNIFE at " << seconds(trailer.jackknife_time);
+    if (trailer.body.contact) {
+      out << "; struck: delta-V " << speed(trailer.body.delta_v) << ", PDOF "
+          << degrees(trailer.body.pdof);
+    }
+    out << "\n";
+  }
+  if (!scenario.constraints.empty()) {
+    describe_constraints(out, scenario);
+    for (std::size_t k = 0; k < result.constraints.size(); ++k) {
+      const ConstraintOutcome& c = result.constraints[k];
+      out << "  \"" << c.name << "\" acted: ";
+      if (!c.opened) {
+        out << "never opened\n";
+        continue;
+      }
+      out << "open " << seconds(c.opened_at) << " to " << seconds(c.closed_at)
+          << (c.released ? " (released: capacity used up)" : "") << "; delivered "
+          << number(c.linear_impulse) << " N s linear, " << number(c.angular_impulse)
+          << " N m s angular; work " << number(c.work) << " J\n";
+    }
+  }
+  return out.str();
+}
 
 std::string describe_case(const CaseFile& case_file) {
   const Scenario& scenario = case_file.scenario;

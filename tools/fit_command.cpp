@@ -13,6 +13,7 @@
 #include "fit/crash3_seed.h"
 #include "fit/fitter.h"
 #include "tools/case_reader.h"
+#include "tools/case_summary.h"
 #include "tools/cli_support.h"
 #include "tools/output_files.h"
 #include "tools/report_command.h"
@@ -162,6 +163,10 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
     }
   }
 
+  const std::string extensions = describe_extension_results(scenario, summary.best.simulation);
+  if (!extensions.empty()) {
+    out << "\n## SMAC-87 options at the best fit\n\n```\n" << extensions << "```\n";
+  }
   out << "\n## Assumptions and notes\n\n";
   for (const std::string& note : summary.notes) out << "- " << note << "\n";
   for (const std::string& w : summary.best.simulation.warnings) out << "- " << w << "\n";
@@ -229,6 +234,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
       }
       vehicles.push_back(entry);
     }
+    add_vehicle_extensions(scenario, summary.best.simulation, &vehicles);
     for (const ResidualBlock& block : summary.best.blocks) {
       residuals.push_back({{"evidence", block.evidence},
                            {"components", block.components},
@@ -275,6 +281,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
       {"run", run},
   };
   if (mc) result["monte_carlo"] = {{"samples", mc->samples}, {"failed", mc->failed}};
+  if (summary.best.ok) add_constraints(scenario, summary.best.simulation, &result);
   return result;
 }
 

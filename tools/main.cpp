@@ -98,6 +98,8 @@ void print_simulation_summary(const CaseFile& case_file, const SimulationResult&
               << " J returned by restitution\n"
               << std::setprecision(2);
   }
+  const std::string extensions = describe_extension_results(scenario, result);
+  if (!extensions.empty()) std::cout << "\nSMAC-87 options:\n" << extensions;
   for (const std::string& w : result.warnings) std::cout << "Note: " << w << '\n';
   for (const VehicleOutcome& v : result.vehicles) {
     if (!v.at_rest) {

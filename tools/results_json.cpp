@@ -82,16 +82,37 @@ nlohmann::json trailer_json(const TrailerOutcome& trailer) {
   return entry;
 }
 
-nlohmann::json constraint_json(const ConstraintOutcome& c) {
+// A constraint as the case defined it (its form and magnitudes, which every presentation of
+// results must state) and what it delivered.
+nlohmann::json constraint_json(const Scenario& scenario, const ImpulsiveConstraint& spec,
+                               const ConstraintOutcome& c) {
   auto time = [&](double t) { return c.opened ? nlohmann::json(t) : nlohmann::json(nullptr); };
-  return {{"name", c.name},
-          {"opened", c.opened},
-          {"opened_at", time(c.opened_at)},
-          {"closed_at", time(c.closed_at)},
-          {"released", c.released},
-          {"linear_impulse", c.linear_impulse},
-          {"angular_impulse", c.angular_impulse},
-          {"work", c.work}};
+  nlohmann::json entry = {
+      {"name", c.name},
+      {"between",
+       {scenario.vehicles[spec.vehicle].id,
+        spec.other >= 0 ? scenario.vehicles[spec.other].id : std::string("ground")}},
+      {"point", vector_json(spec.point)},
+      {"start", spec.start ? nlohmann::json(*spec.start) : nlohmann::json("contact")},
+      {"duration", spec.duration},
+      {"opened", c.opened},
+      {"opened_at", time(c.opened_at)},
+      {"closed_at", time(c.closed_at)},
+      {"released", c.released},
+      {"linear_impulse", c.linear_impulse},
+      {"angular_impulse", c.angular_impulse},
+      {"work", c.work}};
+  if (spec.max_impulse > 0) {
+    entry["linear"] = {{"stiffness", spec.stiffness},
+                       {"damping", spec.damping},
+                       {"max_impulse", spec.max_impulse}};
+  }
+  if (spec.max_angular_impulse > 0) {
+    entry["angular"] = {{"stiffness", spec.angular_stiffness},
+                        {"damping", spec.angular_damping},
+                        {"max_impulse", spec.max_angular_impulse}};
+  }
+  return entry;
 }
 
 nlohmann::json points_json(const std::vector<Vec2>& points) {
@@ -124,22 +145,8 @@ void add_outline(const Periphery& periphery, const VehicleOutcome& outcome, nloh
 nlohmann::json simulation_result_json(const CaseFile& case_file, const SimulationResult& result) {
   const Scenario& scenario = case_file.scenario;
   nlohmann::json vehicles = nlohmann::json::array();
-  for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
-    const VehicleOutcome& outcome = result.vehicles[i];
-    nlohmann::json vehicle = body_json(outcome);
-    if (i < scenario.vehicles.size() && scenario.vehicles[i].steering.active()) {
-      vehicle["steering"] = {
-          {"free_from", outcome.steering_free_from >= 0 ? nlohmann::json(outcome.steering_free_from)
-                                                        : nlohmann::json(nullptr)},
-          {"final_angle", outcome.final_steer * kRadToDeg}};
-    }
-    vehicles.push_back(vehicle);
-  }
-  for (const TrailerOutcome& trailer : result.trailers) {
-    if (trailer.vehicle >= 0 && trailer.vehicle < static_cast<int>(vehicles.size())) {
-      vehicles[trailer.vehicle]["trailer"] = trailer_json(trailer);
-    }
-  }
+  for (const VehicleOutcome& outcome : result.vehicles) vehicles.push_back(body_json(outcome));
+  add_vehicle_extensions(scenario, result, &vehicles);
   nlohmann::json contacts = nlohmann::json::array();
   for (const ContactInterval& c : result.contacts) {
     contacts.push_back({{"vehicles", {body_id(result, c.vehicle_a), body_id(result, c.vehicle_b)}},
@@ -163,13 +170,38 @@ nlohmann::json simulation_result_json(const CaseFile& case_file, const Simulatio
         {"end_time", result.end_time},
         {"steps", result.steps}}},
   };
-  if (!scenario.constraints.empty()) {
-    json["energy"]["constraint"] = result.energy.constraint;
-    nlohmann::json constraints = nlohmann::json::array();
-    for (const ConstraintOutcome& c : result.constraints) constraints.push_back(constraint_json(c));
-    json["constraints"] = constraints;
-  }
+  add_constraints(scenario, result, &json);
   return json;
+}
+
+void add_vehicle_extensions(const Scenario& scenario, const SimulationResult& result,
+                            nlohmann::json* vehicles) {
+  for (std::size_t i = 0; i < result.vehicles.size() && i < vehicles->size(); ++i) {
+    const VehicleOutcome& outcome = result.vehicles[i];
+    if (i < scenario.vehicles.size() && scenario.vehicles[i].steering.active()) {
+      (*vehicles)[i]["steering"] = {
+          {"free_from", outcome.steering_free_from >= 0 ? nlohmann::json(outcome.steering_free_from)
+                                                        : nlohmann::json(nullptr)},
+          {"final_angle", outcome.final_steer * kRadToDeg}};
+    }
+  }
+  for (const TrailerOutcome& trailer : result.trailers) {
+    if (trailer.vehicle >= 0 && trailer.vehicle < static_cast<int>(vehicles->size())) {
+      (*vehicles)[trailer.vehicle]["trailer"] = trailer_json(trailer);
+    }
+  }
+}
+
+void add_constraints(const Scenario& scenario, const SimulationResult& result,
+                     nlohmann::json* json) {
+  if (scenario.constraints.empty()) return;
+  (*json)["energy"]["constraint"] = result.energy.constraint;
+  nlohmann::json constraints = nlohmann::json::array();
+  for (std::size_t k = 0; k < result.constraints.size() && k < scenario.constraints.size(); ++k) {
+    constraints.push_back(
+        constraint_json(scenario, scenario.constraints[k], result.constraints[k]));
+  }
+  (*json)["constraints"] = constraints;
 }
 
 nlohmann::json outline_json(const SimulationResult& result) {

@@ -14,6 +14,15 @@ namespace smacfit {
 // vehicles) and `steering` (a steering block), and the case's `constraints`.
 nlohmann::json simulation_result_json(const CaseFile& case_file, const SimulationResult& result);
 
+// The SMAC-87 extension results of a run, shared by `simulate` and `fit`: each vehicle's
+// `steering` and `trailer` added to the entries of `vehicles` (one per vehicle, same order),
+// and, when the case has impulsive constraints, `constraints` (form, magnitudes and what each
+// delivered; SI, so angular stiffness in N m/rad) and `energy.constraint` in `json`.
+void add_vehicle_extensions(const Scenario& scenario, const SimulationResult& result,
+                            nlohmann::json* vehicles);
+void add_constraints(const Scenario& scenario, const SimulationResult& result,
+                     nlohmann::json* json);
+
 // `--outline`: the deformed outline of every vehicle (free surface of its radial vectors) at
 // the end of its last contact and at the end of the run, in earth axes, plus the undeformed
 // outline in vehicle axes; an articulated vehicle's trailer likewise under `trailer`.
