@@ -6,17 +6,20 @@ notes: >
   overlap at their left front corners. Without a constraint the corners crush and slide past
   each other: the impulse is oblique, its sideways part acts 2.1 m ahead of V1's CG and V1 turns
   clockwise, and both cars roll on past each other (delta-V 4.3 m/s; heading +3.6 deg after
-  10 s, still rolling: nobody brakes in this illustration). When the structures interlock (a wheel and a rail
-  hooked behind each other's bumper), the corners cannot slide apart: the impulsive constraint
-  below holds V1's front corner to the coincident point of V2 for 0.1 s from the first contact
-  (docs/extensions.md), the whole closing speed is stopped at the corner, and V1 turns
-  counter-clockwise instead: both cars stop within about 1 s, V1 at a heading of -24 deg, with
-  a delta-V of 11.8 m/s instead of 4.3 m/s.
-  Run it with and without the constraints block to see the reversal. The constraint's form and
-  magnitudes are assumptions of the reconstruction and must be stated with its results (the
-  report lists them): a point constraint at V1 (2.1, -0.675) m, stiffness 1e8 N/m, damping 1e5
-  N s/m, capacity 1e6 N s (not reached), no angular part. Vehicle data are typical mid-size
-  values (ASSUMED); crush stiffness 100 lb/in^2 on every side.
+  10 s, still rolling: nobody brakes in this illustration). When the structures interlock (a
+  wheel and a rail hooked behind each other's bumper once the corners have crushed in), they
+  cannot slide apart: the impulsive constraint below holds V1's front corner to the coincident
+  point of V2 from 0.04 s (23 ms after the first contact, when the corners have crushed about
+  0.3 m) until it tears after delivering 15,000 N s (docs/extensions.md). The closing speed is
+  then stopped at the corner and V1 turns counter-clockwise instead: at rest after 3.5 s at a
+  heading of -28 deg, with a delta-V of 11.9 m/s instead of 4.3 m/s. The constraint absorbs
+  159 kJ, the radial vectors' crush 29 kJ: in this model the work of tearing the interlocked
+  structures is the constraint's, not the crush profile's. Run it with and without the
+  constraints block to see the reversal. The constraint's form and magnitudes are assumptions
+  of the reconstruction and must be stated with its results (the summary and the report list
+  them): a point constraint at V1 (2.1, -0.675) m, stiffness 5e6 N/m, damping 5e4 N s/m,
+  capacity 15,000 N s, no angular part. Vehicle data are typical mid-size values (ASSUMED);
+  crush stiffness 100 lb/in^2 on every side.
 vehicles:
   - id: V1
     description: mid-size sedan, left front corner damage
@@ -39,8 +42,8 @@ constraints:
   - name: interlocked left front corners
     between: [V1, V2]
     point: [2.1, -0.675]
-    start: contact
+    start: 0.04
     duration: 0.1
-    linear: {stiffness: "1e8 N/m", damping: "1e5 N s/m", max_impulse: "1e6 N s"}
+    linear: {stiffness: "5e6 N/m", damping: "5e4 N s/m", max_impulse: "15000 N s"}
 simulation:
   max_time: 10

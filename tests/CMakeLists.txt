@@ -40,3 +40,5 @@ target_compile_definitions(report_browser_test PRIVATE
 add_dependencies(report_browser_test smacfit)
 smacfit_test(fit_cli_test cli/fit_cli_test.cpp)
 add_dependencies(fit_cli_test smacfit)
+smacfit_test(extensions_cli_test cli/extensions_cli_test.cpp)
+add_dependencies(extensions_cli_test smacfit)
