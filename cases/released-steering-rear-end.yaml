@@ -4,17 +4,18 @@ notes: >
   Illustrative case, not a staged test: the released-steering angled rear-ender that SMAC-87's
   steer degree of freedom was made for (the seed's RICSAC 4 illustration). A mid-size sedan at
   20 m/s, braking from 0.3 s, strikes the left rear of a compact car moving at 5 m/s at a 20 deg
-  angle; the compact car's driver is not holding the wheel, so its steering is released from the
-  first contact (docs/extensions.md, mode from_contact; the m-smac sample steering system:
-  inertia 500 lb s^2 in at the road wheels, Coulomb friction 1000 lb in, stops at 25 deg,
-  pneumatic trail 1.5 in). During the spin the front tires' aligning torque steers the wheels
-  into the direction of travel, up to the stop, and when the car rolls backwards the wheels flop
-  to the opposite stop. Run it with and without the steering block to see the effect: with the
-  steering held straight the struck car turns half a turn and rolls on backwards for more than
-  100 m (rolling resistance only); released, it turns almost a full turn (-343 deg) and stops
-  after 26 m and 9 s, its front wheels scrubbing at the stop. Vehicle data are
-  typical values for the classes (ASSUMED), CRASH3 stiffness of the EDCRASH default classes.
-  No evidence: this case is for `smacfit simulate`.
+  angle; nobody holds the compact car's wheel (its driver is incapacitated and does not brake),
+  so its steering is released from the first contact (docs/extensions.md, mode from_contact;
+  the m-smac sample steering system: inertia 500 lb s^2 in at the road wheels, Coulomb friction
+  1000 lb in, stops at 25 deg, pneumatic trail 1.5 in). During the spin the front tires'
+  aligning torque (their side force times the pneumatic trail, which changes side when a wheel
+  rolls backwards) steers the wheels toward their direction of travel, up to the stop. Run it
+  with and without the steering block to see the effect: with the steering held straight the
+  struck car turns half a turn and rolls on backwards for more than 100 m (rolling resistance
+  only); released, its wheels end at the 25 deg stop and the car rolls on in tight circles
+  (heading -586 deg and 53 m of path after 15 s, still moving). Vehicle data are typical values
+  for the classes (ASSUMED), CRASH3 stiffness of the EDCRASH default classes. No evidence: this
+  case is for `smacfit simulate`.
 vehicles:
   - id: V1
     description: striking mid-size sedan (front damage)
@@ -25,7 +26,7 @@ vehicles:
     controls:
       brake: {all: [[0, 0], [0.3, 1.0]]}
   - id: V2
-    description: struck compact car (rear damage), driver's hands off the wheel
+    description: struck compact car (rear damage), nobody at the wheel
     mass: 1250
     yaw_inertia: 1900
     geometry: {length: 4.3, width: 1.70, cg_to_front: 1.9, wheelbase: 2.55, cg_to_front_axle: 1.0, track: 1.45}

@@ -178,11 +178,13 @@ struct Trailer {
   // Articulation (gamma = vehicle heading - trailer heading): a Coulomb friction moment, and
   // stops whose moment rises linearly from 0 at stop_start to stop_moment at stop_end (m-smac
   // cards 22/23: Gam1, Gam2, NF, NS) and keeps rising at the same rate beyond.
-  double articulation_friction = 0;           // N m
-  double stop_start = 70.0 * kDegToRad;       // rad
-  double stop_end = 80.0 * kDegToRad;         // rad
-  double stop_moment = 1.0e6;                 // N m
-  double jackknife_angle = 90.0 * kDegToRad;  // rad, flagged (and warned) when exceeded
+  double articulation_friction = 0;      // N m
+  double stop_start = 70.0 * kDegToRad;  // rad
+  double stop_end = 80.0 * kDegToRad;    // rad
+  double stop_moment = 1.0e6;            // N m
+  // Flagged (and warned) when exceeded; by default where the stops begin, so that a run whose
+  // articulation reaches the stops says so.
+  double jackknife_angle = 70.0 * kDegToRad;  // rad
   std::optional<Structure> structure;         // crush properties; none: cannot be struck
   double cg_to_rear() const { return length - cg_to_front; }
 };

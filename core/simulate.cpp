@@ -47,6 +47,8 @@ constexpr double kTimeTolerance = 1e-9;
 constexpr double kContactBridge = 0.01;
 // Residual crush above which a side counts as damaged in the crush summary, m.
 constexpr double kDamageThreshold = 0.005;
+// Floor of the friction null band's scale (see prepare_tires).
+constexpr double kMinBandScale = 0.25;
 // Crush depth at which Kv is matched to CRASH3 A, B when the case has no crush measurement of
 // that side (ours; docs/collision.md), m.
 constexpr double kDefaultMatchingDepth = 0.25;
@@ -99,7 +101,6 @@ TireSet prepare_tires(const Vehicle& vehicle, double hitch_load = 0.0, double hi
   // The scale is floored at 1/4 (a radius of gyration below half the wheel distance from the
   // CG, which no real vehicle has), so that an absurd inertia still diverges and is reported
   // instead of being hidden behind an ever wider band.
-  constexpr double kMinBandScale = 0.25;
   double rotational_mass = 0;  // kg m^2
   for (int w = 0; w < kWheelCount; ++w) {
     rotational_mass += tires.load[w] / kGravity * tires.offset[w].squaredNorm();
@@ -151,6 +152,18 @@ TireSet prepare_trailer_tires(const Vehicle& trailer) {
     tires.stopping_mass[w] = 0.0;
   }
   tires.first_wheel = 2;
+  // The friction null band of the axle's two tires, scaled as prepare_tires explains but over
+  // the tires that exist.
+  double rotational_mass = 0;  // kg m^2
+  for (int w = 2; w < kWheelCount; ++w) {
+    rotational_mass += tires.load[w] / kGravity * tires.offset[w].squaredNorm();
+  }
+  const double band_scale = rotational_mass > trailer.yaw_inertia
+                                ? std::max(kMinBandScale, trailer.yaw_inertia / rotational_mass)
+                                : 1.0;
+  for (int w = 2; w < kWheelCount; ++w) {
+    tires.stopping_mass[w] = tires.load[w] / kGravity * band_scale;
+  }
   return tires;
 }
 
@@ -368,12 +381,14 @@ class Engine {
   void hitch_springs();
   void integrate(double dt);
   void solve_joints(double dt);
-  void record_joint_impulse(int body, const Vec2& impulse);
+  // Adds a constraint's step impulse to the body's collision impulse; `acted`: the constraint
+  // delivered a linear or angular impulse this step (which counts as contact).
+  void record_joint_impulse(int body, const Vec2& impulse, bool acted);
   void update_steering(double dt);
   void update_pitch(double dt);
   void track_articulation(double t);
   bool check_numerics(double t, std::string* message) const;
-  void update_rest(double t, double dt);
+  void update_rest(double t);
   void wake(int vehicle);
   double choose_step(double t) const;
   void notify(double t, double dt) const;
@@ -404,7 +419,9 @@ class Engine {
   std::vector<int> rest_group_;  // per body, update_rest's grouping (kept to avoid allocation)
   std::vector<VehicleOutcome> outcomes_;
   std::vector<SteeringState> steering_;  // per vehicle
-  std::vector<PitchState> pitch_;        // per vehicle
+  // Per vehicle and front wheel (LF, RF): +1 rolling forwards, -1 backwards, this step.
+  std::vector<std::array<double, 2>> steering_rolling_sign_;
+  std::vector<PitchState> pitch_;  // per vehicle
   std::vector<HitchState> hitches_;
   std::vector<TrailerOutcome> trailer_outcomes_;  // per hitch
   std::vector<ConstraintState> constraints_;
@@ -420,6 +437,9 @@ class Engine {
   bool contact_this_step_ = false;
   bool primary_over_ = false;  // the first collision event has ended (see run())
   bool any_constraint_open_ = false;
+  // Which extensions the scenario uses: the plain model skips their per-step work.
+  bool any_steering_ = false;
+  bool any_weight_transfer_ = false;
   double previous_time_ = 0;  // s, start of the current step
   Phase phase_ = Phase::Trajectory;
 };
@@ -481,7 +501,12 @@ Engine::Engine(const Scenario& scenario, StepObserver* observer, const EngineOpt
   rest_group_.assign(n, 0);
   outcomes_.resize(n);
   steering_.resize(vehicle_count_);
+  steering_rolling_sign_.assign(vehicle_count_, {1.0, 1.0});
   pitch_.resize(vehicle_count_);
+  for (const Vehicle& vehicle : scenario.vehicles) {
+    any_steering_ = any_steering_ || vehicle.steering.active();
+    any_weight_transfer_ = any_weight_transfer_ || vehicle.weight_transfer.enabled;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const int owner = owner_[i];
     states_[i] = i < static_cast<std::size_t>(vehicle_count_)
@@ -624,9 +649,9 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
   const double r = state.yaw_rate;
   const bool is_vehicle = i < static_cast<std::size_t>(vehicle_count_);
   double front_steer = vehicle.controls.steer.empty() ? 0.0 : vehicle.controls.steer.at(t);
-  if (is_vehicle && steering_[i].free) front_steer = steering_[i].angle;
+  if (any_steering_ && is_vehicle && steering_[i].free) front_steer = steering_[i].angle;
   // Weight transfer of the pitch mode: dW from the rear axle to the front, shared equally.
-  const double half_transfer = is_vehicle ? 0.5 * pitch_[i].transfer : 0.0;
+  const double half_transfer = any_weight_transfer_ && is_vehicle ? 0.5 * pitch_[i].transfer : 0.0;
   const double cos_front_steer = std::cos(front_steer);
   const double sin_front_steer = std::sin(front_steer);
 
@@ -667,6 +692,9 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
     input.stopping_gain = tires.stopping_mass[w] / dt;
     const TireForce tire = tire_force(input);
     wheel.slip_angle = tire.slip_angle;
+    if (any_steering_ && is_vehicle && w < 2) {
+      steering_rolling_sign_[i][w] = input.longitudinal_velocity < 0.0 ? -1.0 : 1.0;
+    }
     wheel.longitudinal_force = tire.longitudinal;
     wheel.lateral_force = tire.lateral;
 
@@ -954,8 +982,8 @@ void Engine::integrate(double dt) {
     state.heading += state.yaw_rate * dt;
     outcomes_[i].path_length += state.velocity.norm() * dt;
   }
-  update_steering(dt);
-  update_pitch(dt);
+  if (any_steering_) update_steering(dt);
+  if (any_weight_transfer_) update_pitch(dt);
 }
 
 // The joints of the step as sequential impulses (joints.h): each hitch an exact point
@@ -1026,8 +1054,18 @@ void Engine::solve_joints(double dt) {
     c.step_angular_mass = a.inverse_inertia + b.inverse_inertia + angular.gamma;
     c.step_impulse.setZero();
     c.step_angular = 0.0;
-    c.step_rate_before = point_velocity(a, c.step_point) - point_velocity(b, c.step_point);
-    c.step_angular_rate_before = *a.yaw_rate - (c.b >= 0 ? *b.yaw_rate : 0.0);
+    // Relative velocities at the start of the step (before the forces too): the work booked as
+    // P . (c_start + c_end) / 2 then closes the energy balance exactly together with the
+    // collision work, which is booked with the start and end velocities as well
+    // (account_collision_work).
+    const auto start_velocity = [&](int body, const Vec2& p) -> Vec2 {
+      if (body < 0) return Vec2::Zero();
+      const VehicleState& s0 = previous_states_[body];
+      return s0.velocity + s0.yaw_rate * perp(p - s0.position);
+    };
+    c.step_rate_before = start_velocity(c.a, c.step_point) - start_velocity(c.b, c.step_point);
+    c.step_angular_rate_before =
+        previous_states_[c.a].yaw_rate - (c.b >= 0 ? previous_states_[c.b].yaw_rate : 0.0);
   }
 
   for (int iteration = 0; iteration < iterations; ++iteration) {
@@ -1110,10 +1148,6 @@ void Engine::solve_joints(double dt) {
         outcome.released = true;
       }
       outcome.linear_impulse += c.step_impulse.norm();
-      const Vec2 rate_after = point_velocity(a, c.step_point) - point_velocity(b, c.step_point);
-      const double work = c.step_impulse.dot(0.5 * (c.step_rate_before + rate_after));
-      outcome.work += work;
-      energy_.constraint -= work;
     }
     if (c.angular_active) {
       const double magnitude = std::abs(c.step_angular);
@@ -1126,15 +1160,19 @@ void Engine::solve_joints(double dt) {
         outcome.released = true;
       }
       outcome.angular_impulse += std::abs(c.step_angular);
-      const double rate_after = *a.yaw_rate - (c.b >= 0 ? *b.yaw_rate : 0.0);
-      const double work = c.step_angular * 0.5 * (c.step_angular_rate_before + rate_after);
-      outcome.work += work;
-      energy_.constraint -= work;
     }
+    // Work of the step's impulses, from the relative velocities at the start and at the end.
+    const Vec2 rate_after = point_velocity(a, c.step_point) - point_velocity(b, c.step_point);
+    const double angular_rate_after = *a.yaw_rate - (c.b >= 0 ? *b.yaw_rate : 0.0);
+    const double work = c.step_impulse.dot(0.5 * (c.step_rate_before + rate_after)) +
+                        c.step_angular * 0.5 * (c.step_angular_rate_before + angular_rate_after);
+    outcome.work += work;
+    energy_.constraint -= work;
     // The constraint's impulse is part of the collision between the two vehicles: it counts in
     // their delta-V and PDOF.
-    record_joint_impulse(c.a, c.step_impulse);
-    if (c.b >= 0) record_joint_impulse(c.b, -c.step_impulse);
+    const bool acted = !c.step_impulse.isZero(0.0) || c.step_angular != 0.0;
+    record_joint_impulse(c.a, c.step_impulse, acted);
+    if (c.b >= 0) record_joint_impulse(c.b, -c.step_impulse, acted);
     if (!c.linear_active && !c.angular_active) {
       c.open = false;
       c.done = true;
@@ -1143,8 +1181,8 @@ void Engine::solve_joints(double dt) {
   }
 }
 
-void Engine::record_joint_impulse(int body, const Vec2& impulse) {
-  if (impulse.isZero(0.0)) return;
+void Engine::record_joint_impulse(int body, const Vec2& impulse, bool acted) {
+  if (!acted) return;
   outcomes_[body].impulse += impulse;
   const double c = std::cos(previous_states_[body].heading);
   const double s = std::sin(previous_states_[body].heading);
@@ -1161,9 +1199,13 @@ void Engine::update_steering(double dt) {
     SteeringState& steering = steering_[i];
     if (!steering.free || at_rest_[i]) continue;
     const SteeringSystem& system = scenario_.vehicles[i].steering;
-    const double aligning =
-        -system.pneumatic_trail * (wheels_[i][static_cast<int>(Wheel::LF)].lateral_force +
-                                   wheels_[i][static_cast<int>(Wheel::RF)].lateral_force);
+    // The pneumatic trail lies behind the contact centre in the direction the wheel rolls, so
+    // a wheel rolling backwards has it ahead: the torque of its side force changes sign.
+    double aligning = 0.0;
+    for (const int w : {static_cast<int>(Wheel::LF), static_cast<int>(Wheel::RF)}) {
+      const double rolling = steering_rolling_sign_[i][w];
+      aligning -= system.pneumatic_trail * rolling * wheels_[i][w].lateral_force;
+    }
     const double free_rate = steering.rate + aligning * dt / system.inertia;
     const double friction_change = system.friction_torque * dt / system.inertia;
     steering.rate = std::abs(free_rate) <= friction_change
@@ -1240,15 +1282,15 @@ bool Engine::constraint_holds(int body) const {
 // Rest is decided per group of bodies that move together: a vehicle with its trailer, joined
 // with every body it is in contact with this step. A group comes to rest when each of its
 // bodies meets the rest criterion (fixed objects always do) and no open impulsive constraint
-// holds one of them; a body under a contact force must also be in equilibrium (its net force
-// over the step `dt` cannot take it back above the thresholds). So a body pushed by a moving
-// body keeps moving, and two slow bodies left pressed against each other (or a car against a
-// wall) come to rest together instead of being held awake by the static contact force.
-void Engine::update_rest(double t, double dt) {
+// holds one of them; a body under a contact force must also be in equilibrium (its tires can
+// hold the contact force and moment). So a body pushed by a moving body keeps moving, and two slow
+// bodies left pressed against each other (or a car against a wall) come to rest together instead of
+// being held awake by the static contact force.
+void Engine::update_rest(double t) {
   const SimulationSettings& sim = scenario_.simulation;
   const std::size_t n = states_.size();
   for (std::size_t i = 0; i < n; ++i) rest_group_[i] = owner_[i];
-  bool merged = true;
+  bool merged = contact_this_step_;  // without contact the groups are the vehicles
   while (merged) {
     merged = false;
     for (const PairState& pair : pairs_) {
@@ -1271,14 +1313,17 @@ void Engine::update_rest(double t, double dt) {
       const VehicleState& state = states_[i];
       bool slow = state.speed() < sim.rest_speed && std::abs(state.yaw_rate) < sim.rest_yaw_rate;
       if (slow && !collision_force_[i].isZero(0.0)) {
-        // Pushed: at rest only in equilibrium, when the net force and moment of the step
-        // (tires and contact) could not bring it back above the thresholds within the step;
-        // a body passing through zero velocity in the middle of a collision is not at rest.
-        const Vehicle& body = *bodies_[i];
-        const double net_force = (force_[i] + collision_force_[i]).norm();
-        const double net_moment = std::abs(moment_[i] + collision_moment_[i]);
-        slow = net_force * dt / body.mass < sim.rest_speed &&
-               net_moment * dt / body.yaw_inertia < sim.rest_yaw_rate;
+        // Pushed: at rest only when its tires can hold the contact force and moment without
+        // sliding (a static equilibrium); a body passing through zero velocity at the height of
+        // a collision, under more force than its tires can take, is not at rest.
+        double grip = 0.0;         // N, friction force the tires can develop
+        double grip_moment = 0.0;  // N m, friction moment about the CG
+        for (int w = tires_[i].first_wheel; w < kWheelCount; ++w) {
+          const double available = wheels_[i][w].friction * wheels_[i][w].load;
+          grip += available;
+          grip_moment += available * tires_[i].offset[w].norm();
+        }
+        slow = collision_force_[i].norm() <= grip && std::abs(collision_moment_[i]) <= grip_moment;
       }
       rest = rest && (bodies_[i]->fixed || slow);
     }
@@ -1361,7 +1406,7 @@ SimulationResult Engine::run() {
   long segment_steps = 0;
   double last_dt = 0.0;
   bool was_in_contact = false;
-  update_rest(t, sim.dt_trajectory);
+  update_rest(t);
   while (true) {
     apply_due_changes(t);
     if (t >= sim.max_time - kTimeTolerance) break;
@@ -1371,8 +1416,8 @@ SimulationResult Engine::run() {
       result.end_time = t;
       return result;
     }
-    update_constraint_windows(t);
-    update_steering_modes(t);
+    if (!constraints_.empty()) update_constraint_windows(t);
+    if (any_steering_) update_steering_modes(t);
     // The primary collision is over once no contact has begun for separation_window after
     // the last one ended; a later contact is a secondary collision (e.g. in the run-out).
     if (!primary_over_ && !contact_this_step_ &&
@@ -1433,7 +1478,7 @@ SimulationResult Engine::run() {
       result.end_time = t;
       return result;
     }
-    update_rest(t, dt);
+    update_rest(t);
   }
 
   // A contact still open at the end: separation is the end state.
@@ -1616,6 +1661,34 @@ std::string validate_for_engine(const Scenario& scenario) {
           t.articulation_friction >= 0)) {
       out << v.id << ": trailer: need 0 < stops[0] < stops[1], stop_moment > 0, friction >= 0; ";
     }
+    if (!std::isfinite(t.tractor_hitch_x) || !std::isfinite(t.hitch_x) ||
+        !std::isfinite(t.axle_x) || !(t.jackknife_angle > 0 && std::isfinite(t.jackknife_angle))) {
+      out << v.id << ": trailer: hitch, axle and jackknife angle must be finite; ";
+    }
+    for (int k = 0; k < 2; ++k) {
+      const char* wheel = k == 0 ? "LT" : "RT";
+      if (!(t.friction_multiplier[k] >= 0 && std::isfinite(t.friction_multiplier[k]))) {
+        out << v.id << ": trailer.tires.friction_multiplier[" << wheel
+            << "]: must be finite and >= 0; ";
+      }
+      const auto& c = t.cornering_stiffness[k];
+      if (c && !(*c >= 0 && std::isfinite(*c))) {
+        out << v.id << ": trailer.tires.cornering_stiffness[" << wheel
+            << "]: must be finite and >= 0; ";
+      }
+    }
+    // The hitch load must leave both of the vehicle's axles loaded (moments about the axles).
+    const double a = v.geometry.cg_to_front_axle;
+    const double b = v.geometry.cg_to_rear_axle();
+    const double weight = v.mass * kGravity;
+    if (t.hitch_x > t.axle_x && t.axle_x < 0) {
+      const double load = hitch_load(t);
+      if (!(weight * b + load * (t.tractor_hitch_x + b) > 0) ||
+          !(weight * a + load * (a - t.tractor_hitch_x) > 0)) {
+        out << v.id << ": trailer: the hitch at x = " << t.tractor_hitch_x
+            << " m lifts an axle of the vehicle off the road; ";
+      }
+    }
   }
   const int vehicle_count = static_cast<int>(scenario.vehicles.size());
   for (std::size_t k = 0; k < scenario.constraints.size(); ++k) {
@@ -1627,7 +1700,18 @@ std::string validate_for_engine(const Scenario& scenario) {
       continue;
     }
     if (scenario.vehicles[c.vehicle].fixed) out << where << "the first body cannot be fixed; ";
-    if (!(c.duration > 0)) out << where << "duration must be > 0; ";
+    if (!(c.duration > 0) || !std::isfinite(c.duration)) {
+      out << where << "duration must be finite and > 0; ";
+    }
+    if (c.start && !(*c.start >= 0 && std::isfinite(*c.start))) {
+      out << where << "start must be finite and >= 0; ";
+    }
+    if (c.max_impulse > 0 && !(c.stiffness > 0 || c.damping > 0)) {
+      out << where << "the linear part needs a stiffness or a damping > 0; ";
+    }
+    if (c.max_angular_impulse > 0 && !(c.angular_stiffness > 0 || c.angular_damping > 0)) {
+      out << where << "the angular part needs a stiffness or a damping > 0; ";
+    }
     if (!(c.max_impulse > 0) && !(c.max_angular_impulse > 0)) {
       out << where << "needs a linear or an angular part; ";
     }

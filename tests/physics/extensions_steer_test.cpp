@@ -1140,5 +1140,74 @@ TEST(WeightTransfer, DisabledIsBitIdenticalToThePlainVehicle) {
   expect_identical(a, b);
 }
 
+// The energy books close with a collision and a constraint acting in the same steps: with tires
+// off, the kinetic energy lost equals crush - restitution + inter-vehicle friction + the
+// constraint's absorption to round-off (the constraint's work is booked with the start-of-step
+// velocities, like the collision's, so the two do not count their cross term twice).
+TEST(Constraint, EnergyBooksCloseWithACollisionAndAConstraintTogether) {
+  Scenario scenario = narrow_offset(0.45, 12.0);
+  testing::tires_off(&scenario);
+  scenario.simulation.max_time = 1.0;
+  scenario.constraints = {corner_snag(0.45, 0.1)};
+  scenario.constraints[0].stiffness = 5.0e6;
+  scenario.constraints[0].damping = 5.0e4;
+  scenario.constraints[0].start = 0.03;  // opens during the collision
+  const double before = total_kinetic_energy(
+      scenario, {initial_state(scenario.start[0]), initial_state(scenario.start[1])});
+  const SimulationResult result = run_ok(scenario);
+  ASSERT_TRUE(result.constraints[0].opened);
+  std::vector<VehicleState> end;
+  for (const VehicleOutcome& v : result.vehicles) end.push_back(v.final_state);
+  const double lost = before - total_kinetic_energy(scenario, end);
+  const CollisionEnergy& e = result.energy;
+  EXPECT_GT(e.crush, 1000.0);
+  EXPECT_GT(e.constraint, 1000.0);
+  EXPECT_NEAR(lost, e.crush - e.restitution + e.friction + e.constraint, 1e-10 * before);
+}
+
+// A wheel rolling backwards steers toward its travel too: the pneumatic trail lies ahead of
+// the contact centre then, so the side force's torque changes sign. A car sliding backwards at
+// 20 deg to its axis (velocity at 200 deg from its heading) turns its released front wheels to
+// about +20 deg, where the wheel plane contains the velocity.
+TEST(Steering, ABackwardsRollingWheelAlsoSteersTowardItsTravel) {
+  Vehicle car = crash_car("V1");
+  car.steering.mode = SteeringSystem::Mode::Free;
+  Scenario scenario = testing::single_vehicle(car, 8.0);
+  scenario.start[0].sideslip = 200.0 * kDegToRad;
+  scenario.simulation.max_time = 0.4;
+  TraceRecorder trace;
+  run_ok(scenario, &trace);
+  const double final_steer = trace.records.back().wheels[0][0].steer;
+  EXPECT_GT(final_steer, 5.0 * kDegToRad);
+  EXPECT_LE(final_steer, car.steering.max_angle);
+}
+
+// An angular-only constraint acts as contact: both vehicles are marked as in contact (its
+// impulse is part of the collision) and a from_contact steering is released by it.
+TEST(Constraint, AnAngularOnlyConstraintCountsAsContact) {
+  Vehicle turning = crash_car("V1");
+  Vehicle other = crash_car("V2");
+  other.steering.mode = SteeringSystem::Mode::FromContact;
+  Scenario scenario = two_body(turning, start_at(0.0, 0.0, 0.0, 0.0, 0.0, 1.0), other,
+                               start_at(0.0, 5.0, 0.0, 0.0));
+  testing::tires_off(&scenario);
+  scenario.simulation.max_time = 0.3;
+  ImpulsiveConstraint link;
+  link.name = "angular link";
+  link.vehicle = 0;
+  link.other = 1;
+  link.start = 0.0;
+  link.duration = 0.2;
+  link.angular_stiffness = 1.0e5;
+  link.angular_damping = 1.0e3;
+  link.max_angular_impulse = 1.0e5;
+  scenario.constraints = {link};
+  const SimulationResult result = run_ok(scenario);
+  EXPECT_GT(result.constraints[0].angular_impulse, 0.0);
+  EXPECT_TRUE(result.vehicles[0].contact);
+  EXPECT_TRUE(result.vehicles[1].contact);
+  EXPECT_GE(result.vehicles[1].steering_free_from, 0.0);
+}
+
 }  // namespace
 }  // namespace smacfit

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "core/simulate.h"
 #include "tests/support/test_scenarios.h"
@@ -271,6 +273,71 @@ TEST(Articulated, ArticulationFrictionSticks) {
   for (std::size_t k = stuck; k < path.articulation.size(); ++k) {
     EXPECT_NEAR(path.articulation[k], path.articulation[stuck], 1e-6);
   }
+}
+
+// A slow impact into a wall rebounds: at 1.2 m/s the car's velocity passes through zero at
+// maximum crush under tens of kN of contact force, far more than its tires can hold, so it is
+// not at rest there (the rest criterion of a pushed body is a static equilibrium); the
+// structure unloads and the car leaves the wall backwards with restitution energy returned.
+TEST(RestInContact, SlowWallImpactRebounds) {
+  Scenario scenario = testing::two_body(
+      testing::crash_car("V1"), testing::start_at(0.0, 0.0, 0.0, 1.2),
+      testing::fixed_barrier("wall", 1.0, 20.0), testing::start_at(2.65, 0.0, 0.0, 0.0));
+  const SimulationResult result = run_ok(scenario);
+  ASSERT_TRUE(result.contact);
+  EXPECT_GT(result.energy.restitution, 10.0);
+  const VehicleOutcome& car = result.vehicles[0];
+  EXPECT_TRUE(car.separation.valid);
+  EXPECT_LT(car.separation.state.velocity.x(), -0.1);  // it left the wall backwards
+  EXPECT_LT(car.final_state.position.x(), -0.05);
+}
+
+// Two cars left pressed together at walking pace come to rest together, in equilibrium: a
+// slow push of one parked car by another, braked, ends with both at rest well before max_time.
+TEST(RestInContact, PressedTogetherCarsComeToRest) {
+  Vehicle pusher = testing::crash_car("V1");
+  Vehicle parked = testing::crash_car("V2");
+  testing::brake_all(&pusher, 0.3);
+  testing::brake_all(&parked, 1.0);
+  Scenario scenario = testing::two_body(pusher, testing::start_at(0.0, 0.0, 0.0, 2.0), parked,
+                                        testing::start_at(4.601, 0.0, 0.0, 0.0));
+  scenario.simulation.max_time = 10.0;
+  const SimulationResult result = run_ok(scenario);
+  ASSERT_TRUE(result.contact);
+  EXPECT_TRUE(result.vehicles[0].at_rest);
+  EXPECT_TRUE(result.vehicles[1].at_rest);
+  EXPECT_LT(result.end_time, 5.0);
+}
+
+// Programmatic callers get the engine's own checks of the extension data: each of these is
+// refused with a message naming the problem, and nothing is run.
+TEST(EngineInputChecks, ExtensionDataIsValidated) {
+  const auto refused = [](const Scenario& scenario, const std::string& expected) {
+    const SimulationResult result = simulate(scenario);
+    EXPECT_EQ(result.status, RunStatus::InvalidInput);
+    EXPECT_NE(result.message.find(expected), std::string::npos) << result.message;
+  };
+  Scenario base = testing::two_body(testing::crash_car("V1"), testing::start_at(0, 0, 0, 10),
+                                    testing::crash_car("V2"), testing::start_at(5, 0, 0, 0));
+  ImpulsiveConstraint c;
+  c.vehicle = 0;
+  c.other = 1;
+  c.duration = 0.1;
+  c.max_impulse = 1000.0;
+  Scenario rigid = base;
+  rigid.constraints = {c};  // no stiffness, no damping: it would lock rigidly
+  refused(rigid, "the linear part needs a stiffness or a damping > 0");
+  Scenario no_start = base;
+  c.stiffness = 1e6;
+  c.start = std::numeric_limits<double>::quiet_NaN();
+  no_start.constraints = {c};
+  refused(no_start, "start must be finite");
+  Scenario lifted = testing::single_vehicle(tractor_semitrailer(), 10.0);
+  lifted.vehicles[0].trailer->tractor_hitch_x = -8.0;  // far behind the rear axle
+  refused(lifted, "lifts an axle of the vehicle off the road");
+  Scenario bad_tire = testing::single_vehicle(tractor_semitrailer(), 10.0);
+  bad_tire.vehicles[0].trailer->friction_multiplier[1] = -1.0;
+  refused(bad_tire, "trailer.tires.friction_multiplier[RT]");
 }
 
 }  // namespace
