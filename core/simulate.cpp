@@ -419,9 +419,7 @@ class Engine {
   std::vector<int> rest_group_;  // per body, update_rest's grouping (kept to avoid allocation)
   std::vector<VehicleOutcome> outcomes_;
   std::vector<SteeringState> steering_;  // per vehicle
-  // Per vehicle and front wheel (LF, RF): +1 rolling forwards, -1 backwards, this step.
-  std::vector<std::array<double, 2>> steering_rolling_sign_;
-  std::vector<PitchState> pitch_;  // per vehicle
+  std::vector<PitchState> pitch_;        // per vehicle
   std::vector<HitchState> hitches_;
   std::vector<TrailerOutcome> trailer_outcomes_;  // per hitch
   std::vector<ConstraintState> constraints_;
@@ -501,7 +499,6 @@ Engine::Engine(const Scenario& scenario, StepObserver* observer, const EngineOpt
   rest_group_.assign(n, 0);
   outcomes_.resize(n);
   steering_.resize(vehicle_count_);
-  steering_rolling_sign_.assign(vehicle_count_, {1.0, 1.0});
   pitch_.resize(vehicle_count_);
   for (const Vehicle& vehicle : scenario.vehicles) {
     any_steering_ = any_steering_ || vehicle.steering.active();
@@ -692,9 +689,6 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
     input.stopping_gain = tires.stopping_mass[w] / dt;
     const TireForce tire = tire_force(input);
     wheel.slip_angle = tire.slip_angle;
-    if (any_steering_ && is_vehicle && w < 2) {
-      steering_rolling_sign_[i][w] = input.longitudinal_velocity < 0.0 ? -1.0 : 1.0;
-    }
     wheel.longitudinal_force = tire.longitudinal;
     wheel.lateral_force = tire.lateral;
 
@@ -964,6 +958,8 @@ void Engine::hitch_springs() {
 // exactly under equal and opposite forces (and impulses) applied at the same earth point (see
 // docs/engine.md).
 void Engine::integrate(double dt) {
+  // Without joints each body moves on at once (one pass, as the plain model always did).
+  const bool joints = !hitches_.empty() || any_constraint_open_;
   for (std::size_t i = 0; i < states_.size(); ++i) {
     previous_states_[i] = states_[i];
     const Vehicle& vehicle = *bodies_[i];
@@ -973,14 +969,20 @@ void Engine::integrate(double dt) {
     const double moment = moment_[i] + collision_moment_[i];
     state.velocity += force * (dt / vehicle.mass);
     state.yaw_rate += moment * (dt / vehicle.yaw_inertia);
-  }
-  if (!hitches_.empty() || any_constraint_open_) solve_joints(dt);
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    if (at_rest_[i] || bodies_[i]->fixed) continue;
-    VehicleState& state = states_[i];
+    if (joints) continue;
     state.position += state.velocity * dt;
     state.heading += state.yaw_rate * dt;
     outcomes_[i].path_length += state.velocity.norm() * dt;
+  }
+  if (joints) {
+    solve_joints(dt);
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      if (at_rest_[i] || bodies_[i]->fixed) continue;
+      VehicleState& state = states_[i];
+      state.position += state.velocity * dt;
+      state.heading += state.yaw_rate * dt;
+      outcomes_[i].path_length += state.velocity.norm() * dt;
+    }
   }
   if (any_steering_) update_steering(dt);
   if (any_weight_transfer_) update_pitch(dt);
@@ -1201,9 +1203,18 @@ void Engine::update_steering(double dt) {
     const SteeringSystem& system = scenario_.vehicles[i].steering;
     // The pneumatic trail lies behind the contact centre in the direction the wheel rolls, so
     // a wheel rolling backwards has it ahead: the torque of its side force changes sign.
+    // The wheel's rolling velocity from the state its tire forces were computed with (the start
+    // of the step): u_w = (u - r y_w) cos(delta) + (v + r x_w) sin(delta).
+    const VehicleState& state = previous_states_[i];
+    const double u = state.forward_velocity();
+    const double v = state.lateral_velocity();
     double aligning = 0.0;
     for (const int w : {static_cast<int>(Wheel::LF), static_cast<int>(Wheel::RF)}) {
-      const double rolling = steering_rolling_sign_[i][w];
+      const Vec2& offset = tires_[i].offset[w];
+      const double steer = wheels_[i][w].steer;
+      const double rolling_velocity = (u - state.yaw_rate * offset.y()) * std::cos(steer) +
+                                      (v + state.yaw_rate * offset.x()) * std::sin(steer);
+      const double rolling = rolling_velocity < 0.0 ? -1.0 : 1.0;
       aligning -= system.pneumatic_trail * rolling * wheels_[i][w].lateral_force;
     }
     const double free_rate = steering.rate + aligning * dt / system.inertia;
@@ -1289,6 +1300,22 @@ bool Engine::constraint_holds(int body) const {
 void Engine::update_rest(double t) {
   const SimulationSettings& sim = scenario_.simulation;
   const std::size_t n = states_.size();
+  if (!contact_this_step_ && hitches_.empty() && constraints_.empty()) {
+    // The plain model without contact: every body is its own group.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (at_rest_[i]) continue;
+      VehicleState& state = states_[i];
+      if (bodies_[i]->fixed ||
+          (state.speed() < sim.rest_speed && std::abs(state.yaw_rate) < sim.rest_yaw_rate)) {
+        at_rest_[i] = true;
+        state.velocity.setZero();
+        state.yaw_rate = 0.0;
+        outcomes_[i].at_rest = true;
+        outcomes_[i].rest_time = t;
+      }
+    }
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) rest_group_[i] = owner_[i];
   bool merged = contact_this_step_;  // without contact the groups are the vehicles
   while (merged) {

@@ -154,9 +154,9 @@ TEST_F(ExtensionsCliTest, ReleasedSteeringRearEndReportsTheFreeSteering) {
 
 // Narrow offset: the constraint opens at the case's start time (0.04 s, after the first
 // contact), delivers exactly its capacity (15,000 N s) and releases before its 0.1 s window
-// ends, absorbing energy; its form is the case's. V1 ends at a negative heading (counter-clockwise); with the constraints block removed
-// the corners slide apart and V1 turns clockwise (positive heading), the result without the
-// constraint fields.
+// ends, absorbing energy; its form is the case's. V1 ends at a negative heading
+// (counter-clockwise); with the constraints block removed the corners slide apart and V1 turns
+// clockwise (positive heading), the result without the constraint fields.
 TEST_F(ExtensionsCliTest, NarrowOffsetConstraintHoldsAndReversesTheRotation) {
   const std::string case_path = bundled("narrow-offset-snag.yaml");
   expect_check_passes(case_path);
