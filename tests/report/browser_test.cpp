@@ -176,6 +176,10 @@ TEST_F(BrowserTest, ArticulatedReportMovesTheTrailerAndListsTheExtensions) {
   EXPECT_TRUE(checks["slider_moves_trailers"].get<bool>()) << checks.dump(1);
   EXPECT_EQ(checks["trailer_rows"], 1);
   EXPECT_EQ(checks["constraint_rows"], 1);
+  // The constraint's form and magnitudes are stated with its results.
+  const std::string form = checks["constraint_form"].get<std::string>();
+  EXPECT_NE(form.find("stiffness"), std::string::npos) << form;
+  EXPECT_NE(form.find("capacity"), std::string::npos) << form;
   // Speed, yaw rate, force and delta-V of the three bodies (the trailer is struck), and the
   // articulation.
   EXPECT_EQ(checks["chart_series"].get<int>(), 13);

@@ -500,10 +500,26 @@
   }
   if (data.constraints) {
     const constraints = section('constraints', 'Impulsive constraints');
-    constraints.appendChild(table(['constraint', 'window (s)', 'linear impulse (N s)',
-                                   'angular impulse (N m s)', 'work (J)', 'released'],
+    // The form and magnitudes of each constraint are assumptions of the reconstruction: every
+    // presentation of its results states them.
+    const part = (p, units) => p ? 'stiffness ' + fmt(p.stiffness, 0) + ' ' + units[0] +
+      ', damping ' + fmt(p.damping, 0) + ' ' + units[1] + ', capacity ' + fmt(p.max_impulse, 0) +
+      ' ' + units[2] : '';
+    const form = (c) => {
+      if (!c.between) return '';
+      const start = c.start === 'contact' ? 'from the first contact' : 'from ' + fmt(c.start, 3) + ' s';
+      return [c.between[0] + ' to ' + c.between[1] + ' at (' + fmt(c.point[0], 2) + ', ' +
+              fmt(c.point[1], 2) + ') m, ' + start + ' for ' + fmt(c.duration, 3) + ' s',
+              c.linear ? 'linear: ' + part(c.linear, ['N/m', 'N s/m', 'N s']) : '',
+              c.angular ? 'angular: ' + part(c.angular, ['N m/rad', 'N m s/rad', 'N m s']) : '']
+        .filter((t) => t).join('; ');
+    };
+    constraints.appendChild(table(['constraint', 'form (assumed)', 'window (s)',
+                                   'linear impulse (N s)', 'angular impulse (N m s)', 'work (J)',
+                                   'released'],
       data.constraints.map((c) => el('tr', { class: 'constraint' }, [
         cell(c.name, 'text'),
+        cell(form(c), 'text'),
         cell(c.opened ? fmt(c.opened_at, 3) + ' to ' + fmt(c.closed_at, 3) : 'never opened', 'text'),
         cell(fmt(c.linear_impulse, 0)), cell(fmt(c.angular_impulse, 0)), cell(fmt(c.work, 0)),
         cell(c.released ? 'yes (capacity used up)' : 'no', 'text'),
@@ -674,6 +690,8 @@
     result.checks.slider_moves_trailers = samples[0].trailer !== '' && samples[0].trailer !== samples[2].trailer;
     result.checks.trailer_rows = document.querySelectorAll('tr.trailer-result').length;
     result.checks.constraint_rows = document.querySelectorAll('tr.constraint').length;
+    const formCell = document.querySelector('tr.constraint td:nth-child(2)');
+    result.checks.constraint_form = formCell ? formCell.textContent : '';
     result.checks.chart_series = document.querySelectorAll('.chart polyline.series').length;
     result.checks.histograms = document.querySelectorAll('svg.histogram').length;
     result.checks.residual_rows = document.querySelectorAll('tr.residual').length;
