@@ -66,6 +66,29 @@ struct TireSet {
   int first_wheel = 0;  // 2 for a trailer: its "front axle" is the hitch and has no tires
 };
 
+// Friction null band (TireInput::stopping_gain = stopping_mass / dt) of the tires from
+// first_wheel on: no tire force may do more than remove its own contact velocity within one
+// step. With the tire's share of the mass, m_i = Fz_i / g, the four capped forces together
+// remove the CG velocity exactly (sum m_i = m; sum m_i x_i = sum m_i y_i = 0 for static loads),
+// but they change the yaw rate by sum(m_i rho_i^2) / Iz times r, and that ratio exceeds 1 for
+// most cars (about 1.4 for a mid-size car; above 2 for k = sqrt(Iz/m) below ~1.1 m): the yaw
+// rate then jumps across zero at every step near rest and, above 2, chatters for ever above the
+// rest threshold. Scaling all shares by min(1, Iz / sum(m_i rho_i^2)) keeps both the translation
+// and the rotation from overshooting. The scale is floored at 1/4 (a radius of gyration below
+// half the wheel distance from the CG, which no real vehicle has), so that an absurd inertia
+// still diverges and is reported instead of being hidden behind an ever wider band.
+void set_stopping_band(double yaw_inertia, TireSet* tires) {
+  double rotational_mass = 0;  // kg m^2
+  for (int w = tires->first_wheel; w < kWheelCount; ++w) {
+    rotational_mass += tires->load[w] / kGravity * tires->offset[w].squaredNorm();
+  }
+  const double band_scale =
+      rotational_mass > yaw_inertia ? std::max(kMinBandScale, yaw_inertia / rotational_mass) : 1.0;
+  for (int w = tires->first_wheel; w < kWheelCount; ++w) {
+    tires->stopping_mass[w] = tires->load[w] / kGravity * band_scale;
+  }
+}
+
 // Tire data of a vehicle (or of a trailer described as a vehicle, see trailer_body()), with
 // `hitch_load` (N) of a trailer resting on it at x = hitch_x in its axes.
 TireSet prepare_tires(const Vehicle& vehicle, double hitch_load = 0.0, double hitch_x = 0.0) {
@@ -90,27 +113,7 @@ TireSet prepare_tires(const Vehicle& vehicle, double hitch_load = 0.0, double hi
     tires.friction_multiplier[w] = vehicle.tires.friction_multiplier[w];
   }
   tires.rolling_resistance = vehicle.tires.rolling_resistance;
-  // Friction null band (TireInput::stopping_gain = stopping_mass / dt): no tire force may do more
-  // than remove its own contact velocity within one step. With the tire's share of the mass,
-  // m_i = Fz_i / g, the four capped forces together remove the CG velocity exactly (sum m_i = m;
-  // sum m_i x_i = sum m_i y_i = 0 for static loads), but they change the yaw rate by
-  // sum(m_i rho_i^2) / Iz times r, and that ratio exceeds 1 for most cars (about 1.4 for a mid-size
-  // car; above 2 for k = sqrt(Iz/m) below ~1.1 m): the yaw rate then jumps across zero at every
-  // step near rest and, above 2, chatters for ever above the rest threshold. Scaling all shares by
-  // min(1, Iz / sum(m_i rho_i^2)) keeps both the translation and the rotation from overshooting.
-  // The scale is floored at 1/4 (a radius of gyration below half the wheel distance from the
-  // CG, which no real vehicle has), so that an absurd inertia still diverges and is reported
-  // instead of being hidden behind an ever wider band.
-  double rotational_mass = 0;  // kg m^2
-  for (int w = 0; w < kWheelCount; ++w) {
-    rotational_mass += tires.load[w] / kGravity * tires.offset[w].squaredNorm();
-  }
-  const double band_scale = rotational_mass > vehicle.yaw_inertia
-                                ? std::max(kMinBandScale, vehicle.yaw_inertia / rotational_mass)
-                                : 1.0;
-  for (int w = 0; w < kWheelCount; ++w) {
-    tires.stopping_mass[w] = tires.load[w] / kGravity * band_scale;
-  }
+  set_stopping_band(vehicle.yaw_inertia, &tires);
   return tires;
 }
 
@@ -152,18 +155,7 @@ TireSet prepare_trailer_tires(const Vehicle& trailer) {
     tires.stopping_mass[w] = 0.0;
   }
   tires.first_wheel = 2;
-  // The friction null band of the axle's two tires, scaled as prepare_tires explains but over
-  // the tires that exist.
-  double rotational_mass = 0;  // kg m^2
-  for (int w = 2; w < kWheelCount; ++w) {
-    rotational_mass += tires.load[w] / kGravity * tires.offset[w].squaredNorm();
-  }
-  const double band_scale = rotational_mass > trailer.yaw_inertia
-                                ? std::max(kMinBandScale, trailer.yaw_inertia / rotational_mass)
-                                : 1.0;
-  for (int w = 2; w < kWheelCount; ++w) {
-    tires.stopping_mass[w] = tires.load[w] / kGravity * band_scale;
-  }
+  set_stopping_band(trailer.yaw_inertia, &tires);  // over the axle's two tires
   return tires;
 }
 

@@ -48,6 +48,8 @@
 namespace smacfit {
 namespace {
 
+using testing::MomentumObserver;
+
 using testing::crash_car;
 using testing::start_at;
 using testing::two_body;
@@ -158,43 +160,6 @@ Scenario tires_off(Scenario scenario) {
   testing::tires_off(&scenario);
   return scenario;
 }
-
-// Records the total linear momentum and the angular momentum about the earth origin after every
-// step, and the largest change from the start.
-class MomentumObserver : public StepObserver {
- public:
-  explicit MomentumObserver(const Scenario& scenario) : scenario_(scenario) {}
-  void record(const StepRecord& step) override {
-    Vec2 p{0, 0};
-    double h = 0;
-    for (std::size_t i = 0; i < step.states->size(); ++i) {
-      const Vehicle& car = scenario_.vehicles[i];
-      if (car.fixed) continue;
-      const VehicleState& s = (*step.states)[i];
-      p += car.mass * s.velocity;
-      // H_z = m (X V_Y - Y V_X) + Iz r: about +Z (down), i.e. clockwise positive like r.
-      h += car.mass * (s.position.x() * s.velocity.y() - s.position.y() * s.velocity.x()) +
-           car.yaw_inertia * s.yaw_rate;
-    }
-    if (!started_) {
-      p0_ = p;
-      h0_ = h;
-      started_ = true;
-    }
-    max_dp_ = std::max(max_dp_, (p - p0_).norm());
-    max_dh_ = std::max(max_dh_, std::abs(h - h0_));
-  }
-  double max_dp() const { return max_dp_; }
-  double max_dh() const { return max_dh_; }
-
- private:
-  const Scenario& scenario_;
-  bool started_ = false;
-  Vec2 p0_{0, 0};
-  double h0_ = 0;
-  double max_dp_ = 0;
-  double max_dh_ = 0;
-};
 
 // ---- 1. Momentum conservation ------------------------------------------------------------------
 

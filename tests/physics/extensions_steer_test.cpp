@@ -26,6 +26,8 @@
 namespace smacfit {
 namespace {
 
+using testing::MomentumObserver;
+
 using testing::crash_car;
 using testing::start_at;
 using testing::TraceRecord;
@@ -113,43 +115,6 @@ void expect_identical(const SimulationResult& a, const SimulationResult& b) {
   EXPECT_EQ(a.energy.constraint, b.energy.constraint);
   EXPECT_EQ(a.contacts.size(), b.contacts.size());
 }
-
-// Records the total linear momentum and the angular momentum about the earth origin after
-// every step, and the largest change from the first record (fixed bodies excluded).
-class MomentumObserver : public StepObserver {
- public:
-  explicit MomentumObserver(const Scenario& scenario) : scenario_(scenario) {}
-  void record(const StepRecord& step) override {
-    Vec2 p{0, 0};
-    double h = 0;
-    for (std::size_t i = 0; i < step.states->size(); ++i) {
-      const Vehicle& car = scenario_.vehicles[i];
-      if (car.fixed) continue;
-      const VehicleState& s = (*step.states)[i];
-      p += car.mass * s.velocity;
-      // H_z = m (X V_Y - Y V_X) + Iz r: about +Z (down), clockwise positive like r.
-      h += car.mass * (s.position.x() * s.velocity.y() - s.position.y() * s.velocity.x()) +
-           car.yaw_inertia * s.yaw_rate;
-    }
-    if (!started_) {
-      p0_ = p;
-      h0_ = h;
-      started_ = true;
-    }
-    max_dp_ = std::max(max_dp_, (p - p0_).norm());
-    max_dh_ = std::max(max_dh_, std::abs(h - h0_));
-  }
-  double max_dp() const { return max_dp_; }
-  double max_dh() const { return max_dh_; }
-
- private:
-  const Scenario& scenario_;
-  bool started_ = false;
-  Vec2 p0_{0, 0};
-  double h0_ = 0;
-  double max_dp_ = 0;
-  double max_dh_ = 0;
-};
 
 // ==== Steering degree of freedom ============================================================
 //

@@ -65,31 +65,6 @@ TEST(Articulated, NegligibleTrailerLeavesTheVehicleAsThePlainModel) {
   EXPECT_NEAR(alone.vehicles[0].rest_time, towed.vehicles[0].rest_time, 0.011);
 }
 
-// Records the linear and angular momentum (about the earth origin) of all bodies at every step.
-class MomentumTrace : public StepObserver {
- public:
-  explicit MomentumTrace(std::vector<double> masses, std::vector<double> inertias)
-      : masses_(std::move(masses)), inertias_(std::move(inertias)) {}
-  void record(const StepRecord& step) override {
-    Vec2 linear{0, 0};
-    double angular = 0;
-    for (std::size_t i = 0; i < step.states->size(); ++i) {
-      const VehicleState& s = (*step.states)[i];
-      linear += masses_[i] * s.velocity;
-      angular += masses_[i] * (s.position.x() * s.velocity.y() - s.position.y() * s.velocity.x()) +
-                 inertias_[i] * s.yaw_rate;
-    }
-    linear_.push_back(linear);
-    angular_.push_back(angular);
-  }
-  std::vector<Vec2> linear_;
-  std::vector<double> angular_;
-
- private:
-  std::vector<double> masses_;
-  std::vector<double> inertias_;
-};
-
 // With no tire forces the hitch, the articulation friction and the stops are internal: the
 // combination's linear and angular momentum stay constant to round-off while it tumbles.
 TEST(Articulated, HitchConservesMomentumOfTheCombination) {
@@ -104,16 +79,13 @@ TEST(Articulated, HitchConservesMomentumOfTheCombination) {
   scenario.start[0].articulation = 10.0 * kDegToRad;
   scenario.start[0].articulation_rate = -60.0 * kDegToRad;
   scenario.simulation.max_time = 4.0;
-  const Trailer& t = *truck.trailer;
-  MomentumTrace trace({truck.mass, t.mass}, {truck.yaw_inertia, t.yaw_inertia});
-  const SimulationResult result = run_ok(scenario, &trace);
-  ASSERT_GT(trace.linear_.size(), 100u);
-  const Vec2 p0 = trace.linear_.front();
-  const double l0 = trace.angular_.front();
-  for (std::size_t k = 0; k < trace.linear_.size(); ++k) {
-    ASSERT_LT((trace.linear_[k] - p0).norm(), 1e-12 * p0.norm()) << "step " << k;
-    ASSERT_NEAR(trace.angular_[k], l0, 1e-11 * std::abs(l0) + 1e-6) << "step " << k;
-  }
+  testing::MomentumObserver momentum(scenario);
+  const SimulationResult result = run_ok(scenario, &momentum);
+  const double p0 = momentum.start_linear().norm();
+  const double l0 = std::abs(momentum.start_angular());
+  EXPECT_GT(p0, 1e5);
+  EXPECT_LT(momentum.max_dp(), 1e-12 * p0);
+  EXPECT_LT(momentum.max_dh(), 1e-11 * l0 + 1e-6);
   // It did articulate into the stops and back.
   EXPECT_GT(result.trailers[0].max_articulation, 15.0 * kDegToRad);
   EXPECT_LT(result.trailers[0].max_hitch_gap, 5e-3);

@@ -1,7 +1,9 @@
 // Scenarios built in code for the physics tests and benchmarks (no case file needed).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <initializer_list>
 #include <string>
 #include <utility>
@@ -182,6 +184,63 @@ inline void set_time_step(Scenario* scenario, double dt) {
   scenario->simulation.dt_collision = dt;
   scenario->simulation.dt_separation = dt;
 }
+
+// Records the total linear momentum and the angular momentum about the earth origin of all
+// bodies (a trailer with its own mass and inertia) after every step, and the largest change
+// from the first record (fixed bodies excluded).
+class MomentumObserver : public StepObserver {
+ public:
+  explicit MomentumObserver(const Scenario& scenario) : scenario_(scenario) {}
+  void record(const StepRecord& step) override {
+    Vec2 p{0, 0};
+    double h = 0;
+    for (std::size_t i = 0; i < step.states->size(); ++i) {
+      double mass = 0;
+      double inertia = 0;
+      if (!mass_of(step, i, &mass, &inertia)) continue;
+      const VehicleState& s = (*step.states)[i];
+      p += mass * s.velocity;
+      // H_z = m (X V_Y - Y V_X) + Iz r: about +Z (down), i.e. clockwise positive like r.
+      h += mass * (s.position.x() * s.velocity.y() - s.position.y() * s.velocity.x()) +
+           inertia * s.yaw_rate;
+    }
+    if (!started_) {
+      p0_ = p;
+      h0_ = h;
+      started_ = true;
+    }
+    max_dp_ = std::max(max_dp_, (p - p0_).norm());
+    max_dh_ = std::max(max_dh_, std::abs(h - h0_));
+  }
+  double max_dp() const { return max_dp_; }
+  double max_dh() const { return max_dh_; }
+  const Vec2& start_linear() const { return p0_; }
+  double start_angular() const { return h0_; }
+
+ private:
+  // Mass and yaw inertia of body i of the record; false for a fixed object.
+  bool mass_of(const StepRecord& step, std::size_t i, double* mass, double* inertia) const {
+    if (i < scenario_.vehicles.size()) {
+      const Vehicle& car = scenario_.vehicles[i];
+      *mass = car.mass;
+      *inertia = car.yaw_inertia;
+      return !car.fixed;
+    }
+    for (std::size_t v = 0; v < scenario_.vehicles.size(); ++v) {
+      if ((*step.trailer_body)[v] != static_cast<int>(i)) continue;
+      *mass = scenario_.vehicles[v].trailer->mass;
+      *inertia = scenario_.vehicles[v].trailer->yaw_inertia;
+      return true;
+    }
+    return false;
+  }
+  const Scenario& scenario_;
+  bool started_ = false;
+  Vec2 p0_{0, 0};
+  double h0_ = 0;
+  double max_dp_ = 0;
+  double max_dh_ = 0;
+};
 
 // A copy of one StepRecord.
 struct TraceRecord {
