@@ -21,10 +21,16 @@
 
 #include "core/scenario.h"
 #include "core/simulate.h"
+#include "tests/support/physics_test_support.h"
 #include "tests/support/test_scenarios.h"
 
 namespace smacfit {
 namespace {
+
+using testing::kinetic_energy;
+using testing::report;
+using testing::run_ok;
+using testing::total_kinetic_energy;
 
 using testing::MomentumObserver;
 
@@ -38,32 +44,6 @@ constexpr int kLF = static_cast<int>(Wheel::LF);
 constexpr int kRF = static_cast<int>(Wheel::RF);
 constexpr int kLR = static_cast<int>(Wheel::LR);
 constexpr int kRR = static_cast<int>(Wheel::RR);
-
-void report(const std::string& what, double value) {
-  std::printf("[ measured ] %s = %.6g\n", what.c_str(), value);
-}
-
-SimulationResult run_ok(const Scenario& scenario, StepObserver* observer = nullptr) {
-  SimulationResult result = simulate(scenario, observer);
-  EXPECT_EQ(result.status, RunStatus::Completed) << result.message;
-  EXPECT_EQ(result.vehicles.size(), scenario.vehicles.size());
-  result.vehicles.resize(scenario.vehicles.size());
-  return result;
-}
-
-double kinetic_energy(const Vehicle& car, const VehicleState& s) {
-  if (car.fixed) return 0.0;
-  return 0.5 * car.mass * s.velocity.squaredNorm() +
-         0.5 * car.yaw_inertia * s.yaw_rate * s.yaw_rate;
-}
-
-double total_kinetic_energy(const Scenario& scenario, const std::vector<VehicleState>& states) {
-  double sum = 0;
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    sum += kinetic_energy(scenario.vehicles[i], states[i]);
-  }
-  return sum;
-}
 
 // Earth position of a point given in a vehicle's axes.
 Vec2 earth_point(const VehicleState& s, const Vec2& local) {

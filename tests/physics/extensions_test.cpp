@@ -7,19 +7,18 @@
 #include <string>
 
 #include "core/simulate.h"
+#include "tests/support/physics_test_support.h"
 #include "tests/support/test_scenarios.h"
 
 namespace smacfit {
 namespace {
 
-using testing::tractor_semitrailer;
+using testing::kinetic_energy;
+using testing::report;
+using testing::run_ok;
+using testing::total_kinetic_energy;
 
-SimulationResult run_ok(const Scenario& scenario, StepObserver* observer = nullptr,
-                        const EngineOptions& options = {}) {
-  SimulationResult result = simulate(scenario, observer, options);
-  EXPECT_EQ(result.status, RunStatus::Completed) << result.message;
-  return result;
-}
+using testing::tractor_semitrailer;
 
 TEST(Articulated, LockedStopOfTheCombinationIsVSquaredOverTwoMuG) {
   Vehicle truck = tractor_semitrailer();

@@ -22,10 +22,16 @@
 #include "core/scenario.h"
 #include "core/simulate.h"
 #include "tests/support/counting_allocator.h"  // defines this executable's operator new
+#include "tests/support/physics_test_support.h"
 #include "tests/support/test_scenarios.h"
 
 namespace smacfit {
 namespace {
+
+using testing::kinetic_energy;
+using testing::report;
+using testing::run_ok;
+using testing::total_kinetic_energy;
 
 using testing::TraceRecord;
 using testing::TraceRecorder;
@@ -36,11 +42,6 @@ constexpr int kRF = static_cast<int>(Wheel::RF);
 constexpr int kLR = static_cast<int>(Wheel::LR);
 constexpr int kRR = static_cast<int>(Wheel::RR);
 
-// Prints a measured number so the test log documents the achieved accuracy.
-void report(const std::string& what, double value) {
-  std::printf("[ measured ] %s = %.6g\n", what.c_str(), value);
-}
-
 // ---- Independent mechanics used by the checks ----------------------------------------------
 
 // Wheel centre in vehicle axes (x forward, y right): LF (a, -Tf/2), RF (a, Tf/2),
@@ -50,11 +51,6 @@ Vec2 wheel_offset(const Vehicle& car, int w) {
   const double x = is_front(w) ? geo.cg_to_front_axle : -geo.cg_to_rear_axle();
   const double half_track = 0.5 * (is_front(w) ? geo.track_front : geo.track_rear);
   return {x, is_left(w) ? -half_track : half_track};
-}
-
-double kinetic_energy(const Vehicle& car, const VehicleState& s) {
-  return 0.5 * car.mass * s.velocity.squaredNorm() +
-         0.5 * car.yaw_inertia * s.yaw_rate * s.yaw_rate;
 }
 
 // Resultant of the recorded tire forces: earth-frame force, vehicle-frame force and the moment
@@ -120,17 +116,6 @@ Scenario braked_turn() {
   testing::steer_constant(&car, 4.0 * kDegToRad);
   testing::brake_all(&car, 0.3);
   return testing::single_vehicle(car, 15.0);
-}
-
-SimulationResult run_ok(const Scenario& scenario, StepObserver* observer = nullptr,
-                        const EngineOptions& options = {}) {
-  SimulationResult result = simulate(scenario, observer, options);
-  EXPECT_EQ(result.status, RunStatus::Completed) << result.message;
-  EXPECT_EQ(result.vehicles.size(), scenario.vehicles.size());
-  // A failed run has no outcomes; pad with empty ones so that the calling test fails on its
-  // expectations instead of indexing past the end.
-  result.vehicles.resize(scenario.vehicles.size());
-  return result;
 }
 
 // ---- 1. Locked-wheel straight skid -----------------------------------------------------------
