@@ -2,7 +2,9 @@
 // smacfit_collision_bench and smacfit_bench with the figures before trailers existed), and the
 // articulated lane change runs much faster with the exact hitch than with the seed's spring
 // coupling, which needs a smaller step (tests/physics/extensions_test.cpp: the spring runs away
-// at 0.02 s; both agree within 2 % with the hitch at 0.02 s and the spring at 0.001 s).
+// at 0.02 s; both agree within 2 % with the hitch at 0.02 s and the spring at 0.001 s; with a
+// car towing a light trailer the spring runs away at 0.01 s and the hitch is within 2 % at
+// 0.03 s).
 #include <benchmark/benchmark.h>
 
 #include "core/simulate.h"
@@ -31,6 +33,29 @@ void BM_LaneChangeSpringHitch(benchmark::State& state) {
   run_lane_change(state, EngineOptions::Hitch::Spring);
 }
 BENCHMARK(BM_LaneChangeSpringHitch)->Arg(10000)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+// A car towing a light trailer (testing::car_trailer_lane_change): the spring runs away above
+// 5 ms; the exact hitch at 30 ms gives the same answer within 2 %.
+void run_car_trailer(benchmark::State& state, EngineOptions::Hitch hitch) {
+  const Scenario scenario =
+      testing::car_trailer_lane_change(static_cast<double>(state.range(0)) * 1e-6);
+  EngineOptions options;
+  options.hitch = hitch;
+  for (auto _ : state) {
+    const SimulationResult result = simulate(scenario, nullptr, options);
+    benchmark::DoNotOptimize(result.trailers[0].articulation);
+  }
+}
+
+void BM_CarTrailerExactHitch(benchmark::State& state) {
+  run_car_trailer(state, EngineOptions::Hitch::Constraint);
+}
+BENCHMARK(BM_CarTrailerExactHitch)->Arg(30000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+void BM_CarTrailerSpringHitch(benchmark::State& state) {
+  run_car_trailer(state, EngineOptions::Hitch::Spring);
+}
+BENCHMARK(BM_CarTrailerSpringHitch)->Arg(5000)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace smacfit

@@ -153,6 +153,29 @@ TEST(Articulated, LaneChangeMatchesTheSpringCoupledBodies) {
             RunStatus::NumericalFailure);
 }
 
+// The same check with a car towing a light trailer, where the spring's limit is lower (its
+// damping rate CFW / m_eff is higher): the spring runs away at 10 ms and needs 5 ms, while the
+// exact hitch at 30 ms is within 2 % of the spring at 1 ms in path (largest difference over
+// time 1.8 % of the 6.7 m offset; the first-order step's lag, 3 % at 50 ms) and articulation
+// (0.5 %): six times the spring's step for the same answer.
+TEST(Articulated, CarTrailerLaneChangeTakesSixTimesTheSpringsStep) {
+  ArticulatedPath coupled;
+  EngineOptions spring;
+  spring.hitch = EngineOptions::Hitch::Spring;
+  run_ok(testing::car_trailer_lane_change(0.001), &coupled, spring);
+  ArticulatedPath coarse;
+  run_ok(testing::car_trailer_lane_change(0.03), &coarse);
+  const double offset = peak(coupled.trailer_y);
+  EXPECT_GT(offset, 5.0);
+  EXPECT_LT(path_difference(coarse, coupled), 0.02 * offset);
+  EXPECT_NEAR(peak(coarse.articulation), peak(coupled.articulation),
+              0.02 * peak(coupled.articulation));
+  EXPECT_EQ(simulate(testing::car_trailer_lane_change(0.01), nullptr, spring).status,
+            RunStatus::NumericalFailure);
+  EXPECT_EQ(simulate(testing::car_trailer_lane_change(0.005), nullptr, spring).status,
+            RunStatus::Completed);
+}
+
 // Earth velocity of the point at `local` (body axes) of a body.
 Vec2 velocity_of(const VehicleState& s, const Vec2& local) {
   const double c = std::cos(s.heading);

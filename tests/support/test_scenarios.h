@@ -285,4 +285,34 @@ inline Scenario lane_change(double dt) {
   return scenario;
 }
 
+// A mid-size car towing a light 400 kg box trailer on a ball hitch 2.7 m behind its CG (the
+// trailer's axle 3.1 m behind the ball, 0.2 m behind its CG, so the ball carries 6 % of its
+// weight), in a single-period sine lane change at 25 m/s: 1.5 deg peak road-wheel angle over
+// 2.5 s, 6 s in all, no rolling resistance.
+inline Scenario car_trailer_lane_change(double dt) {
+  Vehicle car = mid_size_car();
+  Trailer trailer;
+  trailer.mass = 400.0;
+  trailer.yaw_inertia = 400.0 * (3.5 * 3.5 + 1.8 * 1.8) / 12.0;  // uniform box
+  trailer.length = 3.5;
+  trailer.width = 1.8;
+  trailer.cg_to_front = 1.9;
+  trailer.hitch_x = 2.9;
+  trailer.tractor_hitch_x = -2.7;
+  trailer.axle_x = -0.2;
+  trailer.track = 1.5;
+  car.trailer = trailer;
+  TimeTable& steer = car.controls.steer;
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 2.5 * k / 50.0;
+    steer.times.push_back(t);
+    steer.values.push_back(1.5 * kDegToRad * std::sin(2.0 * kPi * t / 2.5));
+  }
+  Scenario scenario = single_vehicle(car, 25.0);
+  scenario.vehicles[0].tires.rolling_resistance = 0.0;
+  scenario.simulation.max_time = 6.0;
+  set_time_step(&scenario, dt);
+  return scenario;
+}
+
 }  // namespace smacfit::testing
