@@ -13,9 +13,13 @@ notes: >
   with and without the steering block to see the effect: with the steering held straight the
   struck car turns half a turn and rolls on backwards for more than 100 m (rolling resistance
   only); released, its wheels end at the 25 deg stop and the car rolls on in tight circles
-  (heading -586 deg and 53 m of path after 15 s, still moving). Vehicle data are typical values
-  for the classes (ASSUMED), CRASH3 stiffness of the EDCRASH default classes. No evidence: this
-  case is for `smacfit simulate`.
+  (heading -578 deg and 52 m of path after 15 s, still moving). The striking sedan has the
+  post-impact weight transfer on (docs/extensions.md; pitch mode 1.2 Hz, damping ratio 0.3,
+  collision force 0.2 m below its CG): its frontal impact moves up to 5.4 kN from its rear axle
+  to the front (rear axle 7.1 kN static, 1.8 kN at 0.11 s), its locked rear wheels lose grip,
+  and it ends at a heading of 51 deg instead of 36 deg without the transfer. Vehicle data are
+  typical values for the classes (ASSUMED), CRASH3 stiffness of the EDCRASH default classes.
+  No evidence: this case is for `smacfit simulate`.
 vehicles:
   - id: V1
     description: striking mid-size sedan (front damage)
@@ -25,6 +29,7 @@ vehicles:
     structure: {crash3: {front: {A: "624 N/cm", B: "23 N/cm^2"}}}
     controls:
       brake: {all: [[0, 0], [0.3, 1.0]]}
+    weight_transfer: {arm: 0.2, frequency: 1.2 Hz, damping_ratio: 0.3}
   - id: V2
     description: struck compact car (rear damage), nobody at the wheel
     mass: 1250

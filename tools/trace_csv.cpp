@@ -24,6 +24,7 @@ const char* phase_name(Phase phase) {
 }  // namespace
 
 TraceCsv::TraceCsv(const Scenario& scenario) {
+  for (const Vehicle& v : scenario.vehicles) weight_transfer_.push_back(v.weight_transfer.enabled);
   out_ << std::setprecision(10);
   // Units in the header: SI, angles in degrees.
   out_ << "t_s,phase,contact";
@@ -36,6 +37,10 @@ TraceCsv::TraceCsv(const Scenario& scenario) {
       const std::string w = p + std::string(wheel) + ".";
       out_ << ',' << w << "steer_deg," << w << "slip_deg," << w << "Fx_N," << w << "Fy_N," << w
            << "mu";
+    }
+    // With weight transfer the tire loads change: they follow, LF RF LR RR.
+    if (v.weight_transfer.enabled) {
+      for (std::string_view wheel : kWheelNames) out_ << ',' << p << wheel << ".Fz_N";
     }
     // An articulated vehicle's trailer follows its vehicle: CG speed instead of u and v, the
     // articulation (vehicle heading minus trailer heading), and its two wheels LT, RT.
@@ -66,6 +71,9 @@ void TraceCsv::record(const StepRecord& step) {
          << ',' << ((*step.at_rest)[i] ? 1 : 0);
     write_collision(step, i);
     for (const WheelState& w : (*step.wheels)[i]) write_wheel(w);
+    if (weight_transfer_[i]) {
+      for (const WheelState& w : (*step.wheels)[i]) out_ << ',' << w.load;
+    }
     const int body = step.trailer_body != nullptr && i < step.trailer_body->size()
                          ? (*step.trailer_body)[i]
                          : -1;

@@ -4,6 +4,7 @@
 
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/simulate.h"
 
@@ -21,6 +22,7 @@ class TraceCsv : public StepObserver {
   void write_collision(const StepRecord& step, std::size_t body);
   void write_wheel(const WheelState& wheel);
   std::ostringstream out_;
+  std::vector<bool> weight_transfer_;  // per vehicle: its tire loads are written
 };
 
 }  // namespace smacfit

@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/support/cli_harness.h"
 
@@ -278,6 +280,47 @@ TEST_F(ExtensionsCliTest, SimulateSummaryStatesTheConstraintFormAndDelivery) {
   EXPECT_EQ(std::stod(m[4].str()), 0.0);
   const double work = c["work"].get<double>();
   EXPECT_NEAR(std::stod(m[5].str()), work, 1e-4 * std::abs(work));
+}
+
+// With weight transfer the trace carries the vehicle's tire loads: the four always sum to its
+// weight, and the frontal impact of the striking sedan moves load to its front axle (more than
+// 3 kN above the static front-axle load at some step); the struck car, without weight
+// transfer, has no load columns.
+TEST_F(ExtensionsCliTest, TraceCarriesTheTireLoadsUnderWeightTransfer) {
+  const fs::path trace = dir_ / "trace.csv";
+  const CommandResult run = smacfit("simulate " + bundled("released-steering-rear-end.yaml") +
+                                    " --trace " + trace.string());
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  std::istringstream csv(read_file(trace));
+  std::string header;
+  std::getline(csv, header);
+  std::vector<std::string> names;
+  std::stringstream header_stream(header);
+  for (std::string name; std::getline(header_stream, name, ',');) names.push_back(name);
+  std::vector<std::size_t> loads;
+  for (const char* wheel : {"LF", "RF", "LR", "RR"}) {
+    const auto it = std::find(names.begin(), names.end(), std::string("V1.") + wheel + ".Fz_N");
+    ASSERT_NE(it, names.end()) << header;
+    loads.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  EXPECT_EQ(header.find("V2.LF.Fz_N"), std::string::npos);
+  const double weight = 1700.0 * 9.80665;
+  double static_front = -1.0;
+  double largest_front = 0.0;
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<double> row;
+    std::stringstream line_stream(line);
+    for (std::string cell; std::getline(line_stream, cell, ',');) {
+      row.push_back(std::strtod(cell.c_str(), nullptr));
+    }
+    const double front = row[loads[0]] + row[loads[1]];
+    EXPECT_NEAR(front + row[loads[2]] + row[loads[3]], weight, 1e-6 * weight);
+    if (static_front < 0) static_front = front;
+    largest_front = std::max(largest_front, front);
+  }
+  EXPECT_GT(largest_front, static_front + 3000.0);
+  std::printf("[ measured ] weight transfer: front axle %g N static, %g N at most\n", static_front,
+              largest_front);
 }
 
 // A fit on an articulated vehicle: rest evidence of both vehicles from a run at the true speeds
