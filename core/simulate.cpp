@@ -298,7 +298,8 @@ struct SteeringState {
 struct PitchState {
   double q = 0;
   double q_rate = 0;
-  double transfer = 0;  // N, load moved from the rear axle to the front this step
+  double transfer = 0;       // N, load moved from the rear axle to the front this step
+  Vec2 joint_impulse{0, 0};  // N s, impulsive constraints' impulse on the vehicle this step
 };
 
 // The hitch of an articulated vehicle: body `tractor` and body `trailer` share a point.
@@ -1183,6 +1184,7 @@ void Engine::record_joint_impulse(int body, const Vec2& impulse, bool acted) {
   outcomes_[body].impulse_body +=
       Vec2(c * impulse.x() + s * impulse.y(), -s * impulse.x() + c * impulse.y());
   outcomes_[body].contact = true;
+  if (body < vehicle_count_) pitch_[body].joint_impulse += impulse;
 }
 
 // The free steering (design note C2): I_s delta'' = -t_p (F_s,LF + F_s,RF) with Coulomb
@@ -1223,7 +1225,8 @@ void Engine::update_steering(double dt) {
 }
 
 // The pitch mode of WeightTransfer, semi-implicit like the body, driven by the longitudinal
-// collision force of the step; the load it moves is used from the next step on.
+// collision force of the step (impulsive constraints included); the load it moves is used from
+// the next step on.
 void Engine::update_pitch(double dt) {
   for (int i = 0; i < vehicle_count_; ++i) {
     const Vehicle& vehicle = scenario_.vehicles[i];
@@ -1231,7 +1234,9 @@ void Engine::update_pitch(double dt) {
     const WeightTransfer& model = vehicle.weight_transfer;
     PitchState& pitch = pitch_[i];
     const double heading = previous_states_[i].heading;
-    const Vec2& force = collision_force_[i];
+    // The collision force and an impulsive constraint's impulse of the step, as a force.
+    const Vec2 force = collision_force_[i] + pitch.joint_impulse / dt;
+    pitch.joint_impulse.setZero();
     const double longitudinal = force.x() * std::cos(heading) + force.y() * std::sin(heading);
     const double omega = 2.0 * kPi * model.frequency;
     const double drive = -longitudinal * model.arm;
