@@ -142,9 +142,8 @@ struct SteeringSystem {
 
 // Dynamic weight transfer from the pitch response to a frontal or rear impact (the seed's
 // planned extension; docs/extensions.md). The body pitches on its suspension, a damped
-// oscillator driven by the pitching moment of the longitudinal collision force (and impulsive
-// constraint impulse) acting `arm`
-// below the CG: with q = I_pitch * theta,
+// oscillator driven by the pitching moment of the longitudinal collision force (an impulsive
+// constraint's impulse included) acting `arm` below the CG: with q = I_pitch * theta,
 //   q'' + 2 zeta Omega q' + Omega^2 q = -F_x,collision * arm,
 // and the suspension moves dW = (Omega^2 q + 2 zeta Omega q') / wheelbase of load from the rear
 // axle to the front (each axle's change shared equally by its two tires; no axle goes below
