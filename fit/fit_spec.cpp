@@ -9,7 +9,7 @@ namespace smacfit {
 namespace {
 
 // The per-vehicle unknowns, by the field name after "<vehicle>.".
-constexpr std::array<std::pair<std::string_view, UnknownKind>, 7> kVehicleUnknowns = {{
+constexpr std::array<std::pair<std::string_view, UnknownKind>, 9> kVehicleUnknowns = {{
     {"speed", UnknownKind::Speed},
     {"heading", UnknownKind::Heading},
     {"x", UnknownKind::X},
@@ -17,6 +17,8 @@ constexpr std::array<std::pair<std::string_view, UnknownKind>, 7> kVehicleUnknow
     {"sideslip", UnknownKind::Sideslip},
     {"yaw_rate", UnknownKind::YawRate},
     {"brake", UnknownKind::BrakeScale},
+    {"articulation", UnknownKind::Articulation},
+    {"articulation_rate", UnknownKind::ArticulationRate},
 }};
 
 }  // namespace
@@ -27,11 +29,13 @@ Dimension unknown_dimension(UnknownKind kind) {
       return Dimension::Speed;
     case UnknownKind::Heading:
     case UnknownKind::Sideslip:
+    case UnknownKind::Articulation:
       return Dimension::Angle;
     case UnknownKind::X:
     case UnknownKind::Y:
       return Dimension::Length;
     case UnknownKind::YawRate:
+    case UnknownKind::ArticulationRate:
       return Dimension::AngularRate;
     case UnknownKind::BrakeScale:
     case UnknownKind::SurfaceFriction:

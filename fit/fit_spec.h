@@ -19,6 +19,8 @@ enum class UnknownKind {
   Sideslip,              // <vehicle>.sideslip
   YawRate,               // <vehicle>.yaw_rate
   BrakeScale,            // <vehicle>.brake (scale of the vehicle's brake tables)
+  Articulation,          // <vehicle>.articulation (a trailer's start articulation; ours)
+  ArticulationRate,      // <vehicle>.articulation_rate (ours)
   SurfaceFriction,       // surface.friction
   InterVehicleFriction,  // inter_vehicle_friction
 };

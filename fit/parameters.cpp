@@ -29,6 +29,10 @@ DefaultRange default_range(UnknownKind kind) {
       return {20.0 * kDegToRad, 1.0 * kDegToRad};
     case UnknownKind::YawRate:
       return {90.0 * kDegToRad, 5.0 * kDegToRad};
+    case UnknownKind::Articulation:
+      return {20.0 * kDegToRad, 1.0 * kDegToRad};
+    case UnknownKind::ArticulationRate:
+      return {30.0 * kDegToRad, 2.0 * kDegToRad};
     case UnknownKind::BrakeScale:
       return {0.0, 0.05};  // absolute 0 .. 1
     case UnknownKind::SurfaceFriction:
@@ -54,6 +58,10 @@ double current_value(const Scenario& scenario, const UnknownSpec& spec) {
       return start->sideslip;
     case UnknownKind::YawRate:
       return start->yaw_rate;
+    case UnknownKind::Articulation:
+      return start->articulation;
+    case UnknownKind::ArticulationRate:
+      return start->articulation_rate;
     case UnknownKind::BrakeScale:
       return 1.0;
     case UnknownKind::SurfaceFriction:
@@ -175,6 +183,12 @@ Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
         break;
       case UnknownKind::YawRate:
         start->yaw_rate = x;
+        break;
+      case UnknownKind::Articulation:
+        start->articulation = x;
+        break;
+      case UnknownKind::ArticulationRate:
+        start->articulation_rate = x;
         break;
       case UnknownKind::BrakeScale:
         for (TimeTable& table : scenario.vehicles[u.vehicle].controls.brake) {

@@ -1851,9 +1851,17 @@ class CaseParser {
         if (!kind) {
           error(*name_field, "unknown fit parameter '" + *name +
                                  "'; expected <vehicle>.speed, .heading, .x, .y, .sideslip, "
-                                 ".yaw_rate, .brake, surface.friction or inter_vehicle_friction");
+                                 ".yaw_rate, .brake, .articulation, .articulation_rate, "
+                                 "surface.friction or inter_vehicle_friction");
         } else if (!vehicle_id.empty()) {
           unknown.vehicle = scenario_.vehicle_index(vehicle_id);
+          const bool articulation =
+              kind == UnknownKind::Articulation || kind == UnknownKind::ArticulationRate;
+          if (unknown.vehicle >= 0 && articulation &&
+              !scenario_.vehicles[unknown.vehicle].trailer) {
+            error(*name_field,
+                  "'" + *name + "' needs a vehicle with a trailer; " + vehicle_id + " has none");
+          }
           if (unknown.vehicle < 0) {
             vehicle_ok = false;
             if (vehicles_listed_) {

@@ -166,6 +166,13 @@ UnknownSpec heading_of(int vehicle, const std::string& id, double within_deg) {
   return u;
 }
 
+UnknownSpec articulation_of(int vehicle, const std::string& id, double within_deg) {
+  UnknownSpec u = heading_of(vehicle, id, within_deg);
+  u.name = id + ".articulation";
+  u.kind = UnknownKind::Articulation;
+  return u;
+}
+
 struct RoundTrip {
   std::string name;
   Scenario truth;  // start state = the true values; evidence filled from its run
@@ -326,9 +333,11 @@ RoundTrip friction_polygon() {
 }
 
 // 6. An articulated vehicle: a tractor-semitrailer (testing::tractor_semitrailer, all axles
-// braked at 0.6 from t = 0) strikes the left side of a car crossing from its right (heading
-// -90), braked at 0.8. Evidence: rest of both (the tractor's CG), crush of the car's left side,
-// and the tire mark of the trailer's left wheel (LT), six points from its recorded path.
+// braked at 0.6 from t = 0, the trailer 4 deg out of line at impact) strikes the left side of a
+// car crossing from its right (heading -90), braked at 0.8. Unknowns: both speeds and the
+// start articulation (+-10 deg around the case's 0). Evidence: rest of both (the tractor's CG),
+// crush of the car's left side, and the tire mark of the trailer's left wheel (LT), six points
+// from its recorded path.
 RoundTrip articulated() {
   RoundTrip c;
   c.name = "tractor-semitrailer";
@@ -344,8 +353,9 @@ RoundTrip articulated() {
   Vehicle car = crash3_car("V2");
   testing::brake_all(&car, 0.8);
   c.truth = collision(truck, 12.0, car, 3.05, 0.6, -90, 5.0, 10.0);
-  c.unknowns = {speed_of(0, "T1"), speed_of(1, "V2")};
-  c.start = {8.0, 8.0};
+  c.truth.start[0].articulation = 4.0 * kDegToRad;
+  c.unknowns = {speed_of(0, "T1"), speed_of(1, "V2"), articulation_of(0, "T1", 10.0)};
+  c.start = {8.0, 8.0, 0.0};
   fill_evidence(&c, [&](const SimulationResult& r, const TraceRecorder& trace, Evidence* e) {
     EXPECT_TRUE(r.contact);
     e->rest = {rest_from(r, 0), rest_from(r, 1)};

@@ -1268,6 +1268,17 @@ TEST(CaseReaderErrors, UnknownFitParameterName) {
                          "unknown fit parameter 'V1.sped'");
 }
 
+// The articulation unknowns belong to a vehicle with a trailer.
+TEST(CaseReaderErrors, ArticulationUnknownWithoutATrailer) {
+  const std::string text = kMinimal + R"(fit:
+  unknowns:
+    - {name: V1.articulation, within: 5}
+)";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "fit.unknowns[0].name", position_of(text, "V1.articulation"),
+                         "'V1.articulation' needs a vehicle with a trailer; V1 has none");
+}
+
 TEST(CaseReaderErrors, UnknownOptimizerName) {
   const std::string text = kMinimal + R"(fit:
   optimizer: simulated_annealing
