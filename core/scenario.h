@@ -283,6 +283,7 @@ struct SimulationSettings {
 
 struct RestEvidence {
   int vehicle = 0;
+  bool trailer = false;           // the item is the vehicle's trailer (its CG and heading)
   Vec2 position{0, 0};            // m
   std::optional<double> heading;  // rad, cumulative
   double sigma_position = 0.3;    // m

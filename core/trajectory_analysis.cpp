@@ -407,7 +407,8 @@ std::vector<VehicleSeparation> estimate_separations(const Scenario& scenario,
     }
     int rest = -1;
     for (std::size_t k = 0; k < evidence.rest.size() && rest < 0; ++k) {
-      if (evidence.rest[k].vehicle == v) rest = static_cast<int>(k);
+      // The vehicle's own rest (a trailer's rest item is not the vehicle's).
+      if (evidence.rest[k].vehicle == v && !evidence.rest[k].trailer) rest = static_cast<int>(k);
     }
     entry.departure_evidence = departure;
     if (departure_count > 1) {

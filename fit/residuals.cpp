@@ -17,6 +17,8 @@ class PathRecorder : public StepObserver {
   PathRecorder(std::size_t vehicles, std::vector<std::array<bool, kMarkWheels>> wheels_needed)
       : cg_(vehicles),
         heading_(vehicles),
+        trailer_cg_(vehicles),
+        trailer_heading_(vehicles),
         wheels_(vehicles),
         wheels_needed_(std::move(wheels_needed)),
         gap_state_(vehicles) {}
@@ -28,6 +30,11 @@ class PathRecorder : public StepObserver {
     for (std::size_t i = 0; i < vehicles; ++i) {
       cg_[i].push_back(states[i].position);
       heading_[i].push_back(states[i].heading);
+      const int trailer = (*step.trailer_body)[i];
+      if (trailer >= 0) {
+        trailer_cg_[i].push_back(states[trailer].position);
+        trailer_heading_[i].push_back(states[trailer].heading);
+      }
       for (int w = 0; w < kMarkWheels; ++w) {
         if (!wheels_needed_[i][w]) continue;
         // A trailer's LT, RT are the LR, RR wheels of its body.
@@ -64,6 +71,8 @@ class PathRecorder : public StepObserver {
 
   std::vector<std::vector<Vec2>> cg_;
   std::vector<std::vector<double>> heading_;
+  std::vector<std::vector<Vec2>> trailer_cg_;  // per vehicle with a trailer: its path
+  std::vector<std::vector<double>> trailer_heading_;
   std::vector<std::array<std::vector<Vec2>, kMarkWheels>> wheels_;
   std::vector<std::array<bool, kMarkWheels>> wheels_needed_;
   double min_gap_ = std::numeric_limits<double>::infinity();
@@ -187,10 +196,19 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
   const auto& vehicles = out.simulation.vehicles;
   auto id = [&](int v) { return scenario.vehicles[v].id; };
 
+  // The outcome of the body an item names: the vehicle, or its trailer.
+  auto body_of = [&](const RestEvidence& r) -> const VehicleOutcome& {
+    if (r.trailer) {
+      for (const TrailerOutcome& t : out.simulation.trailers) {
+        if (t.vehicle == r.vehicle) return t.body;
+      }
+    }
+    return vehicles[r.vehicle];
+  };
   for (const RestEvidence& r : evidence.rest) {
     ResidualBlock block;
-    block.evidence = "rest " + id(r.vehicle);
-    const VehicleOutcome& v = vehicles[r.vehicle];
+    block.evidence = "rest " + id(r.vehicle) + (r.trailer ? " trailer" : "");
+    const VehicleOutcome& v = body_of(r);
     add(&block, "x", r.position.x(), v.final_state.position.x(), r.sigma_position);
     add(&block, "y", r.position.y(), v.final_state.position.y(), r.sigma_position);
     if (r.heading) {
@@ -204,12 +222,14 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
   }
   for (const PositionEvidence& p : evidence.positions) {
     ResidualBlock block;
-    block.evidence = "position " + id(p.vehicle);
-    const std::vector<Vec2>& path = recorder.cg_[p.vehicle];
+    block.evidence = "position " + id(p.vehicle) + (p.trailer ? " trailer" : "");
+    const std::vector<Vec2>& path =
+        p.trailer ? recorder.trailer_cg_[p.vehicle] : recorder.cg_[p.vehicle];
     const Closest closest = closest_on_path(path, p.position);
     add(&block, "distance", 0.0, closest.distance, p.sigma_position);
     if (p.heading) {
-      const auto& headings = recorder.heading_[p.vehicle];
+      const auto& headings =
+          p.trailer ? recorder.trailer_heading_[p.vehicle] : recorder.heading_[p.vehicle];
       double heading = headings.empty() ? 0.0 : headings[closest.segment];
       if (closest.segment + 1 < headings.size()) {
         heading += closest.fraction * (headings[closest.segment + 1] - headings[closest.segment]);

@@ -1581,6 +1581,15 @@ class CaseParser {
     if (const auto heading = optional_quantity(map, "heading", Dimension::Angle)) {
       item.heading = heading->value;
     }
+    // The item may be the vehicle's trailer (smacfit).
+    if (const auto trailer = map.optional("trailer")) {
+      if (const auto value = read_bool(*trailer)) {
+        item.trailer = *value;
+        if (item.trailer && vehicle && !scenario_.vehicles[*vehicle].trailer) {
+          error(*trailer, "vehicle " + scenario_.vehicles[*vehicle].id + " has no trailer");
+        }
+      }
+    }
     if (const auto sigma = map.optional("sigma")) {
       if (expect_map(*sigma, "a map {position, heading}")) {
         MapFields sigmas(reporter_, *sigma);

@@ -351,8 +351,8 @@ void describe_simulation(std::ostringstream& out, const SimulationSettings& sett
 void describe_positions(std::ostringstream& out, const Scenario& scenario,
                         const std::vector<RestEvidence>& items, std::string_view label) {
   for (const RestEvidence& item : items) {
-    out << "  " << label << " " << vehicle_id(scenario, item.vehicle) << ": "
-        << point(item.position) << " m";
+    out << "  " << label << " " << vehicle_id(scenario, item.vehicle)
+        << (item.trailer ? " trailer" : "") << ": " << point(item.position) << " m";
     if (item.heading) out << ", heading " << degrees(*item.heading);
     out << " (sigma " << length(item.sigma_position);
     if (item.heading) out << ", " << degrees(item.sigma_heading);

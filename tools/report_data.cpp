@@ -89,12 +89,15 @@ nlohmann::json trailer_geometry_json(const Vehicle& v, const StartState& start) 
 }
 
 nlohmann::json rest_evidence_json(const Scenario& scenario, const RestEvidence& r) {
-  return {{"vehicle", scenario.vehicles[r.vehicle].id},
-          {"x", r.position.x()},
-          {"y", r.position.y()},
-          {"heading", r.heading ? nlohmann::json(degrees(*r.heading)) : nlohmann::json(nullptr)},
-          {"sigma_position", r.sigma_position},
-          {"sigma_heading", degrees(r.sigma_heading)}};
+  nlohmann::json item = {
+      {"vehicle", scenario.vehicles[r.vehicle].id},
+      {"x", r.position.x()},
+      {"y", r.position.y()},
+      {"heading", r.heading ? nlohmann::json(degrees(*r.heading)) : nlohmann::json(nullptr)},
+      {"sigma_position", r.sigma_position},
+      {"sigma_heading", degrees(r.sigma_heading)}};
+  if (r.trailer) item["trailer"] = true;  // the vehicle's trailer (smacfit)
+  return item;
 }
 
 std::string read_text(const std::string& path) {

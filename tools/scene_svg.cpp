@@ -192,6 +192,7 @@ void read_outlines(const json& ov, VehicleInfo* v) {
 struct Evidence {
   struct Rest {
     std::size_t vehicle = 0;
+    bool trailer = false;  // the vehicle's trailer
     Pose pose;
     bool has_heading = false;
     double sigma = 0;
@@ -292,6 +293,11 @@ class SceneWriter {
   std::string pts(const std::vector<Pt>& metres) const;
   std::string px(double pixels) const { return num(pixels / scale_); }
   std::vector<Pt> rectangle(const VehicleInfo& v, const Pose& pose) const;
+  // The body a measured rest item is of: the vehicle, or its trailer.
+  const VehicleInfo& measured_body(const Evidence::Rest& r) const {
+    const VehicleInfo& v = vehicles_[r.vehicle];
+    return r.trailer && !v.trailer.empty() ? v.trailer[0] : v;
+  }
   std::vector<Pt> heading_mark(const VehicleInfo& v, const Pose& pose) const;
 
   void title(std::ostream& out) const;
@@ -457,6 +463,7 @@ void SceneWriter::read(const json& result) {
       if (it == index.end()) continue;
       Evidence::Rest item;
       item.vehicle = it->second;
+      item.trailer = member(r, "trailer").is_boolean() && member(r, "trailer").get<bool>();
       item.has_heading = member(r, "heading").is_number();
       item.pose = {number(r, "x"), number(r, "y"), number(r, "heading") * kDegToRad};
       item.sigma = number(r, "sigma_position", 0.3);
@@ -523,7 +530,7 @@ void SceneWriter::layout() {
     }
   }
   for (const Evidence::Rest& r : evidence_.rest) {
-    for (const Pt& p : rectangle(vehicles_[r.vehicle], r.pose)) add(p);
+    for (const Pt& p : rectangle(measured_body(r), r.pose)) add(p);
   }
   for (const Evidence::Rest& r : evidence_.positions) add({r.pose.x, r.pose.y});
   for (const Evidence::Mark& m : evidence_.marks) {
@@ -750,7 +757,7 @@ void SceneWriter::evidence(std::ostream& out) const {
     label(out, {c.x + 8 / scale_, c.y - 6 / scale_}, v.id + " position", 9.5, v.colour, "start");
   }
   for (const Evidence::Rest& r : evidence_.rest) {
-    const VehicleInfo& v = vehicles_[r.vehicle];
+    const VehicleInfo& v = measured_body(r);
     if (r.has_heading) {
       out << "<polygon class=\"outline measured\" data-vehicle=\"" << xml_escape(v.id)
           << "\" data-state=\"measured-rest\" points=\"" << pts(rectangle(v, r.pose))

@@ -335,9 +335,9 @@ RoundTrip friction_polygon() {
 // 6. An articulated vehicle: a tractor-semitrailer (testing::tractor_semitrailer, all axles
 // braked at 0.6 from t = 0, the trailer 4 deg out of line at impact) strikes the left side of a
 // car crossing from its right (heading -90), braked at 0.8. Unknowns: both speeds and the
-// start articulation (+-10 deg around the case's 0). Evidence: rest of both (the tractor's CG),
-// crush of the car's left side, and the tire mark of the trailer's left wheel (LT), six points
-// from its recorded path.
+// start articulation (+-10 deg around the case's 0). Evidence: rest of both (the tractor's CG)
+// and of the trailer, crush of the car's left side, and the tire mark of the trailer's left
+// wheel (LT), six points from its recorded path.
 RoundTrip articulated() {
   RoundTrip c;
   c.name = "tractor-semitrailer";
@@ -358,7 +358,16 @@ RoundTrip articulated() {
   c.start = {8.0, 8.0, 0.0};
   fill_evidence(&c, [&](const SimulationResult& r, const TraceRecorder& trace, Evidence* e) {
     EXPECT_TRUE(r.contact);
-    e->rest = {rest_from(r, 0), rest_from(r, 1)};
+    // The rest of both vehicles and of the trailer.
+    RestEvidence trailer_rest;
+    trailer_rest.vehicle = 0;
+    trailer_rest.trailer = true;
+    EXPECT_EQ(r.trailers.size(), 1u);
+    if (!r.trailers.empty()) {
+      trailer_rest.position = r.trailers[0].body.final_state.position;
+      trailer_rest.heading = r.trailers[0].body.final_state.heading;
+    }
+    e->rest = {rest_from(r, 0), rest_from(r, 1), trailer_rest};
     e->crush = {crush_from(c.truth, r, 1, Side::Left)};
     // The trailer body comes after the two vehicles; its LR wheel is the trailer's LT.
     MarkEvidence mark;

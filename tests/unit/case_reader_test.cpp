@@ -1268,6 +1268,17 @@ TEST(CaseReaderErrors, UnknownFitParameterName) {
                          "unknown fit parameter 'V1.sped'");
 }
 
+// A rest or position item of a trailer needs a vehicle with a trailer.
+TEST(CaseReaderErrors, TrailerRestWithoutATrailer) {
+  const std::string text = kMinimal + R"(evidence:
+  rest:
+    - {vehicle: V1, trailer: true, x: 10, y: 1}
+)";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "evidence.rest[0].trailer", position_of(text, "true"),
+                         "vehicle V1 has no trailer");
+}
+
 // The articulation unknowns belong to a vehicle with a trailer.
 TEST(CaseReaderErrors, ArticulationUnknownWithoutATrailer) {
   const std::string text = kMinimal + R"(fit:
