@@ -258,6 +258,13 @@ std::string dimension_name(Dimension dimension) {
   return "unknown dimension";
 }
 
+std::string dimension_with_article(Dimension dimension) {
+  const std::string name = dimension_name(dimension);
+  const bool vowel =
+      !name.empty() && std::string_view("aeiou").find(name[0]) != std::string_view::npos;
+  return (vowel ? "an " : "a ") + name;
+}
+
 std::string_view display_unit(Dimension dimension) {
   switch (dimension) {
     case Dimension::Dimensionless:
@@ -333,7 +340,7 @@ QuantityResult parse_quantity(std::string_view text, Dimension dimension) {
     return result;
   }
   if (unit.empty()) {
-    result.error = quoted + " has no unit; expected a " + dimension_name(dimension) +
+    result.error = quoted + " has no unit; expected " + dimension_with_article(dimension) +
                    " in one of: " + joined_units(dimension);
     return result;
   }
@@ -341,7 +348,7 @@ QuantityResult parse_quantity(std::string_view text, Dimension dimension) {
     result.value_si = number * *factor;
     return result;
   }
-  std::string message = "unit '" + unit + "' does not fit a " + dimension_name(dimension);
+  std::string message = "unit '" + unit + "' does not fit " + dimension_with_article(dimension);
   if (const std::optional<Dimension> other = any_dimension_of(unit)) {
     message += " (it is a unit of " + dimension_name(*other) + ")";
   }

@@ -39,6 +39,9 @@ enum class Dimension {
 // Human-readable name of the dimension with its SI unit, e.g. "length (m)".
 std::string dimension_name(Dimension dimension);
 
+// The same with its indefinite article, e.g. "a length (m)", "an impulse (N s)".
+std::string dimension_with_article(Dimension dimension);
+
 // The SI unit symbol used when printing, e.g. "m/s"; "deg" for angles, "" for dimensionless.
 std::string_view display_unit(Dimension dimension);
 

@@ -397,7 +397,7 @@ class CaseParser {
     const std::string expected =
         dimension == Dimension::Dimensionless
             ? std::string("a number")
-            : "a " + dimension_name(dimension) + ": a number, or text such as \"<number> <unit>\"";
+            : dimension_with_article(dimension) + ": a number, or text such as \"<number> <unit>\"";
     if (!field.node.IsScalar()) {
       error(field, "expected " + expected + "; got " + node_kind(field.node));
       return std::nullopt;

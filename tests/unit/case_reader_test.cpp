@@ -1748,7 +1748,7 @@ TEST(CaseReaderErrors, NewDimensionsRejectUnitsOfAnotherDimension) {
                     "does not fit a damping (N s/m) (it is a unit of impulse");
   expect_diagnostic(result, "constraints[0].linear.max_impulse",
                     position_of(text, "\"2000 lb s/in"),
-                    "does not fit a impulse (N s) (it is a unit of damping");
+                    "does not fit an impulse (N s) (it is a unit of damping");
   expect_diagnostic(result, "constraints[0].angular.stiffness", position_of(text, "\"1e5 lb/in"),
                     "does not fit a rotational stiffness (N m/rad) (it is a unit of force per "
                     "length");
@@ -1757,7 +1757,7 @@ TEST(CaseReaderErrors, NewDimensionsRejectUnitsOfAnotherDimension) {
                     "impulse");
   expect_diagnostic(result, "constraints[0].angular.max_impulse",
                     position_of(text, "\"3000 lb ft\""),
-                    "does not fit a angular impulse (N m s) (it is a unit of torque");
+                    "does not fit an angular impulse (N m s) (it is a unit of torque");
 }
 
 TEST(CaseReaderErrors, SteeringAndWeightTransferOutOfRange) {
