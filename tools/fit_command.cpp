@@ -281,7 +281,14 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
       {"run", run},
   };
   if (mc) result["monte_carlo"] = {{"samples", mc->samples}, {"failed", mc->failed}};
-  if (summary.best.ok) add_constraints(scenario, summary.best.simulation, &result);
+  if (summary.best.ok) {
+    // Where the kinetic energy went at the best fit (J), as in `simulate --json`.
+    const CollisionEnergy& energy = summary.best.simulation.energy;
+    result["energy"] = {{"crush", energy.crush},
+                        {"friction", energy.friction},
+                        {"restitution", energy.restitution}};
+    add_constraints(scenario, summary.best.simulation, &result);
+  }
   return result;
 }
 

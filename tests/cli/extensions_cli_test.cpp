@@ -420,6 +420,13 @@ TEST_F(ExtensionsCliTest, FitJsonCarriesTheConstraints) {
   EXPECT_NEAR(j["energy"]["constraint"].get<double>(),
               simulated["energy"]["constraint"].get<double>(),
               1e-3 * simulated["energy"]["constraint"].get<double>());
+  // The rest of the energy balance at the best fit, as simulate gives it.
+  for (const char* part : {"crush", "friction", "restitution"}) {
+    ASSERT_TRUE(j["energy"][part].is_number()) << part;
+    EXPECT_NEAR(j["energy"][part].get<double>(), simulated["energy"][part].get<double>(),
+                1e-3 * simulated["energy"][part].get<double>() + 1e-6)
+        << part;
+  }
   const std::string report = read_file(report_path);
   const std::size_t section = report.find("## SMAC-87 options at the best fit");
   ASSERT_NE(section, std::string::npos) << report;
