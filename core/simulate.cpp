@@ -382,6 +382,10 @@ class Engine {
   void track_articulation(double t);
   bool check_numerics(double t, std::string* message) const;
   void update_rest(double t);
+  // The rest criterion of one body's CG speed and yaw rate (simulation.rest).
+  bool below_rest_thresholds(const VehicleState& state) const;
+  // Holds a body still from time t on.
+  void bring_to_rest(std::size_t body, double t);
   void wake(int vehicle);
   double choose_step(double t) const;
   void notify(double t, double dt) const;
@@ -1184,7 +1188,7 @@ void Engine::record_joint_impulse(int body, const Vec2& impulse, bool acted) {
   outcomes_[body].impulse_body +=
       Vec2(c * impulse.x() + s * impulse.y(), -s * impulse.x() + c * impulse.y());
   outcomes_[body].contact = true;
-  if (body < vehicle_count_) pitch_[body].joint_impulse += impulse;
+  if (any_weight_transfer_ && body < vehicle_count_) pitch_[body].joint_impulse += impulse;
 }
 
 // The free steering (design note C2): I_s delta'' = -t_p (F_s,LF + F_s,RF) with Coulomb
@@ -1295,20 +1299,12 @@ bool Engine::constraint_holds(int body) const {
 // bodies left pressed against each other (or a car against a wall) come to rest together instead of
 // being held awake by the static contact force.
 void Engine::update_rest(double t) {
-  const SimulationSettings& sim = scenario_.simulation;
   const std::size_t n = states_.size();
   if (!contact_this_step_ && hitches_.empty() && constraints_.empty()) {
     // The plain model without contact: every body is its own group.
     for (std::size_t i = 0; i < n; ++i) {
-      if (at_rest_[i]) continue;
-      VehicleState& state = states_[i];
-      if (bodies_[i]->fixed ||
-          (state.speed() < sim.rest_speed && std::abs(state.yaw_rate) < sim.rest_yaw_rate)) {
-        at_rest_[i] = true;
-        state.velocity.setZero();
-        state.yaw_rate = 0.0;
-        outcomes_[i].at_rest = true;
-        outcomes_[i].rest_time = t;
+      if (!at_rest_[i] && (bodies_[i]->fixed || below_rest_thresholds(states_[i]))) {
+        bring_to_rest(i, t);
       }
     }
     return;
@@ -1334,8 +1330,7 @@ void Engine::update_rest(double t) {
     for (std::size_t i = 0; i < n; ++i) {
       if (rest_group_[i] != static_cast<int>(g) || at_rest_[i]) continue;
       any_moving = true;
-      const VehicleState& state = states_[i];
-      bool slow = state.speed() < sim.rest_speed && std::abs(state.yaw_rate) < sim.rest_yaw_rate;
+      bool slow = below_rest_thresholds(states_[i]);
       if (slow && !collision_force_[i].isZero(0.0)) {
         // Pushed: at rest only when its tires can hold the contact force and moment without
         // sliding (a static equilibrium); a body passing through zero velocity at the height of
@@ -1359,15 +1354,22 @@ void Engine::update_rest(double t) {
     }
     if (held) continue;
     for (std::size_t i = 0; i < n; ++i) {
-      if (rest_group_[i] != static_cast<int>(g) || at_rest_[i]) continue;
-      VehicleState& state = states_[i];
-      at_rest_[i] = true;
-      state.velocity.setZero();
-      state.yaw_rate = 0.0;
-      outcomes_[i].at_rest = true;
-      outcomes_[i].rest_time = t;
+      if (rest_group_[i] == static_cast<int>(g) && !at_rest_[i]) bring_to_rest(i, t);
     }
   }
+}
+
+bool Engine::below_rest_thresholds(const VehicleState& state) const {
+  const SimulationSettings& sim = scenario_.simulation;
+  return state.speed() < sim.rest_speed && std::abs(state.yaw_rate) < sim.rest_yaw_rate;
+}
+
+void Engine::bring_to_rest(std::size_t body, double t) {
+  at_rest_[body] = true;
+  states_[body].velocity.setZero();
+  states_[body].yaw_rate = 0.0;
+  outcomes_[body].at_rest = true;
+  outcomes_[body].rest_time = t;
 }
 
 // Phase-dependent step (SMAC's DTTRAJ / DTCOLL / DTCOLT): the collision step while any pair is

@@ -343,13 +343,8 @@ RoundTrip articulated() {
   c.name = "tractor-semitrailer";
   Vehicle truck = testing::tractor_semitrailer("T1");
   testing::brake_all(&truck, 0.6);
-  for (TimeTable& table : truck.trailer->brake) {
-    table.times = {0.0};
-    table.values = {0.6};
-  }
-  Structure front;
-  for (auto& kv : front.kv) kv = 2.0e6;
-  truck.structure = front;
+  testing::brake_trailer(&truck, 0.6);
+  testing::give_structure(&truck, 2.0e6);
   Vehicle car = crash3_car("V2");
   testing::brake_all(&car, 0.8);
   c.truth = collision(truck, 12.0, car, 3.05, 0.6, -90, 5.0, 10.0);

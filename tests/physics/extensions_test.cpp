@@ -23,10 +23,7 @@ using testing::tractor_semitrailer;
 TEST(Articulated, LockedStopOfTheCombinationIsVSquaredOverTwoMuG) {
   Vehicle truck = tractor_semitrailer();
   testing::brake_all(&truck, 1.0);
-  for (TimeTable& table : truck.trailer->brake) {
-    table.times = {0.0};
-    table.values = {1.0};
-  }
+  testing::brake_trailer(&truck, 1.0);
   const double speed = 20.0;
   const double mu = 0.7;
   Scenario scenario = testing::single_vehicle(truck, speed, mu);

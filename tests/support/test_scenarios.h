@@ -52,6 +52,14 @@ inline Scenario single_vehicle(const Vehicle& car, double speed, double friction
   return scenario;
 }
 
+// Both wheels of the vehicle's trailer (LT, RT) braked at `fraction` from t = 0.
+inline void brake_trailer(Vehicle* vehicle, double fraction) {
+  for (TimeTable& table : vehicle->trailer->brake) {
+    table.times = {0.0};
+    table.values = {fraction};
+  }
+}
+
 // The listed wheels braked at `fraction` of the available friction from t = 0.
 inline void brake_wheels(Vehicle* car, std::initializer_list<Wheel> wheels, double fraction) {
   for (Wheel wheel : wheels) {
