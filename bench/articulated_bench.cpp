@@ -13,9 +13,11 @@
 namespace smacfit {
 namespace {
 
-// The 6 s lane change of testing::lane_change at step state.range(0) microseconds.
-void run_lane_change(benchmark::State& state, EngineOptions::Hitch hitch) {
-  const Scenario scenario = testing::lane_change(static_cast<double>(state.range(0)) * 1e-6);
+// A 6 s lane change built by `lane_change` (a test scenario taking the step, s) at the step
+// state.range(0) microseconds, with the hitch held as `hitch` says.
+void run_lane_change(benchmark::State& state, Scenario (*lane_change)(double),
+                     EngineOptions::Hitch hitch) {
+  const Scenario scenario = lane_change(static_cast<double>(state.range(0)) * 1e-6);
   EngineOptions options;
   options.hitch = hitch;
   for (auto _ : state) {
@@ -24,36 +26,26 @@ void run_lane_change(benchmark::State& state, EngineOptions::Hitch hitch) {
   }
 }
 
+// The tractor-semitrailer of testing::lane_change.
 void BM_LaneChangeExactHitch(benchmark::State& state) {
-  run_lane_change(state, EngineOptions::Hitch::Constraint);
+  run_lane_change(state, testing::lane_change, EngineOptions::Hitch::Constraint);
 }
 BENCHMARK(BM_LaneChangeExactHitch)->Arg(20000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 void BM_LaneChangeSpringHitch(benchmark::State& state) {
-  run_lane_change(state, EngineOptions::Hitch::Spring);
+  run_lane_change(state, testing::lane_change, EngineOptions::Hitch::Spring);
 }
 BENCHMARK(BM_LaneChangeSpringHitch)->Arg(10000)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 // A car towing a light trailer (testing::car_trailer_lane_change): the spring runs away above
 // 5 ms; the exact hitch at 30 ms gives the same answer within 2 %.
-void run_car_trailer(benchmark::State& state, EngineOptions::Hitch hitch) {
-  const Scenario scenario =
-      testing::car_trailer_lane_change(static_cast<double>(state.range(0)) * 1e-6);
-  EngineOptions options;
-  options.hitch = hitch;
-  for (auto _ : state) {
-    const SimulationResult result = simulate(scenario, nullptr, options);
-    benchmark::DoNotOptimize(result.trailers[0].articulation);
-  }
-}
-
 void BM_CarTrailerExactHitch(benchmark::State& state) {
-  run_car_trailer(state, EngineOptions::Hitch::Constraint);
+  run_lane_change(state, testing::car_trailer_lane_change, EngineOptions::Hitch::Constraint);
 }
 BENCHMARK(BM_CarTrailerExactHitch)->Arg(30000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 void BM_CarTrailerSpringHitch(benchmark::State& state) {
-  run_car_trailer(state, EngineOptions::Hitch::Spring);
+  run_lane_change(state, testing::car_trailer_lane_change, EngineOptions::Hitch::Spring);
 }
 BENCHMARK(BM_CarTrailerSpringHitch)->Arg(5000)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
