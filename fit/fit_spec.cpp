@@ -9,7 +9,7 @@ namespace smacfit {
 namespace {
 
 // The per-vehicle unknowns, by the field name after "<vehicle>.".
-constexpr std::array<std::pair<std::string_view, UnknownKind>, 9> kVehicleUnknowns = {{
+constexpr std::array<std::pair<std::string_view, UnknownKind>, 10> kVehicleUnknowns = {{
     {"speed", UnknownKind::Speed},
     {"heading", UnknownKind::Heading},
     {"x", UnknownKind::X},
@@ -19,6 +19,7 @@ constexpr std::array<std::pair<std::string_view, UnknownKind>, 9> kVehicleUnknow
     {"brake", UnknownKind::BrakeScale},
     {"articulation", UnknownKind::Articulation},
     {"articulation_rate", UnknownKind::ArticulationRate},
+    {"stiffness", UnknownKind::StiffnessScale},
 }};
 
 }  // namespace
@@ -40,15 +41,22 @@ Dimension unknown_dimension(UnknownKind kind) {
     case UnknownKind::BrakeScale:
     case UnknownKind::SurfaceFriction:
     case UnknownKind::InterVehicleFriction:
+    case UnknownKind::StiffnessScale:
+    case UnknownKind::RestitutionScale:
       return Dimension::Dimensionless;
   }
   return Dimension::Dimensionless;
+}
+
+bool is_factor(UnknownKind kind) {
+  return kind == UnknownKind::StiffnessScale || kind == UnknownKind::RestitutionScale;
 }
 
 std::optional<UnknownKind> parse_unknown_name(const std::string& name, std::string* vehicle_id) {
   if (vehicle_id != nullptr) vehicle_id->clear();
   if (name == "surface.friction") return UnknownKind::SurfaceFriction;
   if (name == "inter_vehicle_friction") return UnknownKind::InterVehicleFriction;
+  if (name == "restitution") return UnknownKind::RestitutionScale;
   // "<vehicle>.<field>": the field follows the last dot, so vehicle ids may contain dots.
   const std::size_t dot = name.rfind('.');
   if (dot == std::string::npos || dot == 0) return std::nullopt;

@@ -23,6 +23,20 @@ enum class UnknownKind {
   ArticulationRate,      // <vehicle>.articulation_rate (ours)
   SurfaceFriction,       // surface.friction
   InterVehicleFriction,  // inter_vehicle_friction
+  StiffnessScale,        // <vehicle>.stiffness: a factor on all of its Kv, A and B (ours)
+  RestitutionScale,      // restitution: a factor on every vehicle's restitution parabola (ours)
+};
+
+// Is this kind a dimensionless factor on a model input (stiffness, restitution)? Its prior is
+// log-normal and its nominal value is 1.
+bool is_factor(UnknownKind kind);
+
+// A prior on an unknown: a residual (value - mean) / sd that enters the same chi-square as the
+// evidence (docs/fit.md, "Priors and nuisance parameters"). For a factor (is_factor) the prior
+// is log-normal: the residual is ln(value / mean) / sd, sd being that of ln(value).
+struct PriorSpec {
+  std::optional<double> mean;  // SI; default: the case's own value (1 for a factor)
+  double sd = 0;               // SI (log units for a factor), > 0
 };
 
 struct UnknownSpec {
@@ -32,6 +46,7 @@ struct UnknownSpec {
   std::optional<double> min;     // SI, absolute
   std::optional<double> max;     // SI, absolute
   std::optional<double> within;  // SI, +- around the start value
+  std::optional<PriorSpec> prior;
 };
 
 // Dimension of the bounds of an unknown of this kind (for unit parsing).
@@ -54,9 +69,25 @@ struct UncertainInput {
   double max = 0;
 };
 
+// How the fit accounts for the uncertainty of the model's own inputs (docs/fit.md).
+struct ModelUncertaintySpec {
+  // auto: the default nuisance parameters (stiffness of every vehicle with crush evidence,
+  // restitution, inter-vehicle friction, and surface friction where there is trajectory
+  // evidence) are fitted with their default priors unless `fixed` names them or `unknowns`
+  // lists them with a prior of its own; none: only what `unknowns` lists.
+  bool automatic = true;
+  std::vector<std::string> fixed;  // nuisance parameters held at their nominal values
+  // Crush model error beyond the stiffness (docs/fit.md, "Crush evidence"): an error common to
+  // all stations of a profile (sd, m) and an independent shape error per station, as a
+  // fraction of the profile's deepest measured crush.
+  double crush_offset_sd = 0.05;
+  double crush_shape_fraction = 0.15;
+};
+
 struct FitSpec {
   // Empty means the default: the start speed of every vehicle, 0 .. 60 m/s.
   std::vector<UnknownSpec> unknowns;
+  ModelUncertaintySpec model_uncertainty;
   std::string optimizer = "auto";
   int starts = 16;
   std::uint64_t random_seed = 1;

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <unsupported/Eigen/SpecialFunctions>
 
 namespace smacfit {
 
@@ -23,6 +24,8 @@ constexpr double kFailedCost = 1e12;
 // discontinuities (time-step quantisation, contact on/off of single vectors), small enough to
 // resolve the cost's curvature (docs/fit.md).
 constexpr double kJacobianStep = 0.05;
+// Passes that widen the covariance's steps to half of each sd (see ceres_polish).
+constexpr int kCovarianceStepPasses = 2;
 
 // Runs `task(i)` for i in [0, count) on up to `threads` threads. Each task writes only its own
 // slot of the caller's result array, so the combined result does not depend on the schedule.
@@ -114,24 +117,54 @@ std::vector<std::vector<double>> quasi_random_points(int count, int dimension, s
   return points;
 }
 
+// The unknowns a search moves (`free`, indices into the parameter set); the others stay at
+// their values in `base` (SI).
+struct Subspace {
+  std::vector<int> free;
+  std::vector<double> base;
+  std::vector<double> full(const Box& box, const std::vector<double>& z) const {
+    std::vector<double> unit = box.to_unit(base);
+    for (std::size_t k = 0; k < free.size(); ++k) unit[free[k]] = z[k];
+    return box.from_unit(unit);
+  }
+  std::vector<double> reduced(const Box& box, const std::vector<double>& x) const {
+    const std::vector<double> unit = box.to_unit(x);
+    std::vector<double> z(free.size());
+    for (std::size_t k = 0; k < free.size(); ++k) z[k] = std::clamp(unit[free[k]], 0.0, 1.0);
+    return z;
+  }
+};
+
+Subspace whole_space(const std::vector<double>& x) {
+  Subspace space;
+  space.base = x;
+  for (std::size_t i = 0; i < x.size(); ++i) space.free.push_back(static_cast<int>(i));
+  return space;
+}
+
 struct NloptContext {
   const ResidualModel* model;
   const Box* box;
+  const Subspace* space;
   std::atomic<long>* evaluations;
 };
 
 double nlopt_objective(const std::vector<double>& z, std::vector<double>& /*gradient*/,
                        void* data) {
   const auto* context = static_cast<const NloptContext*>(data);
-  return evaluate_cost(*context->model, context->box->from_unit(z), context->evaluations);
+  return evaluate_cost(*context->model, context->space->full(*context->box, z),
+                       context->evaluations);
 }
 
-// One NLopt search in the unit cube from `x0` (SI).
-LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, nlopt::algorithm algorithm,
-                          const std::vector<double>& x0, int max_evaluations, double x_tolerance,
-                          std::uint64_t seed, std::atomic<long>* evaluations) {
-  const unsigned n = static_cast<unsigned>(x0.size());
-  NloptContext context{&model, &box, evaluations};
+// One NLopt search in the unit cube from `x0` (SI), moving the unknowns of `space` only.
+LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, const Subspace& space,
+                          nlopt::algorithm algorithm, const std::vector<double>& x0,
+                          int max_evaluations, double x_tolerance, std::uint64_t seed,
+                          std::atomic<long>* evaluations) {
+  const unsigned n = static_cast<unsigned>(space.free.size());
+  Subspace from_x0 = space;
+  from_x0.base = x0;
+  NloptContext context{&model, &box, &from_x0, evaluations};
   nlopt::opt opt(algorithm, n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
@@ -143,8 +176,7 @@ LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, nlopt::alg
     opt.set_initial_step(std::vector<double>(n, 0.05));
   }
   nlopt::srand(seed);  // for the stochastic algorithms (thread-local state in NLopt)
-  std::vector<double> z = box.to_unit(x0);
-  for (double& v : z) v = std::clamp(v, 0.0, 1.0);
+  std::vector<double> z = from_x0.reduced(box, x0);
   double cost = kFailedCost;
   LocalMinimum result;
   try {
@@ -156,9 +188,16 @@ LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, nlopt::alg
   } catch (const std::exception&) {
     result.converged = false;
   }
-  result.values = box.from_unit(z);
+  result.values = from_x0.full(box, z);
   result.cost = evaluate_cost(model, result.values, evaluations);
   return result;
+}
+
+LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, nlopt::algorithm algorithm,
+                          const std::vector<double>& x0, int max_evaluations, double x_tolerance,
+                          std::uint64_t seed, std::atomic<long>* evaluations) {
+  return nlopt_search(model, box, whole_space(x0), algorithm, x0, max_evaluations, x_tolerance,
+                      seed, evaluations);
 }
 
 // How the Jacobian's differences are taken: central (the default), or one-sided (for the
@@ -176,6 +215,8 @@ class SimulationCost : public ceres::CostFunction {
   }
 
   void set_differences(Differences differences) { differences_ = differences; }
+  // Finite-difference steps (SI, one per unknown) in place of kJacobianStep x scale.
+  void set_steps(std::vector<double> steps) { steps_ = std::move(steps); }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
@@ -190,7 +231,7 @@ class SimulationCost : public ceres::CostFunction {
     if (jacobians == nullptr || jacobians[0] == nullptr) return true;
     for (int i = 0; i < n; ++i) {
       const Unknown& u = set.unknowns[i];
-      const double step = kJacobianStep * u.scale;
+      const double step = steps_.empty() ? kJacobianStep * u.scale : steps_[i];
       std::vector<double> plus = x;
       std::vector<double> minus = x;
       plus[i] = std::min(u.upper, x[i] + step);
@@ -217,6 +258,7 @@ class SimulationCost : public ceres::CostFunction {
   const ResidualModel& model_;
   std::atomic<long>* evaluations_;
   Differences differences_ = Differences::Central;
+  std::vector<double> steps_;
 };
 
 // Covariance of the unknowns (SI) from Ceres at the parameter block y (scaled unknowns);
@@ -298,13 +340,25 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
   // a jump is the one that measures the trend. For a smooth cost the three agree.
   // Correlations are those of the central one. Found by the noisy round trips of
   // tests/fit/fit_test.cpp (a fit ending at such an edge with its error at 3.2 "sd"): over 88
-  // fitted unknowns (5 synthetic cases x 8 noise draws, DISABLED_CovarianceCalibrationStudy)
-  // the RMS of error / sd is 1.25 with central differences alone, 2 of them beyond 3 sd, and
-  // 1.08 with this, none beyond 3 sd (1.02 and 1.01 on the smooth spin-out case).
+  // fitted unknowns (5 synthetic cases x 8 noise draws) the RMS of error / sd was 1.25 with
+  // central differences alone, 2 of them beyond 3 sd, and 1.08 with this, none beyond 3 sd.
+  // The calibration study (tests/fit/calibration_test.cpp) measures the coverage as it is.
+  //
+  // The steps matter for the same reason. At the fixed small step the differences see the
+  // cost's fine structure, whose local slopes are steeper than its trend, and the sd comes out
+  // too small where the cost is flat but rough (a weakly determined speed). So the covariance
+  // is taken again with each unknown's step at half its sd (never below the fixed step, never
+  // beyond a quarter of its range), until the steps agree with the sd they give: the
+  // differences then measure the curvature over the error bar itself (docs/fit.md). Found by
+  // the calibration study, tests/fit/calibration_test.cpp.
   for (int i = 0; i < n; ++i) y[i] = result.minimum.values[i] / set.unknowns[i].scale;
-  const std::optional<std::vector<std::vector<double>>> central =
-      covariance_at(&problem, y.data(), set);
-  if (central) {
+  const auto covariance_with_steps =
+      [&](const std::vector<double>& steps) -> std::optional<std::vector<std::vector<double>>> {
+    cost->set_steps(steps);
+    cost->set_differences(Differences::Central);
+    const std::optional<std::vector<std::vector<double>>> central =
+        covariance_at(&problem, y.data(), set);
+    if (!central) return std::nullopt;
     std::vector<double> variance(n);
     for (int i = 0; i < n; ++i) variance[i] = (*central)[i][i];
     for (Differences side : {Differences::Forward, Differences::Backward}) {
@@ -322,8 +376,26 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
                            : (*central)[i][j];
       }
     }
-    result.covariance = c;
+    return c;
+  };
+  std::vector<double> steps(n);
+  for (int i = 0; i < n; ++i) steps[i] = kJacobianStep * set.unknowns[i].scale;
+  std::optional<std::vector<std::vector<double>>> covariance = covariance_with_steps(steps);
+  for (int pass = 0; pass < kCovarianceStepPasses && covariance; ++pass) {
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      const Unknown& u = set.unknowns[i];
+      const double fixed = kJacobianStep * u.scale;
+      const double wanted = std::clamp(0.5 * std::sqrt(std::max(0.0, (*covariance)[i][i])), fixed,
+                                       std::max(fixed, 0.25 * (u.upper - u.lower)));
+      changed = changed || std::abs(wanted - steps[i]) > 0.25 * steps[i];
+      steps[i] = wanted;
+    }
+    if (!changed) break;
+    if (auto wider = covariance_with_steps(steps)) covariance = wider;
   }
+  cost->set_steps({});
+  result.covariance = covariance;
   return result;
 }
 
@@ -382,6 +454,35 @@ const char* fit_status_name(FitStatus status) {
   return "failed";
 }
 
+std::optional<double> chi_square_p_value(double cost, int dof) {
+  if (dof < 1 || !std::isfinite(cost)) return std::nullopt;
+  return Eigen::numext::igammac(0.5 * dof, 0.5 * std::max(0.0, cost));
+}
+
+FitQuality fit_quality(const FitSummary& summary) {
+  if (summary.status == FitStatus::Failed) return FitQuality::Failed;
+  if (!summary.p_value) return FitQuality::Unassessed;
+  if (*summary.p_value >= kGoodFitP) return FitQuality::Good;
+  if (*summary.p_value >= kPoorFitP) return FitQuality::Questionable;
+  return FitQuality::Poor;
+}
+
+const char* fit_quality_name(FitQuality quality) {
+  switch (quality) {
+    case FitQuality::Good:
+      return "good";
+    case FitQuality::Questionable:
+      return "questionable";
+    case FitQuality::Poor:
+      return "poor";
+    case FitQuality::Unassessed:
+      return "unassessed";
+    case FitQuality::Failed:
+      return "failed";
+  }
+  return "failed";
+}
+
 std::vector<std::string> FitOptions::validate() const {
   std::vector<std::string> errors;
   const auto names = known_optimizers();
@@ -408,16 +509,33 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   const int n = set.size();
   const Box box(set);
   std::atomic<long> evaluations{0};
-  summary.degrees_of_freedom = model.residual_count() - n;
+  summary.degrees_of_freedom = model.measurement_count() - n;
+
+  // The global stage searches the unknowns without a prior; those with one (the nuisance
+  // parameters, a configuration known to within its prior) stay at their prior means there
+  // and are fitted from the refinement on.
+  std::vector<double> nominal = set.start_values();
+  Subspace search;
+  for (int i = 0; i < n; ++i) {
+    if (set.unknowns[i].prior) {
+      nominal[i] =
+          std::clamp(set.unknowns[i].prior->mean, set.unknowns[i].lower, set.unknowns[i].upper);
+    } else {
+      search.free.push_back(i);
+    }
+  }
+  search.base = nominal;
+  if (search.free.empty()) search = whole_space(nominal);
+  const int searched = static_cast<int>(search.free.size());
 
   // Start points: the seeds, the case's own values, then quasi-random points.
   std::vector<LocalMinimum> starts;
   for (std::size_t i = 0; i < options.seeds.size(); ++i) {
     starts.push_back({set.clip(options.seeds[i]), 0, false, options.seed_names[i]});
   }
-  starts.push_back({set.start_values(), 0, false, "case start values"});
-  for (const auto& z : quasi_random_points(options.starts, n, options.random_seed)) {
-    starts.push_back({box.from_unit(z), 0, false, "quasi-random start"});
+  starts.push_back({nominal, 0, false, "case start values"});
+  for (const auto& z : quasi_random_points(options.starts, searched, options.random_seed)) {
+    starts.push_back({search.full(box, z), 0, false, "quasi-random start"});
   }
   const int start_count = static_cast<int>(starts.size());
   const auto start_seed = [&](int i) { return options.random_seed * 1000003ULL + i; };
@@ -446,11 +564,12 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
     });
     summary.notes.push_back("NLopt " + options.optimizer + " from every start");
   } else {
-    // Global stage: a short derivative-free local search (Subplex) from every start.
+    // Global stage: a short derivative-free local search (Subplex) from every start, in the
+    // unknowns of the event.
     parallel_for(start_count, options.threads, [&](int i) {
-      found[i] = nlopt_search(model, box, nlopt::LN_SBPLX, starts[i].values,
-                              options.global_evaluations_per_unknown * n, 1e-3, start_seed(i),
-                              &evaluations);
+      found[i] = nlopt_search(model, box, search, nlopt::LN_SBPLX, starts[i].values,
+                              options.global_evaluations_per_unknown * searched, 1e-3,
+                              start_seed(i), &evaluations);
       found[i].origin = starts[i].origin;
       progress.tick();
     });
@@ -465,8 +584,12 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
       if (refined[i].cost > basins[i].cost) refined[i] = basins[i];
     });
     std::ostringstream note;
-    note << "NLopt Subplex from " << start_count << " starts, " << refine
-         << " distinct basins refined";
+    note << "NLopt Subplex from " << start_count << " starts";
+    if (searched < n) {
+      note << " over the " << searched << " unknowns without a prior (the " << n - searched
+           << " with a prior at their prior means)";
+    }
+    note << ", " << refine << " distinct basins refined over all " << n << " unknowns";
     summary.notes.push_back(note.str());
     found.insert(found.end(), refined.begin(), refined.end());
   }
@@ -496,6 +619,7 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
 
   summary.values = best.values;
   summary.cost = best.cost;
+  summary.p_value = chi_square_p_value(best.cost, summary.degrees_of_freedom);
   summary.minima = minima;
   for (std::size_t i = 1; i < minima.size(); ++i) {
     if (minima[i].cost <=
@@ -628,7 +752,16 @@ MonteCarloSummary monte_carlo(const ResidualModel& model, const FitSummary& best
       std::uniform_real_distribution<double> range(input.min, input.max);
       apply_uncertain(input, range(rng), &sample);
     }
-    const ResidualModel sample_model(sample, model.parameters());
+    // The priors are measurements too (of the model's inputs): each sample draws their means
+    // from them, as it draws the evidence from its sigmas.
+    ParameterSet sample_parameters = model.parameters();
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (Unknown& u : sample_parameters.unknowns) {
+      if (!u.prior) continue;
+      const double draw = u.prior->sd * normal(rng);
+      u.prior->mean = u.prior->log_normal ? u.prior->mean * std::exp(draw) : u.prior->mean + draw;
+    }
+    const ResidualModel sample_model(sample, sample_parameters, model.options());
     const Box box(model.parameters());
     LocalMinimum refit = nlopt_search(
         sample_model, box, nlopt::LN_SBPLX, best.values, options.refine_evaluations_per_unknown * n,

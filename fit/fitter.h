@@ -73,11 +73,26 @@ struct FitSummary {
   std::vector<LocalMinimum> minima;                            // distinct minima found, best first
   std::vector<LocalMinimum> alternatives;  // those close to the best (not the best)
   long evaluations = 0;                    // simulations run
-  int degrees_of_freedom = 0;              // residuals - unknowns
-  std::vector<std::string> notes;          // what each stage did
+  // Measurement and prior residuals - unknowns (penalties and estimated offsets not counted).
+  int degrees_of_freedom = 0;
+  std::optional<double> p_value;   // of the cost under chi-square(dof); nullopt when dof < 1
+  std::vector<std::string> notes;  // what each stage did
 };
 
 FitSummary fit(const ResidualModel& model, const FitOptions& options);
+
+// The probability that a chi-square variable of `dof` degrees of freedom is at least `cost`:
+// the regularised upper incomplete gamma function Q(dof / 2, cost / 2). nullopt for dof < 1.
+std::optional<double> chi_square_p_value(double cost, int dof);
+
+// How well the best fit explains the evidence, from its p-value (docs/fit.md): good for
+// p >= 0.05, questionable for 0.001 <= p < 0.05, poor below; unassessed without degrees of
+// freedom; failed when the fit failed.
+enum class FitQuality { Good, Questionable, Poor, Unassessed, Failed };
+inline constexpr double kGoodFitP = 0.05;
+inline constexpr double kPoorFitP = 0.001;
+FitQuality fit_quality(const FitSummary& summary);
+const char* fit_quality_name(FitQuality quality);
 
 // Monte Carlo uncertainty: re-fits with the evidence perturbed by its sigmas (and declared
 // uncertain inputs drawn from their ranges), each from the best fit, in parallel.

@@ -39,6 +39,9 @@ DefaultRange default_range(UnknownKind kind) {
       return {0.0, 0.02};  // absolute 0.1 .. 1.2
     case UnknownKind::InterVehicleFriction:
       return {0.0, 0.02};  // absolute 0 .. 1
+    case UnknownKind::StiffnessScale:
+    case UnknownKind::RestitutionScale:
+      return {0.0, 0.05};  // absolute 0.2 .. 5
   }
   return {1.0, 1.0};
 }
@@ -68,11 +71,77 @@ double current_value(const Scenario& scenario, const UnknownSpec& spec) {
       return scenario.surface.friction;
     case UnknownKind::InterVehicleFriction:
       return scenario.simulation.inter_vehicle_friction;
+    case UnknownKind::StiffnessScale:
+    case UnknownKind::RestitutionScale:
+      return 1.0;
   }
   return 0.0;
 }
 
+// Kinds that are inputs of the model rather than of the event: with a prior they are nuisance
+// parameters.
+bool is_model_input(UnknownKind kind) {
+  return kind == UnknownKind::SurfaceFriction || kind == UnknownKind::InterVehicleFriction ||
+         is_factor(kind);
+}
+
+// Does the case have evidence a collision alone explains (crush, departure, delta-V), or of
+// the motion after it (rest, positions, marks)?
+bool has_collision_evidence(const Evidence& e) {
+  return !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty();
+}
+bool has_trajectory_evidence(const Evidence& e) {
+  return !e.rest.empty() || !e.positions.empty() || !e.marks.empty();
+}
+
+// The default nuisance parameters of a case, with their default priors (docs/fit.md):
+//   <vehicle>.stiffness for every movable vehicle with a structure, when there is crush evidence
+//     (a generic CRASH3 A, B is known to tens of percent, and it sets the simulated crush);
+//   restitution and inter_vehicle_friction, when a collision of two vehicles has evidence;
+//   surface.friction, when there is evidence of the motion after the collision.
+std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
+  std::vector<UnknownSpec> out;
+  const Evidence& e = scenario.evidence;
+  const auto add = [&](const std::string& name, UnknownKind kind, int vehicle, double sd) {
+    UnknownSpec spec;
+    spec.name = name;
+    spec.kind = kind;
+    spec.vehicle = vehicle;
+    spec.prior = PriorSpec{std::nullopt, sd};
+    out.push_back(spec);
+  };
+  int structures = 0;
+  for (const Vehicle& v : scenario.vehicles) structures += v.structure ? 1 : 0;
+  if (!e.crush.empty()) {
+    for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+      const Vehicle& v = scenario.vehicles[i];
+      if (v.fixed || !v.structure) continue;
+      add(v.id + ".stiffness", UnknownKind::StiffnessScale, static_cast<int>(i), kStiffnessLogSd);
+    }
+  }
+  if (has_collision_evidence(e) && scenario.vehicles.size() >= 2 && structures >= 1) {
+    add("restitution", UnknownKind::RestitutionScale, -1, kRestitutionLogSd);
+    add("inter_vehicle_friction", UnknownKind::InterVehicleFriction, -1, kInterVehicleFrictionSd);
+  }
+  if (has_trajectory_evidence(e)) {
+    add("surface.friction", UnknownKind::SurfaceFriction, -1,
+        kSurfaceFrictionRelativeSd * scenario.surface.friction);
+  }
+  return out;
+}
+
 }  // namespace
+
+double Prior::residual(double value) const {
+  if (log_normal) return std::log(std::max(value, 1e-300) / mean) / sd;
+  return (value - mean) / sd;
+}
+
+int ParameterSet::prior_count() const {
+  int count = 0;
+  for (const Unknown& u : unknowns) count += u.prior ? 1 : 0;
+  return count;
+}
 
 std::vector<double> ParameterSet::start_values() const {
   std::vector<double> values;
@@ -108,8 +177,22 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
       specs.push_back(speed);
     }
   }
+  // The default nuisance parameters the fit section neither lists nor fixes.
+  std::vector<bool> is_nuisance(specs.size(), false);
+  if (spec.model_uncertainty.automatic) {
+    const std::vector<std::string>& fixed = spec.model_uncertainty.fixed;
+    for (const UnknownSpec& n : default_nuisance(scenario)) {
+      const bool listed = std::any_of(specs.begin(), specs.end(),
+                                      [&](const UnknownSpec& s) { return s.name == n.name; });
+      const bool held = std::find(fixed.begin(), fixed.end(), n.name) != fixed.end();
+      if (listed || held) continue;
+      specs.push_back(n);
+      is_nuisance.push_back(true);
+    }
+  }
   ParameterSet set;
-  for (const UnknownSpec& s : specs) {
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const UnknownSpec& s = specs[k];
     Unknown u;
     u.name = s.name;
     u.kind = s.kind;
@@ -136,10 +219,35 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
         u.lower = 0.0;
         u.upper = 1.0;
         break;
+      case UnknownKind::StiffnessScale:
+      case UnknownKind::RestitutionScale:
+        u.lower = 0.2;
+        u.upper = 5.0;
+        break;
       default:
         u.lower = u.start - range.half_width;
         u.upper = u.start + range.half_width;
         break;
+    }
+    u.nuisance = is_nuisance[k] || (s.prior && is_model_input(s.kind));
+    if (s.prior) {
+      Prior prior;
+      prior.log_normal = is_factor(s.kind);
+      prior.mean = s.prior->mean.value_or(u.start);
+      prior.sd = s.prior->sd;
+      u.prior = prior;
+      // Without bounds of its own, an unknown with a prior ranges over mean +- 4 sd (in ln for
+      // a factor), within the kind's natural limits.
+      if (!s.within && !s.min && !s.max) {
+        const double reach = kPriorBoundSds * prior.sd;
+        const double low = prior.log_normal ? prior.mean * std::exp(-reach) : prior.mean - reach;
+        const double high = prior.log_normal ? prior.mean * std::exp(reach) : prior.mean + reach;
+        const bool limited = s.kind == UnknownKind::Speed || s.kind == UnknownKind::BrakeScale ||
+                             s.kind == UnknownKind::SurfaceFriction ||
+                             s.kind == UnknownKind::InterVehicleFriction || is_factor(s.kind);
+        u.lower = limited ? std::max(u.lower, low) : low;
+        u.upper = limited ? std::min(u.upper, high) : high;
+      }
     }
     if (s.within) {
       u.lower = u.start - *s.within;
@@ -200,6 +308,36 @@ Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
         break;
       case UnknownKind::InterVehicleFriction:
         scenario.simulation.inter_vehicle_friction = x;
+        break;
+      case UnknownKind::StiffnessScale:
+        // Kv derived from A, B by equal energy scales with them (Kv = (A + BC)^2 / (BC^2)), so
+        // one factor on all three scales the force-crush law of every side.
+        if (auto& structure = scenario.vehicles[u.vehicle].structure) {
+          for (auto& kv : structure->kv) {
+            if (kv) *kv *= x;
+          }
+          for (auto& crash3 : structure->crash3) {
+            if (crash3) {
+              crash3->A *= x;
+              crash3->B *= x;
+            }
+          }
+        }
+        break;
+      case UnknownKind::RestitutionScale:
+        // A factor on the restitution fraction C(delta) = c0 - c1 delta + c2 delta^2; its zero
+        // (the crush beyond which nothing is restored) stays where it is.
+        for (Vehicle& vehicle : scenario.vehicles) {
+          for (Structure* structure :
+               {vehicle.structure ? &*vehicle.structure : nullptr,
+                vehicle.trailer && vehicle.trailer->structure ? &*vehicle.trailer->structure
+                                                              : nullptr}) {
+            if (structure == nullptr) continue;
+            structure->restitution.c0 *= x;
+            structure->restitution.c1 *= x;
+            structure->restitution.c2 *= x;
+          }
+        }
         break;
     }
   }

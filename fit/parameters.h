@@ -3,6 +3,7 @@
 // The optimisers only ever see a plain vector of doubles.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,10 +12,24 @@
 
 namespace smacfit {
 
+// The prior of an unknown as the residual model uses it (docs/fit.md).
+struct Prior {
+  double mean = 0;          // SI (the nominal factor for a factor kind)
+  double sd = 0;            // SI, or of ln(value) when log_normal
+  bool log_normal = false;  // factors: residual ln(value / mean) / sd
+  // The prior's normalized residual at `value`.
+  double residual(double value) const;
+};
+
 struct Unknown {
   std::string name;  // e.g. "V1.speed"
   UnknownKind kind = UnknownKind::Speed;
   int vehicle = -1;
+  std::optional<Prior> prior;
+  // A model input that is uncertain rather than sought (stiffness, restitution, friction),
+  // fitted with the other unknowns under its prior so that its uncertainty widens theirs
+  // (docs/fit.md).
+  bool nuisance = false;
   double lower = 0;  // SI
   double upper = 0;  // SI
   double start = 0;  // SI, the case's own value (start state, friction, brake scale 1)
@@ -33,11 +48,22 @@ struct ParameterSet {
   std::vector<double> clip(std::vector<double> values) const;
   // Index of the unknown with this kind and vehicle, or -1.
   int find(UnknownKind kind, int vehicle) const;
+  // Number of unknowns with a prior (each adds one residual to the chi-square).
+  int prior_count() const;
 };
+
+// Default priors of the nuisance parameters (docs/fit.md, where their sources are given).
+inline constexpr double kStiffnessLogSd = 0.30;    // ln of a vehicle's stiffness factor
+inline constexpr double kRestitutionLogSd = 0.50;  // ln of the restitution factor
+inline constexpr double kInterVehicleFrictionSd = 0.15;
+inline constexpr double kSurfaceFrictionRelativeSd = 0.10;  // of the case's friction
+// Default bounds of an unknown with a prior and no bounds of its own: mean +- this many sd.
+inline constexpr double kPriorBoundSds = 4.0;
 
 // Builds the parameter set of a case: the fit section's unknowns (default: every moving
 // vehicle's start speed, 0 .. 60 m/s), with documented default bounds where a spec gives none
-// (docs/fit.md). `errors` receives one message per impossible bound.
+// (docs/fit.md), and, unless the fit section says otherwise, the default nuisance parameters
+// with their priors. `errors` receives one message per impossible bound.
 ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
                               std::vector<std::string>* errors);
 

@@ -111,14 +111,49 @@ double wrap_degrees(double angle) {
   return a - 180.0;
 }
 
-// Appends one component to a block.
+// Appends one component to a block; `counted`: it counts in the degrees of freedom.
 void add(ResidualBlock* block, const std::string& component, double measured, double simulated,
-         double sigma) {
+         double sigma, bool counted = true) {
   block->components.push_back(component);
   block->measured.push_back(measured);
   block->simulated.push_back(simulated);
   block->sigma.push_back(sigma);
   block->normalized.push_back((simulated - measured) / sigma);
+  block->counted.push_back(counted);
+}
+
+// The crush residuals of one profile with its model error (docs/fit.md, "Crush evidence").
+// Station k's error is e_k = o + s_k: o common to the profile, sd `offset_sd`; s_k independent,
+// variance d_k = sigma^2 + (shape_fraction * deepest measured)^2. The chi-square of the profile,
+// r^T (D + offset_sd^2 1 1^T)^-1 r with r = simulated - measured, equals the minimum over o of
+//   sum_k (r_k - o)^2 / d_k + o^2 / offset_sd^2,
+// reached at o_hat = (sum_k r_k / d_k) / (1 / offset_sd^2 + sum_k 1 / d_k). So the block lists
+// each station's residual net of the common offset, (r_k - o_hat) / sqrt(d_k), and the offset
+// itself, o_hat / offset_sd: the squares add up to the generalised chi-square, the offset row is
+// estimated from the stations and does not count as a degree of freedom.
+void add_crush_residuals(ResidualBlock* block, const std::vector<double>& measured,
+                         const std::vector<double>& simulated, double sigma, double offset_sd,
+                         double shape_fraction) {
+  const double deepest = *std::max_element(measured.begin(), measured.end());
+  const double shape = shape_fraction * std::max(0.0, deepest);
+  const double variance = sigma * sigma + shape * shape;
+  double offset = 0.0;
+  if (offset_sd > 0) {
+    double weighted = 0.0;
+    double weights = 1.0 / (offset_sd * offset_sd);
+    for (std::size_t k = 0; k < measured.size(); ++k) {
+      weighted += (simulated[k] - measured[k]) / variance;
+      weights += 1.0 / variance;
+    }
+    offset = weighted / weights;
+  }
+  const double station_sd = std::sqrt(variance);
+  for (std::size_t k = 0; k < measured.size(); ++k) {
+    // Shown as measured + common offset against simulated, so the normalized value is the
+    // station's own share of the misfit.
+    add(block, "C" + std::to_string(k + 1), measured[k] + offset, simulated[k], station_sd);
+  }
+  if (offset_sd > 0) add(block, "common offset", 0.0, offset, offset_sd, false);
 }
 
 // Position along the damaged side (vehicle axes, the coordinate residual_crush_at takes) of
@@ -143,30 +178,48 @@ double station_position(const CrushEvidence& crush, const Geometry& geometry, st
 
 }  // namespace
 
+ResidualOptions residual_options(const FitSpec& spec) {
+  ResidualOptions options;
+  options.crush_offset_sd = spec.model_uncertainty.crush_offset_sd;
+  options.crush_shape_fraction = spec.model_uncertainty.crush_shape_fraction;
+  return options;
+}
+
 double ResidualBlock::cost() const {
   double sum = 0;
   for (double r : normalized) sum += r * r;
   return sum;
 }
 
-ResidualModel::ResidualModel(Scenario base, ParameterSet parameters)
-    : base_(std::move(base)), parameters_(std::move(parameters)) {
+ResidualModel::ResidualModel(Scenario base, ParameterSet parameters, ResidualOptions options)
+    : base_(std::move(base)), parameters_(std::move(parameters)), options_(options) {
   const Evidence& e = base_.evidence;
-  int count = 0;
-  for (const RestEvidence& r : e.rest) count += 3 + (r.heading ? 1 : 0);
-  for (const PositionEvidence& p : e.positions) count += 1 + (p.heading ? 1 : 0);
-  for (const MarkEvidence& m : e.marks) count += static_cast<int>(m.points.size());
-  for (const CrushEvidence& c : e.crush) count += static_cast<int>(c.depths.size());
-  for (const DepartureEvidence& d : e.departure) {
-    count += 1 + (d.speed ? 1 : 0) + (d.yaw_rate ? 1 : 0);
+  // Measurements (counted in the degrees of freedom) and the other residuals: the still-moving
+  // penalty of each rest item, a crush profile's common offset, the contact penalty.
+  int measurements = 0;
+  int others = 0;
+  for (const RestEvidence& r : e.rest) {
+    measurements += 2 + (r.heading ? 1 : 0);
+    others += 1;
   }
-  count += static_cast<int>(e.delta_v.size() + e.speed.size());
+  for (const PositionEvidence& p : e.positions) measurements += 1 + (p.heading ? 1 : 0);
+  for (const MarkEvidence& m : e.marks) measurements += static_cast<int>(m.points.size());
+  for (const CrushEvidence& c : e.crush) {
+    measurements += static_cast<int>(c.depths.size());
+    others += options_.crush_offset_sd > 0 ? 1 : 0;
+  }
+  for (const DepartureEvidence& d : e.departure) {
+    measurements += 1 + (d.speed ? 1 : 0) + (d.yaw_rate ? 1 : 0);
+  }
+  measurements += static_cast<int>(e.delta_v.size() + e.speed.size());
+  measurements += parameters_.prior_count();
   needs_contact_ = !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty();
   int movable = 0;
   for (const Vehicle& v : base_.vehicles) movable += v.fixed ? 0 : 1;
   needs_contact_ = needs_contact_ && base_.vehicles.size() >= 2 && movable >= 1;
-  if (needs_contact_) count += 1;
-  residual_count_ = count;
+  if (needs_contact_) others += 1;
+  measurement_count_ = measurements;
+  residual_count_ = measurements + others;
 }
 
 Evaluation ResidualModel::evaluate(const std::vector<double>& values) const {
@@ -217,7 +270,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
     }
     // A vehicle still moving at max_time: its final speed is a penalty (0 when at rest).
     add(&block, "still moving (speed)", 0.0, v.at_rest ? 0.0 : v.final_state.speed(),
-        kMovingSpeedSigma);
+        kMovingSpeedSigma, false);
     out.blocks.push_back(block);
   }
   for (const PositionEvidence& p : evidence.positions) {
@@ -258,13 +311,13 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
     const Vehicle& vehicle = scenario.vehicles[c.vehicle];
     const bool has_periphery =
         static_cast<std::size_t>(c.vehicle) < out.simulation.peripheries.size();
-    for (std::size_t i = 0; i < c.depths.size(); ++i) {
-      const double simulated =
-          has_periphery ? residual_crush_at(out.simulation.peripheries[c.vehicle], c.side,
-                                            station_position(c, vehicle.geometry, i))
-                        : 0.0;
-      add(&block, "C" + std::to_string(i + 1), c.depths[i], simulated, c.sigma);
+    std::vector<double> simulated(c.depths.size(), 0.0);
+    for (std::size_t i = 0; i < c.depths.size() && has_periphery; ++i) {
+      simulated[i] = residual_crush_at(out.simulation.peripheries[c.vehicle], c.side,
+                                       station_position(c, vehicle.geometry, i));
     }
+    add_crush_residuals(&block, c.depths, simulated, c.sigma, options_.crush_offset_sd,
+                        options_.crush_shape_fraction);
     out.blocks.push_back(block);
   }
   for (const DepartureEvidence& d : evidence.departure) {
@@ -305,7 +358,22 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
     ResidualBlock block;
     block.evidence = "contact";
     const double gap = out.contact ? 0.0 : std::max(0.0, recorder.min_gap_);
-    add(&block, "outline gap", 0.0, std::isfinite(gap) ? gap : 100.0, kContactGapSigma);
+    add(&block, "outline gap", 0.0, std::isfinite(gap) ? gap : 100.0, kContactGapSigma, false);
+    out.blocks.push_back(block);
+  }
+  // The priors, after the evidence: value against prior mean, in the prior's own sd (for a
+  // factor the normalized residual is ln(value / mean) / sd).
+  for (int i = 0; i < parameters_.size(); ++i) {
+    const Unknown& u = parameters_.unknowns[i];
+    if (!u.prior) continue;
+    ResidualBlock block;
+    block.evidence = "prior " + u.name;
+    // Angles as everywhere in the blocks, in degrees; a factor's sd is that of its logarithm.
+    const bool angular = u.dimension == Dimension::Angle || u.dimension == Dimension::AngularRate;
+    const double unit = angular ? kRadToDeg : 1.0;
+    add(&block, u.prior->log_normal ? "factor (sd of ln)" : "value", u.prior->mean * unit,
+        values[i] * unit, u.prior->sd * unit);
+    block.normalized.back() = u.prior->residual(values[i]);
     out.blocks.push_back(block);
   }
 

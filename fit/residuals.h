@@ -18,27 +18,46 @@ struct ResidualBlock {
   std::vector<double> simulated;        // SI, angles in degrees
   std::vector<double> sigma;            // SI, angles in degrees
   std::vector<double> normalized;       // (simulated - measured) / sigma
-  double cost() const;                  // sum of the squared normalized residuals
+  // Whether each component counts in the degrees of freedom: measurements and priors do;
+  // penalties (contact, still moving) and a crush profile's common offset, which the block
+  // estimates from its own stations, do not.
+  std::vector<bool> counted;
+  double cost() const;  // sum of the squared normalized residuals
 };
 
 struct Evaluation {
-  bool ok = false;                // false when the simulation failed (numerical trouble)
-  std::string failure;            // why
-  std::vector<double> residuals;  // all normalized residuals, fixed length and order
-  std::vector<ResidualBlock> blocks;
-  double cost = 0;       // chi-square: sum of squared residuals
-  bool contact = false;  // the vehicles touched
+  bool ok = false;                    // false when the simulation failed (numerical trouble)
+  std::string failure;                // why
+  std::vector<double> residuals;      // all normalized residuals, fixed length and order
+  std::vector<ResidualBlock> blocks;  // the evidence, then one block per prior
+  double cost = 0;                    // chi-square: sum of squared residuals
+  bool contact = false;               // the vehicles touched
   SimulationResult simulation;
 };
 
+// Model error of the crush evidence beyond the stiffness (docs/fit.md, "Crush evidence"): the
+// station residuals of a profile share an error of sd `crush_offset_sd` (m) and each has, besides
+// its measurement sigma, an independent shape error of `crush_shape_fraction` times the
+// profile's deepest measured crush.
+struct ResidualOptions {
+  double crush_offset_sd = 0.05;
+  double crush_shape_fraction = 0.15;
+};
+
+// The residual options a case's fit section asks for.
+ResidualOptions residual_options(const FitSpec& spec);
+
 class ResidualModel {
  public:
-  ResidualModel(Scenario base, ParameterSet parameters);
+  ResidualModel(Scenario base, ParameterSet parameters, ResidualOptions options = {});
 
   const Scenario& base() const { return base_; }
   const ParameterSet& parameters() const { return parameters_; }
   // Number of residuals; the same for every parameter vector.
   int residual_count() const { return residual_count_; }
+  // Residuals that count in the degrees of freedom (measurements and priors).
+  int measurement_count() const { return measurement_count_; }
+  const ResidualOptions& options() const { return options_; }
   // Runs the simulation for the unknowns `values` (SI) on a copy of the base scenario and
   // compares it with the evidence.
   Evaluation evaluate(const std::vector<double>& values) const;
@@ -49,7 +68,9 @@ class ResidualModel {
  private:
   Scenario base_;
   ParameterSet parameters_;
+  ResidualOptions options_;
   int residual_count_ = 0;
+  int measurement_count_ = 0;
   bool needs_contact_ = false;  // evidence that only a collision can explain
 };
 

@@ -1,14 +1,21 @@
 include(GoogleTest)
 
-# smacfit_test(<name> <sources...>): one GoogleTest executable registered with CTest.
+# smacfit_test(<name> <sources...> [LABELS <label>...]): one GoogleTest executable registered
+# with CTest; its tests carry the labels (ctest -L / -LE).
 function(smacfit_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 TEST "" "" "LABELS")
+  add_executable(${name} ${TEST_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE smacfit::io GTest::gtest_main smacfit_warnings)
   target_compile_definitions(${name} PRIVATE
     SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SMACFIT_BINARY="$<TARGET_FILE:smacfit>")
   # Test names carry the executable as a prefix, so `ctest -R units` selects units_test.
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  if(TEST_LABELS)
+    gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS "${TEST_LABELS}")
+  else()
+    gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 smacfit_test(units_test unit/units_test.cpp)
@@ -25,6 +32,9 @@ smacfit_test(collision_test physics/collision_test.cpp)
 smacfit_test(extensions_test physics/extensions_test.cpp)
 smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp)
 smacfit_test(fit_test fit/fit_test.cpp)
+smacfit_test(nuisance_test fit/nuisance_test.cpp)
+# The calibration study of the error bars: 40 synthetic fits, the longest test.
+smacfit_test(calibration_test fit/calibration_test.cpp LABELS long)
 
 # Scene diagrams and HTML reports: the SVG parsed with expat, the screenshots read with libpng;
 # the browser test drives headless Chromium (tests/report/browser_test.cpp).

@@ -1795,14 +1795,17 @@ class CaseParser {
   }
 
   void read_fit(const Field& field) {
-    if (!expect_map(field, "a map {unknowns, optimizer, starts, random_seed}")) return;
+    if (!expect_map(field,
+                    "a map {unknowns, optimizer, starts, random_seed, uncertain, "
+                    "model_uncertainty}"))
+      return;
     MapFields map(reporter_, field);
     if (const auto unknowns = map.optional("unknowns")) {
       if (expect_sequence(*unknowns, "a list of unknowns [{name, min, max, within}, ...]")) {
         std::map<std::string, std::string> seen;  // name -> path of its first entry
         for (std::size_t i = 0; i < unknowns->node.size(); ++i) {
           const Field item = element(*unknowns, i);
-          if (!expect_map(item, "an unknown {name, min, max, within}")) continue;
+          if (!expect_map(item, "an unknown {name, min, max, within, prior}")) continue;
           if (auto unknown = read_unknown(item, seen)) fit_.unknowns.push_back(std::move(*unknown));
         }
       }
@@ -1843,7 +1846,81 @@ class CaseParser {
         }
       }
     }
+    if (const auto model = map.optional("model_uncertainty")) read_model_uncertainty(*model);
     map.finish();
+  }
+
+  // fit.model_uncertainty (project extension, docs/fit.md): the default nuisance parameters
+  // and the crush model error.
+  void read_model_uncertainty(const Field& field) {
+    if (!expect_map(field, "a map {nuisance, fixed, crush_offset, crush_shape}")) return;
+    MapFields map(reporter_, field);
+    ModelUncertaintySpec& spec = fit_.model_uncertainty;
+    if (const auto nuisance = map.optional("nuisance")) {
+      if (const auto text = read_text(*nuisance)) {
+        if (*text == "auto" || *text == "none") {
+          spec.automatic = *text == "auto";
+        } else {
+          error(*nuisance, "expected auto or none, got '" + *text + "'");
+        }
+      }
+    }
+    if (const auto fixed = map.optional("fixed")) {
+      if (expect_sequence(*fixed, "a list of nuisance parameter names")) {
+        for (std::size_t i = 0; i < fixed->node.size(); ++i) {
+          const Field item = element(*fixed, i);
+          const auto name = read_text(item);
+          if (!name) continue;
+          std::string vehicle_id;
+          const auto kind = parse_unknown_name(*name, &vehicle_id);
+          const bool model_input =
+              kind && (is_factor(*kind) || *kind == UnknownKind::SurfaceFriction ||
+                       *kind == UnknownKind::InterVehicleFriction);
+          if (!model_input) {
+            error(item, "'" + *name +
+                            "' is not a nuisance parameter; expected <vehicle>.stiffness, "
+                            "restitution, inter_vehicle_friction or surface.friction");
+          } else if (!vehicle_id.empty() && vehicles_listed_ &&
+                     scenario_.vehicle_index(vehicle_id) < 0) {
+            error(item, "no vehicle '" + vehicle_id + "' in vehicles" + defined_vehicles());
+          } else {
+            spec.fixed.push_back(*name);
+          }
+        }
+      }
+    }
+    if (const auto offset = optional_quantity(map, "crush_offset", Dimension::Length)) {
+      if (require_non_negative(*offset, Dimension::Length)) spec.crush_offset_sd = offset->value;
+    }
+    if (const auto shape = optional_quantity(map, "crush_shape", Dimension::Dimensionless)) {
+      if (require_non_negative(*shape, Dimension::Dimensionless)) {
+        spec.crush_shape_fraction = shape->value;
+      }
+    }
+    map.finish();
+  }
+
+  // An unknown's prior {mean, sd} (project extension): mean in the unknown's units (default the
+  // case's own value; for a factor the median, default 1), sd > 0 (for a factor, of ln).
+  std::optional<PriorSpec> read_prior(const Field& field, UnknownKind kind) {
+    if (!expect_map(field, "a prior {mean, sd}")) return std::nullopt;
+    MapFields map(reporter_, field);
+    const Dimension dimension = unknown_dimension(kind);
+    PriorSpec prior;
+    const auto mean = optional_quantity(map, "mean", dimension);
+    const auto sd = required_quantity(map, "sd", dimension);
+    bool ok = sd.has_value();
+    if (mean) {
+      prior.mean = mean->value;
+      if (is_factor(kind)) ok = require_positive(*mean, dimension) && ok;
+    }
+    if (sd) {
+      ok = require_positive(*sd, dimension) && ok;
+      prior.sd = sd->value;
+    }
+    map.finish();
+    if (!ok) return std::nullopt;
+    return prior;
   }
 
   std::optional<UnknownSpec> read_unknown(const Field& field,
@@ -1861,7 +1938,8 @@ class CaseParser {
           error(*name_field, "unknown fit parameter '" + *name +
                                  "'; expected <vehicle>.speed, .heading, .x, .y, .sideslip, "
                                  ".yaw_rate, .brake, .articulation, .articulation_rate, "
-                                 "surface.friction or inter_vehicle_friction");
+                                 ".stiffness, surface.friction, inter_vehicle_friction or "
+                                 "restitution");
         } else if (!vehicle_id.empty()) {
           unknown.vehicle = scenario_.vehicle_index(vehicle_id);
           const bool articulation =
@@ -1870,6 +1948,11 @@ class CaseParser {
               !scenario_.vehicles[unknown.vehicle].trailer) {
             error(*name_field,
                   "'" + *name + "' needs a vehicle with a trailer; " + vehicle_id + " has none");
+          }
+          if (unknown.vehicle >= 0 && kind == UnknownKind::StiffnessScale &&
+              !scenario_.vehicles[unknown.vehicle].structure) {
+            error(*name_field,
+                  "'" + *name + "' needs a vehicle with a structure; " + vehicle_id + " has none");
           }
           if (unknown.vehicle < 0) {
             vehicle_ok = false;
@@ -1890,6 +1973,7 @@ class CaseParser {
       map.optional("min");
       map.optional("max");
       map.optional("within");
+      map.optional("prior");
       map.finish();
       return std::nullopt;
     }
@@ -1908,6 +1992,7 @@ class CaseParser {
       require_positive(*within, dimension);
       unknown.within = within->value;
     }
+    if (const auto prior = map.optional("prior")) unknown.prior = read_prior(*prior, *kind);
     map.finish();
     if (!vehicle_ok) return std::nullopt;
     return unknown;

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "fit/parameters.h"
+
 namespace smacfit {
 
 namespace {
@@ -419,12 +421,11 @@ std::string bound(const UnknownSpec& unknown, double value_si) {
   return number(si_to_display(dimension, value_si)) + (unit.empty() ? "" : " ") + std::string(unit);
 }
 
-void describe_fit(std::ostringstream& out, const FitSpec& fit) {
+void describe_fit(std::ostringstream& out, const Scenario& scenario, const FitSpec& fit) {
   out << "Fit: optimizer " << fit.optimizer << ", " << fit.starts << " start"
       << (fit.starts == 1 ? "" : "s") << ", random seed " << fit.random_seed << "\n";
   if (fit.unknowns.empty()) {
     out << "  unknowns: default (the start speed of every vehicle, 0 .. 60 m/s)\n";
-    return;
   }
   for (const UnknownSpec& unknown : fit.unknowns) {
     out << "  unknown " << unknown.name << ":";
@@ -434,8 +435,34 @@ void describe_fit(std::ostringstream& out, const FitSpec& fit) {
       out << (unknown.min || unknown.max ? "," : "") << " within +-"
           << bound(unknown, *unknown.within) << " of the start value";
     }
-    if (!unknown.min && !unknown.max && !unknown.within) out << " no bounds given";
+    if (unknown.prior) out << (unknown.min || unknown.max || unknown.within ? "," : "") << " prior";
+    if (!unknown.min && !unknown.max && !unknown.within && !unknown.prior) {
+      out << " no bounds given";
+    }
     out << "\n";
+  }
+  // What the fit will vary, with the default nuisance parameters and every prior as it will
+  // be used (docs/fit.md).
+  const ModelUncertaintySpec& model = fit.model_uncertainty;
+  out << "  model uncertainty: nuisance " << (model.automatic ? "auto" : "none");
+  for (const std::string& name : model.fixed) out << ", " << name << " fixed";
+  out << "; crush model error: common offset sd " << number(model.crush_offset_sd)
+      << " m, shape sd " << number(model.crush_shape_fraction) << " x the deepest crush\n";
+  std::vector<std::string> errors;
+  const ParameterSet parameters = build_parameters(scenario, fit, &errors);
+  for (const Unknown& u : parameters.unknowns) {
+    if (!u.prior) continue;
+    const Dimension dimension = u.dimension;
+    const std::string unit(display_unit(dimension));
+    const auto shown = [&](double si) {
+      return number(si_to_display(dimension, si)) + (unit.empty() ? "" : " " + unit);
+    };
+    out << "  prior " << u.name << ": "
+        << (u.prior->log_normal ? "log-normal, median " + number(u.prior->mean) + ", sd of ln " +
+                                      number(u.prior->sd)
+                                : "normal, " + shown(u.prior->mean) + " +- " + shown(u.prior->sd))
+        << ", range " << shown(u.lower) << " .. " << shown(u.upper)
+        << (u.nuisance ? " (nuisance parameter)" : "") << "\n";
   }
 }
 
@@ -525,7 +552,7 @@ std::string describe_case(const CaseFile& case_file) {
   describe_simulation(out, scenario.simulation);
   describe_constraints(out, scenario);
   describe_evidence(out, scenario);
-  describe_fit(out, case_file.fit);
+  describe_fit(out, scenario, case_file.fit);
   return out.str();
 }
 

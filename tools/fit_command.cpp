@@ -24,20 +24,23 @@ namespace smacfit {
 
 namespace {
 
-// chi-square per degree of freedom above which the report says plainly that the evidence is
-// not matched (ours; docs/fit.md).
-constexpr double kPoorFitRatio = 4.0;
-
 // Value of an unknown as the user reads it (angles in degrees) with its unit.
 std::string with_unit(const Unknown& u, double si, int digits = 3) {
   const std::string unit(display_unit(u.dimension));
   return fixed(si_to_display(u.dimension, si), digits) + (unit.empty() ? "" : " " + unit);
 }
 
-const char* quality(const FitSummary& summary) {
-  if (summary.status == FitStatus::Failed) return "failed";
-  const double dof = std::max(1, summary.degrees_of_freedom);
-  return summary.cost / dof > kPoorFitRatio ? "poor" : "good";
+const char* quality(const FitSummary& summary) { return fit_quality_name(fit_quality(summary)); }
+
+std::string p_value_text(const FitSummary& summary) {
+  if (!summary.p_value) return "n/a";
+  std::ostringstream out;
+  if (*summary.p_value < 1e-4) {
+    out << std::scientific << std::setprecision(1) << *summary.p_value;
+  } else {
+    out << std::fixed << std::setprecision(4) << *summary.p_value;
+  }
+  return out.str();
 }
 
 std::string markdown_report(const CaseFile& case_file, const ParameterSet& parameters,
@@ -50,27 +53,47 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
   const int dof = summary.degrees_of_freedom;
   out << "**Status: " << fit_status_name(summary.status) << "** (" << summary.message << "). ";
   out << "Cost (chi-square) " << fixed(summary.cost, 3) << " over " << summary.best.residuals.size()
-      << " residuals, " << dof << " degrees of freedom";
+      << " residuals, " << dof << " degrees of freedom (measurements and priors less unknowns)";
   if (dof > 0) out << ", chi-square/dof " << fixed(summary.cost / dof, 2);
-  out << ".\n\n";
-  if (std::string(quality(summary)) == "poor") {
+  out << ". p-value " << p_value_text(summary) << ": **fit " << quality(summary) << "**.\n\n";
+  const FitQuality fit_class = fit_quality(summary);
+  if (fit_class == FitQuality::Poor) {
     out << "**Poor fit:** the best simulation does not match the evidence within its stated "
-           "uncertainty (chi-square/dof > "
-        << kPoorFitRatio
+           "uncertainty (p < "
+        << kPoorFitP
         << "). Look at the residual table for the evidence that is not matched; the unknowns "
-           "below are the best compromise, not a confirmed reconstruction.\n\n";
+           "below are the best compromise, not a confirmed reconstruction, and their sd "
+           "understate the error.\n\n";
+  } else if (fit_class == FitQuality::Questionable) {
+    out << "**Questionable fit:** a chi-square this large or larger happens by chance with "
+           "probability below "
+        << kGoodFitP
+        << " when model and evidence agree. Look at the residual table for the largest "
+           "terms before relying on the sd.\n\n";
+  } else if (fit_class == FitQuality::Unassessed) {
+    out << "**Fit quality not assessable:** there are no more measurements than unknowns.\n\n";
   }
   if (summary.status == FitStatus::Failed) return out.str();
   if (!summary.best.contact && summary.best.simulation.vehicles.size() > 1) {
     out << "**Warning:** at the best fit the vehicles do not touch.\n\n";
   }
 
-  out << "## Unknowns\n\n| unknown | value | sd | min | max | note |\n|---|---|---|---|---|---|\n";
+  out << "## Unknowns\n\nThe sd of each unknown is its marginal sd with every other unknown "
+         "and nuisance parameter free (covariance of the whole problem, priors included).\n\n"
+         "| unknown | value | sd | min | max | prior | note |\n|---|---|---|---|---|---|---|\n";
   for (int i = 0; i < parameters.size(); ++i) {
     const Unknown& u = parameters.unknowns[i];
+    std::string prior = "none";
+    if (u.prior) {
+      prior = u.prior->log_normal
+                  ? "log-normal, median " + fixed(u.prior->mean, 3) + ", sd of ln " +
+                        fixed(u.prior->sd, 2)
+                  : "normal, " + with_unit(u, u.prior->mean) + " +- " + with_unit(u, u.prior->sd);
+      if (u.nuisance) prior += " (nuisance)";
+    }
     out << "| " << u.name << " | " << with_unit(u, summary.values[i]) << " | "
         << (summary.sd ? with_unit(u, (*summary.sd)[i]) : std::string("n/a")) << " | "
-        << with_unit(u, u.lower, 2) << " | " << with_unit(u, u.upper, 2) << " | "
+        << with_unit(u, u.lower, 2) << " | " << with_unit(u, u.upper, 2) << " | " << prior << " | "
         << (summary.at_bound[i] ? "**at a bound**: the evidence pushes beyond the range" : "");
     if (mc) {
       const Percentiles& p = mc->unknowns[i];
@@ -196,7 +219,16 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
         {"max", display(i, u.upper)},
         {"unit", std::string(display_unit(u.dimension))},
         {"at_bound", summary.at_bound.empty() ? false : static_cast<bool>(summary.at_bound[i])},
+        {"nuisance", u.nuisance},
     };
+    if (u.prior) {
+      entry["prior"] = u.prior->log_normal ? nlohmann::json{{"kind", "log-normal"},
+                                                            {"median", u.prior->mean},
+                                                            {"sd_ln", u.prior->sd}}
+                                           : nlohmann::json{{"kind", "normal"},
+                                                            {"mean", display(i, u.prior->mean)},
+                                                            {"sd", display(i, u.prior->sd)}};
+    }
     if (mc) {
       entry["p05"] = display(i, mc->unknowns[i].p05);
       entry["p50"] = display(i, mc->unknowns[i].p50);
@@ -270,6 +302,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
       {"quality", quality(summary)},
       {"cost", summary.cost},
       {"degrees_of_freedom", summary.degrees_of_freedom},
+      {"p_value", summary.p_value ? nlohmann::json(*summary.p_value) : nlohmann::json(nullptr)},
       {"unknowns", unknowns},
       {"vehicles", vehicles},
       {"residuals", residuals},
@@ -330,7 +363,7 @@ int run_fit_command(const FitCommandOptions& options) {
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (terminal) fit_options.progress = [](int d, int t) { show_progress("start", d, t); };
 
-  const ResidualModel model(scenario, parameters);
+  const ResidualModel model(scenario, parameters, residual_options(case_file.fit));
   const FitSummary summary = fit(model, fit_options);
   std::optional<MonteCarloSummary> mc;
   if (options.monte_carlo > 0 && summary.status != FitStatus::Failed) {

@@ -24,7 +24,9 @@ using smacfit::testing::replaced;
 using smacfit::testing::write_file;
 
 // One car braked on all wheels at 0.8 from 10 m/s (the fit's start), one rest item at
-// (14.0, 0.6) heading 15 deg with sigmas 0.3 m and 5 deg; the unknown is the speed.
+// (14.0, 0.6) heading 15 deg with sigmas 0.3 m and 5 deg; the unknown is the speed. The road
+// friction is given exactly (no nuisance parameter), so that the residuals can be checked by
+// hand; the friction nuisance has its own tests (tests/fit/nuisance_test.cpp).
 const char* kStraightBrakingCase = R"(format: smacfit/1
 name: straight braking, one rest item
 vehicles:
@@ -46,6 +48,7 @@ fit:
   unknowns:
     - {name: V1.speed, min: 0, max: 40}
   starts: 2
+  model_uncertainty: {nuisance: none}
 )";
 
 class FitCliTest : public CliHarness {
@@ -153,7 +156,8 @@ TEST_F(FitCliTest, ResidualReportMatchesAHandComputation) {
   EXPECT_NEAR(rest["cost"].get<double>(), sum, 1e-12);
   EXPECT_NEAR(j["cost"].get<double>(), sum, 1e-12);
   EXPECT_NEAR(j["cost"].get<double>(), 13.0, 1e-3);
-  EXPECT_EQ(j["degrees_of_freedom"], 3);
+  // x, y and heading less the speed: the still-moving penalty is not a measurement.
+  EXPECT_EQ(j["degrees_of_freedom"], 2);
   const std::string report = read_file(report_path);
   EXPECT_EQ(report, r.out);  // the report printed is the report written
   EXPECT_NE(report.find("| rest V1 | y | 0.600 | 0.000 | 0.300 | -2.00 | 30.8 % |"),
@@ -162,7 +166,7 @@ TEST_F(FitCliTest, ResidualReportMatchesAHandComputation) {
   EXPECT_NE(report.find("| rest V1 | heading | 15.000 | 0.000 | 5.000 | -3.00 | 69.2 % |"),
             std::string::npos)
       << report;
-  EXPECT_NE(report.find("Cost (chi-square) 13.000 over 4 residuals, 3 degrees of freedom"),
+  EXPECT_NE(report.find("Cost (chi-square) 13.000 over 4 residuals, 2 degrees of freedom"),
             std::string::npos)
       << report;
 }

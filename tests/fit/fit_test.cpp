@@ -390,6 +390,10 @@ Prepared prepare(const RoundTrip& c, const Evidence& evidence) {
   Prepared p;
   FitSpec spec;
   spec.unknowns = c.unknowns;
+  // The model is given exactly here (the truth's own stiffness and frictions): these round
+  // trips test the search and the covariance; the nuisance parameters have their own tests and
+  // the calibration study (calibration_test.cpp).
+  spec.model_uncertainty.automatic = false;
   std::vector<std::string> errors;
   const ParameterSet at_truth = build_parameters(c.truth, spec, &errors);
   for (const Unknown& u : at_truth.unknowns) p.truth.push_back(u.start);
@@ -500,6 +504,7 @@ Scenario straight_braking(double speed, double heading_deg) {
 ParameterSet parameters_of(const Scenario& s, const std::vector<UnknownSpec>& unknowns) {
   FitSpec spec;
   spec.unknowns = unknowns;
+  spec.model_uncertainty.automatic = false;  // as in prepare()
   std::vector<std::string> errors;
   ParameterSet p = build_parameters(s, spec, &errors);
   EXPECT_TRUE(errors.empty());
@@ -683,7 +688,8 @@ TEST(FitResiduals, ResidualNumbersMatchAHandComputation) {
   EXPECT_DOUBLE_EQ(s.cost, b.cost());
   EXPECT_NEAR(100.0 * b.normalized[1] * b.normalized[1] / s.cost, 100.0 * 4.0 / 13.0, 0.01);
   EXPECT_NEAR(100.0 * b.normalized[2] * b.normalized[2] / s.cost, 100.0 * 9.0 / 13.0, 0.01);
-  EXPECT_EQ(s.degrees_of_freedom, 3);
+  // x, y and heading less the one unknown; the still-moving penalty is not a measurement.
+  EXPECT_EQ(s.degrees_of_freedom, 2);
   EXPECT_NEAR(s.values[0], 15.0, 0.005 * 15.0);
 }
 
@@ -705,48 +711,6 @@ TEST(FitStatus, BudgetExhaustedIsNotConverged) {
   EXPECT_STREQ(fit_status_name(s.status), "not_converged");
   EXPECT_EQ(s.values.size(), 2u);
   EXPECT_TRUE(s.best.ok);
-}
-
-// The calibration study behind the covariance note in fit/fitter.cpp (disabled in the suite:
-// about two minutes; run with --gtest_also_run_disabled_tests --gtest_filter=*Calibration*).
-// Eight noise draws per round-trip case; prints error / sd per unknown, the RMS of it (1 when
-// the sd is right), coverage at 2 and 3 sd, and whether the fit's cost is at most the truth's
-// (the optimiser found the global basin). It asserts what the note claims: an RMS of error/sd
-// below 1.2 over all unknowns and no error beyond 3 sd.
-TEST(FitRoundTrip, DISABLED_CovarianceCalibrationStudy) {
-  int all = 0;
-  int all_within3 = 0;
-  double all_z2 = 0;
-  for (const RoundTrip& c : all_round_trips()) {
-    int total = 0, within2 = 0, within3 = 0, better = 0;
-    double z2 = 0;
-    for (int k = 0; k < 8; ++k) {
-      const Prepared p = prepare(c, with_noise(c.truth.evidence, 777 + 31 * k));
-      const ResidualModel model(p.base, p.parameters);
-      const FitSummary s = fit(model, p.options);
-      ASSERT_TRUE(s.sd.has_value());
-      better += s.cost <= model.evaluate(p.truth).cost + 1e-9 ? 1 : 0;
-      for (std::size_t i = 0; i < p.truth.size(); ++i) {
-        const double z = (s.values[i] - p.truth[i]) / (*s.sd)[i];
-        std::printf("%s draw %d %s error/sd %.2f\n", c.name.c_str(), k,
-                    p.parameters.unknowns[i].name.c_str(), z);
-        z2 += z * z;
-        within2 += std::abs(z) <= 2 ? 1 : 0;
-        within3 += std::abs(z) <= 3 ? 1 : 0;
-        ++total;
-      }
-    }
-    std::printf(
-        "== %s: RMS error/sd %.2f, within 2 sd %d/%d, within 3 sd %d/%d, cost <= truth's "
-        "%d/8\n",
-        c.name.c_str(), std::sqrt(z2 / total), within2, total, within3, total, better);
-    all += total;
-    all_z2 += z2;
-    all_within3 += within3;
-  }
-  std::printf("== all: RMS error/sd %.2f over %d unknowns\n", std::sqrt(all_z2 / all), all);
-  EXPECT_LT(std::sqrt(all_z2 / all), 1.2);
-  EXPECT_EQ(all_within3, all);
 }
 
 }  // namespace smacfit

@@ -203,7 +203,7 @@ TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump(1);
   const json& checks = result["checks"];
   EXPECT_TRUE(checks["slider_moves_vehicles"].get<bool>());
-  EXPECT_EQ(checks["histograms"], 1);
+  EXPECT_EQ(checks["histograms"], 2);                // the speed and the road friction (a nuisance)
   EXPECT_GE(checks["residual_rows"].get<int>(), 4);  // rest x, y, heading and the mark
   EXPECT_NE(dom_.find("id=\"crash3\""), std::string::npos);
   EXPECT_NE(dom_.find("id=\"unknowns\""), std::string::npos);

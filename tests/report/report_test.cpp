@@ -375,7 +375,7 @@ TEST_F(ReportTest, FitReportCarriesMeasuredRestResidualsAndMonteCarloSamples) {
               result["vehicles"][0]["rest"]["x"].get<double>(), 1e-3);
   const json& mc = result["monte_carlo"];
   ASSERT_TRUE(mc.contains("unknown_values"));
-  ASSERT_EQ(mc["unknown_values"].size(), 1u);
+  ASSERT_EQ(mc["unknown_values"].size(), 2u);  // the speed and the road friction (a nuisance)
   EXPECT_EQ(mc["unknown_values"][0].size(),
             static_cast<std::size_t>(mc["samples"].get<int>() - mc["failed"].get<int>()));
   EXPECT_EQ(json::parse(embedded_result(read_file(path("fit.html")))), result);

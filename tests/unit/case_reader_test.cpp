@@ -1309,6 +1309,78 @@ TEST(CaseReaderErrors, UncertainInputNeedsARange) {
                          "must be > min (0.8)");
 }
 
+// Priors on unknowns and the model-uncertainty block (project extensions, docs/fit.md): units
+// as the unknown's, a factor's prior in ln units, nuisance defaults switched off or fixed.
+TEST(CaseReader, ReadsPriorsAndModelUncertainty) {
+  std::string text = kMinimal;
+  text.insert(text.find("start:"), "    structure: {kv: 7.0e5}\n");
+  text += R"(fit:
+  unknowns:
+    - {name: V1.speed, min: 0, max: 40}
+    - {name: V1.heading, prior: {sd: 2}}
+    - {name: V1.x, within: 0.5, prior: {mean: 0.1, sd: "10 cm"}}
+    - {name: V1.stiffness, prior: {mean: 1.2, sd: 0.1}}
+  model_uncertainty:
+    nuisance: none
+    fixed: [restitution, V1.stiffness]
+    crush_offset: "3 cm"
+    crush_shape: 0.2
+)";
+  const CaseReadResult result = read(text);
+  ASSERT_TRUE(result.diagnostics.empty()) << result.diagnostics.front().to_string();
+  const FitSpec& fit = result.case_file.fit;
+  ASSERT_EQ(fit.unknowns.size(), 4u);
+  EXPECT_FALSE(fit.unknowns[0].prior.has_value());
+  ASSERT_TRUE(fit.unknowns[1].prior.has_value());
+  EXPECT_FALSE(fit.unknowns[1].prior->mean.has_value());
+  EXPECT_NEAR(fit.unknowns[1].prior->sd, 2.0 * kDegToRad, 1e-15);
+  EXPECT_NEAR(*fit.unknowns[2].prior->mean, 0.1, 1e-15);
+  EXPECT_NEAR(fit.unknowns[2].prior->sd, 0.1, 1e-15);
+  EXPECT_EQ(fit.unknowns[3].kind, UnknownKind::StiffnessScale);
+  EXPECT_NEAR(*fit.unknowns[3].prior->mean, 1.2, 1e-15);
+  EXPECT_FALSE(fit.model_uncertainty.automatic);
+  EXPECT_EQ(fit.model_uncertainty.fixed, (std::vector<std::string>{"restitution", "V1.stiffness"}));
+  EXPECT_NEAR(fit.model_uncertainty.crush_offset_sd, 0.03, 1e-15);
+  EXPECT_NEAR(fit.model_uncertainty.crush_shape_fraction, 0.2, 1e-15);
+}
+
+TEST(CaseReaderErrors, PriorNeedsAPositiveSd) {
+  const std::string text = kMinimal + R"(fit:
+  unknowns:
+    - {name: V1.heading, prior: {mean: 3, sd: 0}}
+)";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "fit.unknowns[0].prior.sd", after(text, "sd: "),
+                         "must be > 0 deg, got 0");
+}
+
+TEST(CaseReaderErrors, StiffnessUnknownNeedsAStructure) {
+  const std::string text = kMinimal + R"(fit:
+  unknowns:
+    - {name: V1.stiffness, prior: {sd: 0.2}}
+)";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "fit.unknowns[0].name", position_of(text, "V1.stiffness"),
+                         "needs a vehicle with a structure");
+}
+
+TEST(CaseReaderErrors, ModelUncertaintyRejectsUnknownNuisanceAndNegativeErrors) {
+  const std::string text = kMinimal + R"(fit:
+  model_uncertainty:
+    nuisance: sometimes
+    fixed: [V1.speed]
+    crush_offset: -0.01
+)";
+  const CaseReadResult result = read(text);
+  ASSERT_EQ(result.diagnostics.size(), 3u);
+  EXPECT_EQ(result.diagnostics[0].field, "fit.model_uncertainty.nuisance");
+  EXPECT_NE(result.diagnostics[0].message.find("expected auto or none"), std::string::npos);
+  EXPECT_EQ(result.diagnostics[1].field, "fit.model_uncertainty.fixed[0]");
+  EXPECT_NE(result.diagnostics[1].message.find("is not a nuisance parameter"), std::string::npos);
+  EXPECT_EQ(result.diagnostics[2].field, "fit.model_uncertainty.crush_offset");
+  EXPECT_NE(result.diagnostics[2].message.find("must be >= 0"), std::string::npos);
+}
+
 TEST(CaseReaderErrors, FitMinGreaterThanMax) {
   const std::string text = kMinimal + R"(fit:
   unknowns:

@@ -1,0 +1,306 @@
+// Tests of the model-uncertainty part of the fit metric (docs/fit.md): which nuisance
+// parameters a case gets and how a case changes them, the priors' residuals, the stiffness and
+// restitution factors, the crush profile's generalised chi-square, the degrees of freedom and
+// the p-value.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/simulate.h"
+#include "fit/fitter.h"
+#include "fit/parameters.h"
+#include "fit/residuals.h"
+#include "tests/support/synthetic_evidence.h"
+#include "tests/support/test_scenarios.h"
+
+namespace smacfit {
+namespace {
+
+// A 90 degree front-to-side of two crash3 cars (V1 into V2's right side) with the evidence of
+// its own run: both crush profiles, both rests and departures.
+Scenario front_to_side_with_evidence() {
+  Vehicle v1 = testing::crash3_car("V1");
+  Vehicle v2 = testing::crash3_car("V2");
+  testing::brake_all(&v1, 0.6);
+  testing::brake_all(&v2, 0.6);
+  Scenario s = testing::two_body(v1, testing::start_at(0, 0, 0, 11.0), v2,
+                                 testing::start_at(3.2, -0.4, 90.0 * kDegToRad, 8.0));
+  s.simulation.max_time = 5.0;
+  const SimulationResult r = simulate(s);
+  EXPECT_EQ(r.status, RunStatus::Completed);
+  s.evidence.crush = {testing::crush_from(s, r, 0, Side::Front),
+                      testing::crush_from(s, r, 1, Side::Right)};
+  s.evidence.rest = {testing::rest_from(r, 0), testing::rest_from(r, 1)};
+  s.evidence.departure = {testing::departure_from(r, 0, true), testing::departure_from(r, 1, true)};
+  return s;
+}
+
+std::vector<std::string> names(const ParameterSet& p) {
+  std::vector<std::string> out;
+  for (const Unknown& u : p.unknowns) out.push_back(u.name);
+  return out;
+}
+
+ParameterSet parameters(const Scenario& s, const FitSpec& spec) {
+  std::vector<std::string> errors;
+  ParameterSet p = build_parameters(s, spec, &errors);
+  EXPECT_TRUE(errors.empty());
+  return p;
+}
+
+}  // namespace
+
+// The default nuisance parameters follow the evidence: crush evidence brings a stiffness factor
+// for each vehicle with a structure, a collision with evidence brings restitution and
+// inter-vehicle friction, trajectory evidence brings the road friction; each with its default
+// prior, and bounds of mean +- 4 sd within the natural limits.
+TEST(NuisanceParameters, DefaultsFollowTheEvidence) {
+  Scenario s = front_to_side_with_evidence();
+  const ParameterSet all = parameters(s, FitSpec{});
+  EXPECT_EQ(names(all), (std::vector<std::string>{"V1.speed", "V2.speed", "V1.stiffness",
+                                                  "V2.stiffness", "restitution",
+                                                  "inter_vehicle_friction", "surface.friction"}));
+  for (const Unknown& u : all.unknowns) {
+    EXPECT_EQ(u.nuisance, u.kind != UnknownKind::Speed) << u.name;
+    EXPECT_EQ(u.prior.has_value(), u.nuisance) << u.name;
+  }
+  const Unknown& stiffness = all.unknowns[2];
+  EXPECT_TRUE(stiffness.prior->log_normal);
+  EXPECT_DOUBLE_EQ(stiffness.prior->mean, 1.0);
+  EXPECT_DOUBLE_EQ(stiffness.prior->sd, kStiffnessLogSd);
+  EXPECT_NEAR(stiffness.lower, std::exp(-4.0 * kStiffnessLogSd), 1e-12);
+  EXPECT_NEAR(stiffness.upper, std::exp(4.0 * kStiffnessLogSd), 1e-12);
+  const Unknown& friction = all.unknowns[6];
+  EXPECT_FALSE(friction.prior->log_normal);
+  EXPECT_DOUBLE_EQ(friction.prior->mean, s.surface.friction);
+  EXPECT_DOUBLE_EQ(friction.prior->sd, kSurfaceFrictionRelativeSd * s.surface.friction);
+  const Unknown& inter = all.unknowns[5];
+  EXPECT_DOUBLE_EQ(inter.lower, 0.0);  // mean - 4 sd is below the natural limit 0
+  EXPECT_NEAR(inter.upper, 1.0, 1e-12);
+
+  // Without trajectory evidence there is no road friction; without crush no stiffness.
+  Scenario no_rest = s;
+  no_rest.evidence.rest.clear();
+  EXPECT_EQ(names(parameters(no_rest, FitSpec{})),
+            (std::vector<std::string>{"V1.speed", "V2.speed", "V1.stiffness", "V2.stiffness",
+                                      "restitution", "inter_vehicle_friction"}));
+  Scenario no_crush = s;
+  no_crush.evidence.crush.clear();
+  EXPECT_EQ(names(parameters(no_crush, FitSpec{})),
+            (std::vector<std::string>{"V1.speed", "V2.speed", "restitution",
+                                      "inter_vehicle_friction", "surface.friction"}));
+}
+
+// A case fixes a default (it is then not fitted), replaces its prior by listing it, or switches
+// the defaults off.
+TEST(NuisanceParameters, ACaseFixesReplacesOrSwitchesThemOff) {
+  const Scenario s = front_to_side_with_evidence();
+  FitSpec fixed;
+  fixed.model_uncertainty.fixed = {"restitution", "V2.stiffness"};
+  EXPECT_EQ(names(parameters(s, fixed)),
+            (std::vector<std::string>{"V1.speed", "V2.speed", "V1.stiffness",
+                                      "inter_vehicle_friction", "surface.friction"}));
+
+  FitSpec tightened;
+  UnknownSpec own;
+  own.name = "V1.stiffness";
+  own.kind = UnknownKind::StiffnessScale;
+  own.vehicle = 0;
+  own.prior = PriorSpec{1.2, 0.1};  // its own barrier test: 20 % stiffer, known to 10 %
+  UnknownSpec speed;
+  speed.name = "V1.speed";
+  speed.kind = UnknownKind::Speed;
+  speed.vehicle = 0;
+  tightened.unknowns = {speed, own};
+  const ParameterSet p = parameters(s, tightened);
+  EXPECT_EQ(names(p),
+            (std::vector<std::string>{"V1.speed", "V1.stiffness", "V2.stiffness", "restitution",
+                                      "inter_vehicle_friction", "surface.friction"}));
+  EXPECT_TRUE(p.unknowns[1].nuisance);
+  EXPECT_DOUBLE_EQ(p.unknowns[1].prior->mean, 1.2);
+  EXPECT_DOUBLE_EQ(p.unknowns[1].prior->sd, 0.1);
+  EXPECT_NEAR(p.unknowns[1].upper, 1.2 * std::exp(0.4), 1e-12);
+
+  FitSpec none;
+  none.model_uncertainty.automatic = false;
+  EXPECT_EQ(names(parameters(s, none)), (std::vector<std::string>{"V1.speed", "V2.speed"}));
+}
+
+// The stiffness factor scales every Kv, A and B of its vehicle, so the simulation with the
+// factor is the simulation of the case with the scaled structure, bit for bit; the restitution
+// factor scales every vehicle's restitution parabola.
+TEST(NuisanceParameters, FactorsScaleTheModelInputs) {
+  const Scenario s = front_to_side_with_evidence();
+  const ParameterSet p = parameters(s, FitSpec{});
+  std::vector<double> values = p.start_values();
+  values[p.find(UnknownKind::StiffnessScale, 1)] = 1.3;
+  values[p.find(UnknownKind::RestitutionScale, -1)] = 2.0;
+  const Scenario applied = apply_parameters(s, p, values);
+
+  Scenario by_hand = s;
+  Structure& v2 = *by_hand.vehicles[1].structure;
+  for (auto& kv : v2.kv) *kv *= 1.3;
+  for (auto& c : v2.crash3) {
+    c->A *= 1.3;
+    c->B *= 1.3;
+  }
+  for (Vehicle& v : by_hand.vehicles) {
+    v.structure->restitution.c0 *= 2.0;
+    v.structure->restitution.c1 *= 2.0;
+    v.structure->restitution.c2 *= 2.0;
+  }
+  for (int side = 0; side < 4; ++side) {
+    EXPECT_EQ(*applied.vehicles[1].structure->kv[side], *v2.kv[side]);
+    EXPECT_EQ(*applied.vehicles[0].structure->kv[side], *s.vehicles[0].structure->kv[side]);
+  }
+  const SimulationResult a = simulate(applied);
+  const SimulationResult b = simulate(by_hand);
+  ASSERT_EQ(a.status, RunStatus::Completed);
+  for (int v = 0; v < 2; ++v) {
+    EXPECT_EQ(a.vehicles[v].final_state.position.x(), b.vehicles[v].final_state.position.x());
+    EXPECT_EQ(a.vehicles[v].delta_v, b.vehicles[v].delta_v);
+  }
+  // And a stiffer V2 is crushed less.
+  const SimulationResult nominal = simulate(s);
+  EXPECT_LT(a.vehicles[1].crush[static_cast<int>(Side::Right)].max_residual,
+            nominal.vehicles[1].crush[static_cast<int>(Side::Right)].max_residual);
+}
+
+// Each prior is one residual: (value - mean) / sd, or ln(value / median) / sd for a factor; at
+// the truth (every factor 1) the evidence's own cost is zero and so are the priors'. The degrees
+// of freedom count measurements and priors, not penalties or offsets.
+TEST(NuisanceParameters, PriorsAreResidualsAndCountInTheDegreesOfFreedom) {
+  const Scenario s = front_to_side_with_evidence();
+  const ParameterSet p = parameters(s, FitSpec{});
+  const ResidualModel model(s, p);
+  std::vector<double> values = p.start_values();
+  EXPECT_LT(model.evaluate(values).cost, 1e-20);
+  values[p.find(UnknownKind::StiffnessScale, 0)] = 1.35;
+  values[p.find(UnknownKind::InterVehicleFriction, -1)] = 0.85;
+  const Evaluation e = model.evaluate(values);
+  ASSERT_TRUE(e.ok);
+  double stiffness_prior = 0;
+  double friction_prior = 0;
+  for (const ResidualBlock& b : e.blocks) {
+    if (b.evidence == "prior V1.stiffness") stiffness_prior = b.normalized[0];
+    if (b.evidence == "prior inter_vehicle_friction") friction_prior = b.normalized[0];
+  }
+  EXPECT_DOUBLE_EQ(stiffness_prior, std::log(1.35) / kStiffnessLogSd);
+  EXPECT_DOUBLE_EQ(friction_prior, (0.85 - 0.55) / kInterVehicleFrictionSd);
+  // 12 crush stations + 2 x (x, y, heading) + 2 x (direction, speed) + 5 priors.
+  EXPECT_EQ(model.measurement_count(), 12 + 6 + 4 + 5);
+  // + 2 still-moving penalties, 2 common offsets, the contact gap.
+  EXPECT_EQ(model.residual_count(), model.measurement_count() + 5);
+  EXPECT_EQ(static_cast<int>(e.residuals.size()), model.residual_count());
+}
+
+// A crush profile's rows (stations net of the estimated common offset, and the offset) add up
+// to the generalised chi-square r^T (d I + sd_o^2 1 1^T)^-1 r, computed here directly.
+TEST(NuisanceParameters, CrushRowsAddUpToTheGeneralisedChiSquare) {
+  Scenario s = front_to_side_with_evidence();
+  const std::vector<double> true_depths = s.evidence.crush[1].depths;
+  // Measured deeper than the simulation by 4 cm on average, with some shape.
+  const std::vector<double> shift = {0.06, 0.02, 0.05, 0.01, 0.07, 0.03};
+  for (std::size_t k = 0; k < shift.size(); ++k) s.evidence.crush[1].depths[k] += shift[k];
+  FitSpec spec;
+  spec.model_uncertainty.automatic = false;
+  const ParameterSet p = parameters(s, spec);
+  const ResidualOptions options;  // the defaults
+  const ResidualModel model(s, p, options);
+  const Evaluation e = model.evaluate(p.start_values());
+  const ResidualBlock* block = nullptr;
+  for (const ResidualBlock& b : e.blocks) {
+    if (b.evidence == "crush V2 right") block = &b;
+  }
+  ASSERT_NE(block, nullptr);
+  ASSERT_EQ(block->components.size(), 7u);
+  EXPECT_EQ(block->components.back(), "common offset");
+  EXPECT_FALSE(block->counted.back());
+
+  const std::vector<double>& measured = s.evidence.crush[1].depths;
+  const double deepest = *std::max_element(measured.begin(), measured.end());
+  const double d =
+      std::pow(s.evidence.crush[1].sigma, 2) + std::pow(options.crush_shape_fraction * deepest, 2);
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Identity(6, 6) * d;
+  covariance.array() += options.crush_offset_sd * options.crush_offset_sd;
+  Eigen::VectorXd r(6);
+  for (int k = 0; k < 6; ++k) r[k] = true_depths[k] - measured[k];
+  const double generalised = r.dot(covariance.ldlt().solve(r));
+  EXPECT_NEAR(block->cost(), generalised, 1e-9 * generalised);
+  EXPECT_GT(generalised, 1.0);  // not a trivial check
+  // The offset row carries the shared part: the simulation is shallower than measured.
+  EXPECT_LT(block->simulated.back(), 0.0);
+}
+
+// The friction prior widens the speed's sd as the slide to rest says it must. A car braked at
+// 0.8 stops in d = v^2 / (2 0.8 mu g), so dv/v = (1/2) d(mu)/mu + (1/2) dd/d: with the road
+// friction known to 10 % and the rest position to 0.3 m the speed's relative sd is
+// sqrt(0.05^2 + (0.15 / d)^2); with the friction given exactly only the second term remains.
+TEST(NuisanceParameters, FrictionPriorWidensTheSpeedSdAsTheSlideToRestSays) {
+  Vehicle car = testing::mid_size_car("V1");
+  testing::brake_all(&car, 0.8);
+  Scenario s = testing::single_vehicle(car, 16.0);
+  s.simulation.max_time = 10.0;
+  const SimulationResult r = simulate(s);
+  ASSERT_EQ(r.status, RunStatus::Completed);
+  RestEvidence rest = testing::rest_from(r, 0);
+  rest.heading.reset();
+  s.evidence.rest = {rest};
+  const double distance = r.vehicles[0].final_state.position.x();
+  s.start[0].speed = 12.0;  // the case's (wrong) start value
+
+  const auto speed_sd = [&](bool nuisance) {
+    FitSpec spec;
+    spec.model_uncertainty.automatic = nuisance;
+    const ParameterSet p = parameters(s, spec);
+    const ResidualModel model(s, p);
+    FitOptions options;
+    options.starts = 2;
+    const FitSummary fit_summary = fit(model, options);
+    EXPECT_EQ(fit_summary.status, FitStatus::Converged) << fit_summary.message;
+    EXPECT_NEAR(fit_summary.values[0], 16.0, 0.01 * 16.0);
+    return fit_summary.sd ? (*fit_summary.sd)[0] : -1.0;
+  };
+  const double exact = speed_sd(false);
+  const double with_prior = speed_sd(true);
+  const double position_part = 0.5 * rest.sigma_position / distance;
+  const double friction_part = 0.5 * kSurfaceFrictionRelativeSd;
+  std::printf(
+      "[ measured ] speed sd %.4f (friction exact) and %.4f (prior), expected %.4f and "
+      "%.4f m/s\n",
+      exact, with_prior, 16.0 * position_part, 16.0 * std::hypot(position_part, friction_part));
+  EXPECT_NEAR(exact, 16.0 * position_part, 0.1 * 16.0 * position_part);
+  EXPECT_NEAR(with_prior, 16.0 * std::hypot(position_part, friction_part),
+              0.1 * 16.0 * std::hypot(position_part, friction_part));
+}
+
+// The p-value is the chi-square upper tail: exp(-x/2) for 2 degrees of freedom, erfc(sqrt(x/2))
+// for one; none without degrees of freedom.
+TEST(FitQualityTest, PValueIsTheChiSquareUpperTail) {
+  for (double x : {0.1, 1.0, 4.0, 13.8}) {
+    EXPECT_NEAR(*chi_square_p_value(x, 2), std::exp(-0.5 * x), 1e-14);
+    EXPECT_NEAR(*chi_square_p_value(x, 1), std::erfc(std::sqrt(0.5 * x)), 1e-14);
+  }
+  // chi-square/dof 2.97 over 17 dof, which the old ratio rule called good, has p = 3.5e-5.
+  EXPECT_NEAR(*chi_square_p_value(2.97 * 17, 17), 3.544e-5, 1e-8);
+  EXPECT_FALSE(chi_square_p_value(1.0, 0).has_value());
+
+  FitSummary summary;
+  summary.status = FitStatus::Converged;
+  summary.p_value = 0.2;
+  EXPECT_EQ(fit_quality(summary), FitQuality::Good);
+  summary.p_value = 0.01;
+  EXPECT_EQ(fit_quality(summary), FitQuality::Questionable);
+  summary.p_value = 1e-4;
+  EXPECT_EQ(fit_quality(summary), FitQuality::Poor);
+  summary.p_value.reset();
+  EXPECT_EQ(fit_quality(summary), FitQuality::Unassessed);
+  summary.status = FitStatus::Failed;
+  EXPECT_STREQ(fit_quality_name(fit_quality(summary)), "failed");
+}
+
+}  // namespace smacfit

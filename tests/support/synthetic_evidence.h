@@ -1,0 +1,91 @@
+// Evidence taken from a simulation, for the fit's round trips and its calibration study: the
+// measured values a scene would give if the simulation were the accident (rest states, the
+// residual crush at the case format's stations, the primary separation), and their noise.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "core/scenario.h"
+#include "core/simulate.h"
+#include "fit/fit_spec.h"
+#include "tests/support/test_scenarios.h"
+
+namespace smacfit::testing {
+
+// Position along the damaged side, in the coordinate residual_crush_at takes (vehicle axes from
+// the CG), of station i of n of a CRASH profile of width L and offset D, by the case format's
+// conventions: front and rear: C1 at the vehicle's left end (-y), D = y of the damage centre;
+// left/right: C1 at the rear end, D = x of the damage centre from the wheelbase midpoint, which
+// is (a - b)/2 ahead of the CG.
+inline double station(const Geometry& g, Side side, double width, double offset, int i, int n) {
+  const double from_c1 = width * i / (n - 1) - 0.5 * width;
+  switch (side) {
+    case Side::Front:
+    case Side::Rear:
+      return offset + from_c1;
+    case Side::Left:
+    case Side::Right:
+      return offset + from_c1 + 0.5 * (g.cg_to_front_axle - g.cg_to_rear_axle());
+  }
+  return 0.0;
+}
+
+// A six-station crush profile of `side` of vehicle v over the damaged width the run reports,
+// sampled from the final periphery.
+inline CrushEvidence crush_from(const Scenario& s, const SimulationResult& r, int v, Side side) {
+  const SideCrush& damage = r.vehicles[v].crush[static_cast<int>(side)];
+  EXPECT_TRUE(damage.damaged) << s.vehicles[v].id << " " << kSideNames[static_cast<int>(side)];
+  CrushEvidence c;
+  c.vehicle = v;
+  c.side = side;
+  c.width = damage.width;
+  c.offset = damage.offset;
+  constexpr int kStations = 6;
+  for (int i = 0; i < kStations; ++i) {
+    c.depths.push_back(
+        residual_crush_at(r.peripheries[v], side,
+                          station(s.vehicles[v].geometry, side, c.width, c.offset, i, kStations)));
+  }
+  return c;
+}
+
+inline RestEvidence rest_from(const SimulationResult& r, int v) {
+  EXPECT_TRUE(r.vehicles[v].at_rest) << r.vehicles[v].id;
+  RestEvidence e;
+  e.vehicle = v;
+  e.position = r.vehicles[v].final_state.position;
+  e.heading = r.vehicles[v].final_state.heading;
+  return e;
+}
+
+inline DepartureEvidence departure_from(const SimulationResult& r, int v, bool with_speed) {
+  const SeparationState& p = r.vehicles[v].primary_separation;
+  EXPECT_TRUE(p.valid) << r.vehicles[v].id;
+  DepartureEvidence d;
+  d.vehicle = v;
+  d.direction = p.direction();
+  if (with_speed) d.speed = p.speed();
+  return d;
+}
+
+// A car with SMAC Kv on every side and CRASH3 A, B beside them (a front like RICSAC 1's
+// Chevelle, sides like its Pinto's), so that the CRASH3 seed is available. Kv is given
+// explicitly: a side with CRASH3 values only gets its Kv matched at the mean depth of the
+// case's crush evidence (core/simulate.cpp), which would make the truth depend on the evidence
+// drawn from it.
+inline Vehicle crash3_car(const std::string& id) {
+  Vehicle car = mid_size_car(id);
+  Structure structure;
+  structure.kv = {1.1e6, 1.2e6, 7.0e5, 7.0e5};
+  structure.crash3[static_cast<int>(Side::Front)] = Crash3Stiffness{62400.0, 230000.0};
+  structure.crash3[static_cast<int>(Side::Rear)] = Crash3Stiffness{68400.0, 280000.0};
+  structure.crash3[static_cast<int>(Side::Left)] = Crash3Stiffness{24600.0, 460000.0};
+  structure.crash3[static_cast<int>(Side::Right)] = Crash3Stiffness{24600.0, 460000.0};
+  car.structure = structure;
+  return car;
+}
+
+}  // namespace smacfit::testing
