@@ -26,6 +26,11 @@ constexpr double kFailedCost = 1e12;
 constexpr double kJacobianStep = 0.05;
 // Passes that widen the covariance's steps to half of each sd (see ceres_polish).
 constexpr int kCovarianceStepPasses = 2;
+// How far out the profile of the chi-square is taken, in covariance sd, its least rise counted,
+// and the Levenberg-Marquardt iterations of each profile point (see widen_by_profile).
+constexpr double kProfileReach = 2.0;
+constexpr double kMinimumProfileRise = 0.25;
+constexpr int kProfileIterations = 4;
 
 // Runs `task(i)` for i in [0, count) on up to `threads` threads. Each task writes only its own
 // slot of the caller's result array, so the combined result does not depend on the schedule.
@@ -290,30 +295,38 @@ struct PolishResult {
   std::string report;
 };
 
-// Levenberg-Marquardt from `x0` (max_iterations = 0: no iterations, covariance only).
-PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>& x0,
-                          int max_iterations, std::atomic<long>* evaluations) {
-  const ParameterSet& set = model.parameters();
-  const int n = set.size();
-  std::vector<double> y(n);
-  for (int i = 0; i < n; ++i) y[i] = x0[i] / set.unknowns[i].scale;
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  auto* cost = new SimulationCost(model, evaluations);  // owned by the problem
-  problem.AddResidualBlock(cost, nullptr, y.data());
-  for (int i = 0; i < n; ++i) {
-    problem.SetParameterLowerBound(y.data(), i, set.unknowns[i].lower / set.unknowns[i].scale);
-    problem.SetParameterUpperBound(y.data(), i, set.unknowns[i].upper / set.unknowns[i].scale);
+// The unknowns as Ceres sees them (each divided by its scale), the residual vector of the
+// simulation on them, and the bounds.
+struct LeastSquaresProblem {
+  std::vector<double> y;
+  ceres::Problem problem;
+  SimulationCost* cost;  // owned by the problem
+
+  static ceres::Problem::Options owning() {
+    ceres::Problem::Options options;
+    options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    return options;
   }
-  PolishResult result;
-  result.minimum.converged = true;
-  if (max_iterations > 0) {
+
+  LeastSquaresProblem(const ResidualModel& model, const std::vector<double>& x0,
+                      std::atomic<long>* evaluations)
+      : problem(owning()), cost(new SimulationCost(model, evaluations)) {
+    const ParameterSet& set = model.parameters();
+    for (int i = 0; i < set.size(); ++i) y.push_back(x0[i] / set.unknowns[i].scale);
+    problem.AddResidualBlock(cost, nullptr, y.data());
+    for (int i = 0; i < set.size(); ++i) {
+      problem.SetParameterLowerBound(y.data(), i, set.unknowns[i].lower / set.unknowns[i].scale);
+      problem.SetParameterUpperBound(y.data(), i, set.unknowns[i].upper / set.unknowns[i].scale);
+    }
+  }
+
+  // Levenberg-Marquardt for at most `iterations`; true when Ceres reports convergence.
+  bool solve(int iterations, std::string* report = nullptr) {
     ceres::Solver::Options options;
     options.minimizer_type = ceres::TRUST_REGION;
     options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = max_iterations;
+    options.max_num_iterations = iterations;
     options.function_tolerance = 1e-8;
     options.parameter_tolerance = 1e-7;
     options.logging_type = ceres::SILENT;
@@ -321,12 +334,32 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
     options.num_threads = 1;
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
-    result.minimum.converged = summary.termination_type == ceres::CONVERGENCE;
-    result.report = summary.BriefReport();
+    if (report != nullptr) *report = summary.BriefReport();
+    return summary.termination_type == ceres::CONVERGENCE;
   }
-  std::vector<double> x(n);
-  for (int i = 0; i < n; ++i) x[i] = y[i] * set.unknowns[i].scale;
-  result.minimum.values = set.clip(x);
+
+  std::vector<double> values(const ParameterSet& set) const {
+    std::vector<double> x(y.size());
+    for (std::size_t i = 0; i < y.size(); ++i) x[i] = y[i] * set.unknowns[i].scale;
+    return set.clip(x);
+  }
+};
+
+// Levenberg-Marquardt from `x0` (max_iterations = 0: no iterations, covariance only).
+PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>& x0,
+                          int max_iterations, std::atomic<long>* evaluations) {
+  const ParameterSet& set = model.parameters();
+  const int n = set.size();
+  LeastSquaresProblem least_squares(model, x0, evaluations);
+  ceres::Problem& problem = least_squares.problem;
+  SimulationCost* cost = least_squares.cost;
+  std::vector<double>& y = least_squares.y;
+  PolishResult result;
+  result.minimum.converged = true;
+  if (max_iterations > 0) {
+    result.minimum.converged = least_squares.solve(max_iterations, &result.report);
+  }
+  result.minimum.values = least_squares.values(set);
   result.minimum.cost = evaluate_cost(model, result.minimum.values, evaluations);
 
   // Covariance of the unknowns from the Jacobian at the optimum (residuals are already
@@ -397,6 +430,65 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
   cost->set_steps({});
   result.covariance = covariance;
   return result;
+}
+
+// One point of the profile of unknown `held`: the chi-square minimised over every other
+// unknown (Levenberg-Marquardt from `x0`, at most `iterations`) with `held` fixed at `value`.
+double profile_cost(const ResidualModel& model, std::vector<double> x0, int held, double value,
+                    int iterations, std::atomic<long>* evaluations) {
+  x0[held] = value;
+  const ParameterSet& set = model.parameters();
+  if (set.size() == 1) return evaluate_cost(model, x0, evaluations);
+  LeastSquaresProblem least_squares(model, x0, evaluations);
+  least_squares.problem.SetManifold(least_squares.y.data(),
+                                    new ceres::SubsetManifold(set.size(), {held}));
+  least_squares.solve(iterations);
+  std::vector<double> x = least_squares.values(set);
+  x[held] = value;
+  return evaluate_cost(model, x, evaluations);
+}
+
+// The covariance's sd of the unknowns without a prior widened where the profile of the
+// chi-square is flatter than its curvature at the optimum says (docs/fit.md, "Standard
+// deviations"). For such an unknown, the profile is evaluated at kProfileReach covariance sd
+// on either side; a side whose rise is Delta gives sd' = reach / sqrt(Delta) (exact for a
+// quadratic profile), the flatter side counts, and the sd becomes the larger of the two. Rows
+// and columns of the covariance are scaled with it, so the correlations stay.
+void widen_by_profile(const ResidualModel& model, const LocalMinimum& best, int iterations,
+                      int threads, std::vector<std::vector<double>>* covariance,
+                      std::atomic<long>* evaluations) {
+  const ParameterSet& set = model.parameters();
+  const int n = set.size();
+  std::vector<int> profiled;
+  for (int i = 0; i < n; ++i) {
+    if (!set.unknowns[i].prior && (*covariance)[i][i] > 0) profiled.push_back(i);
+  }
+  const int points = 2 * static_cast<int>(profiled.size());
+  std::vector<double> side_sd(points, 0.0);
+  parallel_for(points, threads, [&](int k) {
+    const int i = profiled[k / 2];
+    const Unknown& u = set.unknowns[i];
+    const double sd = std::sqrt((*covariance)[i][i]);
+    const double target = std::clamp(
+        best.values[i] + (k % 2 == 0 ? -1.0 : 1.0) * kProfileReach * sd, u.lower, u.upper);
+    const double reach = std::abs(target - best.values[i]);
+    if (reach < 0.25 * sd) return;  // against a bound: nothing to measure on this side
+    const double rise =
+        profile_cost(model, best.values, i, target, iterations, evaluations) - best.cost;
+    // A rise below kMinimumProfileRise (a profile this flat, or one that finds a lower cost
+    // than the search's best) gives reach / sqrt(kMinimumProfileRise), the widest it says.
+    side_sd[k] = reach / std::sqrt(std::max(rise, kMinimumProfileRise));
+  });
+  for (std::size_t p = 0; p < profiled.size(); ++p) {
+    const int i = profiled[p];
+    const double sd = std::sqrt((*covariance)[i][i]);
+    const double widened = std::max({sd, side_sd[2 * p], side_sd[2 * p + 1]});
+    const double factor = widened / sd;
+    for (int j = 0; j < n; ++j) {
+      (*covariance)[i][j] *= factor;
+      (*covariance)[j][i] *= factor;
+    }
+  }
 }
 
 bool distinct(const std::vector<double>& a, const std::vector<double>& b, const Box& box,
@@ -616,6 +708,9 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
     }
   }
   covariance = polished.covariance;
+  if (covariance) {
+    widen_by_profile(model, best, kProfileIterations, options.threads, &*covariance, &evaluations);
+  }
 
   summary.values = best.values;
   summary.cost = best.cost;

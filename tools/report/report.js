@@ -224,6 +224,7 @@
     lead.appendChild(document.createTextNode(
       ' chi-square ' + fmt(data.cost, 3) + ' over ' + data.degrees_of_freedom + ' degrees of freedom' +
       (data.degrees_of_freedom > 0 ? ' (per dof ' + fmt(data.cost / data.degrees_of_freedom, 2) + ')' : '') +
+      (typeof data.p_value === 'number' ? ', p-value ' + data.p_value.toPrecision(2) : '') +
       '. ' + (data.message || '')));
   } else {
     lead.appendChild(document.createTextNode(
@@ -232,8 +233,14 @@
   header.appendChild(lead);
   if (isFit && data.quality === 'poor') {
     header.appendChild(el('p', {
-      class: 'warning', text: 'Poor fit: the best simulation does not match the evidence within its ' +
-        'stated uncertainty. See the residual table for what is not matched.',
+      class: 'warning', text: 'Poor fit (p < 0.001): the best simulation does not match the evidence ' +
+        'within its stated uncertainty, and the sd understate the error. See the residual table ' +
+        'for what is not matched.',
+    }));
+  } else if (isFit && data.quality === 'questionable') {
+    header.appendChild(el('p', {
+      class: 'warning', text: 'Questionable fit (p < 0.05): the misfit is larger than the stated ' +
+        'uncertainties lead one to expect. Read the residual table before relying on the sd.',
     }));
   }
   if (!history) {
