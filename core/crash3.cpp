@@ -43,24 +43,22 @@ double cross_z(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.
 
 // A point of the damaged surface in vehicle axes (case format, "crush"): `along` is the distance
 // from the C1 end of the profile along the damage width, `depth` the distance behind the
-// undeformed surface. Front: C1 at the left end; rear: C1 at the right end; left/right side: C1
-// at the rear end; the side offset D is measured from the wheelbase midpoint.
+// undeformed surface. C1 lies where the item's c1_end says, by default at the vehicle's left end
+// of a front or rear profile and the rear end of a side profile; a side offset D is measured
+// from the wheelbase midpoint.
 Vec2 surface_point(const CrushEvidence& crush, const Geometry& geometry, double along,
                    double depth) {
-  const double half_width = 0.5 * crush.width;
-  // x of the wheelbase midpoint relative to the CG: a - wheelbase/2 (0 when the wheelbase is not
-  // known; analyze_damage notes that case).
-  const double wheelbase_mid =
-      geometry.wheelbase > 0 ? geometry.cg_to_front_axle - 0.5 * geometry.wheelbase : 0.0;
+  const double position =
+      crush_position_along(crush.side, crush.c1(), crush.width, crush.offset, geometry, along);
   switch (crush.side) {
     case Side::Front:
-      return {geometry.cg_to_front - depth, crush.offset - half_width + along};
+      return {geometry.cg_to_front - depth, position};
     case Side::Rear:
-      return {-geometry.cg_to_rear() + depth, crush.offset + half_width - along};
+      return {-geometry.cg_to_rear() + depth, position};
     case Side::Left:
-      return {wheelbase_mid + crush.offset - half_width + along, -0.5 * geometry.width + depth};
+      return {position, -0.5 * geometry.width + depth};
     case Side::Right:
-      return {wheelbase_mid + crush.offset - half_width + along, 0.5 * geometry.width - depth};
+      return {position, 0.5 * geometry.width - depth};
   }
   return {0, 0};
 }

@@ -54,6 +54,35 @@ std::vector<std::string> SimulationSettings::validate() const {
   return errors;
 }
 
+CrushEnd default_c1_end(Side side) {
+  return side == Side::Front || side == Side::Rear ? CrushEnd::Left : CrushEnd::Rear;
+}
+
+bool is_end_of(Side side, CrushEnd end) {
+  const bool across = side == Side::Front || side == Side::Rear;
+  return across == (end == CrushEnd::Left || end == CrushEnd::Right);
+}
+
+double crush_position_along(Side side, CrushEnd c1_end, double width, double offset,
+                            const Geometry& geometry, double from_c1) {
+  const bool across = side == Side::Front || side == Side::Rear;
+  const double wheelbase_mid =
+      geometry.wheelbase > 0 ? geometry.cg_to_front_axle - 0.5 * geometry.wheelbase : 0.0;
+  const double centre = across ? offset : wheelbase_mid + offset;
+  // C1 at the high end of the coordinate (the right end, y > 0; the front end, x > 0) or at
+  // the low end (left, rear).
+  const bool c1_at_high_end = c1_end == CrushEnd::Right || c1_end == CrushEnd::Front;
+  const double from_centre = from_c1 - 0.5 * width;
+  return c1_at_high_end ? centre - from_centre : centre + from_centre;
+}
+
+double crush_station_along(const CrushEvidence& crush, const Geometry& geometry, std::size_t i) {
+  const std::size_t n = crush.depths.size();
+  const double spacing = n > 1 ? crush.width / static_cast<double>(n - 1) : 0.0;
+  return crush_position_along(crush.side, crush.c1(), crush.width, crush.offset, geometry,
+                              static_cast<double>(i) * spacing);
+}
+
 int Scenario::vehicle_index(std::string_view id) const {
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     if (vehicles[i].id == id) return static_cast<int>(i);

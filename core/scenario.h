@@ -299,16 +299,41 @@ struct MarkEvidence {
   double sigma = 0.2;        // m
 };
 
+// The end of a damaged side at which C1 of a crush profile lies: the vehicle's left or right
+// end for a front or rear profile, its rear or front end for a left or right one.
+enum class CrushEnd : int { Left = 0, Right = 1, Rear = 2, Front = 3 };
+inline constexpr std::array<std::string_view, 4> kCrushEndNames = {"left", "right", "rear",
+                                                                   "front"};
+
+// The field convention (NASS, DaCoTA, the RICSAC crush data; the case format): C1 at the
+// vehicle's left end of a front or rear profile, at the rear end of a left or right one.
+CrushEnd default_c1_end(Side side);
+// Whether `end` is an end of `side`: left or right for front and rear, rear or front for sides.
+bool is_end_of(Side side, CrushEnd end);
+
 struct CrushEvidence {
   int vehicle = 0;
   Side side = Side::Front;
-  double width = 0;            // m, damage width L
-  double offset = 0;           // m, D in vehicle axes (see the case format)
-  std::vector<double> depths;  // m, C1..Cn
-  std::optional<double> pdof;  // rad, vehicle axes, 0 = force from straight ahead, + clockwise
+  double width = 0;                // m, damage width L
+  double offset = 0;               // m, D in vehicle axes (see the case format)
+  std::vector<double> depths;      // m, C1..Cn at equally spaced stations
+  std::optional<CrushEnd> c1_end;  // where C1 lies, as the case states it; unset: the default
+  std::optional<double> pdof;      // rad, vehicle axes, 0 = force from straight ahead, + clockwise
   std::vector<Crash3Stiffness> zone_stiffness;  // empty, or depths.size() - 1 entries
   double sigma = 0.05;                          // m
+
+  // Where C1 lies: the case's c1_end, else the field convention for the side.
+  CrushEnd c1() const { return c1_end.value_or(default_c1_end(side)); }
 };
+
+// Position along a damaged side, in vehicle axes from the CG (front and rear: y, + right; left
+// and right: x, + forward), of the point `from_c1` (m) from the C1 end along the damage width of
+// a profile of width L and offset D. A side's D is measured from the wheelbase midpoint, which
+// lies a - wheelbase/2 ahead of the CG (at the CG when the wheelbase is not known).
+double crush_position_along(Side side, CrushEnd c1_end, double width, double offset,
+                            const Geometry& geometry, double from_c1);
+// The same for station i (C1 is station 0) of the profile's equally spaced stations.
+double crush_station_along(const CrushEvidence& crush, const Geometry& geometry, std::size_t i);
 
 struct DepartureEvidence {
   int vehicle = 0;

@@ -264,11 +264,12 @@ SideCrush summarise_side(const Periphery& p, Side side, const Geometry& geometry
   out.offset = across_front_or_rear
                    ? centre
                    : centre - 0.5 * (geometry.cg_to_front_axle - geometry.cg_to_rear_axle());
-  // C1 is at the left end of a front, the right end of a rear, the rear end of a side.
-  const bool c1_at_high_end = side == Side::Rear;
+  // C1 at the case format's default end: the left end of a front or rear, the rear end of a
+  // side.
+  const CrushEnd c1_end = default_c1_end(side);
   for (int i = 0; i < 6; ++i) {
-    const double fraction = i / 5.0;
-    const double along = c1_at_high_end ? hi - fraction * out.width : lo + fraction * out.width;
+    const double along =
+        crush_position_along(side, c1_end, out.width, out.offset, geometry, out.width * i / 5.0);
     out.profile[i] = residual_crush_at(p, side, along);
   }
   return out;

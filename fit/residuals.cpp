@@ -122,23 +122,10 @@ void add(ResidualBlock* block, const std::string& component, double measured, do
 }
 
 // Position along the damaged side (vehicle axes, the coordinate residual_crush_at takes) of
-// crush station i of a measured profile, with the case format's conventions for C1 and D.
+// crush station i of a measured profile, with the case format's conventions for C1 (its
+// c1_end, by default the left end of a front or rear, the rear end of a side) and D.
 double station_position(const CrushEvidence& crush, const Geometry& geometry, std::size_t i) {
-  const std::size_t n = crush.depths.size();
-  const double step = crush.width / static_cast<double>(n - 1);
-  const double from_c1 = static_cast<double>(i) * step - 0.5 * crush.width;
-  switch (crush.side) {
-    case Side::Front:
-      return crush.offset + from_c1;  // C1 at the left end (-y)
-    case Side::Rear:
-      return crush.offset - from_c1;  // C1 at the right end (+y)
-    case Side::Left:
-    case Side::Right:
-      // C1 at the rear end; D measured from the wheelbase midpoint, (a - b)/2 ahead of the CG.
-      return crush.offset + from_c1 +
-             0.5 * (geometry.cg_to_front_axle - geometry.cg_to_rear_axle());
-  }
-  return 0.0;
+  return crush_station_along(crush, geometry, i);
 }
 
 }  // namespace

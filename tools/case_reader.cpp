@@ -306,6 +306,13 @@ std::optional<Side> side_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<CrushEnd> crush_end_from_name(std::string_view name) {
+  for (std::size_t end = 0; end < kCrushEndNames.size(); ++end) {
+    if (kCrushEndNames[end] == name) return static_cast<CrushEnd>(end);
+  }
+  return std::nullopt;
+}
+
 class CaseParser {
  public:
   CaseParser(Reporter& reporter, CaseFile& case_file)
@@ -1679,6 +1686,24 @@ class CaseParser {
         }
         if (*depth_count < 2) {
           error(*depths, "needs at least 2 depths (C1..Cn), got " + std::to_string(*depth_count));
+        }
+      }
+    }
+    if (const auto c1_end = map.optional("c1_end")) {
+      if (const auto name = read_text(*c1_end)) {
+        const auto parsed = crush_end_from_name(*name);
+        const std::string side_name(kSideNames[static_cast<std::size_t>(item.side)]);
+        const bool across = item.side == Side::Front || item.side == Side::Rear;
+        const std::string expected = !side_ok ? "left, right, rear or front"
+                                     : across ? "left or right for a " + side_name + " profile"
+                                              : "rear or front for a " + side_name + " profile";
+        if (!parsed) {
+          error(*c1_end, "unknown end '" + *name + "'; expected " + expected);
+        } else if (side_ok && !is_end_of(item.side, *parsed)) {
+          error(*c1_end,
+                "'" + *name + "' is not an end of the " + side_name + "; expected " + expected);
+        } else {
+          item.c1_end = *parsed;
         }
       }
     }

@@ -384,7 +384,8 @@ void describe_evidence(std::ostringstream& out, const Scenario& scenario) {
     for (std::size_t i = 0; i < crush.depths.size(); ++i) {
       out << (i > 0 ? ", " : " ") << number(crush.depths[i]);
     }
-    out << " m";
+    out << " m, C1 at the " << kCrushEndNames[static_cast<std::size_t>(crush.c1())] << " end"
+        << (crush.c1_end ? "" : " (the default)");
     if (crush.pdof) out << ", PDOF " << degrees(*crush.pdof);
     out << " (sigma " << length(crush.sigma) << ")\n";
     for (std::size_t i = 0; i < crush.zone_stiffness.size(); ++i) {

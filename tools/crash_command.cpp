@@ -428,6 +428,7 @@ nlohmann::json damage_json(const DamageAnalysis& d, int case_index, const Scenar
       {"width", crush.width},
       {"offset", crush.offset},
       {"depths", crush.depths},
+      {"c1_end", kCrushEndNames[static_cast<std::size_t>(crush.c1())]},
       {"average_crush", d.average_crush},
       {"pdof", d.pdof * kRadToDeg},
       {"pdof_source", pdof_source_name(d.pdof_source)},
@@ -623,7 +624,8 @@ void report_inputs(std::ostringstream& out, const CrashCaseAnalysis& a) {
         << kSideNames[static_cast<std::size_t>(c.side)] << ", width L " << length_text(c.width)
         << ", offset D " << signed_fixed(c.offset, 3) << " m ["
         << signed_fixed(in_unit(c.offset, Dimension::Length, "in"), 1) << " in]\n";
-    out << "      C1..C" << c.depths.size() << " (m):";
+    out << "      C1..C" << c.depths.size() << " (m, C1 at the "
+        << kCrushEndNames[static_cast<std::size_t>(c.c1())] << " end):";
     for (double depth : c.depths) out << " " << fixed(depth, 3);
     out << "   [in:";
     for (double depth : c.depths) out << " " << fixed(in_unit(depth, Dimension::Length, "in"), 1);

@@ -36,25 +36,6 @@ void report(const std::string& what, double value) {
 
 // ---- Evidence taken from a simulation --------------------------------------------------------
 
-// Position along the damaged side, in the coordinate residual_crush_at takes (vehicle axes from
-// the CG), of station i of n of a CRASH profile of width L and offset D, by the case format's
-// conventions: front: C1 at the left end (-y), D = y of the damage centre; rear: C1 at the
-// right end (+y); left/right: C1 at the rear end, D = x of the damage centre from the
-// wheelbase midpoint, which is (a - b)/2 ahead of the CG.
-double station(const Geometry& g, Side side, double width, double offset, int i, int n) {
-  const double from_c1 = width * i / (n - 1) - 0.5 * width;
-  switch (side) {
-    case Side::Front:
-      return offset + from_c1;
-    case Side::Rear:
-      return offset - from_c1;
-    case Side::Left:
-    case Side::Right:
-      return offset + from_c1 + 0.5 * (g.cg_to_front_axle - g.cg_to_rear_axle());
-  }
-  return 0.0;
-}
-
 // A six-station crush profile of `side` of vehicle v over the damaged width the run reports,
 // sampled from the final periphery.
 CrushEvidence crush_from(const Scenario& s, const SimulationResult& r, int v, Side side) {
@@ -66,10 +47,11 @@ CrushEvidence crush_from(const Scenario& s, const SimulationResult& r, int v, Si
   c.width = damage.width;
   c.offset = damage.offset;
   constexpr int kStations = 6;
-  for (int i = 0; i < kStations; ++i) {
-    c.depths.push_back(
-        residual_crush_at(r.peripheries[v], side,
-                          station(s.vehicles[v].geometry, side, c.width, c.offset, i, kStations)));
+  c.depths.assign(kStations, 0.0);
+  // The case format's stations (C1 at the left end of a front or rear, the rear end of a side).
+  for (std::size_t i = 0; i < c.depths.size(); ++i) {
+    c.depths[i] = residual_crush_at(r.peripheries[v], side,
+                                    crush_station_along(c, s.vehicles[v].geometry, i));
   }
   return c;
 }
@@ -685,6 +667,61 @@ TEST(FitResiduals, ResidualNumbersMatchAHandComputation) {
   EXPECT_NEAR(100.0 * b.normalized[2] * b.normalized[2] / s.cost, 100.0 * 9.0 / 13.0, 0.01);
   EXPECT_EQ(s.degrees_of_freedom, 3);
   EXPECT_NEAR(s.values[0], 15.0, 0.005 * 15.0);
+}
+
+// The crush residuals of a rear profile: C1 lies at the vehicle's LEFT end (the corrected case
+// format), and an item that states c1_end: right with its depths in the reverse order is the
+// same measurement. In the offset rear-end (V1 strikes the left part of V2's rear), at the
+// truth and at a wrong trial alike, the mirrored item gives the normal item's residuals in the
+// reverse order; read from the wrong end, the profile would not match the truth's own crush.
+TEST(FitResiduals, RearProfileStationsFollowTheC1End) {
+  const RoundTrip c = rear_end();
+  const SimulationResult r = simulate(c.truth);
+  ASSERT_EQ(r.status, RunStatus::Completed);
+  const CrushEvidence& rear = c.truth.evidence.crush[1];
+  ASSERT_EQ(rear.side, Side::Rear);
+  // C1 at y = D - L/2 (the left end), C6 at D + L/2, measured here without the station helper.
+  const Periphery& struck = r.peripheries[1];
+  EXPECT_NEAR(rear.depths.front(),
+              residual_crush_at(struck, Side::Rear, rear.offset - 0.5 * rear.width), 1e-12);
+  EXPECT_NEAR(rear.depths.back(),
+              residual_crush_at(struck, Side::Rear, rear.offset + 0.5 * rear.width), 1e-12);
+  EXPECT_GT(std::abs(rear.depths.front() - rear.depths.back()), 0.005)
+      << "the profile must not be symmetric for the test to tell the ends apart";
+
+  Scenario mirrored = c.truth;
+  CrushEvidence& from_right = mirrored.evidence.crush[1];
+  from_right.c1_end = CrushEnd::Right;
+  std::reverse(from_right.depths.begin(), from_right.depths.end());
+  Scenario wrong_end = c.truth;
+  wrong_end.evidence.crush[1].c1_end = CrushEnd::Right;
+
+  const Prepared p = prepare(c, c.truth.evidence);
+  const ResidualModel normal(c.truth, p.parameters);
+  const ResidualModel mirror(mirrored, p.parameters);
+  const ResidualModel misread(wrong_end, p.parameters);
+  EXPECT_GT(misread.evaluate(p.truth).cost, 0.01);
+  for (const std::vector<double>& values : {p.truth, p.parameters.start_values()}) {
+    const Evaluation a = normal.evaluate(values);
+    const Evaluation b = mirror.evaluate(values);
+    ASSERT_TRUE(a.ok && b.ok);
+    auto rear_block = [](const Evaluation& e) {
+      const auto found = std::find_if(
+          e.blocks.begin(), e.blocks.end(),
+          [](const ResidualBlock& block) { return block.evidence == "crush V2 rear"; });
+      EXPECT_NE(found, e.blocks.end());
+      return found == e.blocks.end() ? ResidualBlock{} : *found;
+    };
+    const ResidualBlock x = rear_block(a);
+    const ResidualBlock y = rear_block(b);
+    const std::size_t n = x.normalized.size();
+    ASSERT_EQ(y.normalized.size(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_NEAR(y.normalized[i], x.normalized[n - 1 - i], 1e-9) << "C" << i + 1;
+      EXPECT_NEAR(y.simulated[i], x.simulated[n - 1 - i], 1e-12) << "C" << i + 1;
+    }
+    EXPECT_NEAR(b.cost, a.cost, 1e-9 * std::max(1.0, a.cost));
+  }
 }
 
 // A search cut off by its budget says so: one evaluation per unknown for each stage and one

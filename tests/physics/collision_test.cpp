@@ -619,6 +619,33 @@ TEST(Contact, OffsetImpactsYawWithTheSignOfTheImpulseMoment) {
          r.vehicles[1].separation.state.yaw_rate);
 }
 
+// ---- Crush profiles in the case format's conventions ------------------------------------------
+
+std::string profile_text(const SideCrush& c) {
+  std::string text = "width " + std::to_string(c.width) + " offset " + std::to_string(c.offset) +
+                     " max residual " + std::to_string(c.max_residual) + " C1..C6";
+  for (double d : c.profile) text += " " + std::to_string(d);
+  return text;
+}
+
+// V1 runs into the rear of a stationary V2 (both testing::crash_car()), 10 deg clockwise of
+// V2's axis, its centreline 0.9 m left of V2's: V1's front-left corner leads and strikes V2's
+// rear near its left end, which is crushed deepest. The case format puts C1 of a rear profile
+// at the vehicle's LEFT end (NASS, DaCoTA, as for a front), so in V2's rear summary C1 is the
+// deep end and the damage centre D is left of the centreline (y < 0).
+TEST(CrushProfile, RearImpactOnTheLeftIsDeepestAtC1) {
+  const Scenario scenario = two_body(crash_car("V1"), start_at(-4.62, -0.9, 10.0 * kDegToRad, 10.0),
+                                     crash_car("V2"), start_at(0.0, 0.0, 0.0, 0.0));
+  const SimulationResult r = run_ok(scenario);
+  ASSERT_TRUE(r.contact);
+  const SideCrush& rear = r.vehicles[1].crush[static_cast<int>(Side::Rear)];
+  ASSERT_TRUE(rear.damaged) << profile_text(rear);
+  report("rear-left impact: V2 rear " + profile_text(rear), rear.profile[0]);
+  EXPECT_LT(rear.offset, -0.2) << profile_text(rear);
+  EXPECT_GT(rear.profile[0], rear.profile[5] + 0.05) << profile_text(rear);
+  for (double depth : rear.profile) EXPECT_LE(depth, rear.profile[0] + 1e-9) << profile_text(rear);
+}
+
 // ---- 6. Step convergence
 // -------------------------------------------------------------------------
 

@@ -172,6 +172,7 @@ evidence:
       width: 1.17
       offset: 0.36
       depths: [0.10, 0.14, 0.18, 0.26, 0.31, 0.38]
+      c1_end: left
       pdof: -30
       stiffness:
         - {A: "980 N/cm", B: "200 N/cm^2"}
@@ -256,7 +257,7 @@ const std::string kFullCaseJson = R"({
     "marks": [{"vehicle": "V2", "wheel": "LR", "points": [[0.5, 1.0], [2.0, 2.4], [3.1, 3.9]],
                "sigma": 0.2}],
     "crush": [{"vehicle": "V1", "side": "front", "width": 1.17, "offset": 0.36,
-               "depths": [0.10, 0.14, 0.18, 0.26, 0.31, 0.38], "pdof": -30,
+               "depths": [0.10, 0.14, 0.18, 0.26, 0.31, 0.38], "c1_end": "left", "pdof": -30,
                "stiffness": [{"A": "980 N/cm", "B": "200 N/cm^2"},
                              {"A": "980 N/cm", "B": "200 N/cm^2"},
                              {"A": "624 N/cm", "B": "23 N/cm^2"},
@@ -388,6 +389,7 @@ TEST(CaseReader, ReadsTheFullExampleWithUnitConversion) {
   EXPECT_DOUBLE_EQ(crush.width, 1.17);
   EXPECT_DOUBLE_EQ(crush.offset, 0.36);
   EXPECT_EQ(crush.depths.size(), 6u);
+  EXPECT_EQ(crush.c1_end, CrushEnd::Left);
   EXPECT_NEAR(*crush.pdof, -30 * kDeg, 1e-12);
   ASSERT_EQ(crush.zone_stiffness.size(), 5u);
   EXPECT_NEAR(crush.zone_stiffness[0].A, 98000, 1e-9);
@@ -530,6 +532,9 @@ TEST(CaseReader, DefaultsWhenOptionalSectionsAreAbsent) {
   EXPECT_DOUBLE_EQ(evidence.crush[0].offset, 0.0);
   EXPECT_FALSE(evidence.crush[0].pdof.has_value());
   EXPECT_TRUE(evidence.crush[0].zone_stiffness.empty());
+  // No c1_end: the field convention, C1 at the rear end of a side (a front or rear: the left).
+  EXPECT_FALSE(evidence.crush[0].c1_end.has_value());
+  EXPECT_EQ(evidence.crush[0].c1(), CrushEnd::Rear);
   EXPECT_NEAR(evidence.departure[0].sigma_direction, 5 * kDeg, 1e-15);
   EXPECT_DOUBLE_EQ(evidence.departure[0].sigma_speed, 1.5);
   EXPECT_NEAR(evidence.departure[0].sigma_yaw_rate, 30 * kDeg, 1e-15);
@@ -1172,6 +1177,54 @@ TEST(CaseReaderErrors, CrushDepthsTooFewOrNegative) {
                     "needs at least 2 depths (C1..Cn), got 1");
   expect_diagnostic(result, "evidence.crush[1].depths[1]", position_of(text, "-0.02"),
                     "must be >= 0 m, got -0.02");
+}
+
+// c1_end: left or right for a front or rear profile, rear or front for a side; the default is
+// the field convention (C1 at the left end of a front AND a rear, at the rear end of a side).
+TEST(CaseReader, CrushC1EndIsReadPerSide) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - {vehicle: V1, side: rear, width: 1.0, depths: [0.1, 0.2]}
+    - {vehicle: V1, side: rear, width: 1.0, depths: [0.1, 0.2], c1_end: right}
+    - {vehicle: V1, side: front, width: 1.0, depths: [0.1, 0.2], c1_end: left}
+    - {vehicle: V1, side: left, width: 1.0, depths: [0.1, 0.2], c1_end: front}
+    - {vehicle: V1, side: right, width: 1.0, depths: [0.1, 0.2], c1_end: rear}
+)";
+  const CaseReadResult result = read(text);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
+  const std::vector<CrushEvidence>& crush = result.case_file.scenario.evidence.crush;
+  ASSERT_EQ(crush.size(), 5u);
+  EXPECT_FALSE(crush[0].c1_end.has_value());
+  EXPECT_EQ(crush[0].c1(), CrushEnd::Left);
+  EXPECT_EQ(crush[1].c1(), CrushEnd::Right);
+  EXPECT_EQ(crush[2].c1(), CrushEnd::Left);
+  EXPECT_EQ(crush[3].c1(), CrushEnd::Front);
+  EXPECT_EQ(crush[4].c1(), CrushEnd::Rear);
+  // `check` says where C1 lies, and whether the case said so.
+  const std::string summary = describe_case(result.case_file);
+  EXPECT_NE(summary.find("crush V1 rear: width 1 m, offset 0 m, depths 0.1, 0.2 m, C1 at the left "
+                         "end (the default)"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("depths 0.1, 0.2 m, C1 at the right end (sigma"), std::string::npos)
+      << summary;
+}
+
+TEST(CaseReaderErrors, CrushC1EndMustBeAnEndOfTheSide) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - {vehicle: V1, side: rear, width: 1.0, depths: [0.1, 0.2], c1_end: front}
+    - {vehicle: V1, side: left, width: 1.0, depths: [0.1, 0.2], c1_end: right}
+    - {vehicle: V1, side: front, width: 1.0, depths: [0.1, 0.2], c1_end: middle}
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 3u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.crush[0].c1_end", position_of(text, "front}"),
+                    "'front' is not an end of the rear; expected left or right for a rear profile");
+  expect_diagnostic(result, "evidence.crush[1].c1_end", position_of(text, "right}"),
+                    "'right' is not an end of the left; expected rear or front for a left profile");
+  expect_diagnostic(result, "evidence.crush[2].c1_end", position_of(text, "middle"),
+                    "unknown end 'middle'; expected left or right for a front profile");
 }
 
 TEST(CaseReaderErrors, CrushWidthMustBePositive) {

@@ -339,10 +339,11 @@ TEST(Crash3ImpulseCentre, CaseFormatStationConventions) {
   EXPECT_GT(front.impulse_centre.y(), 0.2);
   EXPECT_NEAR(front.impulse_centre.x(), 2.2 - front.centre_depth, 1e-12);
   EXPECT_NEAR(front.centre_depth, 0.1, 1e-12);  // crushed triangle: centroid at C/3 of 0.3
-  // Rear: C1 at the right end.
+  // Rear: C1 at the left end too (NASS, DaCoTA), so crush at C1 moves the centre to the left.
   const DamageAnalysis rear =
       analyze_damage(make_crush(0, Side::Rear, 1.0, 0.2, toward_c1, kPi), car, 0);
-  EXPECT_GT(rear.impulse_centre.y(), 0.2);
+  EXPECT_LT(rear.impulse_centre.y(), 0.2);
+  EXPECT_NEAR(rear.impulse_centre.y(), 0.2 - 0.5 + rear.centre_along_width, 1e-12);
   EXPECT_NEAR(rear.impulse_centre.x(), -2.4 + rear.centre_depth, 1e-12);
   // Sides: C1 at the rear end; offset from the wheelbase midpoint, which is a - wb/2 = -0.15 m.
   const DamageAnalysis left =
@@ -358,6 +359,46 @@ TEST(Crash3ImpulseCentre, CaseFormatStationConventions) {
       analyze_damage(make_crush(0, Side::Right, 1.0, 0.3, {0.2, 0.2, 0.2}, kPi / 2), car, 0);
   EXPECT_NEAR(middle.impulse_centre.x(), 0.3 - 0.15, 1e-12);
   EXPECT_NEAR(middle.centre_depth, 0.1, 1e-12);
+}
+
+// A rear profile deepest at C1, centred on the car's axis, is a hit on the rear-left corner:
+// C1 lies at the vehicle's left end (the corrected case format). The impulse centre is left of
+// the centreline and the forward force (PDOF 180) yaws the car clockwise, nose to the right;
+// read with C1 at the right end, both would flip. The same damage written from the other end
+// (c1_end: right, depths reversed) is the same impulse centre, energy and moment arm.
+TEST(Crash3ImpulseCentre, RearProfileHasC1AtTheLeftEnd) {
+  const Vehicle car = test_car();  // CG 2.4 m ahead of the rear bumper
+  const std::vector<double> deep_at_c1 = {0.30, 0.20, 0.10, 0.05, 0.0, 0.0};
+  const DamageAnalysis rear =
+      analyze_damage(make_crush(0, Side::Rear, 1.2, 0.0, deep_at_c1, kPi), car, 0);
+  ASSERT_TRUE(rear.ok());
+  EXPECT_LT(rear.centre_along_width, 0.6);  // nearer C1 than the middle of the width
+  EXPECT_NEAR(rear.impulse_centre.y(), -0.6 + rear.centre_along_width, 1e-12);
+  EXPECT_LT(rear.impulse_centre.y(), -0.05);
+  EXPECT_GT(rear.signed_moment_arm, 0.05);                               // + yaws clockwise
+  EXPECT_NEAR(rear.signed_moment_arm, -rear.impulse_centre.y(), 1e-12);  // force along +x
+
+  CrushEvidence mirrored =
+      make_crush(0, Side::Rear, 1.2, 0.0, {deep_at_c1.rbegin(), deep_at_c1.rend()}, kPi);
+  mirrored.c1_end = CrushEnd::Right;
+  const DamageAnalysis same = analyze_damage(mirrored, car, 0);
+  ASSERT_TRUE(same.ok());
+  EXPECT_NEAR(same.impulse_centre.x(), rear.impulse_centre.x(), 1e-12);
+  EXPECT_NEAR(same.impulse_centre.y(), rear.impulse_centre.y(), 1e-12);
+  EXPECT_NEAR(same.crush_energy, rear.crush_energy, 1e-9 * rear.crush_energy);
+  EXPECT_NEAR(same.signed_moment_arm, rear.signed_moment_arm, 1e-12);
+  EXPECT_NEAR(same.centre_along_width, 1.2 - rear.centre_along_width, 1e-12);
+
+  // A side profile written from its front end (c1_end: front) likewise.
+  const std::vector<double> deep_at_rear = {0.2, 0.1, 0.0};
+  const DamageAnalysis side =
+      analyze_damage(make_crush(0, Side::Left, 1.0, 0.3, deep_at_rear, -90 * kDegToRad), car, 0);
+  CrushEvidence from_front = make_crush(0, Side::Left, 1.0, 0.3, {0.0, 0.1, 0.2}, -90 * kDegToRad);
+  from_front.c1_end = CrushEnd::Front;
+  const DamageAnalysis side_same = analyze_damage(from_front, car, 0);
+  EXPECT_NEAR(side_same.impulse_centre.x(), side.impulse_centre.x(), 1e-12);
+  EXPECT_NEAR(side_same.impulse_centre.y(), side.impulse_centre.y(), 1e-12);
+  EXPECT_LT(side.impulse_centre.x(), 0.3 - 0.15);  // toward the rear end, where C1 is
 }
 
 // ---- Two-vehicle damage delta-V (D4) --------------------------------------------------------
