@@ -639,40 +639,60 @@ std::vector<Vec2> outline_points(const Periphery& periphery, const BodyPose& pos
 }
 
 double residual_crush_at(const Periphery& periphery, Side side, double along) {
-  // Walk the deformed outline polygon (free surface of each vector, vehicle axes) and find
-  // where the line perpendicular to the undeformed side at `along` crosses it, on that side.
+  // Crush is measured as CRASH measures it: along the side's normal at the station, from the
+  // undeformed side to the side's OWN deformed surface, the free surface of its vectors joined
+  // in bearing order (vehicle axes). Only segments between two vectors of the side count: at a
+  // crushed corner the adjacent side's surface lies behind the station and is not this side's
+  // crush. Coordinates: u along the side's line, w the outward distance from the CG.
+  auto along_of = [side](const Vec2& p) {
+    return (side == Side::Front || side == Side::Rear) ? p.y() : p.x();
+  };
+  auto outward_of = [side](const Vec2& p) {
+    switch (side) {
+      case Side::Front:
+        return p.x();
+      case Side::Rear:
+        return -p.x();
+      case Side::Right:
+        return p.y();
+      case Side::Left:
+        return -p.y();
+    }
+    return 0.0;
+  };
   const int n = periphery.count();
-  double best = 0.0;
-  bool found = false;
+  double surface = 0.0;
+  bool crossed = false;
+  // Radial crush draws a side's surface toward the CG, so near a crushed corner a station can
+  // lie beyond the end of the side's deformed surface; there the surface of the side's vector
+  // nearest the station (its end) stands for it.
+  double nearest_distance = std::numeric_limits<double>::infinity();
+  double nearest_surface = 0.0;
   for (int k = 0; k < n; ++k) {
-    const int k1 = (k + 1) % n;
+    if (periphery.vector_side[k] != side) continue;
     const Vec2 p0 = periphery.free_length[k] * periphery.direction[k];
-    const Vec2 p1 = periphery.free_length[k1] * periphery.direction[k1];
-    // Coordinates: u along the side's line, w the outward distance.
-    auto along_of = [side](const Vec2& p) {
-      return (side == Side::Front || side == Side::Rear) ? p.y() : p.x();
-    };
-    auto outward_of = [side](const Vec2& p) {
-      switch (side) {
-        case Side::Front:
-          return p.x();
-        case Side::Rear:
-          return -p.x();
-        case Side::Right:
-          return p.y();
-        case Side::Left:
-          return -p.y();
-      }
-      return 0.0;
-    };
     const double u0 = along_of(p0);
+    const double w0 = outward_of(p0);
+    if (std::abs(u0 - along) < nearest_distance) {
+      nearest_distance = std::abs(u0 - along);
+      nearest_surface = w0;
+    }
+    const int k1 = (k + 1) % n;
+    if (periphery.vector_side[k1] != side) continue;
+    const Vec2 p1 = periphery.free_length[k1] * periphery.direction[k1];
     const double u1 = along_of(p1);
     if ((u0 - along) * (u1 - along) > 0.0 || u0 == u1) continue;
-    const double w = outward_of(p0) + (along - u0) / (u1 - u0) * (outward_of(p1) - outward_of(p0));
-    if (!found || w > best) {
-      best = w;
-      found = true;
+    // Where the surface folds back on itself, the outermost crossing is what a measurement from
+    // outside meets first.
+    const double w = w0 + (along - u0) / (u1 - u0) * (outward_of(p1) - w0);
+    if (!crossed || w > surface) {
+      surface = w;
+      crossed = true;
     }
+  }
+  if (!crossed) {
+    if (!std::isfinite(nearest_distance)) return 0.0;  // the outline has no vector on this side
+    surface = nearest_surface;
   }
   double face = 0.0;
   switch (side) {
@@ -687,7 +707,7 @@ double residual_crush_at(const Periphery& periphery, Side side, double along) {
       face = periphery.half_width;
       break;
   }
-  return found ? std::max(0.0, face - best) : 0.0;
+  return std::max(0.0, face - surface);
 }
 
 }  // namespace smacfit

@@ -137,7 +137,11 @@ double outline_gap(const Periphery& a, const Vec2& position_a, double heading_a,
 std::vector<Vec2> outline_points(const Periphery& periphery, const BodyPose& pose);
 
 // Residual crush depth (m) of the periphery, measured perpendicular to the undeformed side at a
-// position along it: for front/rear, `along` is y (+ right); for left/right, x (+ forward).
+// position along it (for front/rear, `along` is y, + right; for left/right, x, + forward), to
+// the side's own deformed surface: the free surface of that side's vectors only, so that a
+// station on a crushed corner does not read the adjacent side. Beyond the end of the side's
+// deformed surface (drawn in by radial crush at a corner) it is the crush of the side's vector
+// at that end. Never more than the side's deepest residual crush.
 double residual_crush_at(const Periphery& periphery, Side side, double along);
 
 }  // namespace smacfit

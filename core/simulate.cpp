@@ -264,8 +264,10 @@ SideCrush summarise_side(const Periphery& p, Side side, const Geometry& geometry
   out.offset = across_front_or_rear
                    ? centre
                    : centre - 0.5 * (geometry.cg_to_front_axle - geometry.cg_to_rear_axle());
+  if (out.width < kMinimumProfileWidth) return out;
+  out.has_profile = true;
   // C1 at the case format's default end: the left end of a front or rear, the rear end of a
-  // side.
+  // side. Each station is measured against the side's own deformed surface.
   const CrushEnd c1_end = default_c1_end(side);
   for (int i = 0; i < 6; ++i) {
     const double along =

@@ -78,13 +78,20 @@ struct SeparationState {
 
 // Crush of one side of a vehicle at the end of the run.
 struct SideCrush {
-  bool damaged = false;             // some vector of the side has residual crush > 5 mm
-  double max_crush = 0;             // m, deepest dynamic crush, perpendicular to the side
-  double max_residual = 0;          // m, deepest residual crush (after restitution)
-  double width = 0;                 // m, damaged width L along the side
-  double offset = 0;                // m, D of the damage centre (CRASH convention, case format)
+  bool damaged = false;     // some vector of the side has residual crush > 5 mm
+  double max_crush = 0;     // m, deepest dynamic crush, perpendicular to the side
+  double max_residual = 0;  // m, deepest residual crush (after restitution)
+  double width = 0;         // m, damaged width L along the side (0: one vector)
+  double offset = 0;        // m, D of the damage centre (CRASH convention, case format)
+  // The damage is wide enough (kMinimumProfileWidth) to measure a profile across it; else only
+  // max_crush, max_residual, width and offset mean anything.
+  bool has_profile = false;
   std::array<double, 6> profile{};  // m, residual C1..C6 across the damaged width
 };
+
+// A damaged width below which a side has no crush profile (a damage at one radial vector has
+// width 0; six stations across less than a centimetre would only repeat one depth).
+inline constexpr double kMinimumProfileWidth = 0.01;  // m
 
 struct VehicleOutcome {
   std::string id;

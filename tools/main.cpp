@@ -88,7 +88,11 @@ void print_simulation_summary(const CaseFile& case_file, const SimulationResult&
         std::cout << std::left << std::setw(10) << v.id << ' ' << std::setw(6) << kSideNames[side]
                   << std::right << std::setw(15) << c.max_crush << std::setw(14) << c.max_residual
                   << std::setw(19) << c.width << "  ";
-        for (double d : c.profile) std::cout << ' ' << d;
+        if (c.has_profile) {
+          for (double d : c.profile) std::cout << ' ' << d;
+        } else {
+          std::cout << " none (damaged width below " << kMinimumProfileWidth << " m)";
+        }
         std::cout << '\n';
       }
     }

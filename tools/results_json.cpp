@@ -30,7 +30,7 @@ nlohmann::json crush_json(const VehicleOutcome& outcome) {
     const SideCrush& c = outcome.crush[side];
     if (c.max_crush <= 0.0) continue;
     nlohmann::json entry = {{"max", c.max_crush}, {"residual_max", c.max_residual}};
-    if (c.damaged) {
+    if (c.has_profile) {
       entry["profile"] = {
           {"width", c.width},
           {"offset", c.offset},

@@ -137,6 +137,51 @@ TEST_F(CliTest, CheckReportsProblemsOrWhatWasRead) {
   EXPECT_NE(bad.err.find("vehicles[0].mass"), std::string::npos) << bad.err;
 }
 
+// Crush summaries: a profile only across a damaged width of at least 1 cm, every station no
+// deeper than the side's deepest residual crush. In RICSAC 3 (cases/ricsac-03.yaml) the
+// Torino's bumper corner leaves residual crush at a single vector of its right side: that
+// side has its max and residual_max but no profile, in the JSON and in the printed table.
+TEST_F(CliTest, CrushSummaryListsAProfileOnlyAcrossADamagedWidth) {
+  const fs::path json_path = dir_ / "result.json";
+  const CommandResult r =
+      smacfit("simulate " + bundled("ricsac-03.yaml") + " --json " + json_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json result = nlohmann::json::parse(read_file(json_path));
+  int without_profile = 0;
+  for (const auto& vehicle : result["vehicles"]) {
+    for (const auto& [side, crush] : vehicle["crush"].items()) {
+      const std::string name = vehicle["id"].get<std::string>() + " " + side;
+      const double residual = crush["residual_max"].get<double>();
+      if (!crush.contains("profile")) {
+        if (residual > 0.005) {
+          ++without_profile;
+          // The printed row: the side, its crush, and no C1..C6.
+          std::istringstream lines(r.out);
+          std::string line;
+          bool printed = false;
+          while (std::getline(lines, line)) {
+            if (line.rfind(vehicle["id"].get<std::string>(), 0) != 0 ||
+                line.find(" " + side + " ") == std::string::npos) {
+              continue;
+            }
+            printed = true;
+            EXPECT_NE(line.find("none (damaged width below 0.01 m)"), std::string::npos) << line;
+          }
+          EXPECT_TRUE(printed) << name << "\n" << r.out;
+        }
+        continue;
+      }
+      const auto& profile = crush["profile"];
+      EXPECT_GE(profile["width"].get<double>(), 0.01) << name;
+      ASSERT_EQ(profile["depths"].size(), 6u) << name;
+      for (const auto& depth : profile["depths"]) {
+        EXPECT_LE(depth.get<double>(), residual + 1e-9) << name;
+      }
+    }
+  }
+  EXPECT_EQ(without_profile, 1) << r.out;
+}
+
 TEST_F(CliTest, MissingCaseFileIsBadInput) {
   const CommandResult r = smacfit("simulate " + (dir_ / "nope.yaml").string());
   EXPECT_EQ(r.exit_status, 2);

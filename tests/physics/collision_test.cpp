@@ -643,7 +643,58 @@ TEST(CrushProfile, RearImpactOnTheLeftIsDeepestAtC1) {
   report("rear-left impact: V2 rear " + profile_text(rear), rear.profile[0]);
   EXPECT_LT(rear.offset, -0.2) << profile_text(rear);
   EXPECT_GT(rear.profile[0], rear.profile[5] + 0.05) << profile_text(rear);
-  for (double depth : rear.profile) EXPECT_LE(depth, rear.profile[0] + 1e-9) << profile_text(rear);
+  for (double depth : rear.profile) {
+    EXPECT_LE(depth, rear.profile[0] + 1e-9) << profile_text(rear);
+    EXPECT_LE(depth, rear.max_residual + 1e-9) << profile_text(rear);
+  }
+}
+
+// Perpendicular residual crush of each of a side's vectors (the crush of its own surface), by
+// bearing: residual radial crush times the obliquity face / rho0 (docs/collision.md).
+struct VectorCrush {
+  double along = 0;  // undeformed position along the side (front: y)
+  double crush = 0;  // m
+};
+std::vector<VectorCrush> own_crush(const Periphery& p, Side side) {
+  std::vector<VectorCrush> out;
+  for (int k = 0; k < p.count(); ++k) {
+    if (p.vector_side[k] != side) continue;
+    const Vec2 end = p.undeformed[k] * p.direction[k];
+    const bool across = side == Side::Front || side == Side::Rear;
+    const double obliquity = face_distance(p, side) / p.undeformed[k];
+    out.push_back({across ? end.y() : end.x(), p.residual_crush(k) * obliquity});
+  }
+  return out;
+}
+
+// V1 (stationary) is struck at its front-left corner by V2 driving along +Y at 45 deg to it.
+// Both the front and the left side are crushed at the corner. A crush station on a side reads
+// that side's own surface: no front profile value may exceed the front's deepest residual
+// crush (the left side, crushed deeper behind the corner, is not the front's crush), the
+// same for the left side, and C1 of the front, at the left end of its damage, equals the
+// residual crush of the front's own vector there.
+TEST(CrushProfile, CornerStationsReadTheSidesOwnSurface) {
+  const Scenario scenario = two_body(
+      crash_car("V1"), start_at(0.0, 0.0, 0.0, 0.0), crash_car("V2"),
+      start_at(2.1 + 2.2 * std::sqrt(0.5), -0.9 - 2.2 * std::sqrt(0.5), 135.0 * kDegToRad, 12.0));
+  const SimulationResult r = run_ok(scenario);
+  ASSERT_TRUE(r.contact);
+  for (Side side : {Side::Front, Side::Left}) {
+    const SideCrush& c = r.vehicles[0].crush[static_cast<int>(side)];
+    const std::string name(kSideNames[static_cast<int>(side)]);
+    ASSERT_TRUE(c.has_profile) << name << " " << profile_text(c);
+    report("corner impact: V1 " + name + " " + profile_text(c), c.max_residual);
+    for (double depth : c.profile) EXPECT_LE(depth, c.max_residual + 1e-9) << name;
+  }
+  const SideCrush& front = r.vehicles[0].crush[static_cast<int>(Side::Front)];
+  // The damage reaches the front's leftmost vector (the corner), where C1 lies.
+  const std::vector<VectorCrush> vectors = own_crush(r.peripheries[0], Side::Front);
+  const auto corner = std::min_element(
+      vectors.begin(), vectors.end(),
+      [](const VectorCrush& a, const VectorCrush& b) { return a.along < b.along; });
+  EXPECT_NEAR(front.offset - 0.5 * front.width, corner->along, 1e-9);
+  EXPECT_NEAR(front.profile[0], corner->crush, 1e-9);
+  EXPECT_GT(front.profile[0], 0.02);
 }
 
 // ---- 6. Step convergence
