@@ -51,7 +51,7 @@ void run_fit(benchmark::State& state, const CaseFile& case_file, const FitSpec& 
     options.seeds.push_back(*seed.values);
     options.seed_names.push_back("CRASH3 estimate");
   }
-  const ResidualModel model(case_file.scenario, parameters);
+  const ResidualModel model(case_file.scenario, parameters, residual_options(spec));
   FitSummary summary;
   double seconds = 0;
   for (auto _ : state) {
@@ -70,12 +70,23 @@ void run_fit(benchmark::State& state, const CaseFile& case_file, const FitSpec& 
   state.counters["converged"] = summary.status == FitStatus::Converged ? 1.0 : 0.0;
 }
 
-// RICSAC 1 as the case file gives it: the default unknowns (both start speeds).
+// RICSAC 1 as the case file gives it: both start speeds and the default nuisance parameters
+// (both stiffness factors, restitution, inter-vehicle friction).
 void BM_FitRicsac1TwoSpeeds(benchmark::State& state) {
   const CaseFile case_file = ricsac1();
   run_fit(state, case_file, case_file.fit);
 }
 BENCHMARK(BM_FitRicsac1TwoSpeeds)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// The same with the model given exactly (model_uncertainty.nuisance: none): the two speeds
+// alone, as before the nuisance parameters.
+void BM_FitRicsac1TwoSpeedsNoNuisance(benchmark::State& state) {
+  const CaseFile case_file = ricsac1();
+  FitSpec spec = case_file.fit;
+  spec.model_uncertainty.automatic = false;
+  run_fit(state, case_file, spec);
+}
+BENCHMARK(BM_FitRicsac1TwoSpeedsNoNuisance)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 // Six unknowns: both speeds, both headings (+-5 deg) and V2's impact position (+-0.3 m).
 void BM_FitRicsac1SixUnknowns(benchmark::State& state) {
@@ -98,8 +109,11 @@ void BM_EvaluateRicsac1(benchmark::State& state) {
   const CaseFile case_file = ricsac1();
   std::vector<std::string> errors;
   const ParameterSet parameters = build_parameters(case_file.scenario, case_file.fit, &errors);
-  const ResidualModel model(case_file.scenario, parameters);
-  const std::vector<double> measured = {8.8, 8.8};
+  const ResidualModel model(case_file.scenario, parameters, residual_options(case_file.fit));
+  // The measured speeds, every nuisance parameter at its nominal value.
+  std::vector<double> measured = parameters.start_values();
+  measured[parameters.find(UnknownKind::Speed, 0)] = 8.8;
+  measured[parameters.find(UnknownKind::Speed, 1)] = 8.8;
   for (auto _ : state) {
     const Evaluation e = model.evaluate(measured);
     benchmark::DoNotOptimize(e.cost);

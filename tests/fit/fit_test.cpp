@@ -23,11 +23,16 @@
 #include "fit/fitter.h"
 #include "fit/parameters.h"
 #include "fit/residuals.h"
+#include "tests/support/synthetic_evidence.h"
 #include "tests/support/test_scenarios.h"
 
 namespace smacfit {
 namespace {
 
+using testing::crash3_car;
+using testing::crush_from;
+using testing::departure_from;
+using testing::rest_from;
 using testing::TraceRecorder;
 
 void report(const std::string& what, double value) {
@@ -35,45 +40,6 @@ void report(const std::string& what, double value) {
 }
 
 // ---- Evidence taken from a simulation --------------------------------------------------------
-
-// A six-station crush profile of `side` of vehicle v over the damaged width the run reports,
-// sampled from the final periphery.
-CrushEvidence crush_from(const Scenario& s, const SimulationResult& r, int v, Side side) {
-  const SideCrush& damage = r.vehicles[v].crush[static_cast<int>(side)];
-  EXPECT_TRUE(damage.damaged) << s.vehicles[v].id << " " << kSideNames[static_cast<int>(side)];
-  CrushEvidence c;
-  c.vehicle = v;
-  c.side = side;
-  c.width = damage.width;
-  c.offset = damage.offset;
-  constexpr int kStations = 6;
-  c.depths.assign(kStations, 0.0);
-  // The case format's stations (C1 at the left end of a front or rear, the rear end of a side).
-  for (std::size_t i = 0; i < c.depths.size(); ++i) {
-    c.depths[i] = residual_crush_at(r.peripheries[v], side,
-                                    crush_station_along(c, s.vehicles[v].geometry, i));
-  }
-  return c;
-}
-
-RestEvidence rest_from(const SimulationResult& r, int v) {
-  EXPECT_TRUE(r.vehicles[v].at_rest) << r.vehicles[v].id;
-  RestEvidence e;
-  e.vehicle = v;
-  e.position = r.vehicles[v].final_state.position;
-  e.heading = r.vehicles[v].final_state.heading;
-  return e;
-}
-
-DepartureEvidence departure_from(const SimulationResult& r, int v, bool with_speed) {
-  const SeparationState& p = r.vehicles[v].primary_separation;
-  EXPECT_TRUE(p.valid) << r.vehicles[v].id;
-  DepartureEvidence d;
-  d.vehicle = v;
-  d.direction = p.direction();
-  if (with_speed) d.speed = p.speed();
-  return d;
-}
 
 // A mark of wheel w of vehicle v: points of the recorded wheel centre path every `every`
 // records from record `first` on.
@@ -113,23 +79,6 @@ Evidence with_noise(Evidence e, std::uint64_t seed) {
 }
 
 // ---- Synthetic cases ---------------------------------------------------------------------------
-
-// A car with SMAC Kv on every side and CRASH3 A, B beside them (a front like RICSAC 1's
-// Chevelle, sides like its Pinto's), so that the CRASH3 seed is available. Kv is given
-// explicitly: a side with CRASH3 values only gets its Kv matched at the mean depth of the
-// case's crush evidence (core/simulate.cpp), which would make the truth depend on the evidence
-// drawn from it.
-Vehicle crash3_car(const std::string& id) {
-  Vehicle car = testing::mid_size_car(id);
-  Structure structure;
-  structure.kv = {1.1e6, 1.2e6, 7.0e5, 7.0e5};
-  structure.crash3[static_cast<int>(Side::Front)] = Crash3Stiffness{62400.0, 230000.0};
-  structure.crash3[static_cast<int>(Side::Rear)] = Crash3Stiffness{68400.0, 280000.0};
-  structure.crash3[static_cast<int>(Side::Left)] = Crash3Stiffness{24600.0, 460000.0};
-  structure.crash3[static_cast<int>(Side::Right)] = Crash3Stiffness{24600.0, 460000.0};
-  car.structure = structure;
-  return car;
-}
 
 UnknownSpec speed_of(int vehicle, const std::string& id) {
   UnknownSpec u;
@@ -720,12 +669,15 @@ TEST(FitResiduals, RearProfileStationsFollowTheC1End) {
     };
     const ResidualBlock x = rear_block(a);
     const ResidualBlock y = rear_block(b);
-    const std::size_t n = x.normalized.size();
-    ASSERT_EQ(y.normalized.size(), n);
+    // The stations C1..Cn, then the profile's common offset, which the order cannot change.
+    ASSERT_EQ(y.normalized.size(), x.normalized.size());
+    ASSERT_EQ(x.components.back(), "common offset");
+    const std::size_t n = x.normalized.size() - 1;
     for (std::size_t i = 0; i < n; ++i) {
       EXPECT_NEAR(y.normalized[i], x.normalized[n - 1 - i], 1e-9) << "C" << i + 1;
       EXPECT_NEAR(y.simulated[i], x.simulated[n - 1 - i], 1e-12) << "C" << i + 1;
     }
+    EXPECT_NEAR(y.normalized[n], x.normalized[n], 1e-9);
     EXPECT_NEAR(b.cost, a.cost, 1e-9 * std::max(1.0, a.cost));
   }
 }

@@ -1,37 +1,17 @@
 // Evidence taken from a simulation, for the fit's round trips and its calibration study: the
 // measured values a scene would give if the simulation were the accident (rest states, the
-// residual crush at the case format's stations, the primary separation), and their noise.
+// residual crush at the case format's stations, the primary separation).
 #pragma once
 
 #include <gtest/gtest.h>
 
-#include <random>
 #include <string>
 
 #include "core/scenario.h"
 #include "core/simulate.h"
-#include "fit/fit_spec.h"
 #include "tests/support/test_scenarios.h"
 
 namespace smacfit::testing {
-
-// Position along the damaged side, in the coordinate residual_crush_at takes (vehicle axes from
-// the CG), of station i of n of a CRASH profile of width L and offset D, by the case format's
-// conventions: front and rear: C1 at the vehicle's left end (-y), D = y of the damage centre;
-// left/right: C1 at the rear end, D = x of the damage centre from the wheelbase midpoint, which
-// is (a - b)/2 ahead of the CG.
-inline double station(const Geometry& g, Side side, double width, double offset, int i, int n) {
-  const double from_c1 = width * i / (n - 1) - 0.5 * width;
-  switch (side) {
-    case Side::Front:
-    case Side::Rear:
-      return offset + from_c1;
-    case Side::Left:
-    case Side::Right:
-      return offset + from_c1 + 0.5 * (g.cg_to_front_axle - g.cg_to_rear_axle());
-  }
-  return 0.0;
-}
 
 // A six-station crush profile of `side` of vehicle v over the damaged width the run reports,
 // sampled from the final periphery.
@@ -44,10 +24,11 @@ inline CrushEvidence crush_from(const Scenario& s, const SimulationResult& r, in
   c.width = damage.width;
   c.offset = damage.offset;
   constexpr int kStations = 6;
-  for (int i = 0; i < kStations; ++i) {
-    c.depths.push_back(
-        residual_crush_at(r.peripheries[v], side,
-                          station(s.vehicles[v].geometry, side, c.width, c.offset, i, kStations)));
+  c.depths.assign(kStations, 0.0);
+  // The case format's stations (C1 at the left end of a front or rear, the rear end of a side).
+  for (std::size_t i = 0; i < c.depths.size(); ++i) {
+    c.depths[i] = residual_crush_at(r.peripheries[v], side,
+                                    crush_station_along(c, s.vehicles[v].geometry, i));
   }
   return c;
 }
