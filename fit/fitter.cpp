@@ -491,9 +491,13 @@ void widen_by_profile(const ResidualModel& model, const LocalMinimum& best, int 
   }
 }
 
+// Two minima are distinct when some compared unknown differs by more than `fraction` of its
+// range. Compared are the unknowns the global stage searches (`compared`, the indices of
+// Subspace::free): two minima that differ only in their nuisance parameters are one solution,
+// refined and not.
 bool distinct(const std::vector<double>& a, const std::vector<double>& b, const Box& box,
-              double fraction) {
-  for (std::size_t i = 0; i < a.size(); ++i) {
+              const std::vector<int>& compared, double fraction) {
+  for (int i : compared) {
     if (std::abs(a[i] - b[i]) > fraction * (box.upper[i] - box.lower[i])) return true;
   }
   return false;
@@ -501,13 +505,13 @@ bool distinct(const std::vector<double>& a, const std::vector<double>& b, const 
 
 // Keeps the best of each group of minima that are not distinct, sorted by cost.
 std::vector<LocalMinimum> distinct_minima(std::vector<LocalMinimum> all, const Box& box,
-                                          double fraction) {
+                                          const std::vector<int>& compared, double fraction) {
   std::stable_sort(all.begin(), all.end(),
                    [](const LocalMinimum& a, const LocalMinimum& b) { return a.cost < b.cost; });
   std::vector<LocalMinimum> kept;
   for (const LocalMinimum& m : all) {
     const bool is_new = std::all_of(kept.begin(), kept.end(), [&](const LocalMinimum& k) {
-      return distinct(m.values, k.values, box, fraction);
+      return distinct(m.values, k.values, box, compared, fraction);
     });
     if (is_new) kept.push_back(m);
   }
@@ -665,7 +669,8 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
       found[i].origin = starts[i].origin;
       progress.tick();
     });
-    std::vector<LocalMinimum> basins = distinct_minima(found, box, options.distinct_fraction);
+    std::vector<LocalMinimum> basins =
+        distinct_minima(found, box, search.free, options.distinct_fraction);
     const int refine = std::min<int>(options.basins, static_cast<int>(basins.size()));
     std::vector<LocalMinimum> refined(refine);
     parallel_for(refine, options.threads, [&](int i) {
@@ -686,7 +691,8 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
     found.insert(found.end(), refined.begin(), refined.end());
   }
 
-  std::vector<LocalMinimum> minima = distinct_minima(found, box, options.distinct_fraction);
+  std::vector<LocalMinimum> minima =
+      distinct_minima(found, box, search.free, options.distinct_fraction);
   if (minima.empty() || minima.front().cost >= kFailedCost) {
     summary.status = FitStatus::Failed;
     summary.message = "every simulation of the search failed numerically";

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -232,6 +233,45 @@ TEST_F(FitCliTest, NotConvergedExitsThreeAndStillWritesTheResults) {
   EXPECT_EQ(j["unknowns"].size(), 2u);
   EXPECT_TRUE(j["unknowns"][0]["value"].is_number());
   EXPECT_NE(read_file(report_path).find("**Status: not_converged**"), std::string::npos);
+}
+
+// The worked example, as the README runs it: the synthetic intersection case is fitted from its
+// rest positions, tire marks and crush profiles with a point of impact under priors, and the
+// truth it was made from (tools/make_synthetic_intersection.py: 15.6 and 9.4 m/s) lies within
+// 2 sd of each fitted speed; the fit is called good and every default nuisance parameter is in
+// the result with its prior. `check` lists the priors the fit will use.
+TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
+  const std::string case_path = smacfit::testing::bundled_case("intersection-synthetic.yaml");
+  const CommandResult check = smacfit("check " + case_path);
+  ASSERT_EQ(check.exit_status, 0) << check.err;
+  EXPECT_NE(check.out.find("prior V2.x: normal"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("prior V1.stiffness: log-normal, median 1, sd of ln 0.3"),
+            std::string::npos)
+      << check.out;
+  EXPECT_NE(check.out.find("prior surface.friction: normal, 0.75 +- 0.075"), std::string::npos)
+      << check.out;
+
+  const fs::path json_path = dir_ / "fit.json";
+  const CommandResult r = smacfit("fit " + case_path + " --threads 2 --json " + json_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
+  EXPECT_EQ(j["quality"], "good");
+  const std::vector<std::pair<std::string, double>> truth = {{"V1.speed", 15.6}, {"V2.speed", 9.4}};
+  std::vector<std::string> names;
+  for (const nlohmann::json& u : j["unknowns"]) {
+    names.push_back(u["name"]);
+    for (const auto& [name, value] : truth) {
+      if (u["name"] != name) continue;
+      ASSERT_TRUE(u["sd"].is_number()) << name;
+      const double error = u["value"].get<double>() - value;
+      std::printf("[ measured ] intersection %s error %.3f m/s, sd %.3f m/s\n", name.c_str(), error,
+                  u["sd"].get<double>());
+      EXPECT_LE(std::abs(error), 2.0 * u["sd"].get<double>()) << name;
+    }
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"V1.speed", "V2.speed", "V2.x", "V2.y", "V2.heading",
+                                             "V1.stiffness", "V2.stiffness", "restitution",
+                                             "inter_vehicle_friction", "surface.friction"}));
 }
 
 }  // namespace
