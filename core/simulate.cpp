@@ -1458,8 +1458,8 @@ SimulationResult Engine::run() {
       last_contact_end_ = t;
       for (std::size_t i = 0; i < states_.size(); ++i) {
         if (!outcomes_[i].contact) continue;
-        outcomes_[i].separation = {true, t, states_[i]};
-        if (!primary_over_) outcomes_[i].primary_separation = outcomes_[i].separation;
+        outcomes_[i].last_contact = {true, t, states_[i]};
+        if (!primary_over_) outcomes_[i].primary_separation = outcomes_[i].last_contact;
       }
     }
     const double nominal_dt = choose_step(t);
@@ -1514,8 +1514,8 @@ SimulationResult Engine::run() {
   if (was_in_contact) {
     for (std::size_t i = 0; i < states_.size(); ++i) {
       if (!outcomes_[i].contact) continue;
-      outcomes_[i].separation = {true, t, states_[i]};
-      if (!primary_over_) outcomes_[i].primary_separation = outcomes_[i].separation;
+      outcomes_[i].last_contact = {true, t, states_[i]};
+      if (!primary_over_) outcomes_[i].primary_separation = outcomes_[i].last_contact;
     }
     warnings_.push_back("the vehicles were still in contact at the end of the run");
   }

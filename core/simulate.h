@@ -66,9 +66,9 @@ class StepObserver {
   virtual void record(const StepRecord& step) = 0;
 };
 
-// The CG state at the end of a vehicle's last contact.
+// The CG state of a vehicle at the end of a contact.
 struct SeparationState {
-  bool valid = false;  // false when the vehicle never touched another
+  bool valid = false;  // false when the vehicle never touched another (in that collision)
   double time = 0;     // s
   VehicleState state;
   double speed() const { return state.speed(); }
@@ -98,13 +98,16 @@ struct VehicleOutcome {
   bool at_rest = false;  // met the rest criterion before max_time
   double rest_time = 0;  // s, when it came to rest (or the end time if still moving)
   VehicleState final_state;
-  double path_length = 0;      // m, distance travelled by the CG
-  bool contact = false;        // touched another vehicle or object
-  SeparationState separation;  // at the end of the last contact (the result's `separation`)
+  double path_length = 0;  // m, distance travelled by the CG
+  bool contact = false;    // touched another vehicle or object
   // At the end of the primary collision: the contacts up to the first gap of more than
   // separation_window without contact (side-slaps included, later run-out collisions not).
-  // What a departure measured at the scene refers to.
+  // What a departure measured at the scene refers to, and the results' `separation`. Not valid
+  // for a body that took part only in a later collision.
   SeparationState primary_separation;
+  // At the end of the last contact of the whole run, a later collision's included (the
+  // results' `last_contact`); the primary separation when there was one collision.
+  SeparationState last_contact;
   Vec2 impulse{0, 0};       // N s, collision impulse (tire forces excluded), earth frame
   Vec2 impulse_body{0, 0};  // N s, the same accumulated in vehicle axes step by step
   double delta_v = 0;       // m/s, |impulse| / mass

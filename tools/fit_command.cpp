@@ -34,6 +34,12 @@ std::string with_unit(const Unknown& u, double si, int digits = 3) {
   return fixed(si_to_display(u.dimension, si), digits) + (unit.empty() ? "" : " " + unit);
 }
 
+// A separation state as the report prints it: direction, speed, yaw rate.
+std::string separation_text(const SeparationState& s) {
+  return fixed(s.direction() * kRadToDeg, 1) + " deg, " + fixed(s.speed(), 2) + " m/s, " +
+         fixed(s.state.yaw_rate * kRadToDeg, 1) + " deg/s";
+}
+
 const char* quality(const FitSummary& summary) {
   if (summary.status == FitStatus::Failed) return "failed";
   const double dof = std::max(1, summary.degrees_of_freedom);
@@ -83,8 +89,8 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
   }
 
   out << "\n## Vehicles at the best fit\n\n"
-         "| vehicle | impact speed | delta-V | PDOF | separation (dir, speed, yaw rate) | rest "
-         "(x, y, heading) |\n|---|---|---|---|---|---|\n";
+         "| vehicle | impact speed | delta-V | PDOF | primary separation (dir, speed, yaw rate) | "
+         "rest (x, y, heading) |\n|---|---|---|---|---|---|\n";
   const Scenario fitted = apply_parameters(scenario, parameters, summary.values);
   for (std::size_t v = 0; v < scenario.vehicles.size(); ++v) {
     const VehicleOutcome& o = summary.best.simulation.vehicles[v];
@@ -96,17 +102,27 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
       out << " (MC " << fixed(mc->delta_v[v].p05, 2) << "-" << fixed(mc->delta_v[v].p95, 2) << ")";
     }
     out << " | " << fixed(o.pdof * kRadToDeg, 1) << " deg | ";
-    if (o.separation.valid) {
-      out << fixed(o.separation.direction() * kRadToDeg, 1) << " deg, "
-          << fixed(o.separation.speed(), 2) << " m/s, "
-          << fixed(o.separation.state.yaw_rate * kRadToDeg, 1) << " deg/s";
+    if (o.primary_separation.valid) {
+      out << separation_text(o.primary_separation);
     } else {
-      out << "no contact";
+      out << (o.contact ? "not in the primary collision" : "no contact");
     }
     out << " | " << fixed(o.final_state.position.x(), 2) << ", "
         << fixed(o.final_state.position.y(), 2) << " m, "
         << fixed(o.final_state.heading * kRadToDeg, 1) << " deg"
         << (o.at_rest ? "" : " (still moving)") << " |\n";
+  }
+  bool later_contacts = false;
+  for (const VehicleOutcome& o : summary.best.simulation.vehicles) {
+    if (!last_contact_is_later(o)) continue;
+    if (!later_contacts) {
+      out << "\nThe separation is the primary one, the end of the primary collision, which the "
+             "departure evidence is compared with. Later contacts (another collision, in the "
+             "run-out):\n\n";
+      later_contacts = true;
+    }
+    out << "- " << o.id << ": last contact ends at " << fixed(o.last_contact.time, 3) << " s, "
+        << separation_text(o.last_contact) << "\n";
   }
 
   out << "\n## Residuals: what fits and what does not\n\n"
@@ -222,12 +238,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
             {"y", o.final_state.position.y()},
             {"heading", o.final_state.heading * kRadToDeg}}},
       };
-      if (o.separation.valid) {
-        entry["separation"] = {{"time", o.separation.time},
-                               {"speed", o.separation.speed()},
-                               {"direction", o.separation.direction() * kRadToDeg},
-                               {"yaw_rate", o.separation.state.yaw_rate * kRadToDeg}};
-      }
+      add_separations(o, false, &entry);
       if (mc && v < mc->delta_v.size()) {
         entry["delta_v_range"] = {
             {"p05", mc->delta_v[v].p05}, {"p50", mc->delta_v[v].p50}, {"p95", mc->delta_v[v].p95}};

@@ -68,16 +68,37 @@ void print_simulation_summary(const CaseFile& case_file, const SimulationResult&
       std::cout << "  " << body_id(result, c.vehicle_a) << "-" << body_id(result, c.vehicle_b)
                 << " " << std::setprecision(3) << c.start << " to " << c.end << " s;";
     }
+    // The separation is the primary one (the end of the primary collision, which departure
+    // evidence is compared with); the end of a later collision is listed under its own name.
     std::cout << std::setprecision(2) << "\n\nvehicle    delta-V (m/s)  PDOF (deg)  "
-              << "separation: time (s)  speed (m/s)  direction (deg)  yaw rate (deg/s)\n";
+              << "primary separation: time (s)  speed (m/s)  direction (deg)  yaw rate (deg/s)\n";
+    auto print_state = [](const SeparationState& s, int time_width) {
+      std::cout << std::setw(time_width) << s.time << std::setw(13) << s.speed() << std::setw(17)
+                << s.direction() * kRadToDeg << std::setw(18) << s.state.yaw_rate * kRadToDeg
+                << '\n';
+    };
+    bool later_contacts = false;
     for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
       const VehicleOutcome& v = result.vehicles[i];
       if (!v.contact || case_file.scenario.vehicles[i].fixed) continue;
-      const SeparationState& sep = v.separation;
+      later_contacts = later_contacts || last_contact_is_later(v);
       std::cout << std::left << std::setw(10) << v.id << std::right << std::setw(14) << v.delta_v
-                << std::setw(12) << v.pdof * kRadToDeg << std::setw(22) << sep.time << std::setw(13)
-                << sep.speed() << std::setw(17) << sep.direction() * kRadToDeg << std::setw(18)
-                << sep.state.yaw_rate * kRadToDeg << '\n';
+                << std::setw(12) << v.pdof * kRadToDeg;
+      if (v.primary_separation.valid) {
+        print_state(v.primary_separation, 30);
+      } else {
+        std::cout << "  none (not in the primary collision)\n";
+      }
+    }
+    if (later_contacts) {
+      std::cout << "\nvehicle    last contact (a later collision): time (s)  speed (m/s)  "
+                   "direction (deg)  yaw rate (deg/s)\n";
+      for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
+        const VehicleOutcome& v = result.vehicles[i];
+        if (case_file.scenario.vehicles[i].fixed || !last_contact_is_later(v)) continue;
+        std::cout << std::left << std::setw(10) << v.id << std::right;
+        print_state(v.last_contact, 43);
+      }
     }
     std::cout
         << "\nvehicle    side    max crush (m)  residual (m)  damaged width (m)  C1..C6 (m)\n";

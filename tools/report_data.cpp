@@ -233,7 +233,8 @@ nlohmann::json outline_state_json(const Periphery& periphery, double time, const
 }
 
 // The times (s) at which an articulated vehicle and its trailer are drawn besides start and
-// rest: the first contact of either body and the end of the combination's last contact.
+// rest: the first contact of either body and the combination's separation (the later of the
+// two bodies' primary separations).
 struct CombinationTimes {
   std::optional<double> first_contact;
   std::optional<double> separation;
@@ -248,9 +249,9 @@ CombinationTimes combination_times(const SimulationResult& result, const History
     }
   }
   for (const VehicleOutcome* outcome : {&result.vehicles[i], &trailer.body}) {
-    if (!outcome->separation.valid) continue;
-    times.separation =
-        std::max(times.separation.value_or(outcome->separation.time), outcome->separation.time);
+    const SeparationState& separation = outcome->primary_separation;
+    if (!separation.valid) continue;
+    times.separation = std::max(times.separation.value_or(separation.time), separation.time);
   }
   return times;
 }
@@ -317,9 +318,9 @@ nlohmann::json outlines_json(const Scenario& scenario, const SimulationResult& r
     if (const auto& first = history.first_contact(i)) {
       states["first_contact"] = outline_state_json(undeformed, first->first, first->second);
     }
-    if (outcome.separation.valid) {
-      states["separation"] =
-          outline_state_json(deformed, outcome.separation.time, outcome.separation.state);
+    if (outcome.primary_separation.valid) {
+      states["separation"] = outline_state_json(deformed, outcome.primary_separation.time,
+                                                outcome.primary_separation.state);
     }
     states["rest"] = outline_state_json(deformed, outcome.rest_time, outcome.final_state);
     vehicles.push_back(outline_json_of(undeformed, deformed, outcome.id, states));

@@ -24,6 +24,19 @@ namespace {
 
 nlohmann::json vector_json(const Vec2& v) { return nlohmann::json::array({v.x(), v.y()}); }
 
+nlohmann::json separation_json(const SeparationState& separation, bool with_pose) {
+  nlohmann::json entry = {{"time", separation.time},
+                          {"speed", separation.speed()},
+                          {"direction", separation.direction() * kRadToDeg},
+                          {"yaw_rate", separation.state.yaw_rate * kRadToDeg}};
+  if (with_pose) {
+    entry["x"] = separation.state.position.x();
+    entry["y"] = separation.state.position.y();
+    entry["heading"] = separation.state.heading * kRadToDeg;
+  }
+  return entry;
+}
+
 nlohmann::json crush_json(const VehicleOutcome& outcome) {
   nlohmann::json crush = nlohmann::json::object();
   for (int side = 0; side < 4; ++side) {
@@ -56,14 +69,7 @@ nlohmann::json body_json(const VehicleOutcome& outcome) {
       {"path_length", outcome.path_length},
   };
   if (outcome.contact) {
-    const SeparationState& sep = outcome.separation;
-    body["separation"] = {{"time", sep.time},
-                          {"speed", sep.speed()},
-                          {"direction", sep.direction() * kRadToDeg},
-                          {"yaw_rate", sep.state.yaw_rate * kRadToDeg},
-                          {"x", sep.state.position.x()},
-                          {"y", sep.state.position.y()},
-                          {"heading", sep.state.heading * kRadToDeg}};
+    add_separations(outcome, true, &body);
     body["delta_v"] = outcome.delta_v;
     body["pdof"] = outcome.pdof * kRadToDeg;
     body["impulse"] = vector_json(outcome.impulse);
@@ -134,13 +140,28 @@ void add_outline(const Periphery& periphery, const VehicleOutcome& outcome, nloh
                           {"heading", s.heading * kRadToDeg},
                           {"points", points_json(outline_points(periphery, pose))}};
   };
-  if (outcome.separation.valid) {
-    (*body)["separation"] = at(outcome.separation.state, outcome.separation.time);
+  if (outcome.primary_separation.valid) {
+    (*body)["separation"] = at(outcome.primary_separation.state, outcome.primary_separation.time);
   }
   (*body)["rest"] = at(outcome.final_state, outcome.rest_time);
 }
 
 }  // namespace
+
+void add_separations(const VehicleOutcome& outcome, bool with_pose, nlohmann::json* body) {
+  if (outcome.primary_separation.valid) {
+    (*body)["separation"] = separation_json(outcome.primary_separation, with_pose);
+  }
+  if (outcome.last_contact.valid) {
+    (*body)["last_contact"] = separation_json(outcome.last_contact, with_pose);
+  }
+}
+
+bool last_contact_is_later(const VehicleOutcome& outcome) {
+  return outcome.last_contact.valid &&
+         (!outcome.primary_separation.valid ||
+          outcome.last_contact.time > outcome.primary_separation.time);
+}
 
 nlohmann::json simulation_result_json(const CaseFile& case_file, const SimulationResult& result) {
   const Scenario& scenario = case_file.scenario;

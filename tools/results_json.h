@@ -23,8 +23,19 @@ void add_vehicle_extensions(const Scenario& scenario, const SimulationResult& re
 void add_constraints(const Scenario& scenario, const SimulationResult& result,
                      nlohmann::json* json);
 
+// A body's separations in the results (docs/case-format.md, "Results"): `separation` is its
+// primary separation, the end of the primary collision, which departure evidence is compared
+// with; `last_contact` the end of the last contact of the whole run (a later collision's, in
+// the run-out, included), with the same fields. Each: time, speed, direction (earth heading of
+// the CG velocity), yaw rate, and with `with_pose` the CG position and heading. A body that
+// took part only in a later collision has `last_contact` and no `separation`.
+void add_separations(const VehicleOutcome& outcome, bool with_pose, nlohmann::json* body);
+// Whether a body's last contact ended after its primary separation (a later collision): what
+// the printed and drawn tables show besides the separation.
+bool last_contact_is_later(const VehicleOutcome& outcome);
+
 // `--outline`: the deformed outline of every vehicle (free surface of its radial vectors) at
-// the end of its last contact and at the end of the run, in earth axes, plus the undeformed
+// its (primary) separation and at the end of the run, in earth axes, plus the undeformed
 // outline in vehicle axes; an articulated vehicle's trailer likewise under `trailer`.
 nlohmann::json outline_json(const SimulationResult& result);
 

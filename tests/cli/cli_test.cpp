@@ -182,6 +182,58 @@ TEST_F(CliTest, CrushSummaryListsAProfileOnlyAcrossADamagedWidth) {
   EXPECT_EQ(without_profile, 1) << r.out;
 }
 
+// `separation` in simulate's results is the primary separation; the end of the run's last
+// contact is `last_contact`, the same fields, printed in a table of its own only when a later
+// collision ends after the primary one. RICSAC 1 as bundled has one contact (the two agree);
+// with V1 at 11.5 m/s the cars separate after about 0.11 s and touch again from about 0.97 s
+// to the end of the run.
+TEST_F(CliTest, SimulateSeparationIsPrimaryAndTheLastContactHasItsOwnName) {
+  const std::string text = read_file(bundled("ricsac-01.yaml"));
+  const std::string from = "V1: {x: 0, y: 0, heading: 0, speed: 8.8}";
+  ASSERT_NE(text.find(from), std::string::npos);
+  {
+    SCOPED_TRACE("one collision");
+    const fs::path json_path = dir_ / "one.json";
+    const CommandResult r =
+        smacfit("simulate " + bundled("ricsac-01.yaml") + " --json " + json_path.string());
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    const nlohmann::json result = nlohmann::json::parse(read_file(json_path));
+    ASSERT_EQ(result["contacts"].size(), 1u);
+    for (const auto& vehicle : result["vehicles"]) {
+      EXPECT_EQ(vehicle["last_contact"], vehicle["separation"]) << vehicle.dump();
+      EXPECT_DOUBLE_EQ(vehicle["separation"]["time"].get<double>(),
+                       result["contacts"][0]["end"].get<double>());
+    }
+    EXPECT_NE(r.out.find("primary separation: time (s)"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("last contact"), std::string::npos) << r.out;
+  }
+  {
+    SCOPED_TRACE("a later contact in the run-out");
+    std::string faster = text;
+    faster.replace(faster.find(from), from.size(), "V1: {x: 0, y: 0, heading: 0, speed: 11.5}");
+    const fs::path case_path = dir_ / "faster.yaml";
+    write_file(case_path, faster);
+    const fs::path json_path = dir_ / "two.json";
+    const CommandResult r =
+        smacfit("simulate " + case_path.string() + " --json " + json_path.string());
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    const nlohmann::json result = nlohmann::json::parse(read_file(json_path));
+    ASSERT_EQ(result["contacts"].size(), 2u);
+    const double primary_end = result["contacts"][0]["end"].get<double>();
+    const double last_end = result["contacts"][1]["end"].get<double>();
+    for (const auto& vehicle : result["vehicles"]) {
+      const auto& separation = vehicle["separation"];
+      const auto& last = vehicle["last_contact"];
+      EXPECT_DOUBLE_EQ(separation["time"].get<double>(), primary_end);
+      EXPECT_DOUBLE_EQ(last["time"].get<double>(), last_end);
+      for (const char* key : {"time", "speed", "direction", "yaw_rate", "x", "y", "heading"}) {
+        EXPECT_TRUE(separation[key].is_number() && last[key].is_number()) << key;
+      }
+    }
+    EXPECT_NE(r.out.find("last contact (a later collision): time (s)"), std::string::npos) << r.out;
+  }
+}
+
 TEST_F(CliTest, MissingCaseFileIsBadInput) {
   const CommandResult r = smacfit("simulate " + (dir_ / "nope.yaml").string());
   EXPECT_EQ(r.exit_status, 2);

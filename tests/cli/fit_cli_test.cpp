@@ -3,6 +3,7 @@
 // still written, 2 for a bad `fit` section with the field named and nothing written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -165,6 +166,64 @@ TEST_F(FitCliTest, ResidualReportMatchesAHandComputation) {
   EXPECT_NE(report.find("Cost (chi-square) 13.000 over 4 residuals, 3 degrees of freedom"),
             std::string::npos)
       << report;
+}
+
+// One meaning of `separation`: the primary separation, the end of the primary collision, which
+// the departure evidence is compared with; the end of the run's last contact is `last_contact`.
+// RICSAC 1 near its fit (V1 11-12.5 m/s, V2 8-9 m/s): the cars separate after about 0.11 s
+// (V1 departing at about 6 deg) and touch again in the run-out, in contact at the end of the
+// 1 s run (V1 then moving at about 45 deg). In `fit --json` each vehicle's separation is
+// exactly what its departure residual simulates (direction, speed, yaw rate); the report
+// names both.
+TEST_F(FitCliTest, SeparationIsThePrimaryOneAndTheDepartureResidualUsesIt) {
+  const fs::path case_path = write_case("ricsac-01-near.yaml", ricsac1_without_fit() + R"(fit:
+  unknowns:
+    - {name: V1.speed, min: 11.0, max: 12.5}
+    - {name: V2.speed, min: 8.0, max: 9.0}
+  starts: 2
+)");
+  const fs::path json_path = dir_ / "fit.json";
+  const fs::path report_path = dir_ / "fit.md";
+  const CommandResult r = smacfit("fit " + case_path.string() + " --threads 2 --json " +
+                                  json_path.string() + " --report " + report_path.string());
+  ASSERT_TRUE(r.exit_status == 0 || r.exit_status == 3) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
+  ASSERT_EQ(j["vehicles"].size(), 2u);
+  for (const auto& vehicle : j["vehicles"]) {
+    const std::string id = vehicle["id"].get<std::string>();
+    SCOPED_TRACE(id);
+    ASSERT_TRUE(vehicle.contains("separation")) << vehicle.dump();
+    ASSERT_TRUE(vehicle.contains("last_contact")) << vehicle.dump();
+    const auto& separation = vehicle["separation"];
+    const auto& last = vehicle["last_contact"];
+    EXPECT_LT(separation["time"].get<double>(), 0.2);
+    EXPECT_GT(last["time"].get<double>(), separation["time"].get<double>() + 0.5);
+    EXPECT_GT(std::abs(last["direction"].get<double>() - separation["direction"].get<double>()),
+              10.0);
+    const auto residual = std::find_if(
+        j["residuals"].begin(), j["residuals"].end(),
+        [&](const nlohmann::json& item) { return item["evidence"] == "departure " + id; });
+    ASSERT_NE(residual, j["residuals"].end());
+    EXPECT_EQ((*residual)["components"], nlohmann::json::array({"direction", "speed", "yaw rate"}));
+    EXPECT_NEAR((*residual)["simulated"][0].get<double>(), separation["direction"].get<double>(),
+                1e-9);
+    EXPECT_NEAR((*residual)["simulated"][1].get<double>(), separation["speed"].get<double>(),
+                1e-12);
+    EXPECT_NEAR((*residual)["simulated"][2].get<double>(), separation["yaw_rate"].get<double>(),
+                1e-9);
+  }
+  const double v1_direction = j["vehicles"][0]["separation"]["direction"].get<double>();
+  EXPECT_GT(v1_direction, 0.0);
+  EXPECT_LT(v1_direction, 15.0);
+  std::printf(
+      "[ measured ] RICSAC 1 near its fit: V1 separation direction %g deg, last contact "
+      "direction %g deg at %g s\n",
+      v1_direction, j["vehicles"][0]["last_contact"]["direction"].get<double>(),
+      j["vehicles"][0]["last_contact"]["time"].get<double>());
+  const std::string report = read_file(report_path);
+  EXPECT_NE(report.find("| primary separation (dir, speed, yaw rate) |"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("- V1: last contact ends at 1.000 s"), std::string::npos) << report;
 }
 
 // A bad `fit` section (or evidence for a vehicle that is not in the case) is bad input: exit

@@ -268,8 +268,8 @@ TEST(Restitution, PlasticPresetEndsAtCommonVelocity) {
   scenario.simulation.max_time = 0.5;
   const SimulationResult result = run_ok(scenario);
   ASSERT_TRUE(result.contact);
-  const double v1 = result.vehicles[0].separation.state.velocity.x();
-  const double v2 = result.vehicles[1].separation.state.velocity.x();
+  const double v1 = result.vehicles[0].last_contact.state.velocity.x();
+  const double v2 = result.vehicles[1].last_contact.state.velocity.x();
   const double closing = 12.0 + 4.0;
   const double e = (v2 - v1) / closing;
   const double omega = std::sqrt(0.5 * kKv * 1.8 / 750.0);
@@ -301,8 +301,8 @@ TEST(Restitution, NormalPresetCoefficientFallsAsClosingSpeedRises) {
     scenario.simulation.max_time = 0.4;
     const SimulationResult result = run_ok(scenario);
     ASSERT_TRUE(result.contact);
-    const double e = (result.vehicles[1].separation.state.velocity.x() -
-                      result.vehicles[0].separation.state.velocity.x()) /
+    const double e = (result.vehicles[1].last_contact.state.velocity.x() -
+                      result.vehicles[0].last_contact.state.velocity.x()) /
                      closing;
     double returned = 0;
     double absorbed = 0;
@@ -508,13 +508,13 @@ void expect_order_independent(const Scenario& forward, double tolerance) {
   for (int i = 0; i < 2; ++i) {
     const VehicleOutcome& x = a.vehicles[i];
     const VehicleOutcome& y = b.vehicles[1 - i];
-    const double speed = x.separation.state.speed();
+    const double speed = x.last_contact.state.speed();
     EXPECT_NEAR(x.delta_v, y.delta_v, tolerance * x.delta_v) << x.id;
-    EXPECT_NEAR((x.separation.state.velocity - y.separation.state.velocity).norm(), 0.0,
+    EXPECT_NEAR((x.last_contact.state.velocity - y.last_contact.state.velocity).norm(), 0.0,
                 tolerance * speed)
         << x.id;
-    EXPECT_NEAR(x.separation.state.yaw_rate, y.separation.state.yaw_rate,
-                tolerance * std::abs(x.separation.state.yaw_rate))
+    EXPECT_NEAR(x.last_contact.state.yaw_rate, y.last_contact.state.yaw_rate,
+                tolerance * std::abs(x.last_contact.state.yaw_rate))
         << x.id;
     for (int side = 0; side < 4; ++side) {
       EXPECT_NEAR(x.crush[side].max_crush, y.crush[side].max_crush,
@@ -523,7 +523,7 @@ void expect_order_independent(const Scenario& forward, double tolerance) {
     }
     report(x.id + ": delta-V relative change on swapping", y.delta_v / x.delta_v - 1.0);
     report(x.id + ": yaw rate relative change on swapping",
-           y.separation.state.yaw_rate / x.separation.state.yaw_rate - 1.0);
+           y.last_contact.state.yaw_rate / x.last_contact.state.yaw_rate - 1.0);
   }
 }
 
@@ -602,9 +602,9 @@ TEST(Contact, OffsetImpactsYawWithTheSignOfTheImpulseMoment) {
     barrier.simulation.max_time = 0.5;
     const SimulationResult r = run_ok(barrier);
     ASSERT_TRUE(r.contact);
-    EXPECT_GT(r.vehicles[0].separation.state.yaw_rate, 0.0) << friction;
+    EXPECT_GT(r.vehicles[0].last_contact.state.yaw_rate, 0.0) << friction;
     report("offset barrier: yaw rate after (rad/s), friction " + std::to_string(friction),
-           r.vehicles[0].separation.state.yaw_rate);
+           r.vehicles[0].last_contact.state.yaw_rate);
   }
   // V2's right side is at X = -0.9 m; V1's front (X = -1.9 at t = 0, 10 m/s) reaches it at
   // t = 0.1 s, when V2's CG (5 m/s along +Y from Y = 0.5) is at Y = 1.0.
@@ -614,9 +614,9 @@ TEST(Contact, OffsetImpactsYawWithTheSignOfTheImpulseMoment) {
   side.simulation.max_time = 0.6;
   const SimulationResult r = run_ok(side);
   ASSERT_TRUE(r.contact);
-  EXPECT_GT(r.vehicles[1].separation.state.yaw_rate, 0.0);
+  EXPECT_GT(r.vehicles[1].last_contact.state.yaw_rate, 0.0);
   report("side impact behind V2's CG: V2 yaw rate after (rad/s)",
-         r.vehicles[1].separation.state.yaw_rate);
+         r.vehicles[1].last_contact.state.yaw_rate);
 }
 
 // ---- Crush profiles in the case format's conventions ------------------------------------------
@@ -759,7 +759,7 @@ TEST(Determinism, CollisionRunsAreBitIdentical) {
     const VehicleOutcome& x = a.vehicles[i];
     const VehicleOutcome& y = b.vehicles[i];
     EXPECT_TRUE(same_state(x.final_state, y.final_state));
-    EXPECT_TRUE(same_state(x.separation.state, y.separation.state));
+    EXPECT_TRUE(same_state(x.last_contact.state, y.last_contact.state));
     EXPECT_TRUE(same_bits(x.delta_v, y.delta_v) && same_bits(x.pdof, y.pdof));
     EXPECT_TRUE(same_bits(x.impulse.x(), y.impulse.x()) && same_bits(x.impulse.y(), y.impulse.y()));
     const Periphery& p = a.peripheries[i];

@@ -73,7 +73,7 @@ void expect_identical(const SimulationResult& a, const SimulationResult& b) {
     const VehicleOutcome& y = b.vehicles[i];
     const std::string what = "vehicle " + std::to_string(i);
     expect_same_state(x.final_state, y.final_state, what + " final state");
-    expect_same_state(x.separation.state, y.separation.state, what + " separation");
+    expect_same_state(x.last_contact.state, y.last_contact.state, what + " separation");
     EXPECT_EQ(x.at_rest, y.at_rest) << what;
     EXPECT_EQ(x.rest_time, y.rest_time) << what;
     EXPECT_EQ(x.path_length, y.path_length) << what;
@@ -82,7 +82,7 @@ void expect_identical(const SimulationResult& a, const SimulationResult& b) {
     EXPECT_EQ(x.impulse.x(), y.impulse.x()) << what;
     EXPECT_EQ(x.impulse.y(), y.impulse.y()) << what;
     EXPECT_EQ(x.contact, y.contact) << what;
-    EXPECT_EQ(x.separation.time, y.separation.time) << what;
+    EXPECT_EQ(x.last_contact.time, y.last_contact.time) << what;
     EXPECT_EQ(x.steering_free_from, y.steering_free_from) << what;
     EXPECT_EQ(x.final_steer, y.final_steer) << what;
     for (int side = 0; side < 4; ++side) {
@@ -885,7 +885,7 @@ TEST(WeightTransfer, DecaysAsAFreeDampedOscillatorAfterSeparation) {
   const Vehicle& car = scenario.vehicles[0];
   const double weight = car.mass * kGravity;
   const double static_front = weight * car.geometry.cg_to_rear_axle() / car.geometry.wheelbase;
-  const double separation = result.vehicles[0].separation.time;
+  const double separation = result.vehicles[0].last_contact.time;
   const double omega = 2.0 * kPi * transfer.frequency;
   const double zeta = transfer.damping_ratio;
   const double sigma = zeta * omega;

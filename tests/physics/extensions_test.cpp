@@ -278,8 +278,8 @@ TEST(RestInContact, SlowWallImpactRebounds) {
   ASSERT_TRUE(result.contact);
   EXPECT_GT(result.energy.restitution, 10.0);
   const VehicleOutcome& car = result.vehicles[0];
-  EXPECT_TRUE(car.separation.valid);
-  EXPECT_LT(car.separation.state.velocity.x(), -0.1);  // it left the wall backwards
+  EXPECT_TRUE(car.last_contact.valid);
+  EXPECT_LT(car.last_contact.state.velocity.x(), -0.1);  // it left the wall backwards
   EXPECT_LT(car.final_state.position.x(), -0.05);
 }
 

@@ -444,8 +444,11 @@ TEST_F(ArticulatedReportTest, JsonHasTheTrailerSteeringAndConstraintsOfTheRun) {
   EXPECT_DOUBLE_EQ(t["pdof"].get<double>(), body.pdof * kRadToDeg);
   EXPECT_DOUBLE_EQ(t["impulse"][0].get<double>(), body.impulse.x());
   EXPECT_DOUBLE_EQ(t["impulse"][1].get<double>(), body.impulse.y());
-  EXPECT_DOUBLE_EQ(t["separation"]["time"].get<double>(), body.separation.time);
-  EXPECT_DOUBLE_EQ(t["separation"]["speed"].get<double>(), body.separation.speed());
+  // Its separation is the primary one, and the end of its last contact has its own name.
+  EXPECT_DOUBLE_EQ(t["separation"]["time"].get<double>(), body.primary_separation.time);
+  EXPECT_DOUBLE_EQ(t["separation"]["speed"].get<double>(), body.primary_separation.speed());
+  EXPECT_DOUBLE_EQ(t["last_contact"]["time"].get<double>(), body.last_contact.time);
+  EXPECT_GE(body.last_contact.time, body.primary_separation.time);
   EXPECT_TRUE(t["crush"].contains("right")) << t["crush"].dump();
   // The tractor itself was not touched; its own entry is as a plain vehicle's.
   EXPECT_FALSE(r["vehicles"][0].contains("delta_v"));
@@ -515,9 +518,10 @@ TEST_F(ArticulatedReportTest, JsonHasTheTrailerSteeringAndConstraintsOfTheRun) {
   }
   EXPECT_NEAR(trailer_states["first_contact"]["time"].get<double>(), result_.contacts.front().start,
               1e-6);
-  EXPECT_NEAR(trailer_states["separation"]["time"].get<double>(), body.separation.time, 1e-6);
-  EXPECT_NEAR(trailer_states["separation"]["x"].get<double>(), body.separation.state.position.x(),
-              1e-9);
+  EXPECT_NEAR(trailer_states["separation"]["time"].get<double>(), body.primary_separation.time,
+              1e-6);
+  EXPECT_NEAR(trailer_states["separation"]["x"].get<double>(),
+              body.primary_separation.state.position.x(), 1e-9);
 }
 
 TEST_F(ArticulatedReportTest, PlainResultsHaveNoExtensionFields) {
@@ -669,7 +673,8 @@ TEST_F(ArticulatedReportTest, OutlineFileHasTheTrailer) {
   EXPECT_EQ(t["id"], "T1 trailer");
   EXPECT_EQ(t["undeformed_vehicle_axes"].size(), 360u);
   ASSERT_TRUE(t.contains("separation"));
-  EXPECT_DOUBLE_EQ(t["separation"]["time"].get<double>(), result_.trailers[0].body.separation.time);
+  EXPECT_DOUBLE_EQ(t["separation"]["time"].get<double>(),
+                   result_.trailers[0].body.primary_separation.time);
   EXPECT_DOUBLE_EQ(t["rest"]["x"].get<double>(), result_.trailers[0].body.final_state.position.x());
   EXPECT_EQ(t["rest"]["points"].size(), 360u);
 }

@@ -458,10 +458,28 @@
   });
   const headers = ['vehicle'];
   if (isFit) headers.push('impact speed (m/s)');
-  headers.push('delta-V (m/s)', 'PDOF (deg)', 'separation t (s)', 'sep. speed (m/s)',
+  headers.push('delta-V (m/s)', 'PDOF (deg)', 'primary separation t (s)', 'sep. speed (m/s)',
                'sep. direction (deg)', 'sep. yaw rate (deg/s)', 'rest X (m)', 'rest Y (m)',
                'rest heading (deg)', 'end state');
   outcome.appendChild(table(headers, vehicleRows));
+  // The separation is the primary one (the end of the primary collision, which departure
+  // evidence is compared with); a contact that ends later, another collision in the run-out,
+  // is listed under its own name.
+  const laterRows = bodyRows.filter((b) => b.v.last_contact &&
+    (!b.v.separation || b.v.last_contact.time > b.v.separation.time)).map((b) => {
+    const last = b.v.last_contact;
+    return el('tr', { class: 'last-contact' }, [
+      el('td', { class: 'text' }, [swatch(b.index), document.createTextNode(b.v.id)]),
+      cell(fmt(last.time, 3)), cell(fmt(last.speed, 2)), cell(fmt(last.direction, 1)),
+      cell(fmt(last.yaw_rate, 1))]);
+  });
+  if (laterRows.length) {
+    outcome.appendChild(el('p', { text: 'Separation above: the primary separation, the end of the ' +
+      'primary collision, which the departure evidence is compared with. Later contacts (another ' +
+      'collision, in the run-out) end at:' }));
+    outcome.appendChild(table(['vehicle', 'last contact t (s)', 'speed (m/s)', 'direction (deg)',
+                               'yaw rate (deg/s)'], laterRows));
+  }
   outcome.appendChild(el('p', { class: 'key', text: 'Headings cumulative, clockwise from +X (SAE). ' +
     'PDOF in vehicle axes, the direction the collision force comes from (0 = straight ahead, + clockwise).' }));
   if (!isFit && data.energy && data.contact) {
