@@ -11,6 +11,16 @@ std::string fixed(double value, int decimals) {
   return out.str();
 }
 
+std::string markdown_table_head(const std::vector<std::string>& columns) {
+  std::string header = "|";
+  std::string separator = "|";
+  for (const std::string& column : columns) {
+    header += " " + column + " |";
+    separator += "---|";
+  }
+  return header + "\n" + separator + "\n";
+}
+
 std::string xml_escape(const std::string& text) {
   std::string out;
   out.reserve(text.size());

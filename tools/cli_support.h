@@ -4,6 +4,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "tools/case_reader.h"
 
@@ -22,6 +23,10 @@ std::string fixed(double value, int decimals);
 // Text made safe for XML, SVG and HTML: & < > " ' escaped, control characters other than tab
 // and newline (not allowed in XML 1.0) replaced by spaces.
 std::string xml_escape(const std::string& text);
+
+// The first two lines of a Markdown table: the header row and its separator, one `---` cell
+// per column, e.g. "| a | b |\n|---|---|\n".
+std::string markdown_table_head(const std::vector<std::string>& columns);
 
 // When the case could not be read, writes every diagnostic and a summary line to `err` and
 // returns false.

@@ -71,7 +71,7 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
     out << "**Warning:** at the best fit the vehicles do not touch.\n\n";
   }
 
-  out << "## Unknowns\n\n| unknown | value | sd | min | max | note |\n|---|---|---|---|---|---|\n";
+  out << "## Unknowns\n\n" << markdown_table_head({"unknown", "value", "sd", "min", "max", "note"});
   for (int i = 0; i < parameters.size(); ++i) {
     const Unknown& u = parameters.unknowns[i];
     out << "| " << u.name << " | " << with_unit(u, summary.values[i]) << " | "
@@ -89,8 +89,8 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
   }
 
   out << "\n## Vehicles at the best fit\n\n"
-         "| vehicle | impact speed | delta-V | PDOF | primary separation (dir, speed, yaw rate) | "
-         "rest (x, y, heading) |\n|---|---|---|---|---|---|\n";
+      << markdown_table_head({"vehicle", "impact speed", "delta-V", "PDOF",
+                              "primary separation (dir, speed, yaw rate)", "rest (x, y, heading)"});
   const Scenario fitted = apply_parameters(scenario, parameters, summary.values);
   for (std::size_t v = 0; v < scenario.vehicles.size(); ++v) {
     const VehicleOutcome& o = summary.best.simulation.vehicles[v];
@@ -121,15 +121,15 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
              "run-out):\n\n";
       later_contacts = true;
     }
-    out << "- " << o.id << ": last contact ends at " << fixed(o.last_contact.time, 3) << " s, "
-        << separation_text(o.last_contact) << "\n";
+    out << "- " << o.id << ": last contact ends at " << fixed(o.last_contact.time, 3)
+        << " s: " << separation_text(o.last_contact) << " (dir, speed, yaw rate)\n";
   }
 
   out << "\n## Residuals: what fits and what does not\n\n"
          "Normalized = (simulated - measured) / sigma; |normalized| > 2 is a poor match, "
          "> 3 a clear misfit. Angles in degrees, lengths in m, speeds in m/s.\n\n"
-         "| evidence | component | measured | simulated | sigma | normalized | share of cost "
-         "|\n|---|---|---|---|---|---|---|\n";
+      << markdown_table_head({"evidence", "component", "measured", "simulated", "sigma",
+                              "normalized", "share of cost"});
   for (const ResidualBlock& block : summary.best.blocks) {
     for (std::size_t c = 0; c < block.components.size(); ++c) {
       const double r = block.normalized[c];
@@ -143,8 +143,8 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
 
   out << "\n## CRASH3 estimate beside the fit\n\n";
   out << "Method: " << crash3_method_name(crash3.result.method) << ".\n\n";
-  out << "| vehicle | CRASH3 delta-V | fit delta-V | CRASH3 impact speed | fit impact speed | "
-         "difference |\n|---|---|---|---|---|---|\n";
+  out << markdown_table_head({"vehicle", "CRASH3 delta-V", "fit delta-V", "CRASH3 impact speed",
+                              "fit impact speed", "difference"});
   for (std::size_t v = 0; v < crash3.result.vehicles.size(); ++v) {
     const Crash3VehicleResult& c = crash3.result.vehicles[v];
     const VehicleOutcome& o = summary.best.simulation.vehicles[v];
@@ -167,9 +167,10 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
            "best + 4 + 0.5 x best).\n";
   } else {
     out << "Other distinct minima whose cost is close to the best (cost <= best + 4 + 0.5 x "
-           "best): the evidence may admit them.\n\n| cost |";
-    for (const Unknown& u : parameters.unknowns) out << " " << u.name << " |";
-    out << "\n|---|" << std::string(static_cast<std::size_t>(parameters.size()) * 4, '-') << "\n";
+           "best): the evidence may admit them.\n\n";
+    std::vector<std::string> columns = {"cost"};
+    for (const Unknown& u : parameters.unknowns) columns.push_back(u.name);
+    out << markdown_table_head(columns);
     for (const LocalMinimum& m : summary.alternatives) {
       out << "| " << fixed(m.cost, 3) << " |";
       for (int i = 0; i < parameters.size(); ++i) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/support/cli_harness.h"
 
@@ -224,6 +225,66 @@ TEST_F(FitCliTest, SeparationIsThePrimaryOneAndTheDepartureResidualUsesIt) {
   EXPECT_NE(report.find("| primary separation (dir, speed, yaw rate) |"), std::string::npos)
       << report;
   EXPECT_NE(report.find("- V1: last contact ends at 1.000 s"), std::string::npos) << report;
+}
+
+// Cells of a Markdown table row "| a | b |" (the text between the pipes), or none for a line
+// that is not a table row.
+std::vector<std::string> table_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  if (line.size() < 2 || line.front() != '|' || line.back() != '|') return cells;
+  std::size_t from = 1;
+  for (std::size_t at = line.find('|', from); at != std::string::npos; at = line.find('|', from)) {
+    cells.push_back(line.substr(from, at - from));
+    from = at + 1;
+  }
+  return cells;
+}
+
+// Every Markdown table of the fit report is well formed: its separator row has one `---` cell
+// per header column, and every row as many cells. The alternatives table is among them: an
+// unknown the evidence does not depend on (the inter-vehicle friction of a single car) leaves
+// equally good minima at distinct values of it, which the report lists as alternatives.
+TEST_F(FitCliTest, EveryMarkdownTableHasOneSeparatorCellPerColumn) {
+  const std::string text =
+      replaced(kStraightBrakingCase, "    - {name: V1.speed, min: 0, max: 40}\n",
+               "    - {name: V1.speed, min: 0, max: 40}\n"
+               "    - {name: inter_vehicle_friction, min: 0.3, max: 1.0}\n");
+  const fs::path case_path =
+      write_case("flat.yaml", replaced(text, "  starts: 2\n", "  starts: 4\n"));
+  const fs::path report_path = dir_ / "fit.md";
+  const CommandResult r =
+      smacfit("fit " + case_path.string() + " --report " + report_path.string());
+  ASSERT_TRUE(r.exit_status == 0 || r.exit_status == 3) << r.err;
+  const std::string report = read_file(report_path);
+  ASSERT_NE(report.find("## Alternative solutions\n\nOther distinct minima"), std::string::npos)
+      << report;
+  std::istringstream lines(report);
+  std::string line;
+  std::vector<std::string> header;
+  int tables = 0;
+  int rows_in_table = 0;
+  while (std::getline(lines, line)) {
+    const std::vector<std::string> cells = table_cells(line);
+    if (cells.empty()) {
+      header.clear();
+      continue;
+    }
+    if (header.empty()) {
+      header = cells;
+      rows_in_table = 0;
+      ++tables;
+      continue;
+    }
+    ++rows_in_table;
+    EXPECT_EQ(cells.size(), header.size()) << line << "\n" << report;
+    if (rows_in_table == 1) {
+      for (const std::string& cell : cells) EXPECT_EQ(cell, "---") << line;
+    }
+  }
+  EXPECT_EQ(tables, 5) << report;  // unknowns, vehicles, residuals, CRASH3, alternatives
+  EXPECT_NE(report.find("| cost | V1.speed | inter_vehicle_friction |\n|---|---|---|\n"),
+            std::string::npos)
+      << report;
 }
 
 // A bad `fit` section (or evidence for a vehicle that is not in the case) is bad input: exit
