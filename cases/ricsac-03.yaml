@@ -2,7 +2,7 @@ format: smacfit/1
 name: RICSAC 3, 10 degree offset front-to-rear (Torino into a stationary Pinto), about 21 mph
 notes: >
   Staged collision RICSAC 3 (Calspan for NHTSA, 1977-78). Data from the project's RICSAC file
-  (/work/shared/data/ricsac-public.md): masses, yaw inertias, crush profiles (raw, as recorded)
+  (../shared/data/ricsac-public.md): masses, yaw inertias, crush profiles (raw, as recorded)
   and CRASH3 stiffness from Neades 2011 App. D; original PDOF estimates 0 / 170 deg (Neades
   Table 5.8); measured impact speed 9.4 m/s, the Pinto stationary (Neades Table 7.1); post-impact
   directions of travel 2 / 10 deg (Neades Table 5.9). Departure speeds and yaw rates are the
@@ -27,6 +27,23 @@ notes: >
   the Pinto's rear damage (0.13 m right of its centreline) with a 0.10 m gap at t = 0. The
   struck car's damage is on its rear. Rest positions (Day 2004 Table 7) are in a test-report
   frame whose origin relative to the impact is not stated, so they are not used.
+  Crush convention: both profiles are raw, as recorded, in the field convention (NASS, DaCoTA;
+  the case format since its correction): C1 at the vehicle's left end of a front AND of a rear
+  profile. So the Pinto's rear is deepest at its left end (17 cm at C1, 0.25 m left of its
+  centreline) and shallowest at its right end (8 cm at C6, 0.51 m right). Start geometry,
+  checked: the placement uses only the damage centres (the offsets D, which do not depend on the
+  C1 end) and the 10 deg heading, so it is unchanged and still brings the two damage centres
+  together. But the 10 deg heading (fixed by the frame mapping and by the original PDOFs 0 /
+  170 above) turns the right part of the Pinto's rear toward the Torino's flat front, so the
+  simulation crushes the Pinto's rear deepest toward its right end: the opposite slope of the
+  recorded profile. At the best fit the V2 crush residuals run from -1.5 sigma at C1 to +1.6
+  sigma at C5 (none beyond 2 sigma). The public record does not resolve this: Neades 2011
+  suggests moving the Pinto's damage centre to 0.50 m left of its centreline (Tables 5.6-5.7),
+  and Vossou's angle to the impact centre (phi2 = 171.4 deg, read in the mapping that puts the
+  Torino's at 0.77 m right, phi1 = -17 deg) puts it about 0.35 m left; both agree with damage
+  on the Pinto's left, neither changes the slope, which follows from the relative heading (the
+  same fit with D = -0.50 m, placed the same way, has the same slope). The case keeps the
+  recorded offsets and the mapped heading.
   Fit (added for `smacfit fit`, docs/validation.md): the unknowns are both impact speeds, 0-30
   m/s; the Pinto's speed is fitted too (the fitter is not told it was stationary). Everything
   else is as given above. The evidence is the two crush profiles and the two departures
