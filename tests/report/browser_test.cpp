@@ -191,6 +191,16 @@ TEST_F(BrowserTest, ArticulatedReportMovesTheTrailerAndListsTheExtensions) {
   std::snprintf(max_articulation, sizeof max_articulation, ">%.1f<",
                 run["vehicles"][0]["trailer"]["max_articulation"].get<double>());
   EXPECT_NE(dom_.find(max_articulation), std::string::npos) << max_articulation;
+  // The struck trailer touches again after its primary separation: the vehicles table says its
+  // separation is the primary one and a table of its own lists the later last contact.
+  EXPECT_NE(dom_.find(">primary separation t (s)<"), std::string::npos);
+  const double later = run["vehicles"][0]["trailer"]["last_contact"]["time"].get<double>();
+  ASSERT_GT(later, run["vehicles"][0]["trailer"]["separation"]["time"].get<double>());
+  char last_time[32];
+  std::snprintf(last_time, sizeof last_time, ">%.3f<", later);
+  const std::size_t row = dom_.find("<tr class=\"last-contact\">");
+  ASSERT_NE(row, std::string::npos) << dom_.substr(0, 2000);
+  EXPECT_NE(dom_.find(last_time, row), std::string::npos) << last_time;
 }
 
 TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
