@@ -599,7 +599,8 @@ void SceneWriter::layout() {
     legend_.push_back({"outline-1", "#333",
                        any_contact_ ? "simulated outline at first contact"
                                     : "simulated outline at start (t = 0)"});
-    if (any_contact_) legend_.push_back({"outline-2", "#333", "simulated outline at separation"});
+    if (any_contact_)
+      legend_.push_back({"outline-2", "#333", "simulated outline at the primary separation"});
     legend_.push_back({"outline-3", "#333", "simulated outline at rest (end of run)"});
   }
   if (articulated) {
