@@ -222,6 +222,8 @@ class SimulationCost : public ceres::CostFunction {
   void set_differences(Differences differences) { differences_ = differences; }
   // Finite-difference steps (SI, one per unknown) in place of kJacobianStep x scale.
   void set_steps(std::vector<double> steps) { steps_ = std::move(steps); }
+  // Threads for the Jacobian's columns.
+  void set_threads(int threads) { threads_ = threads; }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
@@ -234,7 +236,10 @@ class SimulationCost : public ceres::CostFunction {
     if (!centre.ok) return false;
     std::copy(centre.residuals.begin(), centre.residuals.end(), residuals);
     if (jacobians == nullptr || jacobians[0] == nullptr) return true;
-    for (int i = 0; i < n; ++i) {
+    // The columns in parallel: each writes only its own column, so the Jacobian does not
+    // depend on the schedule.
+    std::vector<char> column_ok(n, 1);
+    parallel_for(n, threads_, [&](int i) {
       const Unknown& u = set.unknowns[i];
       const double step = steps_.empty() ? kJacobianStep * u.scale : steps_[i];
       std::vector<double> plus = x;
@@ -246,13 +251,16 @@ class SimulationCost : public ceres::CostFunction {
       if (differences_ == Differences::Backward && minus[i] < x[i]) plus[i] = x[i];
       const Evaluation high = plus[i] > x[i] ? run(plus) : centre;
       const Evaluation low = minus[i] < x[i] ? run(minus) : centre;
-      if (!high.ok || !low.ok) return false;
+      if (!high.ok || !low.ok) {
+        column_ok[i] = 0;
+        return;
+      }
       const double span = (plus[i] - minus[i]) / u.scale;
       for (int r = 0; r < m; ++r) {
         jacobians[0][r * n + i] = (high.residuals[r] - low.residuals[r]) / span;
       }
-    }
-    return true;
+    });
+    return std::all_of(column_ok.begin(), column_ok.end(), [](char ok) { return ok != 0; });
   }
 
  private:
@@ -264,6 +272,7 @@ class SimulationCost : public ceres::CostFunction {
   std::atomic<long>* evaluations_;
   Differences differences_ = Differences::Central;
   std::vector<double> steps_;
+  int threads_ = 1;
 };
 
 // Covariance of the unknowns (SI) from Ceres at the parameter block y (scaled unknowns);
@@ -308,9 +317,10 @@ struct LeastSquaresProblem {
     return options;
   }
 
-  LeastSquaresProblem(const ResidualModel& model, const std::vector<double>& x0,
+  LeastSquaresProblem(const ResidualModel& model, const std::vector<double>& x0, int threads,
                       std::atomic<long>* evaluations)
       : problem(owning()), cost(new SimulationCost(model, evaluations)) {
+    cost->set_threads(threads);
     const ParameterSet& set = model.parameters();
     for (int i = 0; i < set.size(); ++i) y.push_back(x0[i] / set.unknowns[i].scale);
     problem.AddResidualBlock(cost, nullptr, y.data());
@@ -347,10 +357,10 @@ struct LeastSquaresProblem {
 
 // Levenberg-Marquardt from `x0` (max_iterations = 0: no iterations, covariance only).
 PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>& x0,
-                          int max_iterations, std::atomic<long>* evaluations) {
+                          int max_iterations, int threads, std::atomic<long>* evaluations) {
   const ParameterSet& set = model.parameters();
   const int n = set.size();
-  LeastSquaresProblem least_squares(model, x0, evaluations);
+  LeastSquaresProblem least_squares(model, x0, threads, evaluations);
   ceres::Problem& problem = least_squares.problem;
   SimulationCost* cost = least_squares.cost;
   std::vector<double>& y = least_squares.y;
@@ -439,7 +449,7 @@ double profile_cost(const ResidualModel& model, std::vector<double> x0, int held
   x0[held] = value;
   const ParameterSet& set = model.parameters();
   if (set.size() == 1) return evaluate_cost(model, x0, evaluations);
-  LeastSquaresProblem least_squares(model, x0, evaluations);
+  LeastSquaresProblem least_squares(model, x0, 1, evaluations);
   least_squares.problem.SetManifold(least_squares.y.data(),
                                     new ceres::SubsetManifold(set.size(), {held}));
   least_squares.solve(iterations);
@@ -644,7 +654,8 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   if (options.optimizer == "ceres") {
     // Levenberg-Marquardt alone from every start.
     parallel_for(start_count, options.threads, [&](int i) {
-      found[i] = ceres_polish(model, starts[i].values, options.polish_iterations * 2, &evaluations)
+      found[i] = ceres_polish(model, starts[i].values, options.polish_iterations * 2, 1,
+                              &evaluations)
                      .minimum;
       found[i].origin = starts[i].origin;
       progress.tick();
@@ -703,7 +714,8 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   // Polish (auto) or covariance only (the single-stage choices).
   const bool polish = options.optimizer == "auto";
   const PolishResult polished =
-      ceres_polish(model, best.values, polish ? options.polish_iterations : 0, &evaluations);
+      ceres_polish(model, best.values, polish ? options.polish_iterations : 0, options.threads,
+                   &evaluations);
   if (polish) {
     summary.notes.push_back("Ceres Levenberg-Marquardt polish: " + polished.report);
     if (polished.minimum.cost <= best.cost) {

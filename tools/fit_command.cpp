@@ -30,6 +30,12 @@ std::string with_unit(const Unknown& u, double si, int digits = 3) {
   return fixed(si_to_display(u.dimension, si), digits) + (unit.empty() ? "" : " " + unit);
 }
 
+// A separation state as the report prints it: direction, speed, yaw rate.
+std::string separation_text(const SeparationState& s) {
+  return fixed(s.direction() * kRadToDeg, 1) + " deg, " + fixed(s.speed(), 2) + " m/s, " +
+         fixed(s.state.yaw_rate * kRadToDeg, 1) + " deg/s";
+}
+
 const char* quality(const FitSummary& summary) { return fit_quality_name(fit_quality(summary)); }
 
 std::string p_value_text(const FitSummary& summary) {
@@ -80,7 +86,7 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
 
   out << "## Unknowns\n\nThe sd of each unknown is its marginal sd with every other unknown "
          "and nuisance parameter free (covariance of the whole problem, priors included).\n\n"
-         "| unknown | value | sd | min | max | prior | note |\n|---|---|---|---|---|---|---|\n";
+      << markdown_table_head({"unknown", "value", "sd", "min", "max", "prior", "note"});
   for (int i = 0; i < parameters.size(); ++i) {
     const Unknown& u = parameters.unknowns[i];
     std::string prior = "none";
@@ -106,8 +112,8 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
   }
 
   out << "\n## Vehicles at the best fit\n\n"
-         "| vehicle | impact speed | delta-V | PDOF | separation (dir, speed, yaw rate) | rest "
-         "(x, y, heading) |\n|---|---|---|---|---|---|\n";
+      << markdown_table_head({"vehicle", "impact speed", "delta-V", "PDOF",
+                              "primary separation (dir, speed, yaw rate)", "rest (x, y, heading)"});
   const Scenario fitted = apply_parameters(scenario, parameters, summary.values);
   for (std::size_t v = 0; v < scenario.vehicles.size(); ++v) {
     const VehicleOutcome& o = summary.best.simulation.vehicles[v];
@@ -119,24 +125,34 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
       out << " (MC " << fixed(mc->delta_v[v].p05, 2) << "-" << fixed(mc->delta_v[v].p95, 2) << ")";
     }
     out << " | " << fixed(o.pdof * kRadToDeg, 1) << " deg | ";
-    if (o.separation.valid) {
-      out << fixed(o.separation.direction() * kRadToDeg, 1) << " deg, "
-          << fixed(o.separation.speed(), 2) << " m/s, "
-          << fixed(o.separation.state.yaw_rate * kRadToDeg, 1) << " deg/s";
+    if (o.primary_separation.valid) {
+      out << separation_text(o.primary_separation);
     } else {
-      out << "no contact";
+      out << (o.contact ? "not in the primary collision" : "no contact");
     }
     out << " | " << fixed(o.final_state.position.x(), 2) << ", "
         << fixed(o.final_state.position.y(), 2) << " m, "
         << fixed(o.final_state.heading * kRadToDeg, 1) << " deg"
         << (o.at_rest ? "" : " (still moving)") << " |\n";
   }
+  bool later_contacts = false;
+  for (const VehicleOutcome& o : summary.best.simulation.vehicles) {
+    if (!last_contact_is_later(o)) continue;
+    if (!later_contacts) {
+      out << "\nThe separation is the primary one, the end of the primary collision, which the "
+             "departure evidence is compared with. Later contacts (another collision, in the "
+             "run-out):\n\n";
+      later_contacts = true;
+    }
+    out << "- " << o.id << ": last contact ends at " << fixed(o.last_contact.time, 3)
+        << " s: " << separation_text(o.last_contact) << " (dir, speed, yaw rate)\n";
+  }
 
   out << "\n## Residuals: what fits and what does not\n\n"
          "Normalized = (simulated - measured) / sigma; |normalized| > 2 is a poor match, "
          "> 3 a clear misfit. Angles in degrees, lengths in m, speeds in m/s.\n\n"
-         "| evidence | component | measured | simulated | sigma | normalized | share of cost "
-         "|\n|---|---|---|---|---|---|---|\n";
+      << markdown_table_head({"evidence", "component", "measured", "simulated", "sigma",
+                              "normalized", "share of cost"});
   for (const ResidualBlock& block : summary.best.blocks) {
     for (std::size_t c = 0; c < block.components.size(); ++c) {
       const double r = block.normalized[c];
@@ -150,8 +166,8 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
 
   out << "\n## CRASH3 estimate beside the fit\n\n";
   out << "Method: " << crash3_method_name(crash3.result.method) << ".\n\n";
-  out << "| vehicle | CRASH3 delta-V | fit delta-V | CRASH3 impact speed | fit impact speed | "
-         "difference |\n|---|---|---|---|---|---|\n";
+  out << markdown_table_head({"vehicle", "CRASH3 delta-V", "fit delta-V", "CRASH3 impact speed",
+                              "fit impact speed", "difference"});
   for (std::size_t v = 0; v < crash3.result.vehicles.size(); ++v) {
     const Crash3VehicleResult& c = crash3.result.vehicles[v];
     const VehicleOutcome& o = summary.best.simulation.vehicles[v];
@@ -174,9 +190,10 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
            "best + 4 + 0.5 x best).\n";
   } else {
     out << "Other distinct minima whose cost is close to the best (cost <= best + 4 + 0.5 x "
-           "best): the evidence may admit them.\n\n| cost |";
-    for (const Unknown& u : parameters.unknowns) out << " " << u.name << " |";
-    out << "\n|---|" << std::string(static_cast<std::size_t>(parameters.size()) * 4, '-') << "\n";
+           "best): the evidence may admit them.\n\n";
+    std::vector<std::string> columns = {"cost"};
+    for (const Unknown& u : parameters.unknowns) columns.push_back(u.name);
+    out << markdown_table_head(columns);
     for (const LocalMinimum& m : summary.alternatives) {
       out << "| " << fixed(m.cost, 3) << " |";
       for (int i = 0; i < parameters.size(); ++i) {
@@ -254,12 +271,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
             {"y", o.final_state.position.y()},
             {"heading", o.final_state.heading * kRadToDeg}}},
       };
-      if (o.separation.valid) {
-        entry["separation"] = {{"time", o.separation.time},
-                               {"speed", o.separation.speed()},
-                               {"direction", o.separation.direction() * kRadToDeg},
-                               {"yaw_rate", o.separation.state.yaw_rate * kRadToDeg}};
-      }
+      add_separations(o, false, &entry);
       if (mc && v < mc->delta_v.size()) {
         entry["delta_v_range"] = {
             {"p05", mc->delta_v[v].p05}, {"p50", mc->delta_v[v].p50}, {"p95", mc->delta_v[v].p95}};

@@ -3,6 +3,7 @@
 // still written, 2 for a bad `fit` section with the field named and nothing written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/support/cli_harness.h"
 
@@ -168,6 +170,124 @@ TEST_F(FitCliTest, ResidualReportMatchesAHandComputation) {
             std::string::npos)
       << report;
   EXPECT_NE(report.find("Cost (chi-square) 13.000 over 4 residuals, 2 degrees of freedom"),
+            std::string::npos)
+      << report;
+}
+
+// One meaning of `separation`: the primary separation, the end of the primary collision, which
+// the departure evidence is compared with; the end of the run's last contact is `last_contact`.
+// RICSAC 1 near its fit (V1 11-12.5 m/s, V2 8-9 m/s): the cars separate after about 0.11 s
+// (V1 departing at about 6 deg) and touch again in the run-out, in contact at the end of the
+// 1 s run (V1 then moving at about 45 deg). In `fit --json` each vehicle's separation is
+// exactly what its departure residual simulates (direction, speed, yaw rate); the report
+// names both.
+TEST_F(FitCliTest, SeparationIsThePrimaryOneAndTheDepartureResidualUsesIt) {
+  const fs::path case_path = write_case("ricsac-01-near.yaml", ricsac1_without_fit() + R"(fit:
+  unknowns:
+    - {name: V1.speed, min: 11.0, max: 12.5}
+    - {name: V2.speed, min: 8.0, max: 9.0}
+  starts: 2
+)");
+  const fs::path json_path = dir_ / "fit.json";
+  const fs::path report_path = dir_ / "fit.md";
+  const CommandResult r = smacfit("fit " + case_path.string() + " --threads 2 --json " +
+                                  json_path.string() + " --report " + report_path.string());
+  ASSERT_TRUE(r.exit_status == 0 || r.exit_status == 3) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
+  ASSERT_EQ(j["vehicles"].size(), 2u);
+  for (const auto& vehicle : j["vehicles"]) {
+    const std::string id = vehicle["id"].get<std::string>();
+    SCOPED_TRACE(id);
+    ASSERT_TRUE(vehicle.contains("separation")) << vehicle.dump();
+    ASSERT_TRUE(vehicle.contains("last_contact")) << vehicle.dump();
+    const auto& separation = vehicle["separation"];
+    const auto& last = vehicle["last_contact"];
+    EXPECT_LT(separation["time"].get<double>(), 0.2);
+    EXPECT_GT(last["time"].get<double>(), separation["time"].get<double>() + 0.5);
+    EXPECT_GT(std::abs(last["direction"].get<double>() - separation["direction"].get<double>()),
+              10.0);
+    const auto residual = std::find_if(
+        j["residuals"].begin(), j["residuals"].end(),
+        [&](const nlohmann::json& item) { return item["evidence"] == "departure " + id; });
+    ASSERT_NE(residual, j["residuals"].end());
+    EXPECT_EQ((*residual)["components"], nlohmann::json::array({"direction", "speed", "yaw rate"}));
+    EXPECT_NEAR((*residual)["simulated"][0].get<double>(), separation["direction"].get<double>(),
+                1e-9);
+    EXPECT_NEAR((*residual)["simulated"][1].get<double>(), separation["speed"].get<double>(),
+                1e-12);
+    EXPECT_NEAR((*residual)["simulated"][2].get<double>(), separation["yaw_rate"].get<double>(),
+                1e-9);
+  }
+  const double v1_direction = j["vehicles"][0]["separation"]["direction"].get<double>();
+  EXPECT_GT(v1_direction, 0.0);
+  EXPECT_LT(v1_direction, 15.0);
+  std::printf(
+      "[ measured ] RICSAC 1 near its fit: V1 separation direction %g deg, last contact "
+      "direction %g deg at %g s\n",
+      v1_direction, j["vehicles"][0]["last_contact"]["direction"].get<double>(),
+      j["vehicles"][0]["last_contact"]["time"].get<double>());
+  const std::string report = read_file(report_path);
+  EXPECT_NE(report.find("| primary separation (dir, speed, yaw rate) |"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("- V1: last contact ends at 1.000 s"), std::string::npos) << report;
+}
+
+// Cells of a Markdown table row "| a | b |" (the text between the pipes), or none for a line
+// that is not a table row.
+std::vector<std::string> table_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  if (line.size() < 2 || line.front() != '|' || line.back() != '|') return cells;
+  std::size_t from = 1;
+  for (std::size_t at = line.find('|', from); at != std::string::npos; at = line.find('|', from)) {
+    cells.push_back(line.substr(from, at - from));
+    from = at + 1;
+  }
+  return cells;
+}
+
+// Every Markdown table of the fit report is well formed: its separator row has one `---` cell
+// per header column, and every row as many cells. The alternatives table is among them: an
+// unknown the evidence does not depend on (the inter-vehicle friction of a single car) leaves
+// equally good minima at distinct values of it, which the report lists as alternatives.
+TEST_F(FitCliTest, EveryMarkdownTableHasOneSeparatorCellPerColumn) {
+  const std::string text =
+      replaced(kStraightBrakingCase, "    - {name: V1.speed, min: 0, max: 40}\n",
+               "    - {name: V1.speed, min: 0, max: 40}\n"
+               "    - {name: inter_vehicle_friction, min: 0.3, max: 1.0}\n");
+  const fs::path case_path =
+      write_case("flat.yaml", replaced(text, "  starts: 2\n", "  starts: 4\n"));
+  const fs::path report_path = dir_ / "fit.md";
+  const CommandResult r =
+      smacfit("fit " + case_path.string() + " --report " + report_path.string());
+  ASSERT_TRUE(r.exit_status == 0 || r.exit_status == 3) << r.err;
+  const std::string report = read_file(report_path);
+  ASSERT_NE(report.find("## Alternative solutions\n\nOther distinct minima"), std::string::npos)
+      << report;
+  std::istringstream lines(report);
+  std::string line;
+  std::vector<std::string> header;
+  int tables = 0;
+  int rows_in_table = 0;
+  while (std::getline(lines, line)) {
+    const std::vector<std::string> cells = table_cells(line);
+    if (cells.empty()) {
+      header.clear();
+      continue;
+    }
+    if (header.empty()) {
+      header = cells;
+      rows_in_table = 0;
+      ++tables;
+      continue;
+    }
+    ++rows_in_table;
+    EXPECT_EQ(cells.size(), header.size()) << line << "\n" << report;
+    if (rows_in_table == 1) {
+      for (const std::string& cell : cells) EXPECT_EQ(cell, "---") << line;
+    }
+  }
+  EXPECT_EQ(tables, 5) << report;  // unknowns, vehicles, residuals, CRASH3, alternatives
+  EXPECT_NE(report.find("| cost | V1.speed | inter_vehicle_friction |\n|---|---|---|\n"),
             std::string::npos)
       << report;
 }
