@@ -52,6 +52,11 @@ bool is_factor(UnknownKind kind) {
   return kind == UnknownKind::StiffnessScale || kind == UnknownKind::RestitutionScale;
 }
 
+bool is_model_input(UnknownKind kind) {
+  return kind == UnknownKind::SurfaceFriction || kind == UnknownKind::InterVehicleFriction ||
+         is_factor(kind);
+}
+
 std::optional<UnknownKind> parse_unknown_name(const std::string& name, std::string* vehicle_id) {
   if (vehicle_id != nullptr) vehicle_id->clear();
   if (name == "surface.friction") return UnknownKind::SurfaceFriction;

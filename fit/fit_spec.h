@@ -31,6 +31,10 @@ enum class UnknownKind {
 // log-normal and its nominal value is 1.
 bool is_factor(UnknownKind kind);
 
+// Is this kind an input of the model rather than of the event (a friction or a factor)? With a
+// prior it is a nuisance parameter.
+bool is_model_input(UnknownKind kind);
+
 // A prior on an unknown: a residual (value - mean) / sd that enters the same chi-square as the
 // evidence (docs/fit.md, "Priors and nuisance parameters"). For a factor (is_factor) the prior
 // is log-normal: the residual is ln(value / mean) / sd, sd being that of ln(value).

@@ -30,6 +30,8 @@ constexpr int kCovarianceStepPasses = 2;
 // and the Levenberg-Marquardt iterations of each profile point (see widen_by_profile).
 constexpr double kProfileReach = 2.0;
 constexpr double kMinimumProfileRise = 0.25;
+// A profile point this much below the best cost is reported (the search stopped short).
+constexpr double kProfileLowerCost = 0.5;
 constexpr int kProfileIterations = 4;
 
 // Runs `task(i)` for i in [0, count) on up to `threads` threads. Each task writes only its own
@@ -461,12 +463,14 @@ double profile_cost(const ResidualModel& model, std::vector<double> x0, int held
 // The covariance's sd of the unknowns without a prior widened where the profile of the
 // chi-square is flatter than its curvature at the optimum says (docs/fit.md, "Standard
 // deviations"). For such an unknown, the profile is evaluated at kProfileReach covariance sd
-// on either side; a side whose rise is Delta gives sd' = reach / sqrt(Delta) (exact for a
+// on either side, and where it has risen by less than 1 there, once more twice as far out; a
+// side whose rise is Delta at distance `reach` gives sd' = reach / sqrt(Delta) (exact for a
 // quadratic profile), the flatter side counts, and the sd becomes the larger of the two. Rows
-// and columns of the covariance are scaled with it, so the correlations stay.
+// and columns of the covariance are scaled with it, so the correlations stay. A profile point
+// below the best cost is said in `notes`: the search stopped short of the minimum there.
 void widen_by_profile(const ResidualModel& model, const LocalMinimum& best, int iterations,
                       int threads, std::vector<std::vector<double>>* covariance,
-                      std::atomic<long>* evaluations) {
+                      std::vector<std::string>* notes, std::atomic<long>* evaluations) {
   const ParameterSet& set = model.parameters();
   const int n = set.size();
   std::vector<int> profiled;
@@ -475,19 +479,30 @@ void widen_by_profile(const ResidualModel& model, const LocalMinimum& best, int 
   }
   const int points = 2 * static_cast<int>(profiled.size());
   std::vector<double> side_sd(points, 0.0);
+  std::vector<double> lowest(points, best.cost);
+  std::vector<double> lowest_at(points, 0.0);
   parallel_for(points, threads, [&](int k) {
     const int i = profiled[k / 2];
     const Unknown& u = set.unknowns[i];
     const double sd = std::sqrt((*covariance)[i][i]);
-    const double target = std::clamp(
-        best.values[i] + (k % 2 == 0 ? -1.0 : 1.0) * kProfileReach * sd, u.lower, u.upper);
-    const double reach = std::abs(target - best.values[i]);
-    if (reach < 0.25 * sd) return;  // against a bound: nothing to measure on this side
-    const double rise =
-        profile_cost(model, best.values, i, target, iterations, evaluations) - best.cost;
-    // A rise below kMinimumProfileRise (a profile this flat, or one that finds a lower cost
-    // than the search's best) gives reach / sqrt(kMinimumProfileRise), the widest it says.
-    side_sd[k] = reach / std::sqrt(std::max(rise, kMinimumProfileRise));
+    const double direction = k % 2 == 0 ? -1.0 : 1.0;
+    double reach_sds = kProfileReach;
+    for (int attempt = 0; attempt < 2; ++attempt, reach_sds *= 2.0) {
+      const double target =
+          std::clamp(best.values[i] + direction * reach_sds * sd, u.lower, u.upper);
+      const double reach = std::abs(target - best.values[i]);
+      if (reach < 0.25 * sd) return;  // against a bound: nothing to measure on this side
+      const double cost = profile_cost(model, best.values, i, target, iterations, evaluations);
+      if (cost < lowest[k]) {
+        lowest[k] = cost;
+        lowest_at[k] = target;
+      }
+      const double rise = cost - best.cost;
+      // A rise below kMinimumProfileRise (a profile this flat, or one below the best cost) gives
+      // reach / sqrt(kMinimumProfileRise), the widest it says.
+      side_sd[k] = std::max(side_sd[k], reach / std::sqrt(std::max(rise, kMinimumProfileRise)));
+      if (rise >= 1.0 || target == u.lower || target == u.upper) break;
+    }
   });
   for (std::size_t p = 0; p < profiled.size(); ++p) {
     const int i = profiled[p];
@@ -497,6 +512,16 @@ void widen_by_profile(const ResidualModel& model, const LocalMinimum& best, int 
     for (int j = 0; j < n; ++j) {
       (*covariance)[i][j] *= factor;
       (*covariance)[j][i] *= factor;
+    }
+    for (int side = 0; side < 2; ++side) {
+      const std::size_t k = 2 * p + static_cast<std::size_t>(side);
+      if (lowest[k] < best.cost - kProfileLowerCost) {
+        std::ostringstream note;
+        note << "the profile of " << set.unknowns[i].name << " found a cost of " << lowest[k]
+             << " (below the best " << best.cost << ") at " << lowest_at[k]
+             << " SI: the search stopped short of the minimum; the sd is widened to cover it";
+        notes->push_back(note.str());
+      }
     }
   }
 }
@@ -654,9 +679,9 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   if (options.optimizer == "ceres") {
     // Levenberg-Marquardt alone from every start.
     parallel_for(start_count, options.threads, [&](int i) {
-      found[i] = ceres_polish(model, starts[i].values, options.polish_iterations * 2, 1,
-                              &evaluations)
-                     .minimum;
+      found[i] =
+          ceres_polish(model, starts[i].values, options.polish_iterations * 2, 1, &evaluations)
+              .minimum;
       found[i].origin = starts[i].origin;
       progress.tick();
     });
@@ -713,9 +738,8 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   LocalMinimum best = minima.front();
   // Polish (auto) or covariance only (the single-stage choices).
   const bool polish = options.optimizer == "auto";
-  const PolishResult polished =
-      ceres_polish(model, best.values, polish ? options.polish_iterations : 0, options.threads,
-                   &evaluations);
+  const PolishResult polished = ceres_polish(
+      model, best.values, polish ? options.polish_iterations : 0, options.threads, &evaluations);
   if (polish) {
     summary.notes.push_back("Ceres Levenberg-Marquardt polish: " + polished.report);
     if (polished.minimum.cost <= best.cost) {
@@ -727,7 +751,11 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   }
   covariance = polished.covariance;
   if (covariance) {
-    widen_by_profile(model, best, kProfileIterations, options.threads, &*covariance, &evaluations);
+    std::vector<double> curvature(n);
+    for (int i = 0; i < n; ++i) curvature[i] = std::sqrt(std::max(0.0, (*covariance)[i][i]));
+    summary.sd_curvature = curvature;
+    widen_by_profile(model, best, kProfileIterations, options.threads, &*covariance, &summary.notes,
+                     &evaluations);
   }
 
   summary.values = best.values;
@@ -770,8 +798,11 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
 
 namespace {
 
-// A copy of the scenario with every measured value perturbed by a normal draw of its sigma.
-Scenario perturbed_evidence(const Scenario& base, std::mt19937_64& rng) {
+// A copy of the scenario with every measured value perturbed by a normal draw of its sigma; a
+// crush profile also by the model error the metric assumes for it (one common offset and a
+// shape error per station, ResidualOptions), so that the spread is that of the chi-square.
+Scenario perturbed_evidence(const Scenario& base, const ResidualOptions& model_error,
+                            std::mt19937_64& rng) {
   Scenario s = base;
   std::normal_distribution<double> normal(0.0, 1.0);
   auto jitter = [&](double value, double sigma) { return value + sigma * normal(rng); };
@@ -789,7 +820,12 @@ Scenario perturbed_evidence(const Scenario& base, std::mt19937_64& rng) {
     for (Vec2& point : m.points) point = {jitter(point.x(), m.sigma), jitter(point.y(), m.sigma)};
   }
   for (CrushEvidence& c : s.evidence.crush) {
-    for (double& d : c.depths) d = std::max(0.0, jitter(d, c.sigma));
+    const double deepest = *std::max_element(c.depths.begin(), c.depths.end());
+    const double offset = model_error.crush_offset_sd * normal(rng);
+    const double shape = model_error.crush_shape_fraction * std::max(0.0, deepest);
+    for (double& d : c.depths) {
+      d = std::max(0.0, jitter(d + offset, std::hypot(c.sigma, shape)));
+    }
   }
   for (DepartureEvidence& d : s.evidence.departure) {
     d.direction = jitter(d.direction, d.sigma_direction);
@@ -811,15 +847,7 @@ void apply_uncertain(const UncertainInput& input, double value, Scenario* s) {
       break;
     case UncertainInput::Kind::StiffnessScale:
       if (auto& structure = s->vehicles[input.vehicle].structure) {
-        for (auto& kv : structure->kv) {
-          if (kv) *kv *= value;
-        }
-        for (auto& crash3 : structure->crash3) {
-          if (crash3) {
-            crash3->A *= value;
-            crash3->B *= value;
-          }
-        }
+        scale_stiffness(&*structure, value);
       }
       break;
   }
@@ -860,7 +888,7 @@ MonteCarloSummary monte_carlo(const ResidualModel& model, const FitSummary& best
     // draws do not depend on the thread schedule.
     std::mt19937_64 rng(options.random_seed * 7919ULL +
                         104729ULL * static_cast<std::uint64_t>(s + 1));
-    Scenario sample = perturbed_evidence(model.base(), rng);
+    Scenario sample = perturbed_evidence(model.base(), model.options(), rng);
     for (const UncertainInput& input : uncertain) {
       std::uniform_real_distribution<double> range(input.min, input.max);
       apply_uncertain(input, range(rng), &sample);

@@ -64,9 +64,12 @@ struct LocalMinimum {
 struct FitSummary {
   FitStatus status = FitStatus::Failed;
   std::string message = "fit was not run";
-  std::vector<double> values;                                  // SI, the best fit
-  double cost = 0;                                             // chi-square at the best fit
-  std::optional<std::vector<double>> sd;                       // SI, from the covariance
+  std::vector<double> values;  // SI, the best fit
+  double cost = 0;             // chi-square at the best fit
+  // SI, from the covariance of the whole problem at the optimum, its diagonal widened where the
+  // profile of the chi-square is flatter than the curvature (docs/fit.md).
+  std::optional<std::vector<double>> sd;
+  std::optional<std::vector<double>> sd_curvature;             // SI, from the curvature alone
   std::optional<std::vector<std::vector<double>>> covariance;  // SI
   std::vector<bool> at_bound;                                  // an unknown pinned at a bound
   Evaluation best;                                             // the evaluation at the best fit

@@ -78,13 +78,6 @@ double current_value(const Scenario& scenario, const UnknownSpec& spec) {
   return 0.0;
 }
 
-// Kinds that are inputs of the model rather than of the event: with a prior they are nuisance
-// parameters.
-bool is_model_input(UnknownKind kind) {
-  return kind == UnknownKind::SurfaceFriction || kind == UnknownKind::InterVehicleFriction ||
-         is_factor(kind);
-}
-
 // Does the case have evidence a collision alone explains (crush, departure, delta-V), or of
 // the motion after it (rest, positions, marks)?
 bool has_collision_evidence(const Evidence& e) {
@@ -131,6 +124,18 @@ std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
 }
 
 }  // namespace
+
+void scale_stiffness(Structure* structure, double factor) {
+  for (auto& kv : structure->kv) {
+    if (kv) *kv *= factor;
+  }
+  for (auto& crash3 : structure->crash3) {
+    if (crash3) {
+      crash3->A *= factor;
+      crash3->B *= factor;
+    }
+  }
+}
 
 double Prior::residual(double value) const {
   if (log_normal) return std::log(std::max(value, 1e-300) / mean) / sd;
@@ -185,7 +190,10 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
       const bool listed = std::any_of(specs.begin(), specs.end(),
                                       [&](const UnknownSpec& s) { return s.name == n.name; });
       const bool held = std::find(fixed.begin(), fixed.end(), n.name) != fixed.end();
-      if (listed || held) continue;
+      // An input that fit.uncertain lets Monte Carlo draw is not also fitted.
+      const bool drawn = std::any_of(spec.uncertain.begin(), spec.uncertain.end(),
+                                     [&](const UncertainInput& in) { return in.name == n.name; });
+      if (listed || held || drawn) continue;
       specs.push_back(n);
       is_nuisance.push_back(true);
     }
@@ -230,6 +238,7 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
         break;
     }
     u.nuisance = is_nuisance[k] || (s.prior && is_model_input(s.kind));
+    u.listed = !is_nuisance[k];
     if (s.prior) {
       Prior prior;
       prior.log_normal = is_factor(s.kind);
@@ -245,6 +254,12 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
         const bool limited = s.kind == UnknownKind::Speed || s.kind == UnknownKind::BrakeScale ||
                              s.kind == UnknownKind::SurfaceFriction ||
                              s.kind == UnknownKind::InterVehicleFriction || is_factor(s.kind);
+        // A road friction with a prior keeps only its physical limits (ice to racing tyres), so
+        // that a measured friction outside the search default 0.1 .. 1.2 stays inside.
+        if (s.kind == UnknownKind::SurfaceFriction) {
+          u.lower = kMinSurfaceFriction;
+          u.upper = kMaxSurfaceFriction;
+        }
         u.lower = limited ? std::max(u.lower, low) : low;
         u.upper = limited ? std::min(u.upper, high) : high;
       }
@@ -310,18 +325,8 @@ Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
         scenario.simulation.inter_vehicle_friction = x;
         break;
       case UnknownKind::StiffnessScale:
-        // Kv derived from A, B by equal energy scales with them (Kv = (A + BC)^2 / (BC^2)), so
-        // one factor on all three scales the force-crush law of every side.
         if (auto& structure = scenario.vehicles[u.vehicle].structure) {
-          for (auto& kv : structure->kv) {
-            if (kv) *kv *= x;
-          }
-          for (auto& crash3 : structure->crash3) {
-            if (crash3) {
-              crash3->A *= x;
-              crash3->B *= x;
-            }
-          }
+          scale_stiffness(&*structure, x);
         }
         break;
       case UnknownKind::RestitutionScale:

@@ -30,6 +30,9 @@ struct Unknown {
   // fitted with the other unknowns under its prior so that its uncertainty widens theirs
   // (docs/fit.md).
   bool nuisance = false;
+  // Listed by the fit section (or the default speeds); false for a default nuisance parameter,
+  // which the results give apart from the unknowns.
+  bool listed = true;
   double lower = 0;  // SI
   double upper = 0;  // SI
   double start = 0;  // SI, the case's own value (start state, friction, brake scale 1)
@@ -59,6 +62,13 @@ inline constexpr double kInterVehicleFrictionSd = 0.15;
 inline constexpr double kSurfaceFrictionRelativeSd = 0.10;  // of the case's friction
 // Default bounds of an unknown with a prior and no bounds of its own: mean +- this many sd.
 inline constexpr double kPriorBoundSds = 4.0;
+// Physical limits of a road friction with a prior.
+inline constexpr double kMinSurfaceFriction = 0.01;
+inline constexpr double kMaxSurfaceFriction = 2.0;
+
+// Multiplies every Kv, A and B of a structure by `factor`. Kv derived from A, B by equal energy,
+// Kv = (A + BC)^2 / (BC^2), scales with them, so one factor scales the whole force-crush law.
+void scale_stiffness(Structure* structure, double factor);
 
 // Builds the parameter set of a case: the fit section's unknowns (default: every moving
 // vehicle's start speed, 0 .. 60 m/s), with documented default bounds where a spec gives none

@@ -128,9 +128,10 @@ void add(ResidualBlock* block, const std::string& component, double measured, do
 // r^T (D + offset_sd^2 1 1^T)^-1 r with r = simulated - measured, equals the minimum over o of
 //   sum_k (r_k - o)^2 / d_k + o^2 / offset_sd^2,
 // reached at o_hat = (sum_k r_k / d_k) / (1 / offset_sd^2 + sum_k 1 / d_k). So the block lists
-// each station's residual net of the common offset, (r_k - o_hat) / sqrt(d_k), and the offset
-// itself, o_hat / offset_sd: the squares add up to the generalised chi-square, the offset row is
-// estimated from the stations and does not count as a degree of freedom.
+// each station (measured and simulated as they are, sigma sqrt(d_k)) with its residual net of
+// the common offset, (r_k - o_hat) / sqrt(d_k), and the offset itself, o_hat / offset_sd: the
+// squares add up to the generalised chi-square, the offset row is estimated from the stations and
+// does not count as a degree of freedom.
 void add_crush_residuals(ResidualBlock* block, const std::vector<double>& measured,
                          const std::vector<double>& simulated, double sigma, double offset_sd,
                          double shape_fraction) {
@@ -149,9 +150,9 @@ void add_crush_residuals(ResidualBlock* block, const std::vector<double>& measur
   }
   const double station_sd = std::sqrt(variance);
   for (std::size_t k = 0; k < measured.size(); ++k) {
-    // Shown as measured + common offset against simulated, so the normalized value is the
-    // station's own share of the misfit.
-    add(block, "C" + std::to_string(k + 1), measured[k] + offset, simulated[k], station_sd);
+    // The station's own share of the misfit, net of the profile's common offset.
+    add(block, "C" + std::to_string(k + 1), measured[k], simulated[k], station_sd);
+    block->normalized.back() = (simulated[k] - measured[k] - offset) / station_sd;
   }
   if (offset_sd > 0) add(block, "common offset", 0.0, offset, offset_sd, false);
 }

@@ -17,7 +17,9 @@ struct ResidualBlock {
   std::vector<double> measured;         // SI, angles in degrees
   std::vector<double> simulated;        // SI, angles in degrees
   std::vector<double> sigma;            // SI, angles in degrees
-  std::vector<double> normalized;       // (simulated - measured) / sigma
+  // (simulated - measured) / sigma; for a crush station net of its profile's common offset,
+  // for a factor's prior ln(simulated / measured) / sigma (docs/fit.md).
+  std::vector<double> normalized;
   // Whether each component counts in the degrees of freedom: measurements and priors do;
   // penalties (contact, still moving) and a crush profile's common offset, which the block
   // estimates from its own stations, do not.

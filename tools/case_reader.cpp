@@ -1898,10 +1898,7 @@ class CaseParser {
           if (!name) continue;
           std::string vehicle_id;
           const auto kind = parse_unknown_name(*name, &vehicle_id);
-          const bool model_input =
-              kind && (is_factor(*kind) || *kind == UnknownKind::SurfaceFriction ||
-                       *kind == UnknownKind::InterVehicleFriction);
-          if (!model_input) {
+          if (!kind || !is_model_input(*kind)) {
             error(item, "'" + *name +
                             "' is not a nuisance parameter; expected <vehicle>.stiffness, "
                             "restitution, inter_vehicle_friction or surface.friction");
@@ -2017,7 +2014,14 @@ class CaseParser {
       require_positive(*within, dimension);
       unknown.within = within->value;
     }
-    if (const auto prior = map.optional("prior")) unknown.prior = read_prior(*prior, *kind);
+    if (const auto prior = map.optional("prior")) {
+      unknown.prior = read_prior(*prior, *kind);
+      if (unknown.prior && *kind == UnknownKind::Speed && !unknown.prior->mean) {
+        error(*prior,
+              "a prior on a speed needs its mean: the start speed is the search's first guess, "
+              "not a measurement (a measured speed is evidence.speed)");
+      }
+    }
     map.finish();
     if (!vehicle_ok) return std::nullopt;
     return unknown;

@@ -149,7 +149,9 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
   }
 
   out << "\n## Residuals: what fits and what does not\n\n"
-         "Normalized = (simulated - measured) / sigma; |normalized| > 2 is a poor match, "
+         "Normalized = (simulated - measured) / sigma (a crush station's net of its profile's "
+         "common offset, shown in its own row; a factor's prior ln(simulated / measured) / sigma); "
+         "|normalized| > 2 is a poor match, "
          "> 3 a clear misfit. Angles in degrees, lengths in m, speeds in m/s.\n\n"
       << markdown_table_head({"evidence", "component", "measured", "simulated", "sigma",
                               "normalized", "share of cost"});
@@ -224,7 +226,10 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
   auto display = [&](int i, double si) {
     return si_to_display(parameters.unknowns[i].dimension, si);
   };
+  // The unknowns the fit section lists (or the default speeds), as the contract has them; the
+  // default nuisance parameters apart, in `nuisance_parameters` (same fields).
   nlohmann::json unknowns = nlohmann::json::array();
+  nlohmann::json nuisance = nlohmann::json::array();
   for (int i = 0; i < parameters.size(); ++i) {
     const Unknown& u = parameters.unknowns[i];
     nlohmann::json entry = {
@@ -232,6 +237,9 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
         {"value", summary.values.empty() ? nlohmann::json(nullptr)
                                          : nlohmann::json(display(i, summary.values[i]))},
         {"sd", summary.sd ? nlohmann::json(display(i, (*summary.sd)[i])) : nlohmann::json(nullptr)},
+        {"sd_curvature", summary.sd_curvature
+                             ? nlohmann::json(display(i, (*summary.sd_curvature)[i]))
+                             : nlohmann::json(nullptr)},
         {"min", display(i, u.lower)},
         {"max", display(i, u.upper)},
         {"unit", std::string(display_unit(u.dimension))},
@@ -251,7 +259,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
       entry["p50"] = display(i, mc->unknowns[i].p50);
       entry["p95"] = display(i, mc->unknowns[i].p95);
     }
-    unknowns.push_back(entry);
+    (u.listed ? unknowns : nuisance).push_back(entry);
   }
   nlohmann::json vehicles = nlohmann::json::array();
   nlohmann::json residuals = nlohmann::json::array();
@@ -316,6 +324,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
       {"degrees_of_freedom", summary.degrees_of_freedom},
       {"p_value", summary.p_value ? nlohmann::json(*summary.p_value) : nlohmann::json(nullptr)},
       {"unknowns", unknowns},
+      {"nuisance_parameters", nuisance},
       {"vehicles", vehicles},
       {"residuals", residuals},
       {"crash3",

@@ -355,10 +355,11 @@ TEST_F(ExtensionsCliTest, FitOnAnArticulatedCaseRecoversTheSpeeds) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
   EXPECT_EQ(j["status"], "converged");
-  // The two speeds and the road friction, a nuisance parameter of the rest evidence.
-  ASSERT_EQ(j["unknowns"].size(), 3u);
-  EXPECT_EQ(j["unknowns"][2]["name"], "surface.friction");
-  EXPECT_TRUE(j["unknowns"][2]["nuisance"].get<bool>());
+  // The two speeds; the road friction is a default nuisance parameter of the rest evidence.
+  ASSERT_EQ(j["unknowns"].size(), 2u);
+  ASSERT_EQ(j["nuisance_parameters"].size(), 1u);
+  EXPECT_EQ(j["nuisance_parameters"][0]["name"], "surface.friction");
+  EXPECT_TRUE(j["nuisance_parameters"][0]["nuisance"].get<bool>());
   const double truck = j["unknowns"][0]["value"].get<double>();
   const double car = j["unknowns"][1]["value"].get<double>();
   EXPECT_EQ(j["unknowns"][0]["name"], "T1.speed");
@@ -407,8 +408,9 @@ TEST_F(ExtensionsCliTest, FitJsonCarriesTheConstraints) {
                                   " --report " + report_path.string());
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
-  // The speed and the road friction, a nuisance parameter of the rest evidence.
-  ASSERT_EQ(j["unknowns"].size(), 2u);
+  // The speed; the road friction is a default nuisance parameter of the rest evidence.
+  ASSERT_EQ(j["unknowns"].size(), 1u);
+  EXPECT_EQ(j["nuisance_parameters"].size(), 1u);
   EXPECT_NEAR(j["unknowns"][0]["value"].get<double>(), 12.0, 0.02 * 12.0);
   ASSERT_TRUE(j.contains("constraints")) << j.dump(1);
   ASSERT_EQ(j["constraints"].size(), 1u);

@@ -378,6 +378,11 @@ TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
   EXPECT_EQ(j["quality"], "good");
   const std::vector<std::pair<std::string, double>> truth = {{"V1.speed", 15.6}, {"V2.speed", 9.4}};
   std::vector<std::string> names;
+  std::vector<std::string> nuisance;
+  for (const nlohmann::json& u : j["nuisance_parameters"]) {
+    nuisance.push_back(u["name"]);
+    EXPECT_TRUE(u.contains("prior")) << u["name"];
+  }
   for (const nlohmann::json& u : j["unknowns"]) {
     names.push_back(u["name"]);
     for (const auto& [name, value] : truth) {
@@ -389,9 +394,10 @@ TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
       EXPECT_LE(std::abs(error), 2.0 * u["sd"].get<double>()) << name;
     }
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"V1.speed", "V2.speed", "V2.x", "V2.y", "V2.heading",
-                                             "V1.stiffness", "V2.stiffness", "restitution",
-                                             "inter_vehicle_friction", "surface.friction"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"V1.speed", "V2.speed", "V2.x", "V2.y", "V2.heading"}));
+  EXPECT_EQ(nuisance, (std::vector<std::string>{"V1.stiffness", "V2.stiffness", "restitution",
+                                                "inter_vehicle_friction", "surface.friction"}));
 }
 
 }  // namespace

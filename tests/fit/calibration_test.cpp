@@ -8,7 +8,11 @@
 //
 // Reported: the share of true impact speeds within 1 and 2 of their fitted sd (target about
 // 68 % and at least 90 %), the median relative error, the share of fits called good. The test
-// fails below 60 % / 85 %. It is the project's longest test (label `long`): 40 fits.
+// fails below 60 % or above 85 % within 1 sd, below 90 % within 2 sd, or when fewer than 80 %
+// of the fits are called good. The truth is drawn from the fit's own priors: this checks that
+// the error bars are what they claim under the model's stated uncertainty, not the model's
+// fidelity to real crashes (docs/validation.md does that). It is the project's longest test
+// (label `long`): 40 fits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -213,8 +217,13 @@ TEST(FitCalibration, ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare) {
   report("speeds within 2 sd", share_within(2.0));
   report("median relative speed error", median);
   report("fits called good", static_cast<double>(outcome.good) / kCases);
+  // Too narrow and too wide are both wrong: the 1-sd share within 60 .. 85 % (68 % is the
+  // target; over 80 fair draws 85 % is 3.3 binomial sd above it), the 2-sd share at least
+  // 90 %; and with the truth inside the model the chi-square test must call most fits good.
   EXPECT_GE(share_within(1.0), 0.60);
-  EXPECT_GE(share_within(2.0), 0.85);
+  EXPECT_LE(share_within(1.0), 0.85);
+  EXPECT_GE(share_within(2.0), 0.90);
+  EXPECT_GE(static_cast<double>(outcome.good) / kCases, 0.80);
 }
 
 }  // namespace

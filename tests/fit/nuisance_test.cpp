@@ -278,6 +278,38 @@ TEST(NuisanceParameters, FrictionPriorWidensTheSpeedSdAsTheSlideToRestSays) {
               0.1 * 16.0 * std::hypot(position_part, friction_part));
 }
 
+// With nuisance parameters the fit is still independent of the thread count: the reduced
+// global search, the profile points and the Monte Carlo samples (whose prior means are drawn
+// too) give identical numbers on one thread and on two.
+TEST(NuisanceParameters, OneAndTwoThreadsGiveIdenticalResults) {
+  Vehicle car = testing::mid_size_car("V1");
+  testing::brake_all(&car, 0.8);
+  Scenario s = testing::single_vehicle(car, 16.0);
+  s.simulation.max_time = 10.0;
+  const SimulationResult r = simulate(s);
+  ASSERT_EQ(r.status, RunStatus::Completed);
+  s.evidence.rest = {testing::rest_from(r, 0)};
+  s.evidence.rest[0].position += Vec2(0.2, -0.1);
+  s.start[0].speed = 12.0;
+  const ParameterSet p = parameters(s, FitSpec{});
+  ASSERT_EQ(p.size(), 2);  // the speed and the road friction
+  const ResidualModel model(s, p);
+  FitOptions options;
+  options.starts = 3;
+  std::vector<FitSummary> fits;
+  std::vector<MonteCarloSummary> samples;
+  for (int threads : {1, 2}) {
+    options.threads = threads;
+    fits.push_back(fit(model, options));
+    samples.push_back(monte_carlo(model, fits.back(), 4, {}, options));
+  }
+  ASSERT_TRUE(fits[0].sd && fits[1].sd);
+  EXPECT_EQ(fits[0].values, fits[1].values);
+  EXPECT_EQ(*fits[0].sd, *fits[1].sd);
+  EXPECT_EQ(fits[0].cost, fits[1].cost);
+  EXPECT_EQ(samples[0].values, samples[1].values);
+}
+
 // The p-value is the chi-square upper tail: exp(-x/2) for 2 degrees of freedom, erfc(sqrt(x/2))
 // for one; none without degrees of freedom.
 TEST(FitQualityTest, PValueIsTheChiSquareUpperTail) {

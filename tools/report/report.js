@@ -555,22 +555,28 @@
   if (isFit) {
     const unknowns = section('unknowns', 'Unknowns with their uncertainty');
     const mc = data.monte_carlo || null;
-    const unknownRows = (data.unknowns || []).map((u) => el('tr', {}, [
+    // The unknowns, then the default nuisance parameters: the order of the fit's parameter
+    // vector, which the Monte Carlo samples and the alternatives follow.
+    const parameters = (data.unknowns || []).concat(data.nuisance_parameters || []);
+    const unknownRows = parameters.map((u) => el('tr', {}, [
       cell(u.name, 'text'), cell(fmt(u.value, 3)), cell(u.sd === null ? 'n/a' : fmt(u.sd, 3)),
       cell(u.unit || '', 'text'), cell(fmt(u.min, 2)), cell(fmt(u.max, 2)),
-      cell(u.at_bound ? 'at a bound' : '', 'text'),
+      cell((u.nuisance ? 'nuisance parameter' : '') + (u.at_bound ? (u.nuisance ? '; ' : '') +
+        'at a bound' : ''), 'text'),
       cell(u.p05 === undefined ? '' : fmt(u.p05, 3)), cell(u.p50 === undefined ? '' : fmt(u.p50, 3)),
       cell(u.p95 === undefined ? '' : fmt(u.p95, 3)),
     ]));
     unknowns.appendChild(table(['unknown', 'value', 'sd', 'unit', 'min', 'max', 'note',
                                 'MC 5 %', 'MC 50 %', 'MC 95 %'], unknownRows));
-    unknowns.appendChild(el('p', { class: 'key', text: 'sd from the covariance at the optimum' +
+    unknowns.appendChild(el('p', { class: 'key', text: 'sd: the marginal sd from the covariance of ' +
+      'the whole problem (priors and nuisance parameters included), widened where the profile of ' +
+      'the chi-square is flatter' +
       (mc ? '; Monte Carlo: ' + mc.samples + ' re-fits with the evidence perturbed by its sigmas (' +
         mc.failed + ' failed).' : '; run with --monte-carlo N for percentiles and histograms.') }));
     if (mc && mc.unknown_values) {
       const grid = el('div', { class: 'histograms' });
       unknowns.appendChild(grid);
-      (data.unknowns || []).forEach((u, i) => histogram(grid, u, mc.unknown_values[i] || []));
+      parameters.forEach((u, i) => histogram(grid, u, mc.unknown_values[i] || []));
     }
 
     const residuals = section('residuals', 'Residuals: what fits and what does not');
@@ -613,7 +619,7 @@
     if (!(data.alternatives || []).length) {
       alternatives.appendChild(el('p', { text: 'None: no other distinct minimum came close to the best.' }));
     } else {
-      const names = (data.unknowns || []).map((u) => u.name + (u.unit ? ' (' + u.unit + ')' : ''));
+      const names = parameters.map((u) => u.name + (u.unit ? ' (' + u.unit + ')' : ''));
       alternatives.appendChild(table(['#', 'cost'].concat(names, ['origin']),
         data.alternatives.map((a, k) => el('tr', {}, [cell(String(k + 1), 'text'), cell(fmt(a.cost, 3))]
           .concat(a.unknowns.map((u) => cell(fmt(u.value, 3))), [cell(a.origin || '', 'text')])))));
