@@ -224,6 +224,14 @@ class SimulationCost : public ceres::CostFunction {
 std::optional<std::vector<std::vector<double>>> covariance_at(ceres::Problem* problem, double* y,
                                                               const ParameterSet& set) {
   const int n = set.size();
+  // Without residuals (no evidence: the case rules refuse it) there is no Jacobian to invert,
+  // and where a simulation of the differences fails Ceres would invert one it could not
+  // evaluate (and crash): the Jacobian is evaluated first.
+  if (problem->NumResiduals() == 0) return std::nullopt;
+  ceres::CRSMatrix jacobian;
+  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &jacobian)) {
+    return std::nullopt;
+  }
   ceres::Covariance::Options covariance_options;
   covariance_options.algorithm_type = ceres::DENSE_SVD;
   covariance_options.num_threads = 1;
@@ -301,6 +309,8 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
   // fitted unknowns (5 synthetic cases x 8 noise draws, DISABLED_CovarianceCalibrationStudy)
   // the RMS of error / sd is 1.25 with central differences alone, 2 of them beyond 3 sd, and
   // 1.08 with this, none beyond 3 sd (1.02 and 1.01 on the smooth spin-out case).
+  // No covariance where the simulation fails: Ceres would invert an unevaluated Jacobian.
+  if (result.minimum.cost >= kFailedCost) return result;
   for (int i = 0; i < n; ++i) y[i] = result.minimum.values[i] / set.unknowns[i].scale;
   const std::optional<std::vector<std::vector<double>>> central =
       covariance_at(&problem, y.data(), set);
@@ -421,6 +431,21 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   }
   const int start_count = static_cast<int>(starts.size());
   const auto start_seed = [&](int i) { return options.random_seed * 1000003ULL + i; };
+
+  // Where the simulation fails at every start point (vehicles overlapping at the start, say),
+  // the searches would spend their whole budget on failures: the fit ends here.
+  std::vector<char> start_failed(start_count, 0);
+  parallel_for(start_count, options.threads, [&](int i) {
+    start_failed[i] = evaluate_cost(model, starts[i].values, &evaluations) >= kFailedCost;
+  });
+  if (std::all_of(start_failed.begin(), start_failed.end(), [](char f) { return f != 0; })) {
+    ++evaluations;
+    const Evaluation first = model.evaluate(starts.front().values);
+    summary.status = FitStatus::Failed;
+    summary.message = "the simulation failed at every start point (" + first.failure + ")";
+    summary.evaluations = evaluations;
+    return summary;
+  }
 
   std::vector<LocalMinimum> found(start_count);
   std::optional<std::vector<std::vector<double>>> covariance;
