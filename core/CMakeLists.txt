@@ -3,6 +3,7 @@
 add_library(smacfit_core
   scenario.cpp
   units.cpp
+  limits.cpp
   tire.cpp
   terrain.cpp
   joints.cpp

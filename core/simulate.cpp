@@ -7,6 +7,7 @@
 
 #include "core/crash3.h"
 #include "core/joints.h"
+#include "core/limits.h"
 #include "core/terrain.h"
 #include "core/tire.h"
 
@@ -1611,11 +1612,14 @@ bool Engine::check_numerics(double t, std::string* message) const {
   return true;
 }
 
-// Checks the parts of a Scenario the engine relies on; the case reader reports the same
-// problems with file positions, this guards programmatic callers (the fitter, tests).
+}  // namespace
+
 std::string validate_for_engine(const Scenario& scenario) {
   std::ostringstream out;
   for (const std::string& error : scenario.simulation.validate()) out << error << "; ";
+  if (scenario.vehicles.size() > limits::kMaxVehicles) {
+    out << "vehicles: at most " << limits::kMaxVehicles << " vehicles and objects; ";
+  }
   if (scenario.start.size() != scenario.vehicles.size()) {
     out << "start: one entry per vehicle is required; ";
   }
@@ -1761,8 +1765,6 @@ std::string validate_for_engine(const Scenario& scenario) {
   }
   return out.str();
 }
-
-}  // namespace
 
 SimulationResult simulate(const Scenario& scenario, StepObserver* observer,
                           const EngineOptions& options) {

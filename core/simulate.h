@@ -185,6 +185,11 @@ struct EngineOptions {
   Hitch hitch = Hitch::Constraint;
 };
 
+// Checks the parts of a Scenario the engine relies on, one "field: problem; " per problem (empty
+// when there is none); simulate() runs it first. The case reader reports the same problems with
+// file positions; this guards programmatic callers (the fitter, tests).
+std::string validate_for_engine(const Scenario& scenario);
+
 // Initial state of a vehicle from its start entry.
 VehicleState initial_state(const StartState& start);
 

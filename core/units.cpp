@@ -345,7 +345,13 @@ QuantityResult parse_quantity(std::string_view text, Dimension dimension) {
     return result;
   }
   if (const std::optional<double> factor = unit_factor(dimension, unit)) {
-    result.value_si = number * *factor;
+    const double value = number * *factor;
+    // A huge number in a large unit can leave the range of a double ("1e308 lb/in^2").
+    if (!std::isfinite(value)) {
+      result.error = quoted + " is too large: in SI it is not a finite number";
+      return result;
+    }
+    result.value_si = value;
     return result;
   }
   std::string message = "unit '" + unit + "' does not fit " + dimension_with_article(dimension);

@@ -3,11 +3,14 @@ find_package(OpenSSL REQUIRED)
 
 add_library(smacfit_io
   case_reader.cpp
+  case_text_checks.cpp
+  case_rules.cpp
   cli_support.cpp
   results_json.cpp
   case_summary.cpp
   trace_csv.cpp
   output_files.cpp
+  finite_guard.cpp
   crash_command.cpp
   report_data.cpp
   scene_svg.cpp

@@ -18,7 +18,9 @@
 #include <system_error>
 #include <utility>
 
+#include "core/limits.h"
 #include "fit/fitter.h"
+#include "tools/case_text_checks.h"
 
 namespace smacfit {
 
@@ -147,7 +149,13 @@ class Reporter {
     reported_fields_.insert(field);
   }
 
+  void add(Diagnostic diagnostic) {
+    reported_fields_.insert(diagnostic.field);
+    diagnostics_.push_back(std::move(diagnostic));
+  }
+
   bool has_reported(const std::string& field) const { return reported_fields_.contains(field); }
+  std::size_t count() const { return diagnostics_.size(); }
 
   std::vector<Diagnostic> take() {
     std::stable_sort(diagnostics_.begin(), diagnostics_.end(),
@@ -309,7 +317,10 @@ std::optional<Side> side_from_name(std::string_view name) {
 class CaseParser {
  public:
   CaseParser(Reporter& reporter, CaseFile& case_file)
-      : reporter_(reporter), scenario_(case_file.scenario), fit_(case_file.fit) {}
+      : reporter_(reporter),
+        case_file_(case_file),
+        scenario_(case_file.scenario),
+        fit_(case_file.fit) {}
 
   void read_root(const Field& root) {
     if (!root.node.IsMap()) {
@@ -363,6 +374,21 @@ class CaseParser {
     return require(quantity, quantity.value >= 0, "must be >= " + si_text(0, dimension));
   }
 
+  // > 0, and within [low, high] (core/limits.h): a value outside is not any real vehicle's,
+  // and would take the arithmetic out of the finite range.
+  bool require_positive_within(const Quantity& quantity, double low, double high,
+                               Dimension dimension) {
+    if (!require_positive(quantity, dimension)) return false;
+    return require(
+        quantity, quantity.value >= low && quantity.value <= high,
+        "must be between " + si_text(low, dimension) + " and " + si_text(high, dimension));
+  }
+
+  bool require_body_length(const Quantity& quantity) {
+    return require_positive_within(quantity, limits::kMinBodyLength, limits::kMaxBodyLength,
+                                   Dimension::Length);
+  }
+
   bool expect_map(const Field& field, std::string_view what) {
     if (field.node.IsMap()) return true;
     error(field, "expected " + std::string(what) + ", got " + node_kind(field.node));
@@ -410,7 +436,7 @@ class CaseParser {
         return std::nullopt;
       }
       quantity.value = plain_to_si(dimension, *number);
-      return quantity;
+      return within_limit(quantity, dimension);
     }
     if (is_yaml_non_finite(text)) {
       error(field, "must be a finite number, got " + text);
@@ -422,7 +448,16 @@ class CaseParser {
       return std::nullopt;
     }
     quantity.value = *parsed.value_si;
-    return quantity;
+    return within_limit(quantity, dimension);
+  }
+
+  // Every quantity within the magnitude of its dimension (core/limits.h).
+  std::optional<Quantity> within_limit(const Quantity& quantity, Dimension dimension) {
+    const double limit = quantity_limit(dimension);
+    if (std::abs(quantity.value) <= limit) return quantity;
+    error(quantity, "out of range: " + dimension_with_article(dimension) + " may be at most " +
+                        si_text(limit, dimension) + " in magnitude, got " + quantity.written);
+    return std::nullopt;
   }
 
   std::optional<Quantity> optional_quantity(MapFields& map, std::string_view key,
@@ -672,6 +707,12 @@ class CaseParser {
     if (!expect_sequence(field, "a list of vehicles")) return;
     vehicles_listed_ = true;
     if (field.node.size() == 0) error(field, "needs at least one vehicle");
+    if (field.node.size() > limits::kMaxVehicles) {
+      error(field, "at most " + std::to_string(limits::kMaxVehicles) +
+                       " vehicles and objects (every pair is checked for contact), got " +
+                       std::to_string(field.node.size()));
+      return;
+    }
     for (std::size_t i = 0; i < field.node.size(); ++i) {
       Vehicle vehicle;
       read_vehicle(element(field, i), vehicle);
@@ -704,11 +745,12 @@ class CaseParser {
       return;
     }
     if (const auto mass = required_quantity(map, "mass", Dimension::Mass)) {
-      require_positive(*mass, Dimension::Mass);
+      require_positive_within(*mass, limits::kMinMass, limits::kMaxMass, Dimension::Mass);
       vehicle.mass = mass->value;
     }
     if (const auto inertia = required_quantity(map, "yaw_inertia", Dimension::YawInertia)) {
-      require_positive(*inertia, Dimension::YawInertia);
+      require_positive_within(*inertia, limits::kMinYawInertia, limits::kMaxYawInertia,
+                              Dimension::YawInertia);
       vehicle.yaw_inertia = inertia->value;
     }
     if (const auto geometry = map.required("geometry")) read_geometry(*geometry, vehicle.geometry);
@@ -743,11 +785,11 @@ class CaseParser {
         MapFields fields(reporter_, *geometry);
         const auto length = required_quantity(fields, "length", Dimension::Length);
         const auto width = required_quantity(fields, "width", Dimension::Length);
-        if (length && require_positive(*length, Dimension::Length)) {
+        if (length && require_body_length(*length)) {
           vehicle.geometry.length = length->value;
           vehicle.geometry.cg_to_front = 0.5 * length->value;
         }
-        if (width && require_positive(*width, Dimension::Length)) {
+        if (width && require_body_length(*width)) {
           vehicle.geometry.width = width->value;
         }
         if (const auto front = optional_quantity(fields, "cg_to_front", Dimension::Length)) {
@@ -789,9 +831,9 @@ class CaseParser {
     const auto cg_to_front = required_quantity(map, "cg_to_front", kLength);
     const auto wheelbase = required_quantity(map, "wheelbase", kLength);
     const auto cg_to_front_axle = required_quantity(map, "cg_to_front_axle", kLength);
-    const bool length_ok = length && require_positive(*length, kLength);
-    if (width) require_positive(*width, kLength);
-    const bool wheelbase_ok = wheelbase && require_positive(*wheelbase, kLength);
+    const bool length_ok = length && require_body_length(*length);
+    if (width) require_body_length(*width);
+    const bool wheelbase_ok = wheelbase && require_body_length(*wheelbase);
     if (wheelbase_ok && length_ok) {
       require(*wheelbase, wheelbase->value <= length->value,
               "must not exceed length (" + si_text(length->value, kLength) + ")");
@@ -843,7 +885,7 @@ class CaseParser {
         error(*track, "give either track or track_front and track_rear, not both");
       }
       if (const auto value = read_quantity(*track, kLength)) {
-        require_positive(*value, kLength);
+        require_body_length(*value);
         geometry.track_front = value->value;
         geometry.track_rear = value->value;
       }
@@ -856,7 +898,7 @@ class CaseParser {
         if (!value_field) {
           reporter_.error(field.mark, join_path(field.path, key), "required field is missing");
         } else if (const auto value = read_quantity(*value_field, kLength)) {
-          require_positive(*value, kLength);
+          require_body_length(*value);
           *target = value->value;
         }
       };
@@ -904,13 +946,16 @@ class CaseParser {
         for (std::size_t side = 0; side < kSideNames.size(); ++side) {
           if (const auto value =
                   optional_quantity(sides, kSideNames[side], Dimension::ForcePerArea)) {
-            require_positive(*value, Dimension::ForcePerArea);
+            require_positive_within(*value, limits::kMinStiffness,
+                                    quantity_limit(Dimension::ForcePerArea),
+                                    Dimension::ForcePerArea);
             structure.kv[side] = value->value;
           }
         }
         sides.finish("side");
       } else if (const auto value = read_quantity(*kv, Dimension::ForcePerArea)) {
-        require_positive(*value, Dimension::ForcePerArea);
+        require_positive_within(*value, limits::kMinStiffness,
+                                quantity_limit(Dimension::ForcePerArea), Dimension::ForcePerArea);
         structure.kv.fill(value->value);
       }
     }
@@ -941,7 +986,8 @@ class CaseParser {
       stiffness.A = a->value;
     }
     if (b) {
-      require_positive(*b, Dimension::ForcePerArea);
+      require_positive_within(*b, limits::kMinStiffness, quantity_limit(Dimension::ForcePerArea),
+                              Dimension::ForcePerArea);
       stiffness.B = b->value;
     }
     map.finish();
@@ -1122,11 +1168,12 @@ class CaseParser {
       trailer.description = read_text(*description).value_or("");
     }
     if (const auto mass = required_quantity(map, "mass", Dimension::Mass)) {
-      require_positive(*mass, Dimension::Mass);
+      require_positive_within(*mass, limits::kMinMass, limits::kMaxMass, Dimension::Mass);
       trailer.mass = mass->value;
     }
     if (const auto inertia = required_quantity(map, "yaw_inertia", Dimension::YawInertia)) {
-      require_positive(*inertia, Dimension::YawInertia);
+      require_positive_within(*inertia, limits::kMinYawInertia, limits::kMaxYawInertia,
+                              Dimension::YawInertia);
       trailer.yaw_inertia = inertia->value;
     }
     std::optional<double> axle_x;
@@ -1158,8 +1205,8 @@ class CaseParser {
     const auto cg_to_front = required_quantity(map, "cg_to_front", kLength);
     const auto axle_x = required_quantity(map, "axle_x", kLength);
     const auto track = required_quantity(map, "track", kLength);
-    const bool length_ok = length && require_positive(*length, kLength);
-    if (width) require_positive(*width, kLength);
+    const bool length_ok = length && require_body_length(*length);
+    if (width) require_body_length(*width);
     if (cg_to_front) {
       if (length_ok) {
         require(*cg_to_front, cg_to_front->value > 0 && cg_to_front->value < length->value,
@@ -1170,7 +1217,7 @@ class CaseParser {
     }
     const bool axle_ok =
         axle_x && require(*axle_x, axle_x->value < 0, "must be < 0 m (behind the trailer CG)");
-    if (track) require_positive(*track, kLength);
+    if (track) require_body_length(*track);
     if (length) trailer.length = length->value;
     if (width) trailer.width = width->value;
     if (cg_to_front) trailer.cg_to_front = cg_to_front->value;
@@ -1539,7 +1586,11 @@ class CaseParser {
           colon == std::string::npos ? "simulation" : message.substr(0, colon);
       const std::string what = colon == std::string::npos ? message : message.substr(colon + 2);
       if (reporter_.has_reported(field)) continue;
-      reporter_.error(simulation_mark_.is_null() ? root.mark : simulation_mark_, field, what);
+      if (case_file_.locations.contains(field)) {
+        reporter_.add(case_file_.diagnostic(field, what));
+      } else {
+        reporter_.error(simulation_mark_.is_null() ? root.mark : simulation_mark_, field, what);
+      }
     }
   }
 
@@ -1661,7 +1712,8 @@ class CaseParser {
       }
     }
     if (const auto width = required_quantity(map, "width", Dimension::Length)) {
-      require_positive(*width, Dimension::Length);
+      require_positive_within(*width, limits::kMinBodyLength, limits::kMaxCrushWidth,
+                              Dimension::Length);
       item.width = width->value;
     }
     if (const auto offset = optional_quantity(map, "offset", Dimension::Length)) {
@@ -1673,7 +1725,10 @@ class CaseParser {
         depth_count = depths->node.size();
         for (std::size_t i = 0; i < depths->node.size(); ++i) {
           if (const auto depth = read_quantity(element(*depths, i), Dimension::Length)) {
-            require_non_negative(*depth, Dimension::Length);
+            if (require_non_negative(*depth, Dimension::Length)) {
+              require(*depth, depth->value <= limits::kMaxCrushDepth,
+                      "must be <= " + si_text(limits::kMaxCrushDepth, Dimension::Length));
+            }
             item.depths.push_back(depth->value);
           }
         }
@@ -1823,8 +1878,11 @@ class CaseParser {
       if (const auto count = read_integer(*starts)) {
         if (*count < 1) {
           error(*starts, "must be >= 1, got " + starts->node.Scalar());
+        } else if (*count > limits::kMaxStarts) {
+          error(*starts, "must be at most " + std::to_string(limits::kMaxStarts) +
+                             " (each start is a local search), got " + starts->node.Scalar());
         } else {
-          fit_.starts = static_cast<int>(std::min<std::int64_t>(*count, 1'000'000'000));
+          fit_.starts = static_cast<int>(*count);
         }
       }
     }
@@ -1914,6 +1972,7 @@ class CaseParser {
   }
 
   Reporter& reporter_;
+  const CaseFile& case_file_;  // for the locations of the fields
   Scenario& scenario_;
   FitSpec& fit_;
   bool vehicles_listed_ = false;  // the vehicles section was a list: references can be checked
@@ -1922,11 +1981,108 @@ class CaseParser {
 
 }  // namespace
 
+namespace {
+
+// Walks the parsed document once, before the case is read: records where every value is (for
+// the problems found after reading, CaseFile::diagnostic), and reports what the case format does
+// not accept although YAML does: explicit tags (`!weird 2096`, `!!str`), and a collection used a
+// second time through an alias (`*name`), which would also let a small file expand into
+// billions of values. Iterative, so that deep nesting cannot exhaust the stack.
+void check_document(const YAML::Node& root, const YAML::Mark& root_mark, Reporter& reporter,
+                    std::map<std::string, FieldLocation>* locations) {
+  struct Pending {
+    YAML::Node node;
+    std::string path;
+    YAML::Mark mark;
+  };
+  std::vector<Pending> stack = {{root, "", root_mark}};
+  std::set<int> collections;  // positions of the collections already visited
+  while (!stack.empty()) {
+    Pending item = std::move(stack.back());
+    stack.pop_back();
+    const YAML::Node& node = item.node;
+    if (!item.mark.is_null() && item.mark.line >= 0) {
+      locations->emplace(item.path, FieldLocation{item.mark.line + 1, item.mark.column + 1});
+    }
+    const std::string& tag = node.Tag();
+    if (!tag.empty() && tag != "?" && tag != "!") {
+      const std::string shown = tag.starts_with("tag:yaml.org,2002:") ? "!!" + tag.substr(18) : tag;
+      reporter.error(item.mark, item.path,
+                     "YAML tag '" + shown + "' is not accepted; write the plain value");
+    }
+    if (!node.IsMap() && !node.IsSequence()) continue;
+    if (!collections.insert(node.Mark().pos).second) {
+      reporter.error(item.mark, item.path,
+                     "a list or map repeated through a YAML alias (*name); write it out");
+      continue;
+    }
+    if (node.IsMap()) {
+      for (const auto& key_value : node) {
+        const YAML::Node key = key_value.first;
+        const YAML::Node value = key_value.second;
+        if (!key.IsScalar()) continue;  // reported by the reader
+        stack.push_back({value, join_path(item.path, key.Scalar()), mark_of(value, key.Mark())});
+      }
+    } else {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        stack.push_back({node[i], index_path(item.path, i), mark_of(node[i], item.mark)});
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Diagnostic CaseFile::diagnostic(const std::string& field, std::string message) const {
+  Diagnostic diagnostic;
+  diagnostic.file = path;
+  diagnostic.field = field;
+  diagnostic.message = std::move(message);
+  // The field, or the deepest part of its path the file has (a missing key: its map).
+  std::string at = field;
+  while (true) {
+    if (const auto found = locations.find(at); found != locations.end()) {
+      diagnostic.line = found->second.line;
+      diagnostic.column = found->second.column;
+      break;
+    }
+    if (at.empty()) break;
+    const std::size_t cut = std::max(
+        at.rfind('.'), at.rfind('[') == std::string::npos ? std::string::npos : at.rfind('['));
+    at = cut == std::string::npos ? "" : at.substr(0, cut);
+  }
+  if (diagnostic.line == 0) {
+    diagnostic.line = 1;
+    diagnostic.column = 1;
+  }
+  return diagnostic;
+}
+
 CaseReadResult read_case_text(const std::string& text, const std::string& file_label) {
   CaseReadResult result;
   result.case_file.path = file_label;
   result.case_file.sha256 = sha256_hex(text);
+  YAML::Mark start_mark;  // line 0, column 0: the start of the document
+  start_mark.pos = 0;
+  start_mark.line = 0;
+  start_mark.column = 0;
   Reporter reporter(file_label);
+  if (text.size() > limits::kMaxCaseBytes) {
+    reporter.error(start_mark, "",
+                   "the file has " + std::to_string(text.size()) + " bytes, more than the " +
+                       std::to_string(limits::kMaxCaseBytes >> 20) + " MiB a case may have");
+    result.diagnostics = reporter.take();
+    return result;
+  }
+  // Not UTF-8: nothing further is read (the parser's messages would quote the bad bytes).
+  result.diagnostics = utf8_problems(text, file_label);
+  if (!result.diagnostics.empty()) return result;
+  for (Diagnostic& comma : trailing_comma_problems(text, file_label)) {
+    YAML::Mark mark;
+    mark.line = comma.line - 1;
+    mark.column = comma.column - 1;
+    reporter.error(mark, "", comma.message);
+  }
   YAML::Node root;
   bool parsed = false;
   try {
@@ -1939,15 +2095,20 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
   }
   if (parsed) {
     if (root.IsNull()) {
-      reporter.error(YAML::Mark::null_mark(), "",
+      reporter.error(start_mark, "",
                      "the case is empty; expected a map with format, name, vehicles and start");
     } else {
-      YAML::Mark start_mark;  // line 0, column 0: the start of the document
-      start_mark.pos = 0;
-      start_mark.line = 0;
-      start_mark.column = 0;
-      CaseParser parser(reporter, result.case_file);
-      parser.read_root(Field{root, "", mark_of(root, start_mark)});
+      const YAML::Mark root_mark = mark_of(root, start_mark);
+      const std::size_t before = reporter.count();
+      check_document(root, root_mark, reporter, &result.case_file.locations);
+      // A document with tags or repeated collections is not read further: its values are not
+      // what they seem, or too many.
+      if (reporter.count() == before) {
+        const YAML::Node& document = root;  // const: looking up a key must not add it
+        result.case_file.has_fit_section = document.IsMap() && document["fit"].IsDefined();
+        CaseParser parser(reporter, result.case_file);
+        parser.read_root(Field{root, "", root_mark});
+      }
     }
   }
   result.diagnostics = reporter.take();
@@ -1955,27 +2116,28 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
 }
 
 CaseReadResult read_case_file(const std::string& path) {
+  const auto failure = [&path](std::string message) {
+    CaseReadResult result;
+    result.case_file.path = path;
+    Diagnostic diagnostic;
+    diagnostic.file = path;
+    diagnostic.message = std::move(message);
+    result.diagnostics.push_back(std::move(diagnostic));
+    return result;
+  };
   std::ifstream file(path, std::ios::binary);
   if (!file) {
-    CaseReadResult result;
-    result.case_file.path = path;
-    Diagnostic diagnostic;
-    diagnostic.file = path;
-    diagnostic.message =
-        "cannot open the case file: " + std::error_code(errno, std::generic_category()).message();
-    result.diagnostics.push_back(std::move(diagnostic));
-    return result;
+    return failure("cannot open the case file: " +
+                   std::error_code(errno, std::generic_category()).message());
   }
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad()) {
-    CaseReadResult result;
-    result.case_file.path = path;
-    Diagnostic diagnostic;
-    diagnostic.file = path;
-    diagnostic.message = "cannot read the case file";
-    result.diagnostics.push_back(std::move(diagnostic));
-    return result;
+  // At most one byte more than a case may have, so that a huge file (or a device that never
+  // ends) is refused without being read whole.
+  std::string bytes;
+  char buffer[1 << 16];
+  while (bytes.size() <= limits::kMaxCaseBytes && file.read(buffer, sizeof buffer).gcount() > 0) {
+    bytes.append(buffer, static_cast<std::size_t>(file.gcount()));
   }
+  if (file.bad()) return failure("cannot read the case file");
   return read_case_text(bytes, path);
 }
 

@@ -3,6 +3,7 @@
 // file, line, column and field path; nothing is printed here.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,11 +24,25 @@ struct Diagnostic {
   std::string to_string() const;
 };
 
+// Where a value is written in the case file (1-based).
+struct FieldLocation {
+  int line = 0;
+  int column = 0;
+};
+
 struct CaseFile {
   std::string path;
   std::string sha256;  // of the file's bytes, hex
   Scenario scenario;
   FitSpec fit;
+  bool has_fit_section = false;  // the case has a `fit` section: it is meant to be fitted
+  // Where every value of the file is, by field path ("vehicles[0].mass"), so that problems
+  // found after reading (tools/case_rules.h) are located like the reader's own.
+  std::map<std::string, FieldLocation> locations;
+
+  // A problem at `field`, located at the field, or at the deepest part of its path the file
+  // has (a missing key: at its map); at the start of the file when none is.
+  Diagnostic diagnostic(const std::string& field, std::string message) const;
 };
 
 struct CaseReadResult {

@@ -1,7 +1,5 @@
 #include "tools/crash_command.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -14,6 +12,7 @@
 #include <tuple>
 #include <utility>
 
+#include "core/limits.h"
 #include "core/units.h"
 #include "tools/cli_support.h"
 #include "tools/output_files.h"
@@ -84,47 +83,6 @@ nlohmann::json xy_json(const Vec2& v) { return {{"x", v.x()}, {"y", v.y()}}; }
 
 std::string crush_label(int index) { return "evidence.crush[" + std::to_string(index) + "]"; }
 
-// ---- Locating a field in the case text ----------------------------------------------------
-
-// Line and column (1-based) of the value at a field path such as "evidence.crush[1].pdof"; the
-// deepest part of the path that exists when the whole path does not; 0, 0 if the text does not
-// parse. The case reader has already accepted the file, so it parses.
-std::pair<int, int> locate_field(const std::string& text, const std::string& path) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(text);
-  } catch (const YAML::Exception&) {
-    return {0, 0};
-  }
-  YAML::Mark mark = node.Mark();
-  static const std::regex kToken(R"(([A-Za-z0-9_\-]+)((?:\[\d+\])*))");
-  static const std::regex kIndex(R"(\[(\d+)\])");
-  std::stringstream parts(path);
-  std::string part;
-  while (std::getline(parts, part, '.')) {
-    std::smatch token;
-    if (!std::regex_match(part, token, kToken) || !node.IsMap()) break;
-    const YAML::Node child = node[token[1].str()];
-    if (!child.IsDefined()) break;
-    node = child;
-    if (!node.Mark().is_null()) mark = node.Mark();
-    const std::string indices = token[2].str();
-    bool found = true;
-    for (std::sregex_iterator it(indices.begin(), indices.end(), kIndex), end; it != end; ++it) {
-      const std::size_t index = std::stoul((*it)[1].str());
-      if (!node.IsSequence() || index >= node.size()) {
-        found = false;
-        break;
-      }
-      node = node[index];
-      if (!node.Mark().is_null()) mark = node.Mark();
-    }
-    if (!found) break;
-  }
-  if (mark.is_null()) return {0, 0};
-  return {mark.line + 1, mark.column + 1};
-}
-
 // ---- Index maps between the case and the analysed scenario -------------------------------
 
 struct IndexMaps {
@@ -170,20 +128,16 @@ std::string_view convention_name(RestitutionConvention convention) {
   return "";
 }
 
-Diagnostic problem(const CaseFile& case_file, std::string field, std::string message) {
-  Diagnostic d;
-  d.file = case_file.path;
-  d.field = std::move(field);
-  d.message = std::move(message);
-  return d;
+Diagnostic problem(const CaseFile& case_file, const std::string& field, std::string message) {
+  return case_file.diagnostic(field, std::move(message));
 }
 
 }  // namespace
 
 // ---- The analysis -------------------------------------------------------------------------
 
-CrashCaseAnalysis analyze_case_crash3(const CaseFile& case_file,
-                                      const CrashCommandOptions& options) {
+CrashCaseAnalysis analyze_case_crash3(const CaseFile& case_file, const CrashCommandOptions& options,
+                                      bool checks_only) {
   CrashCaseAnalysis out;
   const Scenario& source = case_file.scenario;
   out.options.restitution.coefficient = options.restitution;
@@ -290,7 +244,7 @@ CrashCaseAnalysis analyze_case_crash3(const CaseFile& case_file,
       }
     }
   }
-  if (!out.problems.empty()) return out;
+  if (!out.problems.empty() || checks_only) return out;
 
   // ---- Separation velocities: departure evidence, else trajectory analysis of the rest.
   out.separations = estimate_separations(scenario, out.trajectory_options);
@@ -827,6 +781,10 @@ std::string crash_report(const CaseFile& case_file, const CrashCaseAnalysis& a) 
   return out.str();
 }
 
+std::vector<Diagnostic> crash_input_problems(const CaseFile& case_file) {
+  return analyze_case_crash3(case_file, CrashCommandOptions{}, true).problems;
+}
+
 // ---- smacfit crash ------------------------------------------------------------------------
 
 int run_crash_command(const std::string& case_path, const CrashCommandOptions& options,
@@ -841,13 +799,7 @@ int run_crash_command(const std::string& case_path, const CrashCommandOptions& o
   const CaseFile& case_file = read.case_file;
   CrashCaseAnalysis analysis = analyze_case_crash3(case_file, options);
   if (!analysis.problems.empty()) {
-    std::ifstream file(case_path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(file)),
-                           std::istreambuf_iterator<char>());
-    for (Diagnostic& d : analysis.problems) {
-      if (!d.field.empty()) std::tie(d.line, d.column) = locate_field(text, d.field);
-      err << d.to_string() << '\n';
-    }
+    for (const Diagnostic& d : analysis.problems) err << d.to_string() << '\n';
     err << "smacfit: " << analysis.problems.size() << " problem"
         << (analysis.problems.size() == 1 ? "" : "s") << " in " << case_path
         << " for the CRASH3 analysis; nothing was written\n";
@@ -855,15 +807,10 @@ int run_crash_command(const std::string& case_path, const CrashCommandOptions& o
   }
   OutputFiles outputs;
   if (!options.json_path.empty()) {
-    outputs.add(options.json_path, crash_result_json(case_file, analysis).dump(2) + "\n");
+    outputs.add_json(options.json_path, crash_result_json(case_file, analysis), 2);
   }
-  std::string error;
-  if (!outputs.commit(&error)) {
-    err << "smacfit: " << error << '\n';
-    return kExitBadInput;
-  }
-  out << crash_report(case_file, analysis);
-  return kExitOk;
+  outputs.set_stdout(crash_report(case_file, analysis));
+  return outputs.commit(out, err);
 }
 
 // ---- smacfit stiffness --------------------------------------------------------------------
@@ -877,15 +824,26 @@ std::optional<double> cli_quantity(const std::string& option, const std::string&
   const char* begin = text.data();
   const char* end = text.data() + text.size();
   const auto [next, code] = std::from_chars(begin, end, plain);
+  std::optional<double> value;
   if (code == std::errc() && next == end && std::isfinite(plain)) {
-    return plain_to_si(dimension, plain);
+    value = plain_to_si(dimension, plain);
+  } else {
+    const QuantityResult parsed = parse_quantity(text, dimension);
+    if (!parsed.value_si) {
+      err << "smacfit: " << option << ": " << parsed.error << '\n';
+      return std::nullopt;
+    }
+    value = parsed.value_si;
   }
-  const QuantityResult parsed = parse_quantity(text, dimension);
-  if (!parsed.value_si) {
-    err << "smacfit: " << option << ": " << parsed.error << '\n';
+  // The limits of a case file's quantities (core/limits.h) hold here too.
+  const double limit = quantity_limit(dimension);
+  if (!(std::abs(*value) <= limit)) {
+    err << "smacfit: " << option << ": out of range: " << dimension_with_article(dimension)
+        << " may be at most " << limit << " " << display_unit(dimension) << " in magnitude, got "
+        << text << '\n';
     return std::nullopt;
   }
-  return parsed.value_si;
+  return value;
 }
 
 }  // namespace
@@ -920,6 +878,7 @@ int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& 
   const double d1_ip = result.d1 * inch / std::sqrt(pound);  // sqrt(lb)/in
   const double b1_ip = in_unit(result.speed_per_crush * inch, Dimension::Speed, "mph");  // mph/in
 
+  OutputFiles outputs;
   if (!options.json_path.empty()) {
     const nlohmann::json json = {
         {"format", "smacfit-result/1"},
@@ -949,50 +908,46 @@ int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& 
         {"check", {{"barrier_equivalent_speed_at_test_crush", check_speed}}},
         {"run", {{"version", program_version()}}},
     };
-    OutputFiles outputs;
-    outputs.add(options.json_path, json.dump(2) + "\n");
-    std::string error;
-    if (!outputs.commit(&error)) {
-      err << "smacfit: " << error << '\n';
-      return kExitBadInput;
-    }
+    outputs.add_json(options.json_path, json, 2);
   }
-  out << "smacfit stiffness: CRASH3 A, B, G from one full-width barrier test (Campbell: "
-         "V = b0 + b1 C; design note D1)\n\n";
-  out << "Inputs\n";
-  out << "  test mass m            " << fixed(*mass, 2) << " kg ["
-      << fixed(in_unit(*mass, Dimension::Mass, "lb"), 1) << " lb]\n";
-  out << "  test speed V           " << fixed(*speed, 4) << " m/s ["
-      << fixed(in_unit(*speed, Dimension::Speed, "mph"), 3) << " mph]\n";
-  out << "  average crush C        " << fixed(*crush, 4) << " m ["
-      << fixed(in_unit(*crush, Dimension::Length, "in"), 3) << " in]\n";
-  out << "  crush width L          " << fixed(*width, 4) << " m ["
-      << fixed(in_unit(*width, Dimension::Length, "in"), 3) << " in]\n";
-  out << "  no-damage speed b0     " << fixed(*b0, 4) << " m/s ["
-      << fixed(in_unit(*b0, Dimension::Speed, "mph"), 3) << " mph] (chosen by the user)\n\n";
-  out << "Campbell line\n";
-  out << "  b1 = (V - b0) / C      " << fixed(result.speed_per_crush, 4) << " 1/s ["
-      << fixed(b1_ip, 5) << " mph/in]\n\n";
-  out << "Stiffness\n";
-  out << "  A = m b0 b1 / L        " << fixed(s.A, 1) << " N/m ["
-      << fixed(in_unit(s.A, Dimension::ForcePerLength, "lb/in"), 3) << " lb/in]\n";
-  out << "  B = m b1^2 / L         " << fixed(s.B, 1) << " N/m^2 ["
-      << fixed(in_unit(s.B, Dimension::ForcePerArea, "lb/in^2"), 4) << " lb/in^2]\n";
-  out << "  G = m b0^2 / (2L)      " << fixed(result.G, 2) << " N ["
-      << fixed(in_unit(result.G, Dimension::Force, "lbf"), 3) << " lb]\n";
-  out << "  d0 = A / sqrt(B)       " << fixed(result.d0, 4) << " N^0.5 [" << fixed(d0_ip, 4)
-      << " lb^0.5]\n";
-  out << "  d1 = sqrt(B)           " << fixed(result.d1, 4) << " N^0.5/m [" << fixed(d1_ip, 5)
-      << " lb^0.5/in]\n";
-  out << "  Kv at C (equal energy) " << fixed(kv, 1) << " N/m^2 ["
-      << fixed(in_unit(kv, Dimension::ForcePerArea, "lb/in^2"), 3)
-      << " lb/in^2], Kv = (A + B C)^2 / (B C^2)\n\n";
-  out << "Check: barrier-equivalent speed of the test crush (A + B C) sqrt(L / (m B)) = "
-      << fixed(check_speed, 4) << " m/s ["
-      << fixed(in_unit(check_speed, Dimension::Speed, "mph"), 3) << " mph]\n";
-  out << "Inch-pound values use the standard pound-force (g = 9.80665 m/s^2 = 386.09 in/s^2); "
-         "with SMAC's g = 386.4 in/s^2 (m = W/386.4) A, B and G come out 0.08 % lower.\n";
-  return kExitOk;
+  std::ostringstream text;
+  text << "smacfit stiffness: CRASH3 A, B, G from one full-width barrier test (Campbell: "
+          "V = b0 + b1 C; design note D1)\n\n";
+  text << "Inputs\n";
+  text << "  test mass m            " << fixed(*mass, 2) << " kg ["
+       << fixed(in_unit(*mass, Dimension::Mass, "lb"), 1) << " lb]\n";
+  text << "  test speed V           " << fixed(*speed, 4) << " m/s ["
+       << fixed(in_unit(*speed, Dimension::Speed, "mph"), 3) << " mph]\n";
+  text << "  average crush C        " << fixed(*crush, 4) << " m ["
+       << fixed(in_unit(*crush, Dimension::Length, "in"), 3) << " in]\n";
+  text << "  crush width L          " << fixed(*width, 4) << " m ["
+       << fixed(in_unit(*width, Dimension::Length, "in"), 3) << " in]\n";
+  text << "  no-damage speed b0     " << fixed(*b0, 4) << " m/s ["
+       << fixed(in_unit(*b0, Dimension::Speed, "mph"), 3) << " mph] (chosen by the user)\n\n";
+  text << "Campbell line\n";
+  text << "  b1 = (V - b0) / C      " << fixed(result.speed_per_crush, 4) << " 1/s ["
+       << fixed(b1_ip, 5) << " mph/in]\n\n";
+  text << "Stiffness\n";
+  text << "  A = m b0 b1 / L        " << fixed(s.A, 1) << " N/m ["
+       << fixed(in_unit(s.A, Dimension::ForcePerLength, "lb/in"), 3) << " lb/in]\n";
+  text << "  B = m b1^2 / L         " << fixed(s.B, 1) << " N/m^2 ["
+       << fixed(in_unit(s.B, Dimension::ForcePerArea, "lb/in^2"), 4) << " lb/in^2]\n";
+  text << "  G = m b0^2 / (2L)      " << fixed(result.G, 2) << " N ["
+       << fixed(in_unit(result.G, Dimension::Force, "lbf"), 3) << " lb]\n";
+  text << "  d0 = A / sqrt(B)       " << fixed(result.d0, 4) << " N^0.5 [" << fixed(d0_ip, 4)
+       << " lb^0.5]\n";
+  text << "  d1 = sqrt(B)           " << fixed(result.d1, 4) << " N^0.5/m [" << fixed(d1_ip, 5)
+       << " lb^0.5/in]\n";
+  text << "  Kv at C (equal energy) " << fixed(kv, 1) << " N/m^2 ["
+       << fixed(in_unit(kv, Dimension::ForcePerArea, "lb/in^2"), 3)
+       << " lb/in^2], Kv = (A + B C)^2 / (B C^2)\n\n";
+  text << "Check: barrier-equivalent speed of the test crush (A + B C) sqrt(L / (m B)) = "
+       << fixed(check_speed, 4) << " m/s ["
+       << fixed(in_unit(check_speed, Dimension::Speed, "mph"), 3) << " mph]\n";
+  text << "Inch-pound values use the standard pound-force (g = 9.80665 m/s^2 = 386.09 in/s^2); "
+          "with SMAC's g = 386.4 in/s^2 (m = W/386.4) A, B and G come out 0.08 % lower.\n";
+  outputs.set_stdout(text.str());
+  return outputs.commit(out, err);
 }
 
 }  // namespace smacfit

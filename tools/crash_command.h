@@ -33,14 +33,18 @@ struct CrashCaseAnalysis {
   std::vector<VehicleSeparation> separations;  // one per analysed vehicle
   Crash3Result crash3;
   std::vector<std::string> notes;  // the command's own notes (assumptions, fall-backs)
-  // Input problems (each names its field; no line/column yet). Non-empty: nothing else is valid.
+  // Input problems (each names its field, located). Non-empty: nothing else is valid.
   std::vector<Diagnostic> problems;
 };
 
 // Checks the crush evidence, estimates the separation velocities (departure evidence or
-// trajectory analysis) and runs the CRASH3 analysis. Pure: no I/O.
-CrashCaseAnalysis analyze_case_crash3(const CaseFile& case_file,
-                                      const CrashCommandOptions& options);
+// trajectory analysis) and runs the CRASH3 analysis; with `checks_only`, only the checks. Pure:
+// no I/O.
+CrashCaseAnalysis analyze_case_crash3(const CaseFile& case_file, const CrashCommandOptions& options,
+                                      bool checks_only = false);
+
+// The problems that stop `smacfit crash` on this case (located), for `smacfit check`.
+std::vector<Diagnostic> crash_input_problems(const CaseFile& case_file);
 
 // The `--json` object of `smacfit crash` (SI, angles in degrees).
 nlohmann::json crash_result_json(const CaseFile& case_file, const CrashCaseAnalysis& analysis);

@@ -10,9 +10,11 @@
 #include <sstream>
 
 #include "core/crash3.h"
+#include "core/limits.h"
 #include "fit/crash3_seed.h"
 #include "fit/fitter.h"
 #include "tools/case_reader.h"
+#include "tools/case_rules.h"
 #include "tools/case_summary.h"
 #include "tools/cli_support.h"
 #include "tools/output_files.h"
@@ -305,6 +307,7 @@ int run_fit_command(const FitCommandOptions& options) {
   if (!report_case_problems(read, options.case_path, std::cerr)) return kExitBadInput;
   const CaseFile& case_file = read.case_file;
   const Scenario& scenario = case_file.scenario;
+  if (!report_command_problems(case_file, CaseCommand::Fit, std::cerr)) return kExitBadInput;
 
   std::vector<std::string> errors;
   const ParameterSet parameters = build_parameters(scenario, case_file.fit, &errors);
@@ -315,7 +318,13 @@ int run_fit_command(const FitCommandOptions& options) {
   fit_options.threads = options.threads;
   for (const std::string& e : fit_options.validate()) errors.push_back(e);
   if (parameters.size() == 0) errors.push_back("fit.unknowns: nothing to fit");
-  if (options.monte_carlo < 0) errors.push_back("--monte-carlo: must be >= 0");
+  if (options.monte_carlo < 0 || options.monte_carlo > limits::kMaxMonteCarloSamples) {
+    errors.push_back("--monte-carlo: must be between 0 and " +
+                     std::to_string(limits::kMaxMonteCarloSamples) + " (each sample is a re-fit)");
+  }
+  if (options.threads > limits::kMaxThreads) {
+    errors.push_back("--threads: at most " + std::to_string(limits::kMaxThreads));
+  }
   if (!errors.empty()) {
     for (const std::string& e : errors) std::cerr << options.case_path << ": " << e << '\n';
     std::cerr << "smacfit: nothing was written\n";
@@ -350,21 +359,24 @@ int run_fit_command(const FitCommandOptions& options) {
                         {"threads", options.threads},
                         {"wall_seconds", wall}};
 
+  // Every simulation of the search failed: there is no result to write (README, exit 4).
+  if (summary.status == FitStatus::Failed) {
+    std::cerr << options.case_path << ": numerical failure: " << summary.message
+              << "\nsmacfit: the fit has no usable result; nothing was written\n";
+    return kExitNumericalFailure;
+  }
   const std::string report = markdown_report(case_file, parameters, summary, crash3, mc, run);
   OutputFiles outputs;
   if (!options.json_path.empty() || !options.svg_path.empty() || !options.html_path.empty()) {
     nlohmann::json result = fit_json(case_file, parameters, summary, crash3, mc, run);
     add_fit_report_data(case_file, parameters, summary, mc, &result);
-    if (!options.json_path.empty()) outputs.add(options.json_path, result.dump(2) + "\n");
+    if (!options.json_path.empty()) outputs.add_json(options.json_path, result, 2);
     add_figure_outputs(result, options.svg_path, options.html_path, &outputs);
   }
   if (!options.report_path.empty()) outputs.add(options.report_path, report);
-  std::string error;
-  if (!outputs.commit(&error)) {
-    std::cerr << "smacfit: " << error << '\n';
-    return kExitBadInput;
-  }
-  std::cout << report;
+  outputs.set_stdout(report);
+  const int status = outputs.commit(std::cout, std::cerr);
+  if (status != kExitOk) return status;
   return summary.status == FitStatus::Converged ? kExitOk : kExitNotConverged;
 }
 

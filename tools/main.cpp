@@ -10,9 +10,11 @@
 
 #include "core/simulate.h"
 #include "tools/case_reader.h"
+#include "tools/case_rules.h"
 #include "tools/case_summary.h"
 #include "tools/cli_support.h"
 #include "tools/crash_command.h"
+#include "tools/finite_guard.h"
 #include "tools/fit_command.h"
 #include "tools/output_files.h"
 #include "tools/report_command.h"
@@ -31,84 +33,88 @@ bool load_case(const std::string& path, CaseFile* case_file) {
   return true;
 }
 
-int commit_outputs(const OutputFiles& outputs) {
-  std::string error;
-  if (!outputs.commit(&error)) {
-    std::cerr << "smacfit: " << error << '\n';
-    return kExitBadInput;
-  }
-  return kExitOk;
-}
-
+// The case must pass every rule of `simulate`, and of `fit` when it has a fit section (it is
+// meant to be fitted); what would stop `crash` (or `fit`, without a fit section) is listed.
 int run_check(const std::string& path) {
   CaseFile case_file;
   if (!load_case(path, &case_file)) return kExitBadInput;
-  std::cout << describe_case(case_file);
-  std::cout << "\n" << path << ": no problems found\n";
+  const CaseCommand required = case_file.has_fit_section ? CaseCommand::Fit : CaseCommand::Simulate;
+  if (!report_command_problems(case_file, required, std::cerr)) return kExitBadInput;
+  std::ostringstream out;
+  out << describe_case(case_file);
+  const auto list = [&](const char* command, const std::vector<Diagnostic>& problems) {
+    if (problems.empty()) return;
+    out << "\n`smacfit " << command << "` would not run on this case:\n";
+    for (const Diagnostic& d : problems) out << "  " << d.to_string() << '\n';
+  };
+  list("crash", case_problems(case_file, CaseCommand::Crash));
+  if (!case_file.has_fit_section) list("fit", case_problems(case_file, CaseCommand::Fit));
+  out << "\n" << path << ": no problems found\n";
+  std::cout << out.str();
   return kExitOk;
 }
 
-void print_simulation_summary(const CaseFile& case_file, const SimulationResult& result) {
+std::string simulation_summary(const CaseFile& case_file, const SimulationResult& result) {
   const Scenario& scenario = case_file.scenario;
-  std::cout << "smacfit simulate: " << scenario.name << " (" << case_file.path << ")\n";
-  std::cout << std::fixed << std::setprecision(2);
-  std::cout << "Run ended at t = " << result.end_time << " s after " << result.steps
-            << " steps (trajectory dt " << scenario.simulation.dt_trajectory << " s)\n\n";
-  std::cout << "vehicle    stopped  time (s)     X (m)     Y (m)  heading (deg)  path (m)\n";
+  std::ostringstream out;
+  out << "smacfit simulate: " << scenario.name << " (" << case_file.path << ")\n";
+  out << std::fixed << std::setprecision(2);
+  out << "Run ended at t = " << result.end_time << " s after " << result.steps
+      << " steps (trajectory dt " << scenario.simulation.dt_trajectory << " s)\n\n";
+  out << "vehicle    stopped  time (s)     X (m)     Y (m)  heading (deg)  path (m)\n";
   for (const VehicleOutcome& v : result.vehicles) {
     const VehicleState& s = v.final_state;
-    std::cout << std::left << std::setw(10) << v.id << ' ' << std::setw(7)
-              << (v.at_rest ? "yes" : "NO") << std::right << std::setw(10) << v.rest_time
-              << std::setw(10) << s.position.x() << std::setw(10) << s.position.y() << std::setw(15)
-              << s.heading * kRadToDeg << std::setw(10) << v.path_length << '\n';
+    out << std::left << std::setw(10) << v.id << ' ' << std::setw(7) << (v.at_rest ? "yes" : "NO")
+        << std::right << std::setw(10) << v.rest_time << std::setw(10) << s.position.x()
+        << std::setw(10) << s.position.y() << std::setw(15) << s.heading * kRadToDeg
+        << std::setw(10) << v.path_length << '\n';
   }
   if (result.contact) {
-    std::cout << "\nContacts:";
+    out << "\nContacts:";
     for (const ContactInterval& c : result.contacts) {
-      std::cout << "  " << body_id(result, c.vehicle_a) << "-" << body_id(result, c.vehicle_b)
-                << " " << std::setprecision(3) << c.start << " to " << c.end << " s;";
+      out << "  " << body_id(result, c.vehicle_a) << "-" << body_id(result, c.vehicle_b) << " "
+          << std::setprecision(3) << c.start << " to " << c.end << " s;";
     }
-    std::cout << std::setprecision(2) << "\n\nvehicle    delta-V (m/s)  PDOF (deg)  "
-              << "separation: time (s)  speed (m/s)  direction (deg)  yaw rate (deg/s)\n";
+    out << std::setprecision(2) << "\n\nvehicle    delta-V (m/s)  PDOF (deg)  "
+        << "separation: time (s)  speed (m/s)  direction (deg)  yaw rate (deg/s)\n";
     for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
       const VehicleOutcome& v = result.vehicles[i];
       if (!v.contact || case_file.scenario.vehicles[i].fixed) continue;
       const SeparationState& sep = v.separation;
-      std::cout << std::left << std::setw(10) << v.id << std::right << std::setw(14) << v.delta_v
-                << std::setw(12) << v.pdof * kRadToDeg << std::setw(22) << sep.time << std::setw(13)
-                << sep.speed() << std::setw(17) << sep.direction() * kRadToDeg << std::setw(18)
-                << sep.state.yaw_rate * kRadToDeg << '\n';
+      out << std::left << std::setw(10) << v.id << std::right << std::setw(14) << v.delta_v
+          << std::setw(12) << v.pdof * kRadToDeg << std::setw(22) << sep.time << std::setw(13)
+          << sep.speed() << std::setw(17) << sep.direction() * kRadToDeg << std::setw(18)
+          << sep.state.yaw_rate * kRadToDeg << '\n';
     }
-    std::cout
-        << "\nvehicle    side    max crush (m)  residual (m)  damaged width (m)  C1..C6 (m)\n";
+    out << "\nvehicle    side    max crush (m)  residual (m)  damaged width (m)  C1..C6 (m)\n";
     for (const VehicleOutcome& v : result.vehicles) {
       for (int side = 0; side < 4; ++side) {
         const SideCrush& c = v.crush[side];
         if (!c.damaged) continue;
-        std::cout << std::left << std::setw(10) << v.id << ' ' << std::setw(6) << kSideNames[side]
-                  << std::right << std::setw(15) << c.max_crush << std::setw(14) << c.max_residual
-                  << std::setw(19) << c.width << "  ";
-        for (double d : c.profile) std::cout << ' ' << d;
-        std::cout << '\n';
+        out << std::left << std::setw(10) << v.id << ' ' << std::setw(6) << kSideNames[side]
+            << std::right << std::setw(15) << c.max_crush << std::setw(14) << c.max_residual
+            << std::setw(19) << c.width << "  ";
+        for (double d : c.profile) out << ' ' << d;
+        out << '\n';
       }
     }
-    std::cout << "\nCollision energy: " << std::setprecision(0) << result.energy.crush
-              << " J absorbed in crush, " << result.energy.friction
-              << " J by inter-vehicle friction, " << result.energy.restitution
-              << " J returned by restitution\n"
-              << std::setprecision(2);
+    out << "\nCollision energy: " << std::setprecision(0) << result.energy.crush
+        << " J absorbed in crush, " << result.energy.friction << " J by inter-vehicle friction, "
+        << result.energy.restitution << " J returned by restitution\n"
+        << std::setprecision(2);
   }
   const std::string extensions = describe_extension_results(scenario, result);
-  if (!extensions.empty()) std::cout << "\nSMAC-87 options:\n" << extensions;
-  for (const std::string& w : result.warnings) std::cout << "Note: " << w << '\n';
+  if (!extensions.empty()) out << "\nSMAC-87 options:\n" << extensions;
+  for (const std::string& w : result.warnings) out << "Note: " << w << '\n';
   for (const VehicleOutcome& v : result.vehicles) {
     if (!v.at_rest) {
-      std::cout << "\nWarning: " << v.id
-                << " was still moving at max_time = " << scenario.simulation.max_time
-                << " s; its final state is not a rest position.\n";
+      out << "\nWarning: " << v.id
+          << " was still moving at max_time = " << scenario.simulation.max_time
+          << " s; its final state is not a rest position.\n";
     }
   }
-  std::cout << "\nHeadings are cumulative (not wrapped), clockwise from +X (SAE frame).\n";
+  out << "\nHeadings are cumulative (not wrapped), clockwise from +X (SAE frame).\n";
+  return out.str();
 }
 
 int run_simulate(const std::string& path, const std::string& json_path,
@@ -116,6 +122,7 @@ int run_simulate(const std::string& path, const std::string& json_path,
                  const std::string& svg_path, const std::string& html_path) {
   CaseFile case_file;
   if (!load_case(path, &case_file)) return kExitBadInput;
+  if (!report_command_problems(case_file, CaseCommand::Simulate, std::cerr)) return kExitBadInput;
 
   TraceCsv trace(case_file.scenario);
   HistoryRecorder history(case_file.scenario, trace_path.empty() ? nullptr : &trace);
@@ -130,16 +137,23 @@ int run_simulate(const std::string& path, const std::string& json_path,
     return kExitNumericalFailure;
   }
 
+  if (trace.overflowed()) {
+    std::cerr << path << ": --trace: the trace of this run would be larger than "
+              << (TraceCsv::kMaxTraceBytes >> 20)
+              << " MiB; shorten simulation.max_time or lengthen the time steps\n"
+                 "smacfit: nothing was written\n";
+    return kExitBadInput;
+  }
+
   OutputFiles outputs;
   nlohmann::json result_json = simulation_result_json(case_file, result);
   add_report_data(case_file, case_file.scenario, result, history, &result_json);
-  if (!json_path.empty()) outputs.add(json_path, result_json.dump(2) + "\n");
+  if (!json_path.empty()) outputs.add_json(json_path, result_json, 2);
   add_figure_outputs(result_json, svg_path, html_path, &outputs);
   if (!trace_path.empty()) outputs.add(trace_path, trace.text());
-  if (!outline_path.empty()) outputs.add(outline_path, outline_json(result).dump(1) + "\n");
-  const int status = commit_outputs(outputs);
-  if (status == kExitOk) print_simulation_summary(case_file, result);
-  return status;
+  if (!outline_path.empty()) outputs.add_json(outline_path, outline_json(result), 1);
+  outputs.set_stdout(simulation_summary(case_file, result));
+  return outputs.commit(std::cout, std::cerr);
 }
 
 int run(int argc, char** argv) {
@@ -290,6 +304,8 @@ int run(int argc, char** argv) {
 }  // namespace smacfit
 
 int main(int argc, char** argv) {
+  smacfit::install_finite_guard();
+  smacfit::install_output_signal_handlers();
   try {
     return smacfit::run(argc, argv);
   } catch (const std::exception& e) {

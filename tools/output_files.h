@@ -1,24 +1,54 @@
-// Writing result files all-or-nothing: every output of a command is staged in memory and
-// written only once the command has succeeded, each through a temporary file and a rename,
-// so that bad input or a failed run never leaves a partial or overwritten file.
+// Writing a command's results all-or-nothing. Every output of a command (its files and what it
+// prints) is rendered first and staged here; commit() then
+//   1. refuses the lot if any number rendered since the program started is not finite
+//      (tools/finite_guard.h) or a JSON result holds one: exit 4, nothing written;
+//   2. writes each file to a new temporary file of a unique name in its destination directory,
+//      flushed to the disk and closed with every error checked;
+//   3. only when all of them were written, renames each over its destination, and prints.
+// On any failure no destination is replaced and every temporary file is removed; an interrupt
+// (SIGINT, SIGTERM) removes them too (install_output_signal_handlers). A destination that
+// exists and is not a regular file (/dev/stdout, a pipe) is written directly, after the others.
 #pragma once
 
+#include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace smacfit {
 
 class OutputFiles {
  public:
-  void add(std::string path, std::string contents) {
-    files_.emplace_back(std::move(path), std::move(contents));
-  }
-  // Writes every staged file; on failure returns false with a message naming the file.
-  bool commit(std::string* error) const;
+  void add(std::string path, std::string contents);
+  // A JSON document: checked for numbers that are not finite (JSON would write them as null),
+  // and written as UTF-8 (invalid bytes replaced).
+  void add_json(std::string path, const nlohmann::json& value, int indent);
+  // Checks a JSON document that goes into the outputs in another form (an HTML report).
+  void check_json(const nlohmann::json& value, const std::string& what);
+  // Text printed on `out` once every file is written.
+  void set_stdout(std::string text) { stdout_text_ = std::move(text); }
+
+  // Writes everything, or nothing; returns the command's exit status: kExitOk, or
+  // kExitNumericalFailure (a number that is not finite) or kExitBadInput (a file that cannot
+  // be written), with a message on `err`.
+  int commit(std::ostream& out, std::ostream& err) const;
 
  private:
-  std::vector<std::pair<std::string, std::string>> files_;
+  struct File {
+    std::string path;
+    std::string contents;
+  };
+  std::vector<File> files_;
+  std::string stdout_text_;
+  std::string non_finite_;  // where a JSON document held a number that is not finite
 };
+
+// The first number in `value` that is not finite, as a JSON pointer ("/vehicles/0/delta_v"), or
+// empty when all are.
+std::string first_non_finite(const nlohmann::json& value);
+
+// Installs SIGINT and SIGTERM handlers that remove the temporary files of a commit in progress,
+// then end the program as the signal would have.
+void install_output_signal_handlers();
 
 }  // namespace smacfit

@@ -10,10 +10,10 @@
 
 namespace smacfit {
 
-namespace {}  // namespace
-
 void add_figure_outputs(const nlohmann::json& result, const std::string& svg_path,
                         const std::string& html_path, OutputFiles* outputs) {
+  if (svg_path.empty() && html_path.empty()) return;
+  outputs->check_json(result, "the result drawn");
   if (!svg_path.empty()) outputs->add(svg_path, scene_svg(result));
   if (!html_path.empty()) outputs->add(html_path, html_report(result));
 }
@@ -57,14 +57,11 @@ int run_report_command(const ReportCommandOptions& options, std::ostream& out, s
   }
   OutputFiles outputs;
   add_figure_outputs(result, options.svg_path, options.html_path, &outputs);
-  std::string error;
-  if (!outputs.commit(&error)) {
-    err << "smacfit: " << error << '\n';
-    return kExitBadInput;
-  }
-  if (!options.svg_path.empty()) out << "wrote " << options.svg_path << '\n';
-  if (!options.html_path.empty()) out << "wrote " << options.html_path << '\n';
-  return kExitOk;
+  std::string written;
+  if (!options.svg_path.empty()) written += "wrote " + options.svg_path + '\n';
+  if (!options.html_path.empty()) written += "wrote " + options.html_path + '\n';
+  outputs.set_stdout(written);
+  return outputs.commit(out, err);
 }
 
 }  // namespace smacfit

@@ -381,11 +381,25 @@ void HistoryRecorder::record(const StepRecord& step) {
   const bool keep =
       samples_.empty() || since >= sampling_.interval - kTimeEpsilon ||
       ((force_now || last_force_) && since >= sampling_.contact_interval - kTimeEpsilon);
-  if (keep) samples_.push_back(sample);
+  if (keep) {
+    samples_.push_back(sample);
+    if (samples_.size() >= kMaxHistorySamples) thin_samples();
+  }
   last_kept_ = keep;
   last_force_ = force_now;
   last_ = std::move(sample);
   have_last_ = true;
+}
+
+// A long run (a slide on ice to max_time) would otherwise grow the history without bound:
+// every other sample goes, and the sampling slows to match, so that the history stays within
+// kMaxHistorySamples and evenly spaced. The first sample is kept.
+void HistoryRecorder::thin_samples() {
+  std::size_t kept = 1;
+  for (std::size_t i = 2; i < samples_.size(); i += 2) samples_[kept++] = std::move(samples_[i]);
+  samples_.resize(kept);
+  sampling_.interval *= 2.0;
+  sampling_.contact_interval *= 2.0;
 }
 
 std::vector<HistoryRecorder::Sample> HistoryRecorder::samples() const {

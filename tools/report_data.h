@@ -22,7 +22,10 @@ namespace smacfit {
 
 // Sampling of the recorded history: one sample every `interval` seconds of simulated time, and
 // every `contact_interval` seconds while any vehicle feels a collision force, plus the first
-// and the last record. A 10 s run gives about a thousand samples per vehicle.
+// and the last record. A 10 s run gives about a thousand samples per vehicle. A run that
+// reaches kMaxHistorySamples is thinned to every other sample and both intervals doubled, as
+// often as needed: the history of any run fits a fixed memory budget.
+inline constexpr std::size_t kMaxHistorySamples = 20000;
 struct HistorySampling {
   double interval = 0.01;           // s
   double contact_interval = 0.001;  // s
@@ -61,6 +64,7 @@ class HistoryRecorder : public StepObserver {
   double interval() const { return sampling_.interval; }
 
  private:
+  void thin_samples();
   const Scenario& scenario_;
   StepObserver* next_;
   HistorySampling sampling_;

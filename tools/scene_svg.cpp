@@ -12,6 +12,7 @@
 
 #include "core/scenario.h"
 #include "tools/cli_support.h"
+#include "tools/finite_guard.h"
 
 namespace smacfit {
 
@@ -35,7 +36,10 @@ struct Pt {
 
 // A number for an attribute or a label: at most four decimals, no trailing zeros.
 std::string num(double v) {
-  if (!std::isfinite(v)) return "0";
+  if (!std::isfinite(v)) {
+    count_non_finite();  // the drawing is not written (tools/finite_guard.h)
+    return "0";
+  }
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, "%.4f", v);
   std::string s(buffer);

@@ -60,6 +60,13 @@ TraceCsv::TraceCsv(const Scenario& scenario) {
 }
 
 void TraceCsv::record(const StepRecord& step) {
+  if (overflowed_) return;
+  if (static_cast<std::size_t>(out_.tellp()) > kMaxTraceBytes) {
+    overflowed_ = true;
+    out_.str("");  // the trace will not be written: its memory is given back at once
+    return;
+  }
+  ++rows_;
   out_ << step.time << ',' << phase_name(step.phase) << ',' << (step.contact ? 1 : 0);
   const auto& states = *step.states;
   const std::size_t vehicles =

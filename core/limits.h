@@ -1,0 +1,57 @@
+// The limits every input must respect (docs/case-format.md, "Limits"). They are wide enough for
+// any real vehicle, road scene and reconstruction, and narrow enough that the engine, the
+// CRASH3 estimate and the fitter stay within finite arithmetic and a bounded run time and
+// memory. The case reader reports a value outside them as an input error, with its location;
+// the engine and the fitter check the ones they rely on again for programmatic callers.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/units.h"
+
+namespace smacfit {
+
+// Largest magnitude (SI) any quantity of a dimension may have. Products of a few of them (an
+// energy from a stiffness, a crush and a width; a delta-V from an impulse and a mass) stay far
+// below the largest double.
+double quantity_limit(Dimension dimension);
+
+namespace limits {
+
+// The case file itself: its size, and the number of vehicles (the engine checks every pair).
+inline constexpr std::size_t kMaxCaseBytes = 16u << 20;  // 16 MiB
+inline constexpr std::size_t kMaxVehicles = 20;
+
+// Masses and inertias: from a light object to the heaviest road train (the lower bounds keep
+// the divisions by them finite).
+inline constexpr double kMinMass = 1.0;          // kg
+inline constexpr double kMaxMass = 1.0e6;        // kg
+inline constexpr double kMinYawInertia = 0.01;   // kg m^2
+inline constexpr double kMaxYawInertia = 1.0e9;  // kg m^2
+
+// A body's outline: lengths, widths, wheelbases and tracks.
+inline constexpr double kMinBodyLength = 0.01;    // m
+inline constexpr double kMaxBodyLength = 1000.0;  // m (a fixed object may be a long wall)
+
+// CRASH3 B and SMAC Kv: B divides A^2 in G = A^2 / 2B, and Kv is a pressure per crush.
+inline constexpr double kMinStiffness = 1.0;  // N/m^2
+
+// Crush evidence.
+inline constexpr double kMaxCrushDepth = 10.0;   // m
+inline constexpr double kMaxCrushWidth = 100.0;  // m
+
+// Numerics of a run: the time steps, the length of a run and the steps it may take (max_time
+// over the smallest of the three steps).
+inline constexpr double kMinTimeStep = 1.0e-5;  // s
+inline constexpr double kMaxTimeStep = 0.1;     // s
+inline constexpr double kMaxRunTime = 3600.0;   // s
+inline constexpr double kMaxSteps = 1.0e6;
+
+// The fit: quasi-random starts, Monte Carlo samples and threads.
+inline constexpr std::int64_t kMaxStarts = 1000;
+inline constexpr int kMaxMonteCarloSamples = 10000;
+inline constexpr int kMaxThreads = 256;
+
+}  // namespace limits
+}  // namespace smacfit

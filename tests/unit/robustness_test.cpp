@@ -1,0 +1,161 @@
+// The guards against hostile input below the command line: the checks of a case's raw text,
+// the all-or-nothing writer and its last guard against numbers that are not finite, and a fit
+// that cannot simulate at all.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "fit/fitter.h"
+#include "tests/support/cli_harness.h"
+#include "tools/case_text_checks.h"
+#include "tools/cli_support.h"
+#include "tools/finite_guard.h"
+#include "tools/output_files.h"
+
+namespace smacfit {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string where(const std::vector<Diagnostic>& problems) {
+  std::string text;
+  for (const Diagnostic& d : problems) {
+    text += std::to_string(d.line) + ":" + std::to_string(d.column) + " ";
+  }
+  return text;
+}
+
+TEST(Utf8, AcceptsValidTextAndLocatesTheFirstBadByte) {
+  EXPECT_TRUE(utf8_problems("name: Citro\xc3\xabn \xe2\x82\xac \xf0\x9f\x9a\x97\n", "c").empty());
+  EXPECT_EQ(where(utf8_problems("a: 1\nname: x\xff\n", "c")), "2:8 ");
+  EXPECT_EQ(where(utf8_problems("\xc0\xaf", "c")), "1:1 ");          // overlong '/'
+  EXPECT_EQ(where(utf8_problems("ab\xed\xa0\x80", "c")), "1:3 ");    // a surrogate
+  EXPECT_EQ(where(utf8_problems("\xf4\x90\x80\x80", "c")), "1:1 ");  // above U+10FFFF
+  EXPECT_EQ(where(utf8_problems("x\xe2\x82", "c")), "1:2 ");         // cut short
+}
+
+TEST(TrailingCommas, FindsCommasThatCloseAFlowCollection) {
+  EXPECT_EQ(where(trailing_comma_problems("a: [1, 2,]\n", "c")), "1:9 ");
+  EXPECT_EQ(where(trailing_comma_problems("a: {x: 1,\n   }\n", "c")), "1:9 ");
+  EXPECT_EQ(where(trailing_comma_problems("a: [1, # one\n  2, # two\n]\n", "c")), "2:4 ");
+  EXPECT_EQ(where(trailing_comma_problems("a: [[1, 2], [3,],]\n", "c")), "1:15 1:17 ");
+  EXPECT_EQ(where(trailing_comma_problems("a: [, 1]\n", "c")), "1:5 ");
+  EXPECT_EQ(where(trailing_comma_problems("{\"a\": [1],\n \"b\": 2,\n}\n", "c")), "2:8 ");
+}
+
+TEST(TrailingCommas, LeavesTextAlone) {
+  for (const char* text : {
+           "a: [1, 2]\nb: {x: 1, y: 2}\n",
+           "a: \"[1,]\"\nb: '{x,}'\nc: 'it''s [1,]'\n",
+           "a: Bob's car [1,]\n",  // a plain scalar: its brackets are text
+           "a: [1, 2] # [3,]\n",
+           "notes: >\n  see [1,] and {a,}\n  more [x,]\nb: [1]\n",
+           "notes: |-\n  [1,]\n\n  {2,}\nlist:\n  - [1, 2]\n",
+       }) {
+    EXPECT_TRUE(trailing_comma_problems(text, "c").empty()) << text;
+  }
+}
+
+class OutputFilesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smacfit_outputs_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::size_t entries() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {}));
+  }
+  fs::path dir_;
+};
+
+TEST_F(OutputFilesTest, WritesEveryFileOrNone) {
+  OutputFiles outputs;
+  outputs.add((dir_ / "a.txt").string(), "a\n");
+  outputs.add_json((dir_ / "b.json").string(), nlohmann::json{{"x", 1.5}}, 2);
+  outputs.set_stdout("done\n");
+  std::ostringstream out;
+  std::ostringstream err;
+  EXPECT_EQ(outputs.commit(out, err), kExitOk) << err.str();
+  EXPECT_EQ(out.str(), "done\n");
+  EXPECT_EQ(testing::read_file(dir_ / "a.txt"), "a\n");
+  EXPECT_EQ(entries(), 2u);
+
+  OutputFiles failing;
+  failing.add((dir_ / "a.txt").string(), "new\n");
+  failing.add((dir_ / "missing" / "c.txt").string(), "c\n");
+  failing.set_stdout("done\n");
+  std::ostringstream out2;
+  EXPECT_EQ(failing.commit(out2, err), kExitBadInput);
+  EXPECT_EQ(out2.str(), "");
+  EXPECT_EQ(testing::read_file(dir_ / "a.txt"), "a\n");
+  EXPECT_EQ(entries(), 2u);  // no temporary file left
+}
+
+TEST_F(OutputFilesTest, ANonFiniteJsonNumberWritesNothing) {
+  OutputFiles outputs;
+  outputs.add((dir_ / "a.txt").string(), "a\n");
+  outputs.add_json((dir_ / "b.json").string(),
+                   nlohmann::json{{"v", {{"delta_v", std::numeric_limits<double>::infinity()}}}},
+                   2);
+  std::ostringstream out;
+  std::ostringstream err;
+  EXPECT_EQ(outputs.commit(out, err), kExitNumericalFailure);
+  EXPECT_NE(err.str().find("/v/delta_v"), std::string::npos) << err.str();
+  EXPECT_EQ(entries(), 0u);
+  EXPECT_EQ(first_non_finite(nlohmann::json{{"a", {1.0, std::nan("")}}}), "/a/1");
+  EXPECT_EQ(first_non_finite(nlohmann::json{{"a", {1.0, 2}}}), "");
+}
+
+// Last in this file: the count of non-finite numbers lasts for the rest of the process.
+TEST_F(OutputFilesTest, ANonFiniteNumberFormattedAnywhereWritesNothing) {
+  install_finite_guard();
+  EXPECT_EQ(fixed(2.5, 1), "2.5");
+  EXPECT_EQ(non_finite_numbers(), 0);
+  std::ostringstream report;
+  report << "delta-V " << std::numeric_limits<double>::infinity() << " m/s";
+  EXPECT_EQ(non_finite_numbers(), 1);
+  OutputFiles outputs;
+  outputs.add((dir_ / "report.txt").string(), report.str());
+  outputs.set_stdout(report.str());
+  std::ostringstream out;
+  std::ostringstream err;
+  EXPECT_EQ(outputs.commit(out, err), kExitNumericalFailure);
+  EXPECT_EQ(out.str(), "");
+  EXPECT_EQ(entries(), 0u);
+}
+
+// A fit in which no simulation can run ends after one evaluation per start point.
+TEST(FitThatCannotSimulate, EndsAtOnceAsFailed) {
+  Scenario scenario;
+  Vehicle car;
+  car.id = "V1";
+  car.mass = 0;  // the engine refuses it: every evaluation fails
+  car.yaw_inertia = 2000;
+  car.geometry = {4.5, 1.8, 2.0, 2.7, 1.2, 1.5, 1.5};
+  scenario.vehicles.push_back(car);
+  scenario.start.push_back(StartState{});
+  RestEvidence rest;
+  rest.position = {10, 0};
+  scenario.evidence.rest.push_back(rest);
+  FitSpec spec;
+  std::vector<std::string> errors;
+  const ParameterSet parameters = build_parameters(scenario, spec, &errors);
+  ASSERT_TRUE(errors.empty());
+  const ResidualModel model(scenario, parameters);
+  FitOptions options;
+  options.starts = 16;
+  const FitSummary summary = fit(model, options);
+  EXPECT_EQ(summary.status, FitStatus::Failed);
+  EXPECT_NE(summary.message.find("every start point"), std::string::npos) << summary.message;
+  EXPECT_LE(summary.evaluations, 16 + 1 + 1);
+}
+
+}  // namespace
+}  // namespace smacfit
