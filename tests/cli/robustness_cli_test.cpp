@@ -104,6 +104,27 @@ TEST_F(RobustnessCliTest, VehiclesStartingInsideEachOtherAreRefusedAtOnce) {
   EXPECT_EQ(smacfit("check " + path).exit_status, 2);
 }
 
+// Structures as stiff as the limits allow, overlapping at the start: every simulation runs away
+// in its first step, whatever the speeds. Was: minutes of failing trials.
+TEST_F(RobustnessCliTest, AFitWhoseEveryTrialFailsEndsAtOnceWithExitFour) {
+  std::string text = replaced(ricsac(), "V2: {x: 3.89, y: 0.28", "V2: {x: 3.3, y: 0.28");
+  text = replaced(text,
+                  "      crash3:\n        front:", "      kv: 1e10\n      crash3:\n        front:");
+  text = replaced(text,
+                  "      crash3:\n        right:", "      kv: 1e10\n      crash3:\n        right:");
+  for (int i = 0; i < 2; ++i) text = replaced(text, "restitution: normal", "restitution: elastic");
+  const std::string path = write_case(text);
+  const fs::path json = dir_ / "fit.json";
+  const auto started = std::chrono::steady_clock::now();
+  const CommandResult fit = smacfit("fit " + path + " --json " + json.string());
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(20));
+  EXPECT_EQ(fit.exit_status, 4) << fit.err;
+  EXPECT_NE(fit.err.find("the simulation failed at every start point"), std::string::npos)
+      << fit.err;
+  EXPECT_FALSE(fs::exists(json));
+  EXPECT_EQ(smacfit("simulate " + path).exit_status, 4);
+}
+
 // Was: `check` passed, `simulate` stopped at the first step with an unlocated message.
 TEST_F(RobustnessCliTest, TouchingAtTheStartWithoutAStructureFailsCheck) {
   std::string text = replaced(ricsac(),
@@ -357,8 +378,9 @@ TEST_F(RobustnessCliTest, AFullDiskIsAnError) {
 TEST_F(RobustnessCliTest, AFailedWriteReplacesNothing) {
   const fs::path json = dir_ / "out.json";
   write_file(json, "old\n");
-  const std::string command = "trap '' XFSZ; ulimit -f 8; exec " + std::string(SMACFIT_BINARY) +
-                              " simulate " + write_case(ricsac()) + " --json " + json.string();
+  const std::string command = "trap '' XFSZ; ulimit -f 8; exec " +
+                              smacfit::testing::smacfit_binary() + " simulate " +
+                              write_case(ricsac()) + " --json " + json.string();
   const int status = smacfit::testing::run_command("bash -c \"" + command + "\" 2>" +
                                                    (dir_ / "stderr.txt").string() + " >/dev/null");
   EXPECT_EQ(status, 2) << read_file(dir_ / "stderr.txt");
@@ -378,7 +400,8 @@ TEST_F(RobustnessCliTest, AnInterruptLeavesNoPartialFiles) {
   const auto run_and_signal = [&](const std::string& command, int signal_number,
                                   std::chrono::milliseconds delay) {
     for (const std::string& name : outputs) fs::remove(dir_ / name);
-    std::vector<std::string> words = {SMACFIT_BINARY, command, command == "fit" ? fit_case : slide};
+    std::vector<std::string> words = {smacfit::testing::smacfit_binary(), command,
+                                      command == "fit" ? fit_case : slide};
     for (const std::string& name : outputs) {
       const std::string option = name.ends_with(".json")   ? "--json"
                                  : name.ends_with(".svg")  ? "--svg"

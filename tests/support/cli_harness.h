@@ -41,6 +41,13 @@ inline int run_command(const std::string& command) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
+// The `smacfit` program under test: the build's own, or the one SMACFIT_TEST_BINARY names (the
+// sanitized build runs these suites against its program, tools/sanitize.sh).
+inline std::string smacfit_binary() {
+  const char* other = std::getenv("SMACFIT_TEST_BINARY");
+  return other != nullptr && *other != '\0' ? std::string(other) : std::string(SMACFIT_BINARY);
+}
+
 // A case bundled in cases/.
 inline std::string bundled_case(const std::string& name) {
   return std::string(SMACFIT_SOURCE_DIR) + "/cases/" + name;
@@ -69,8 +76,8 @@ class CliHarness : public ::testing::Test {
     const fs::path out = dir_ / "stdout.txt";
     const fs::path err = dir_ / "stderr.txt";
     CommandResult result;
-    result.exit_status = run_command(std::string(SMACFIT_BINARY) + " " + arguments + " >" +
-                                     out.string() + " 2>" + err.string() + " </dev/null");
+    result.exit_status = run_command(smacfit_binary() + " " + arguments + " >" + out.string() +
+                                     " 2>" + err.string() + " </dev/null");
     result.out = read_file(out);
     result.err = read_file(err);
     return result;
