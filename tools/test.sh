@@ -4,3 +4,5 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/tools/build.sh"
 ctest --test-dir "$root/build" --output-on-failure -j2
+# The same code under AddressSanitizer and UndefinedBehaviorSanitizer, and a short fuzzing run.
+bash "$root/tools/sanitize.sh"
