@@ -23,6 +23,15 @@ namespace limits {
 inline constexpr std::size_t kMaxCaseBytes = 16u << 20;  // 16 MiB
 inline constexpr std::size_t kMaxVehicles = 20;
 
+// Lists whose entries are looked at every step (zones and their vertices, constraints, tire
+// changes) or at every evaluation of a fit (evidence items and the points of a mark).
+inline constexpr std::size_t kMaxZones = 100;
+inline constexpr std::size_t kMaxPolygonPoints = 1000;
+inline constexpr std::size_t kMaxConstraints = 100;
+inline constexpr std::size_t kMaxListEntries = 1000;  // evidence items of a kind; changes
+inline constexpr std::size_t kMaxPoints = 10000;      // of a tire mark
+inline constexpr std::size_t kMaxTableRows = 10000;   // of a steer or brake table
+
 // Masses and inertias: from a light object to the heaviest road train (the lower bounds keep
 // the divisions by them finite).
 inline constexpr double kMinMass = 1.0;          // kg

@@ -491,9 +491,19 @@ class CaseParser {
     return Vec2(x->value, y->value);
   }
 
-  std::vector<Vec2> read_points(const Field& field) {
+  // A list of at most `limit` entries (core/limits.h: each is looked at every step or every
+  // evaluation of a fit); false (reported) when longer.
+  bool within_count(const Field& list, std::size_t limit, std::string_view what) {
+    if (list.node.size() <= limit) return true;
+    error(list, "at most " + std::to_string(limit) + " " + std::string(what) + ", got " +
+                    std::to_string(list.node.size()));
+    return false;
+  }
+
+  std::vector<Vec2> read_points(const Field& field, std::size_t limit = limits::kMaxPoints) {
     std::vector<Vec2> points;
     if (!expect_sequence(field, "a list of points [[x, y], ...]")) return points;
+    if (!within_count(field, limit, "points")) return points;
     for (std::size_t i = 0; i < field.node.size(); ++i) {
       if (const auto point = read_point(element(field, i))) points.push_back(*point);
     }
@@ -505,6 +515,7 @@ class CaseParser {
                        const std::function<void(const Quantity&)>& check) {
     TimeTable table;
     if (!expect_sequence(field, "a table [[t, value], ...]")) return table;
+    if (!within_count(field, limits::kMaxTableRows, "rows")) return table;
     std::optional<Quantity> previous_time;
     for (std::size_t i = 0; i < field.node.size(); ++i) {
       const Field row = element(field, i);
@@ -633,7 +644,9 @@ class CaseParser {
     }
     if (const auto zones = map.optional("zones")) {
       if (expect_sequence(*zones, "a list of zones")) {
-        for (std::size_t i = 0; i < zones->node.size(); ++i) read_zone(element(*zones, i));
+        if (within_count(*zones, limits::kMaxZones, "zones")) {
+          for (std::size_t i = 0; i < zones->node.size(); ++i) read_zone(element(*zones, i));
+        }
       }
     }
     map.finish();
@@ -658,7 +671,7 @@ class CaseParser {
     if (polygon) {
       zone.kind = FrictionZone::Kind::Polygon;
       const std::size_t written = polygon->node.IsSequence() ? polygon->node.size() : 0;
-      zone.polygon = read_points(*polygon);
+      zone.polygon = read_points(*polygon, limits::kMaxPolygonPoints);
       if (polygon->node.IsSequence() && written < 3) {
         error(*polygon, "needs at least 3 points, got " + std::to_string(written));
       }
@@ -1054,6 +1067,7 @@ class CaseParser {
 
   void read_changes(const Field& field, std::vector<PropertyChange>& changes) {
     if (!expect_sequence(field, "a list of changes [{time, tires}, ...]")) return;
+    if (!within_count(field, limits::kMaxListEntries, "changes")) return;
     for (std::size_t i = 0; i < field.node.size(); ++i) {
       const Field item = element(field, i);
       if (!expect_map(item, "a change {time, tires}")) continue;
@@ -1401,6 +1415,7 @@ class CaseParser {
 
   void read_constraints(const Field& field) {
     if (!expect_sequence(field, "a list of constraints")) return;
+    if (!within_count(field, limits::kMaxConstraints, "constraints")) return;
     for (std::size_t i = 0; i < field.node.size(); ++i) read_constraint(element(field, i), i);
   }
 
@@ -1617,6 +1632,7 @@ class CaseParser {
                      const std::function<void(const Field&)>& read_item) {
     const auto list = map.optional(key);
     if (!list || !expect_sequence(*list, "a list of evidence items")) return;
+    if (!within_count(*list, limits::kMaxListEntries, "evidence items")) return;
     for (std::size_t i = 0; i < list->node.size(); ++i) {
       const Field item = element(*list, i);
       if (expect_map(item, "an evidence item {vehicle, ...}")) read_item(item);

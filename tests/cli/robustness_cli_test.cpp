@@ -218,6 +218,28 @@ TEST_F(RobustnessCliTest, TooManyVehiclesAreRefused) {
   expect_located(r.err, "vehicles: at most 20 vehicles");
 }
 
+// Lists the engine or the fitter goes through at every step or evaluation are limited.
+TEST_F(RobustnessCliTest, LongListsAreRefused) {
+  std::string points;
+  for (int i = 0; i <= 10000; ++i) points += (i ? ", [" : "[") + std::to_string(i) + ", 0]";
+  const CommandResult marks =
+      smacfit("check " +
+              write_case(replaced(ricsac(), "evidence:\n",
+                                  "evidence:\n  marks:\n    - {vehicle: V1, wheel: LF, points: [" +
+                                      points + "]}\n")));
+  EXPECT_EQ(marks.exit_status, 2);
+  expect_located(marks.err, "evidence.marks[0].points: at most 10000 points, got 10001");
+  std::string zones = "surface:\n  zones:\n";
+  for (int i = 0; i <= 100; ++i) {
+    zones +=
+        "    - {friction: 0.5, polygon: [[0, 0], [1, 0], [1, " + std::to_string(i + 1) + "]]}\n";
+  }
+  const CommandResult many =
+      smacfit("check " + write_case(replaced(ricsac(), "start:\n", zones + "start:\n"), "z.yaml"));
+  EXPECT_EQ(many.exit_status, 2);
+  expect_located(many.err, "surface.zones: at most 100 zones, got 101");
+}
+
 // ---- Values that would not stay finite --------------------------------------------------
 
 // Was: `check` printed inf and exited 0.
