@@ -282,6 +282,14 @@ class SimulationCost : public ceres::CostFunction {
 std::optional<std::vector<std::vector<double>>> covariance_at(ceres::Problem* problem, double* y,
                                                               const ParameterSet& set) {
   const int n = set.size();
+  // Without residuals (no evidence: the case rules refuse it) there is no Jacobian to invert,
+  // and where a simulation of the differences fails Ceres would invert one it could not
+  // evaluate (and crash): the Jacobian is evaluated first.
+  if (problem->NumResiduals() == 0) return std::nullopt;
+  ceres::CRSMatrix jacobian;
+  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &jacobian)) {
+    return std::nullopt;
+  }
   ceres::Covariance::Options covariance_options;
   covariance_options.algorithm_type = ceres::DENSE_SVD;
   covariance_options.num_threads = 1;
@@ -396,6 +404,8 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
   // beyond a quarter of its range), until the steps agree with the sd they give: the
   // differences then measure the curvature over the error bar itself (docs/fit.md). Found by
   // the calibration study, tests/fit/calibration_test.cpp.
+  // No covariance where the simulation fails: Ceres would invert an unevaluated Jacobian.
+  if (result.minimum.cost >= kFailedCost) return result;
   for (int i = 0; i < n; ++i) y[i] = result.minimum.values[i] / set.unknowns[i].scale;
   const auto covariance_with_steps =
       [&](const std::vector<double>& steps) -> std::optional<std::vector<std::vector<double>>> {
@@ -670,6 +680,21 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   }
   const int start_count = static_cast<int>(starts.size());
   const auto start_seed = [&](int i) { return options.random_seed * 1000003ULL + i; };
+
+  // Where the simulation fails at every start point (vehicles overlapping at the start, say),
+  // the searches would spend their whole budget on failures: the fit ends here.
+  std::vector<char> start_failed(start_count, 0);
+  parallel_for(start_count, options.threads, [&](int i) {
+    start_failed[i] = evaluate_cost(model, starts[i].values, &evaluations) >= kFailedCost;
+  });
+  if (std::all_of(start_failed.begin(), start_failed.end(), [](char f) { return f != 0; })) {
+    ++evaluations;
+    const Evaluation first = model.evaluate(starts.front().values);
+    summary.status = FitStatus::Failed;
+    summary.message = "the simulation failed at every start point (" + first.failure + ")";
+    summary.evaluations = evaluations;
+    return summary;
+  }
 
   std::vector<LocalMinimum> found(start_count);
   std::optional<std::vector<std::vector<double>>> covariance;
