@@ -23,7 +23,7 @@ TESTS = [
     ("ricsac-01.yaml", "1 (60° front-to-side)", ["Chevelle (striking)", "Pinto (struck)"], [8.8, 8.8]),
     ("ricsac-03.yaml", "3 (10° offset front-to-rear)", ["Torino (striking)", "Pinto (stationary)"],
      [9.4, 0.0]),
-    ("ricsac-08.yaml", "8 (90° front-to-side)", ["V1 (striking)", "V2 (struck)"], [9.2, 9.2]),
+    ("ricsac-08.yaml", "8 (90° front-to-side)", ["(striking)", "(struck)"], [9.2, 9.2]),
 ]
 MOVING_TOLERANCE = 0.10  # of the measured speed
 PARKED_TOLERANCE = 1.0  # m/s

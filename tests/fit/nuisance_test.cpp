@@ -39,6 +39,20 @@ Scenario front_to_side_with_evidence() {
   return s;
 }
 
+// A car braked at 0.8 from 16 m/s to rest on the default road, its rest as the evidence, and
+// a wrong start speed (12 m/s) for the fit.
+Scenario straight_braking_to_rest() {
+  Vehicle car = testing::mid_size_car("V1");
+  testing::brake_all(&car, 0.8);
+  Scenario s = testing::single_vehicle(car, 16.0);
+  s.simulation.max_time = 10.0;
+  const SimulationResult r = simulate(s);
+  EXPECT_EQ(r.status, RunStatus::Completed);
+  s.evidence.rest = {testing::rest_from(r, 0)};
+  s.start[0].speed = 12.0;
+  return s;
+}
+
 std::vector<std::string> names(const ParameterSet& p) {
   std::vector<std::string> out;
   for (const Unknown& u : p.unknowns) out.push_back(u.name);
@@ -241,17 +255,10 @@ TEST(NuisanceParameters, CrushRowsAddUpToTheGeneralisedChiSquare) {
 // friction known to 10 % and the rest position to 0.3 m the speed's relative sd is
 // sqrt(0.05^2 + (0.15 / d)^2); with the friction given exactly only the second term remains.
 TEST(NuisanceParameters, FrictionPriorWidensTheSpeedSdAsTheSlideToRestSays) {
-  Vehicle car = testing::mid_size_car("V1");
-  testing::brake_all(&car, 0.8);
-  Scenario s = testing::single_vehicle(car, 16.0);
-  s.simulation.max_time = 10.0;
-  const SimulationResult r = simulate(s);
-  ASSERT_EQ(r.status, RunStatus::Completed);
-  RestEvidence rest = testing::rest_from(r, 0);
+  Scenario s = straight_braking_to_rest();
+  RestEvidence& rest = s.evidence.rest[0];
   rest.heading.reset();
-  s.evidence.rest = {rest};
-  const double distance = r.vehicles[0].final_state.position.x();
-  s.start[0].speed = 12.0;  // the case's (wrong) start value
+  const double distance = rest.position.x();
 
   const auto speed_sd = [&](bool nuisance) {
     FitSpec spec;
@@ -282,15 +289,8 @@ TEST(NuisanceParameters, FrictionPriorWidensTheSpeedSdAsTheSlideToRestSays) {
 // global search, the profile points and the Monte Carlo samples (whose prior means are drawn
 // too) give identical numbers on one thread and on two.
 TEST(NuisanceParameters, OneAndTwoThreadsGiveIdenticalResults) {
-  Vehicle car = testing::mid_size_car("V1");
-  testing::brake_all(&car, 0.8);
-  Scenario s = testing::single_vehicle(car, 16.0);
-  s.simulation.max_time = 10.0;
-  const SimulationResult r = simulate(s);
-  ASSERT_EQ(r.status, RunStatus::Completed);
-  s.evidence.rest = {testing::rest_from(r, 0)};
+  Scenario s = straight_braking_to_rest();
   s.evidence.rest[0].position += Vec2(0.2, -0.1);
-  s.start[0].speed = 12.0;
   const ParameterSet p = parameters(s, FitSpec{});
   ASSERT_EQ(p.size(), 2);  // the speed and the road friction
   const ResidualModel model(s, p);
