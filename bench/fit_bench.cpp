@@ -46,11 +46,7 @@ void run_fit(benchmark::State& state, const CaseFile& case_file, const FitSpec& 
   options.starts = spec.starts;
   options.random_seed = spec.random_seed;
   options.threads = 2;
-  const Crash3Seed seed = crash3_seed(case_file.scenario, parameters);
-  if (seed.values) {
-    options.seeds.push_back(*seed.values);
-    options.seed_names.push_back("CRASH3 estimate");
-  }
+  add_crash3_seed(crash3_seed(case_file.scenario, parameters), &options);
   const ResidualModel model(case_file.scenario, parameters, residual_options(spec));
   FitSummary summary;
   double seconds = 0;

@@ -21,4 +21,11 @@ Crash3Seed crash3_seed(const Scenario& scenario, const ParameterSet& parameters)
   return seed;
 }
 
+bool add_crash3_seed(const Crash3Seed& seed, FitOptions* options) {
+  if (!seed.values) return false;
+  options->seeds.push_back(*seed.values);
+  options->seed_names.push_back("CRASH3 estimate");
+  return true;
+}
+
 }  // namespace smacfit

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/crash3.h"
+#include "fit/fitter.h"
 #include "fit/parameters.h"
 
 namespace smacfit {
@@ -19,5 +20,9 @@ struct Crash3Seed {
 // (where it gives direction and speed for every vehicle); the case's start values with every
 // speed unknown replaced by CRASH3's impact speed of its vehicle, when CRASH3 gives one.
 Crash3Seed crash3_seed(const Scenario& scenario, const ParameterSet& parameters);
+
+// Adds the estimate to the fit's start points as "CRASH3 estimate" when it gives a speed;
+// returns whether it did.
+bool add_crash3_seed(const Crash3Seed& seed, FitOptions* options);
 
 }  // namespace smacfit

@@ -137,6 +137,12 @@ void scale_stiffness(Structure* structure, double factor) {
   }
 }
 
+void scale_restitution(Structure* structure, double factor) {
+  structure->restitution.c0 *= factor;
+  structure->restitution.c1 *= factor;
+  structure->restitution.c2 *= factor;
+}
+
 double Prior::residual(double value) const {
   if (log_normal) return std::log(std::max(value, 1e-300) / mean) / sd;
   return (value - mean) / sd;
@@ -330,17 +336,12 @@ Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
         }
         break;
       case UnknownKind::RestitutionScale:
-        // A factor on the restitution fraction C(delta) = c0 - c1 delta + c2 delta^2; its zero
-        // (the crush beyond which nothing is restored) stays where it is.
         for (Vehicle& vehicle : scenario.vehicles) {
           for (Structure* structure :
                {vehicle.structure ? &*vehicle.structure : nullptr,
                 vehicle.trailer && vehicle.trailer->structure ? &*vehicle.trailer->structure
                                                               : nullptr}) {
-            if (structure == nullptr) continue;
-            structure->restitution.c0 *= x;
-            structure->restitution.c1 *= x;
-            structure->restitution.c2 *= x;
+            if (structure != nullptr) scale_restitution(structure, x);
           }
         }
         break;

@@ -69,6 +69,9 @@ inline constexpr double kMaxSurfaceFriction = 2.0;
 // Multiplies every Kv, A and B of a structure by `factor`. Kv derived from A, B by equal energy,
 // Kv = (A + BC)^2 / (BC^2), scales with them, so one factor scales the whole force-crush law.
 void scale_stiffness(Structure* structure, double factor);
+// Multiplies the restitution fraction C(delta) = c0 - c1 delta + c2 delta^2 of a structure by
+// `factor`; its zero (the crush beyond which nothing is restored) stays where it is.
+void scale_restitution(Structure* structure, double factor);
 
 // Builds the parameter set of a case: the fit section's unknowns (default: every moving
 // vehicle's start speed, 0 .. 60 m/s), with documented default bounds where a spec gives none

@@ -386,10 +386,7 @@ int run_fit_command(const FitCommandOptions& options) {
   }
 
   const Crash3Seed crash3 = crash3_seed(scenario, parameters);
-  if (crash3.values) {
-    fit_options.seeds.push_back(*crash3.values);
-    fit_options.seed_names.push_back("CRASH3 estimate");
-  }
+  add_crash3_seed(crash3, &fit_options);
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (terminal) fit_options.progress = [](int d, int t) { show_progress("start", d, t); };
 

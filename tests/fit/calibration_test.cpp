@@ -108,19 +108,10 @@ CalibrationCase make_case(int k) {
   // The truth: the nominal model with its uncertain inputs drawn from the default priors.
   Scenario truth = nominal;
   for (Vehicle& v : truth.vehicles) {
-    const double factor = std::exp(kStiffnessLogSd * normal(rng));
-    for (auto& kv : v.structure->kv) *kv *= factor;
-    for (auto& c : v.structure->crash3) {
-      c->A *= factor;
-      c->B *= factor;
-    }
+    scale_stiffness(&*v.structure, std::exp(kStiffnessLogSd * normal(rng)));
   }
   const double restitution = std::exp(kRestitutionLogSd * normal(rng));
-  for (Vehicle& v : truth.vehicles) {
-    v.structure->restitution.c0 *= restitution;
-    v.structure->restitution.c1 *= restitution;
-    v.structure->restitution.c2 *= restitution;
-  }
+  for (Vehicle& v : truth.vehicles) scale_restitution(&*v.structure, restitution);
   truth.simulation.inter_vehicle_friction = std::clamp(
       nominal.simulation.inter_vehicle_friction + kInterVehicleFrictionSd * normal(rng), 0.05, 1.0);
   truth.surface.friction =
@@ -182,11 +173,7 @@ TEST(FitCalibration, ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare) {
     FitOptions options;
     options.starts = 4;
     options.threads = 2;
-    const Crash3Seed seed = crash3_seed(c.nominal, parameters);
-    if (seed.values) {
-      options.seeds.push_back(*seed.values);
-      options.seed_names.push_back("CRASH3 estimate");
-    }
+    add_crash3_seed(crash3_seed(c.nominal, parameters), &options);
     const ResidualModel model(c.nominal, parameters, residual_options(spec));
     const FitSummary s = fit(model, options);
     ASSERT_NE(s.status, FitStatus::Failed) << s.message;

@@ -336,12 +336,7 @@ Prepared prepare(const RoundTrip& c, const Evidence& evidence) {
   p.options.starts = 2;
   p.options.threads = 2;
   if (c.crash3_seed) {
-    const Crash3Seed seed = crash3_seed(p.base, p.parameters);
-    EXPECT_TRUE(seed.values.has_value()) << c.name;
-    if (seed.values) {
-      p.options.seeds.push_back(*seed.values);
-      p.options.seed_names.push_back("CRASH3 estimate");
-    }
+    EXPECT_TRUE(add_crash3_seed(crash3_seed(p.base, p.parameters), &p.options)) << c.name;
   }
   return p;
 }
