@@ -86,6 +86,9 @@ struct ModelUncertaintySpec {
   // fraction of the profile's deepest measured crush.
   double crush_offset_sd = 0.05;
   double crush_shape_fraction = 0.15;
+  // Collision-model error of the departure evidence (docs/fit.md, "Departure evidence"): the sd
+  // of the error in the impulse the two vehicles exchange, as a fraction of its CRASH3 estimate.
+  double impulse_fraction = 0.15;
 };
 
 struct FitSpec {

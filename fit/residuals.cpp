@@ -1,8 +1,11 @@
 #include "fit/residuals.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/crash3.h"
 
 namespace smacfit {
 
@@ -164,12 +167,82 @@ double station_position(const CrushEvidence& crush, const Geometry& geometry, st
   return crush_station_along(crush, geometry, i);
 }
 
+// The departure residuals of the two vehicles of a collision with the collision model's error
+// in the impulse they exchange (docs/fit.md, "Departure evidence"). An impulse error dJ (earth
+// frame, N s, on the second vehicle; the first gets -dJ) changes vehicle i's separation velocity
+// by s_i dJ / m_i (s_1 = -1, s_2 = +1): its speed by e_i . dv and its direction by
+// n_i . dv / speed_i (rad), e_i the unit vector of the measured direction, n_i its normal. With
+// the direction and speed components r_k, sigma_k of both blocks and a_k their sensitivity to dJ,
+// the chi-square r^T (S + sd^2 A A^T)^-1 r (S = diag sigma_k^2) equals the minimum over dJ of
+//   sum_k (r_k - a_k . dJ)^2 / sigma_k^2 + |dJ|^2 / sd^2,
+// reached at dJ_hat = (I / sd^2 + sum_k a_k a_k^T / sigma_k^2)^-1 sum_k a_k r_k / sigma_k^2, as
+// for the crush profile's common offset. So the direction and speed rows are replaced by their
+// residuals net of dJ_hat, and `exchange` lists dJ_hat / sd per axis (estimated from the rows:
+// not counted as degrees of freedom). The sensitivities use the measured direction and speed,
+// so the covariance is that of the evidence, the same at every trial.
+void add_exchange_residuals(const std::array<ResidualBlock*, 2>& blocks,
+                            const std::array<const DepartureEvidence*, 2>& departures,
+                            const std::array<double, 2>& masses, double impulse_sd,
+                            ResidualBlock* exchange) {
+  struct Row {
+    ResidualBlock* block;
+    std::size_t component;
+    Eigen::Vector2d sensitivity;  // d(residual in its unit) / d(impulse, N s)
+  };
+  std::vector<Row> rows;
+  for (int i = 0; i < 2; ++i) {
+    const DepartureEvidence& d = *departures[i];
+    const double sign = i == 0 ? -1.0 : 1.0;
+    const Eigen::Vector2d along(std::cos(d.direction), std::sin(d.direction));
+    const Eigen::Vector2d normal(-along.y(), along.x());
+    // Block components in order: direction (deg), speed (m/s), then the yaw rate (not exchanged).
+    const double speed = std::max(*d.speed, 0.1);  // m/s, below it a direction has no meaning
+    rows.push_back({blocks[i], 0, sign / masses[i] / speed * kRadToDeg * normal});
+    rows.push_back({blocks[i], 1, sign / masses[i] * along});
+  }
+  Eigen::Matrix2d normal_matrix = Eigen::Matrix2d::Identity() / (impulse_sd * impulse_sd);
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  for (const Row& row : rows) {
+    const double sigma = row.block->sigma[row.component];
+    const double residual =
+        row.block->simulated[row.component] - row.block->measured[row.component];
+    normal_matrix += row.sensitivity * row.sensitivity.transpose() / (sigma * sigma);
+    weighted += row.sensitivity * residual / (sigma * sigma);
+  }
+  const Eigen::Vector2d impulse_error = normal_matrix.ldlt().solve(weighted);
+  for (const Row& row : rows) {
+    const double residual =
+        row.block->simulated[row.component] - row.block->measured[row.component];
+    row.block->normalized[row.component] =
+        (residual - row.sensitivity.dot(impulse_error)) / row.block->sigma[row.component];
+  }
+  add(exchange, "impulse error x", 0.0, impulse_error.x(), impulse_sd, false);
+  add(exchange, "impulse error y", 0.0, impulse_error.y(), impulse_sd, false);
+}
+
+// The sd (N s per earth axis) of the collision model's error in the impulse exchanged between
+// the two vehicles of `scenario`: `fraction` of CRASH3's estimate of that impulse, from the
+// momentum solution of the measured departures where the impact courses allow it, from the crush
+// energy otherwise; 0 when CRASH3 gives neither.
+double exchange_impulse_sd(const Scenario& scenario, double fraction) {
+  if (fraction <= 0) return 0.0;
+  const Crash3Result crash3 = analyze_crash3(scenario, separation_from_departure(scenario));
+  double impulse = 0.0;
+  if (crash3.momentum && !crash3.momentum->singular) {
+    impulse = scenario.vehicles[0].mass * crash3.momentum->vehicles[0].delta_v;
+  } else if (crash3.damage_delta_v && !crash3.damage_delta_v->barrier) {
+    impulse = crash3.damage_delta_v->impulse;
+  }
+  return std::isfinite(impulse) ? fraction * impulse : 0.0;
+}
+
 }  // namespace
 
 ResidualOptions residual_options(const FitSpec& spec) {
   ResidualOptions options;
   options.crush_offset_sd = spec.model_uncertainty.crush_offset_sd;
   options.crush_shape_fraction = spec.model_uncertainty.crush_shape_fraction;
+  options.impulse_fraction = spec.model_uncertainty.impulse_fraction;
   return options;
 }
 
@@ -199,6 +272,20 @@ ResidualModel::ResidualModel(Scenario base, ParameterSet parameters, ResidualOpt
   for (const DepartureEvidence& d : e.departure) {
     measurements += 1 + (d.speed ? 1 : 0) + (d.yaw_rate ? 1 : 0);
   }
+  // The impulse error shared by the departures of a two-vehicle collision: one departure with a
+  // speed for each vehicle, neither articulated (a trailer takes its share of the impulse).
+  if (base_.vehicles.size() == 2 && !base_.vehicles[0].trailer && !base_.vehicles[1].trailer) {
+    for (std::size_t i = 0; i < e.departure.size(); ++i) {
+      const DepartureEvidence& d = e.departure[i];
+      if (!d.speed) continue;
+      int& slot = exchange_departures_[static_cast<std::size_t>(d.vehicle)];
+      slot = slot < 0 ? static_cast<int>(i) : slot;
+    }
+    if (exchange_departures_[0] >= 0 && exchange_departures_[1] >= 0) {
+      exchange_impulse_sd_ = exchange_impulse_sd(base_, options_.impulse_fraction);
+    }
+  }
+  if (exchange_impulse_sd_ > 0) others += 2;
   measurements += static_cast<int>(e.delta_v.size() + e.speed.size());
   measurements += parameters_.prior_count();
   needs_contact_ = !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty();
@@ -308,6 +395,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
                         options_.crush_shape_fraction);
     out.blocks.push_back(block);
   }
+  const std::size_t first_departure_block = out.blocks.size();
   for (const DepartureEvidence& d : evidence.departure) {
     ResidualBlock block;
     block.evidence = "departure " + id(d.vehicle);
@@ -329,6 +417,17 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
           d.sigma_yaw_rate * kRadToDeg);
     }
     out.blocks.push_back(block);
+  }
+  if (exchange_impulse_sd_ > 0) {
+    ResidualBlock exchange;
+    exchange.evidence = "departure impulse exchange";
+    const auto first = static_cast<std::size_t>(exchange_departures_[0]);
+    const auto second = static_cast<std::size_t>(exchange_departures_[1]);
+    add_exchange_residuals(
+        {&out.blocks[first_departure_block + first], &out.blocks[first_departure_block + second]},
+        {&evidence.departure[first], &evidence.departure[second]},
+        {scenario.vehicles[0].mass, scenario.vehicles[1].mass}, exchange_impulse_sd_, &exchange);
+    out.blocks.push_back(exchange);
   }
   for (const ScalarEvidence& dv : evidence.delta_v) {
     ResidualBlock block;

@@ -3,6 +3,7 @@
 // cost, the sum of their squares, is a chi-square a user can read (docs/fit.md).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -41,9 +42,16 @@ struct Evaluation {
 // station residuals of a profile share an error of sd `crush_offset_sd` (m) and each has, besides
 // its measurement sigma, an independent shape error of `crush_shape_fraction` times the
 // profile's deepest measured crush.
+//
+// Model error of the departure evidence (docs/fit.md, "Departure evidence"): where both vehicles
+// of a two-vehicle collision have a departure with direction and speed, the four components
+// share the error of the impulse the collision model exchanges, an earth-frame vector of sd
+// `impulse_fraction` times the CRASH3 estimate of that impulse in each axis. The total momentum
+// after the collision is free of it (the impulse is internal to the pair).
 struct ResidualOptions {
   double crush_offset_sd = 0.05;
   double crush_shape_fraction = 0.15;
+  double impulse_fraction = 0.15;
 };
 
 // The residual options a case's fit section asks for.
@@ -74,6 +82,10 @@ class ResidualModel {
   int residual_count_ = 0;
   int measurement_count_ = 0;
   bool needs_contact_ = false;  // evidence that only a collision can explain
+  // The departure items (indices into evidence.departure) that share the impulse error, and
+  // its sd per earth axis (N s); sd 0: none (docs/fit.md, "Departure evidence").
+  std::array<int, 2> exchange_departures_{-1, -1};
+  double exchange_impulse_sd_ = 0;
 };
 
 // Sigma of the contact penalty (m): a trial in which the vehicles miss each other gets the

@@ -1952,7 +1952,7 @@ class CaseParser {
   // fit.model_uncertainty (project extension, docs/fit.md): the default nuisance parameters
   // and the crush model error.
   void read_model_uncertainty(const Field& field) {
-    if (!expect_map(field, "a map {nuisance, fixed, crush_offset, crush_shape}")) return;
+    if (!expect_map(field, "a map {nuisance, fixed, crush_offset, crush_shape, impulse}")) return;
     MapFields map(reporter_, field);
     ModelUncertaintySpec& spec = fit_.model_uncertainty;
     if (const auto nuisance = map.optional("nuisance")) {
@@ -1991,6 +1991,11 @@ class CaseParser {
     if (const auto shape = optional_quantity(map, "crush_shape", Dimension::Dimensionless)) {
       if (require_non_negative(*shape, Dimension::Dimensionless)) {
         spec.crush_shape_fraction = shape->value;
+      }
+    }
+    if (const auto impulse = optional_quantity(map, "impulse", Dimension::Dimensionless)) {
+      if (require_non_negative(*impulse, Dimension::Dimensionless)) {
+        spec.impulse_fraction = impulse->value;
       }
     }
     map.finish();

@@ -448,7 +448,9 @@ void describe_fit(std::ostringstream& out, const Scenario& scenario, const FitSp
   out << "  model uncertainty: nuisance " << (model.automatic ? "auto" : "none");
   for (const std::string& name : model.fixed) out << ", " << name << " fixed";
   out << "; crush model error: common offset sd " << number(model.crush_offset_sd)
-      << " m, shape sd " << number(model.crush_shape_fraction) << " x the deepest crush\n";
+      << " m, shape sd " << number(model.crush_shape_fraction)
+      << " x the deepest crush; departure impulse error sd " << number(model.impulse_fraction)
+      << " x the CRASH3 impulse\n";
   std::vector<std::string> errors;
   const ParameterSet parameters = build_parameters(scenario, fit, &errors);
   for (const Unknown& u : parameters.unknowns) {

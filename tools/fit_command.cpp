@@ -152,7 +152,8 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
 
   out << "\n## Residuals: what fits and what does not\n\n"
          "Normalized = (simulated - measured) / sigma (a crush station's net of its profile's "
-         "common offset, shown in its own row; a factor's prior ln(simulated / measured) / sigma); "
+         "common offset, a departure's direction and speed net of the collision's impulse error, "
+         "each shown in its own rows; a factor's prior ln(simulated / measured) / sigma); "
          "|normalized| > 2 is a poor match, "
          "> 3 a clear misfit. Angles in degrees, lengths in m, speeds in m/s.\n\n"
       << markdown_table_head({"evidence", "component", "measured", "simulated", "sigma",

@@ -93,7 +93,7 @@ def main():
                 first = False
             nuisance = [f"{u['name']} {u['value']:.2f} ± {u['sd']:.2f}" if u["sd"] is not None
                         else f"{u['name']} {u['value']:.2f}"
-                        for u in fit["unknowns"] if u.get("nuisance")]
+                        for u in fit.get("nuisance_parameters", [])]
             nuisance_rows.append(f"| {label} | {'; '.join(nuisance)} | {fit['run']['evaluations']} |")
 
     sum_ok = fit_error_sum <= crash3_error_sum
@@ -140,19 +140,26 @@ def main():
         "## Reading the table",
         "",
         "- **Error bars.** The sd is the marginal sd with the nuisance parameters free, widened where",
-        "  the profile of the chi-square is flatter than its curvature (docs/fit.md). Where the",
-        "  evidence leaves a speed weakly determined, the sd says so: RICSAC 1 has no rest positions",
-        "  and its crush is matched within the model error at any speed between about 6 and 9 m/s,",
-        "  so its sd are of that size. A fit is judged by its error in sd as much as by its error.",
-        "- **What moves RICSAC 1.** The departure of the Pinto is given with a yaw rate of 0 deg/s",
-        "  (Vossou 2018's separation velocities); the simulated Pinto, struck ahead of its centre of",
-        "  mass, leaves turning, and turns less the slower the impact: that term pulls both speeds",
-        "  down. The data say the separation velocities are contaminated by rotation between impact",
-        "  and separation; the case keeps them as published.",
+        "  the profile of the chi-square is flatter than its curvature (docs/fit.md). No test has rest",
+        "  positions (not in the public record): crush and departures alone determine the speeds, and",
+        "  the sd say how well. A fit is judged by its error in sd as much as by its error.",
+        "- **The CRASH3 column is the momentum of the measured departures**: CRASH3's impact speeds",
+        "  solve linear momentum for the published separation velocities, so its errors are how far",
+        "  the published impact and separation velocities are from conserving momentum. In RICSAC 8",
+        "  the separation velocities carry 25 % less momentum along the striking car's course than",
+        "  its measured impact speed; in RICSAC 1 the components differ by 14-15 %. No simulation",
+        "  that conserves momentum matches both the measured impact speeds and these departures; the",
+        "  crush decides how far the fit leaves the momentum solution.",
+        "- **The departures share the collision model's impulse error** (docs/fit.md, \"Departure",
+        "  evidence\"): the total momentum of the two departures is compared as measured, how the",
+        "  collision shares it carries the model's error. Before that term (the same cases and",
+        "  defaults otherwise) the fits were RICSAC 1 6.20 ± 3.54 / 6.25 ± 2.81, RICSAC 3",
+        "  9.70 ± 1.56 / 0.53 ± 2.95, RICSAC 8 7.28 ± 1.07 / 8.96 ± 1.28 m/s (sum of errors 8.15 m/s):",
+        "  in RICSAC 1 the simulated collision gives the Pinto more delta-V than the measured",
+        "  departures do, and independent departure residuals bought that back with lower speeds for",
+        "  both cars.",
         "- **RICSAC 3** reads the Pinto's rear profile with C1 at its left, as the corrected case",
         "  format has it (before: mirrored). The parked Pinto's fitted speed is within 1 m/s of zero.",
-        "- **RICSAC 8**: the striking car is low, as CRASH3's momentum estimate is; the struck car's",
-        "  speed is right.",
         "",
         "Before the nuisance parameters (the same cases, rear profiles still mirrored, crush",
         "residuals independent with sigma 0.05 m, sd from the curvature alone): RICSAC 1",

@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "core/crash3.h"
 #include "core/simulate.h"
 #include "fit/fitter.h"
 #include "fit/parameters.h"
@@ -207,8 +209,9 @@ TEST(NuisanceParameters, PriorsAreResidualsAndCountInTheDegreesOfFreedom) {
   EXPECT_DOUBLE_EQ(friction_prior, (0.85 - 0.55) / kInterVehicleFrictionSd);
   // 12 crush stations + 2 x (x, y, heading) + 2 x (direction, speed) + 5 priors.
   EXPECT_EQ(model.measurement_count(), 12 + 6 + 4 + 5);
-  // + 2 still-moving penalties, 2 common offsets, the contact gap.
-  EXPECT_EQ(model.residual_count(), model.measurement_count() + 5);
+  // + 2 still-moving penalties, 2 common offsets, the departures' impulse error (x, y), the
+  // contact gap.
+  EXPECT_EQ(model.residual_count(), model.measurement_count() + 7);
   EXPECT_EQ(static_cast<int>(e.residuals.size()), model.residual_count());
 }
 
@@ -248,6 +251,129 @@ TEST(NuisanceParameters, CrushRowsAddUpToTheGeneralisedChiSquare) {
   EXPECT_GT(generalised, 1.0);  // not a trivial check
   // The offset row carries the shared part: the simulation is shallower than measured.
   EXPECT_LT(block->simulated.back(), 0.0);
+}
+
+namespace {
+
+// The departure blocks of an evaluation and the impulse-exchange block, by name.
+struct DepartureRows {
+  const ResidualBlock* first = nullptr;
+  const ResidualBlock* second = nullptr;
+  const ResidualBlock* exchange = nullptr;
+};
+
+DepartureRows departure_rows(const Evaluation& e) {
+  DepartureRows rows;
+  for (const ResidualBlock& b : e.blocks) {
+    if (b.evidence == "departure V1") rows.first = &b;
+    if (b.evidence == "departure V2") rows.second = &b;
+    if (b.evidence == "departure impulse exchange") rows.exchange = &b;
+  }
+  return rows;
+}
+
+// The departure evidence of a collision with the evidence of its own run, the departures
+// replaced by the simulated separation velocities plus `change[i]` (earth, m/s).
+Scenario with_departure_velocities_changed(const std::array<Vec2, 2>& change) {
+  Scenario s = front_to_side_with_evidence();
+  const SimulationResult r = simulate(s);
+  for (int i = 0; i < 2; ++i) {
+    const Vec2 velocity = r.vehicles[i].primary_separation.state.velocity + change[i];
+    s.evidence.departure[i].direction = std::atan2(velocity.y(), velocity.x());
+    s.evidence.departure[i].speed = velocity.norm();
+  }
+  return s;
+}
+
+// Departure cost (direction and speed rows of both vehicles and the exchange rows).
+double departure_cost(const Scenario& s) {
+  FitSpec spec;
+  spec.model_uncertainty.automatic = false;
+  const ParameterSet p = parameters(s, spec);
+  const ResidualModel model(s, p);
+  const Evaluation e = model.evaluate(p.start_values());
+  const DepartureRows rows = departure_rows(e);
+  EXPECT_NE(rows.exchange, nullptr);
+  double sum = rows.exchange != nullptr ? rows.exchange->cost() : 0.0;
+  for (const ResidualBlock* b : {rows.first, rows.second}) {
+    for (std::size_t k = 0; k < 2; ++k) sum += b->normalized[k] * b->normalized[k];
+  }
+  return sum;
+}
+
+}  // namespace
+
+// The direction and speed rows of both departures, net of the estimated impulse error, and the
+// impulse-exchange rows add up to the generalised chi-square r^T (S + sd^2 A A^T)^-1 r of
+// docs/fit.md, computed here directly from the measured directions, speeds and masses; sd is
+// 0.15 x m1 x CRASH3's momentum delta-V of V1.
+TEST(NuisanceParameters, DepartureRowsAddUpToTheGeneralisedChiSquareOfTheImpulseError) {
+  const Scenario s = with_departure_velocities_changed({Vec2(2.0, -1.2), Vec2(-0.6, 1.8)});
+  FitSpec spec;
+  spec.model_uncertainty.automatic = false;
+  const ParameterSet p = parameters(s, spec);
+  const ResidualModel model(s, p);
+  const Evaluation e = model.evaluate(p.start_values());
+  const DepartureRows rows = departure_rows(e);
+  ASSERT_NE(rows.first, nullptr);
+  ASSERT_NE(rows.second, nullptr);
+  ASSERT_NE(rows.exchange, nullptr);
+  ASSERT_EQ(rows.exchange->components.size(), 2u);
+  EXPECT_FALSE(rows.exchange->counted[0]);
+  EXPECT_FALSE(rows.exchange->counted[1]);
+  // Not counted: two crush offsets, two still-moving penalties, the exchange, the contact.
+  EXPECT_EQ(model.residual_count() - model.measurement_count(), 2 + 2 + 2 + 1);
+
+  const Crash3Result crash3 = analyze_crash3(s, separation_from_departure(s));
+  ASSERT_TRUE(crash3.momentum.has_value());
+  ASSERT_FALSE(crash3.momentum->singular);
+  const double impulse_sd = 0.15 * s.vehicles[0].mass * crash3.momentum->vehicles[0].delta_v;
+  EXPECT_NEAR(rows.exchange->sigma[0], impulse_sd, 1e-9 * impulse_sd);
+
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 2> sensitivity;
+  Eigen::Vector4d r;
+  int row = 0;
+  for (int i = 0; i < 2; ++i) {
+    const ResidualBlock& b = i == 0 ? *rows.first : *rows.second;
+    const DepartureEvidence& d = s.evidence.departure[i];
+    const double sign = i == 0 ? -1.0 : 1.0;
+    const Eigen::Vector2d along(std::cos(d.direction), std::sin(d.direction));
+    const Eigen::Vector2d normal(-along.y(), along.x());
+    const double mass = s.vehicles[i].mass;
+    sensitivity.row(row) = sign / mass / *d.speed * kRadToDeg * normal.transpose();
+    sensitivity.row(row + 1) = sign / mass * along.transpose();
+    for (int k = 0; k < 2; ++k) {
+      r[row + k] = b.simulated[k] - b.measured[k];
+      covariance(row + k, row + k) = b.sigma[k] * b.sigma[k];
+    }
+    row += 2;
+  }
+  covariance += impulse_sd * impulse_sd * sensitivity * sensitivity.transpose();
+  const double generalised = r.dot(covariance.ldlt().solve(r));
+  double rows_cost = rows.exchange->cost();
+  for (const ResidualBlock* b : {rows.first, rows.second}) {
+    for (std::size_t k = 0; k < 2; ++k) rows_cost += b->normalized[k] * b->normalized[k];
+  }
+  EXPECT_NEAR(rows_cost, generalised, 1e-9 * generalised);
+  EXPECT_GT(generalised, 1.0);  // not a trivial check
+}
+
+// The impulse error changes how the pair shares its momentum, not the momentum itself: departure
+// evidence that differs from the simulation by an exchanged impulse (V1 -J/m1, V2 +J/m2) costs a
+// fraction of what the same velocity changes cost when they change the total momentum
+// (V1 +J/m1, V2 +J/m2).
+TEST(NuisanceParameters, AnExchangedImpulseCostsLessThanAChangeOfMomentum) {
+  const Scenario reference = front_to_side_with_evidence();
+  const double m1 = reference.vehicles[0].mass;
+  const double m2 = reference.vehicles[1].mass;
+  const Vec2 impulse(1500.0, -1200.0);  // N s
+  const double exchanged =
+      departure_cost(with_departure_velocities_changed({-impulse / m1, impulse / m2}));
+  const double momentum =
+      departure_cost(with_departure_velocities_changed({impulse / m1, impulse / m2}));
+  EXPECT_GT(momentum, 1.0);
+  EXPECT_LT(exchanged, 0.5 * momentum);
 }
 
 // The friction prior widens the speed's sd as the slide to rest says it must. A car braked at

@@ -1378,6 +1378,7 @@ TEST(CaseReader, ReadsPriorsAndModelUncertainty) {
     fixed: [restitution, V1.stiffness]
     crush_offset: "3 cm"
     crush_shape: 0.2
+    impulse: 0.25
 )";
   const CaseReadResult result = read(text);
   ASSERT_TRUE(result.diagnostics.empty()) << result.diagnostics.front().to_string();
@@ -1395,6 +1396,7 @@ TEST(CaseReader, ReadsPriorsAndModelUncertainty) {
   EXPECT_EQ(fit.model_uncertainty.fixed, (std::vector<std::string>{"restitution", "V1.stiffness"}));
   EXPECT_NEAR(fit.model_uncertainty.crush_offset_sd, 0.03, 1e-15);
   EXPECT_NEAR(fit.model_uncertainty.crush_shape_fraction, 0.2, 1e-15);
+  EXPECT_NEAR(fit.model_uncertainty.impulse_fraction, 0.25, 1e-15);
 }
 
 TEST(CaseReaderErrors, PriorNeedsAPositiveSd) {
