@@ -7,6 +7,10 @@ add_library(smacfit_core
   tire.cpp
   terrain.cpp
   joints.cpp
+  tire_set.cpp
+  trailer.cpp
+  structure.cpp
+  crush_summary.cpp
   simulate.cpp
   collision.cpp
   crash3.cpp

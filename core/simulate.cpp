@@ -6,10 +6,14 @@
 #include <sstream>
 
 #include "core/crash3.h"
+#include "core/crush_summary.h"
 #include "core/joints.h"
 #include "core/limits.h"
+#include "core/structure.h"
 #include "core/terrain.h"
 #include "core/tire.h"
+#include "core/tire_set.h"
+#include "core/trailer.h"
 
 namespace smacfit {
 
@@ -46,135 +50,6 @@ constexpr double kTimeTolerance = 1e-9;
 // Contacts of one pair separated by less than this are one contact (flicker while the
 // structures disengage), s.
 constexpr double kContactBridge = 0.01;
-// Residual crush above which a side counts as damaged in the crush summary, m.
-constexpr double kDamageThreshold = 0.005;
-// Floor of the friction null band's scale (see prepare_tires).
-constexpr double kMinBandScale = 0.25;
-// Crush depth at which Kv is matched to CRASH3 A, B when the case has no crush measurement of
-// that side (ours; docs/collision.md), m.
-constexpr double kDefaultMatchingDepth = 0.25;
-
-// The per-vehicle tire data the engine uses, derived once from the Vehicle and updated by
-// property changes (REREAD) during the run.
-struct TireSet {
-  std::array<Vec2, kWheelCount> offset;    // m, wheel centre in vehicle axes (x fwd, y right)
-  std::array<double, kWheelCount> load{};  // N, static
-  std::array<double, kWheelCount> cornering_stiffness{};  // N/rad
-  std::array<double, kWheelCount> friction_multiplier{};
-  double rolling_resistance = 0;
-  std::array<double, kWheelCount> stopping_mass{};  // kg, friction null band (see prepare_tires)
-  std::size_t next_change = 0;                      // index into Vehicle::changes
-  int first_wheel = 0;  // 2 for a trailer: its "front axle" is the hitch and has no tires
-};
-
-// Friction null band (TireInput::stopping_gain = stopping_mass / dt) of the tires from
-// first_wheel on: no tire force may do more than remove its own contact velocity within one
-// step. With the tire's share of the mass, m_i = Fz_i / g, the four capped forces together
-// remove the CG velocity exactly (sum m_i = m; sum m_i x_i = sum m_i y_i = 0 for static loads),
-// but they change the yaw rate by sum(m_i rho_i^2) / Iz times r, and that ratio exceeds 1 for
-// most cars (about 1.4 for a mid-size car; above 2 for k = sqrt(Iz/m) below ~1.1 m): the yaw
-// rate then jumps across zero at every step near rest and, above 2, chatters for ever above the
-// rest threshold. Scaling all shares by min(1, Iz / sum(m_i rho_i^2)) keeps both the translation
-// and the rotation from overshooting. The scale is floored at 1/4 (a radius of gyration below
-// half the wheel distance from the CG, which no real vehicle has), so that an absurd inertia
-// still diverges and is reported instead of being hidden behind an ever wider band.
-void set_stopping_band(double yaw_inertia, TireSet* tires) {
-  double rotational_mass = 0;  // kg m^2
-  for (int w = tires->first_wheel; w < kWheelCount; ++w) {
-    rotational_mass += tires->load[w] / kGravity * tires->offset[w].squaredNorm();
-  }
-  const double band_scale =
-      rotational_mass > yaw_inertia ? std::max(kMinBandScale, yaw_inertia / rotational_mass) : 1.0;
-  for (int w = tires->first_wheel; w < kWheelCount; ++w) {
-    tires->stopping_mass[w] = tires->load[w] / kGravity * band_scale;
-  }
-}
-
-// Tire data of a vehicle (or of a trailer described as a vehicle, see trailer_body()), with
-// `hitch_load` (N) of a trailer resting on it at x = hitch_x in its axes.
-TireSet prepare_tires(const Vehicle& vehicle, double hitch_load = 0.0, double hitch_x = 0.0) {
-  const Geometry& g = vehicle.geometry;
-  const double a = g.cg_to_front_axle;
-  const double b = g.cg_to_rear_axle();
-  TireSet tires;
-  tires.offset[static_cast<int>(Wheel::LF)] = {a, -0.5 * g.track_front};
-  tires.offset[static_cast<int>(Wheel::RF)] = {a, 0.5 * g.track_front};
-  tires.offset[static_cast<int>(Wheel::LR)] = {-b, -0.5 * g.track_rear};
-  tires.offset[static_cast<int>(Wheel::RR)] = {-b, 0.5 * g.track_rear};
-  // Static loads by moments about the axles: the front axle carries (W b + N_h (x_h + b)) / L,
-  // the rear axle (W a + N_h (a - x_h)) / L; each tire half of its axle (W b / 2L, W a / 2L
-  // without a hitch load).
-  const double weight = vehicle.mass * kGravity;
-  const double front_axle = (weight * b + hitch_load * (hitch_x + b)) / g.wheelbase;
-  const double rear_axle = (weight * a + hitch_load * (a - hitch_x)) / g.wheelbase;
-  for (int w = 0; w < kWheelCount; ++w) {
-    tires.load[w] = 0.5 * (is_front(w) ? front_axle : rear_axle);
-    tires.cornering_stiffness[w] =
-        vehicle.tires.cornering_stiffness[w].value_or(default_cornering_stiffness(tires.load[w]));
-    tires.friction_multiplier[w] = vehicle.tires.friction_multiplier[w];
-  }
-  tires.rolling_resistance = vehicle.tires.rolling_resistance;
-  set_stopping_band(vehicle.yaw_inertia, &tires);
-  return tires;
-}
-
-// A trailer described as a vehicle so that the tire, periphery and crush code serves it too:
-// its "front axle" is the hitch (no tires there), its rear axle the trailer axle, and its
-// rear wheels LR, RR are the trailer's LT, RT.
-Vehicle trailer_body(const Vehicle& vehicle) {
-  const Trailer& trailer = *vehicle.trailer;
-  Vehicle body;
-  body.id = vehicle.id + " trailer";
-  body.description = trailer.description;
-  body.mass = trailer.mass;
-  body.yaw_inertia = trailer.yaw_inertia;
-  Geometry& g = body.geometry;
-  g.length = trailer.length;
-  g.width = trailer.width;
-  g.cg_to_front = trailer.cg_to_front;
-  g.wheelbase = trailer.hitch_x - trailer.axle_x;
-  g.cg_to_front_axle = trailer.hitch_x;
-  g.track_front = trailer.track;
-  g.track_rear = trailer.track;
-  for (int k = 0; k < 2; ++k) {
-    const int w = k == 0 ? static_cast<int>(Wheel::LR) : static_cast<int>(Wheel::RR);
-    body.tires.cornering_stiffness[w] = trailer.cornering_stiffness[k];
-    body.tires.friction_multiplier[w] = trailer.friction_multiplier[k];
-    body.controls.brake[w] = trailer.brake[k];
-  }
-  body.tires.rolling_resistance = vehicle.tires.rolling_resistance;  // the combination's tires
-  body.structure = trailer.structure;
-  return body;
-}
-
-// Tire data of a trailer: the axle carries W2 x_h / (x_h - x_axle), the hitch the rest.
-TireSet prepare_trailer_tires(const Vehicle& trailer) {
-  TireSet tires = prepare_tires(trailer);
-  for (int w = 0; w < 2; ++w) {
-    tires.load[w] = 0.0;
-    tires.cornering_stiffness[w] = 0.0;
-    tires.stopping_mass[w] = 0.0;
-  }
-  tires.first_wheel = 2;
-  set_stopping_band(trailer.yaw_inertia, &tires);  // over the axle's two tires
-  return tires;
-}
-
-// Vertical load (N) a trailer puts on the hitch: its weight times the share of the distance
-// from the CG to the axle over the distance from the hitch to the axle.
-double hitch_load(const Trailer& trailer) {
-  return trailer.mass * kGravity * (-trailer.axle_x) / (trailer.hitch_x - trailer.axle_x);
-}
-
-void apply_change(const PropertyChange& change, TireSet* tires) {
-  for (int w = 0; w < kWheelCount; ++w) {
-    if (change.friction_multiplier[w])
-      tires->friction_multiplier[w] = *change.friction_multiplier[w];
-    if (change.cornering_stiffness[w])
-      tires->cornering_stiffness[w] = *change.cornering_stiffness[w];
-  }
-  if (change.rolling_resistance) tires->rolling_resistance = *change.rolling_resistance;
-}
 
 // Rotation from vehicle axes to earth axes (SAE: heading clockwise from +X seen from above),
 // given the cosine and sine of the heading.
@@ -187,95 +62,6 @@ double kinetic_energy(const Vehicle& vehicle, const VehicleState& state) {
   if (vehicle.fixed) return 0.0;
   return 0.5 * vehicle.mass * state.velocity.squaredNorm() +
          0.5 * vehicle.yaw_inertia * state.yaw_rate * state.yaw_rate;
-}
-
-// Crush depth (m) at which each side's Kv is matched to CRASH3 A, B: the mean measured crush of
-// that side when the case's evidence has a profile of it (the crush the simulation must
-// reproduce), else kDefaultMatchingDepth.
-std::array<double, 4> matching_depths(const Scenario& scenario, int vehicle) {
-  std::array<double, 4> depth_sum{};
-  std::array<int, 4> items{};
-  for (const CrushEvidence& crush : scenario.evidence.crush) {
-    if (crush.vehicle != vehicle || crush.depths.size() < 2) continue;
-    depth_sum[static_cast<int>(crush.side)] += average_crush(crush.depths);
-    ++items[static_cast<int>(crush.side)];
-  }
-  std::array<double, 4> depths{};
-  for (int side = 0; side < 4; ++side) {
-    depths[side] = items[side] > 0 && depth_sum[side] > 0.01 ? depth_sum[side] / items[side]
-                                                             : kDefaultMatchingDepth;
-  }
-  return depths;
-}
-
-// The periphery of a vehicle, and notes on how the stiffness of each side was obtained.
-// `evidence_index` is the vehicle's index in the scenario for its crush evidence, -1 for none.
-Periphery prepare_periphery(const Scenario& scenario, const Vehicle& vehicle, int evidence_index,
-                            std::vector<std::string>* notes) {
-  const std::array<double, 4> depths = matching_depths(scenario, evidence_index);
-  Periphery periphery = make_periphery(vehicle, scenario.simulation.vector_spacing, depths);
-  if (!vehicle.structure) return periphery;
-  const Structure& structure = *vehicle.structure;
-  for (int side = 0; side < 4; ++side) {
-    std::ostringstream note;
-    note << vehicle.id << " " << kSideNames[side] << ": ";
-    if (structure.kv[side]) continue;
-    if (structure.crash3[side]) {
-      note << "Kv = " << periphery.kv[side]
-           << " N/m^2 derived from CRASH3 A, B by equal energy at a crush of " << depths[side]
-           << " m";
-    } else {
-      note << "no stiffness given; uses the mean Kv of the given sides, " << periphery.kv[side]
-           << " N/m^2";
-    }
-    notes->push_back(note.str());
-  }
-  return periphery;
-}
-
-// Crush summary of one side of a periphery (case-format conventions for C1 and the offset).
-SideCrush summarise_side(const Periphery& p, Side side, const Geometry& geometry) {
-  SideCrush out;
-  const bool across_front_or_rear = side == Side::Front || side == Side::Rear;
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  for (int k = 0; k < p.count(); ++k) {
-    if (p.vector_side[k] != side) continue;
-    const double rho0 = p.undeformed[k];
-    const Vec2 end = rho0 * p.direction[k];
-    // Obliquity: cosine between the vector and the side's outward normal (face / rho0), to
-    // measure crush perpendicular to the undeformed side as CRASH does.
-    const double face = across_front_or_rear ? std::abs(end.x()) : std::abs(end.y());
-    const double obliquity = face / rho0;
-    out.max_crush = std::max(out.max_crush, (rho0 - p.deepest[k]) * obliquity);
-    const double residual = p.residual_crush(k) * obliquity;
-    out.max_residual = std::max(out.max_residual, residual);
-    if (residual > kDamageThreshold) {
-      const double along = across_front_or_rear ? end.y() : end.x();
-      lo = std::min(lo, along);
-      hi = std::max(hi, along);
-    }
-  }
-  if (!(hi >= lo)) return out;
-  out.damaged = true;
-  out.width = hi - lo;
-  const double centre = 0.5 * (lo + hi);
-  // Left/right offsets are measured from the wheelbase midpoint, which lies (a - b)/2 ahead of
-  // the CG.
-  out.offset = across_front_or_rear
-                   ? centre
-                   : centre - 0.5 * (geometry.cg_to_front_axle - geometry.cg_to_rear_axle());
-  if (out.width < kMinimumProfileWidth) return out;
-  out.has_profile = true;
-  // C1 at the case format's default end: the left end of a front or rear, the rear end of a
-  // side. Each station is measured against the side's own deformed surface.
-  const CrushEnd c1_end = default_c1_end(side);
-  for (int i = 0; i < 6; ++i) {
-    const double along =
-        crush_position_along(side, c1_end, out.width, out.offset, geometry, out.width * i / 5.0);
-    out.profile[i] = residual_crush_at(p, side, along);
-  }
-  return out;
 }
 
 // A pair of bodies that can collide: `a` is the lighter one (or the moving one against a

@@ -1,0 +1,61 @@
+#include "core/structure.h"
+
+#include <sstream>
+
+#include "core/crash3.h"
+
+namespace smacfit {
+
+namespace {
+
+// Crush depth at which Kv is matched to CRASH3 A, B when the case has no crush measurement of
+// that side (ours; docs/collision.md), m.
+constexpr double kDefaultMatchingDepth = 0.25;
+
+}  // namespace
+
+// Crush depth (m) at which each side's Kv is matched to CRASH3 A, B: the mean measured crush of
+// that side when the case's evidence has a profile of it (the crush the simulation must
+// reproduce), else kDefaultMatchingDepth.
+std::array<double, 4> matching_depths(const Scenario& scenario, int vehicle) {
+  std::array<double, 4> depth_sum{};
+  std::array<int, 4> items{};
+  for (const CrushEvidence& crush : scenario.evidence.crush) {
+    if (crush.vehicle != vehicle || crush.depths.size() < 2) continue;
+    depth_sum[static_cast<int>(crush.side)] += average_crush(crush.depths);
+    ++items[static_cast<int>(crush.side)];
+  }
+  std::array<double, 4> depths{};
+  for (int side = 0; side < 4; ++side) {
+    depths[side] = items[side] > 0 && depth_sum[side] > 0.01 ? depth_sum[side] / items[side]
+                                                             : kDefaultMatchingDepth;
+  }
+  return depths;
+}
+
+// The periphery of a vehicle, and notes on how the stiffness of each side was obtained.
+// `evidence_index` is the vehicle's index in the scenario for its crush evidence, -1 for none.
+Periphery prepare_periphery(const Scenario& scenario, const Vehicle& vehicle, int evidence_index,
+                            std::vector<std::string>* notes) {
+  const std::array<double, 4> depths = matching_depths(scenario, evidence_index);
+  Periphery periphery = make_periphery(vehicle, scenario.simulation.vector_spacing, depths);
+  if (!vehicle.structure) return periphery;
+  const Structure& structure = *vehicle.structure;
+  for (int side = 0; side < 4; ++side) {
+    std::ostringstream note;
+    note << vehicle.id << " " << kSideNames[side] << ": ";
+    if (structure.kv[side]) continue;
+    if (structure.crash3[side]) {
+      note << "Kv = " << periphery.kv[side]
+           << " N/m^2 derived from CRASH3 A, B by equal energy at a crush of " << depths[side]
+           << " m";
+    } else {
+      note << "no stiffness given; uses the mean Kv of the given sides, " << periphery.kv[side]
+           << " N/m^2";
+    }
+    notes->push_back(note.str());
+  }
+  return periphery;
+}
+
+}  // namespace smacfit
