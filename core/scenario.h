@@ -351,6 +351,36 @@ struct ScalarEvidence {  // delta_v, speed
   double sigma = 1.5;  // m/s
 };
 
+// An event data recorder's download (49 CFR Part 563 and its equivalents; docs/case-format.md,
+// evidence.edr). Times are the recorder's own, from its time zero; the recorder's time zero lies
+// `time_zero_min .. time_zero_max` after the vehicle's first contact (negative: before it) and is
+// fitted in that window (docs/fit.md, "EDR evidence").
+struct EdrPreCrashSample {
+  double time = 0;                    // s, <= 0
+  double speed = 0;                   // m/s, indicated (wheel-speed based)
+  bool brake = false;                 // service brake on
+  std::optional<double> accelerator;  // fraction 0..1 of full pedal
+  std::optional<double> steering;     // rad, steering-wheel angle as recorded
+};
+
+struct EdrEvidence {
+  int vehicle = 0;
+  Vec2 module{0, 0};  // m, vehicle axes from the CG (x forward, y right)
+  // Cumulative delta-V at the module, vehicle axes, sign as recorded (a frontal crash gives a
+  // negative longitudinal delta-V): rows [t (s), dv (m/s)].
+  TimeTable longitudinal;
+  TimeTable lateral;  // empty when the recorder has no lateral channel
+  // Sigma of a delta-V sample: max(fraction * |dv|, floor). Part 563, section 563.8, Table III:
+  // longitudinal and lateral delta-V accurate to +-10 %, resolution 1 km/h.
+  double delta_v_sigma_fraction = 0.10;
+  double delta_v_sigma_floor = 1.0 / 3.6;  // m/s
+  std::vector<EdrPreCrashSample> pre_crash;
+  // Sigma of a pre-crash speed: Part 563, Table III, indicated speed accurate to +-1 km/h.
+  double speed_sigma = 1.0 / 3.6;  // m/s
+  double time_zero_min = -0.02;    // s, recorder time zero minus first contact
+  double time_zero_max = 0.02;     // s
+};
+
 struct Evidence {
   std::vector<RestEvidence> rest;
   std::vector<PositionEvidence> positions;
@@ -359,6 +389,7 @@ struct Evidence {
   std::vector<DepartureEvidence> departure;
   std::vector<ScalarEvidence> delta_v;
   std::vector<ScalarEvidence> speed;
+  std::vector<EdrEvidence> edr;  // at most one per vehicle
 };
 
 struct Scenario {

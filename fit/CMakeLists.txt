@@ -9,6 +9,7 @@ add_library(smacfit_fit
   residuals.cpp
   fitter.cpp
   crash3_seed.cpp
+  edr.cpp
 )
 add_library(smacfit::fit ALIAS smacfit_fit)
 if(TARGET NLopt::nlopt_cxx)

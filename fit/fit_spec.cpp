@@ -9,7 +9,7 @@ namespace smacfit {
 namespace {
 
 // The per-vehicle unknowns, by the field name after "<vehicle>.".
-constexpr std::array<std::pair<std::string_view, UnknownKind>, 10> kVehicleUnknowns = {{
+constexpr std::array<std::pair<std::string_view, UnknownKind>, 16> kVehicleUnknowns = {{
     {"speed", UnknownKind::Speed},
     {"heading", UnknownKind::Heading},
     {"x", UnknownKind::X},
@@ -20,6 +20,12 @@ constexpr std::array<std::pair<std::string_view, UnknownKind>, 10> kVehicleUnkno
     {"articulation", UnknownKind::Articulation},
     {"articulation_rate", UnknownKind::ArticulationRate},
     {"stiffness", UnknownKind::StiffnessScale},
+    {"brake_time", UnknownKind::BrakeTime},
+    {"steer", UnknownKind::SteerScale},
+    {"steer_time", UnknownKind::SteerTime},
+    {"edr_time_zero", UnknownKind::EdrTimeZero},
+    {"edr_scale", UnknownKind::EdrScale},
+    {"braking_deceleration", UnknownKind::BrakingDeceleration},
 }};
 
 }  // namespace
@@ -38,7 +44,14 @@ Dimension unknown_dimension(UnknownKind kind) {
     case UnknownKind::YawRate:
     case UnknownKind::ArticulationRate:
       return Dimension::AngularRate;
+    case UnknownKind::BrakeTime:
+    case UnknownKind::SteerTime:
+    case UnknownKind::EdrTimeZero:
+      return Dimension::Time;
     case UnknownKind::BrakeScale:
+    case UnknownKind::SteerScale:
+    case UnknownKind::EdrScale:
+    case UnknownKind::BrakingDeceleration:
     case UnknownKind::SurfaceFriction:
     case UnknownKind::InterVehicleFriction:
     case UnknownKind::StiffnessScale:
@@ -49,7 +62,13 @@ Dimension unknown_dimension(UnknownKind kind) {
 }
 
 bool is_factor(UnknownKind kind) {
-  return kind == UnknownKind::StiffnessScale || kind == UnknownKind::RestitutionScale;
+  return kind == UnknownKind::StiffnessScale || kind == UnknownKind::RestitutionScale ||
+         kind == UnknownKind::EdrScale;
+}
+
+bool is_edr_nuisance(UnknownKind kind) {
+  return kind == UnknownKind::EdrTimeZero || kind == UnknownKind::EdrScale ||
+         kind == UnknownKind::BrakingDeceleration;
 }
 
 bool is_model_input(UnknownKind kind) {

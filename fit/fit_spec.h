@@ -25,11 +25,22 @@ enum class UnknownKind {
   InterVehicleFriction,  // inter_vehicle_friction
   StiffnessScale,        // <vehicle>.stiffness: a factor on all of its Kv, A and B (ours)
   RestitutionScale,      // restitution: a factor on every vehicle's restitution parabola (ours)
+  BrakeTime,             // <vehicle>.brake_time: a shift (s) of the brake tables' times (ours)
+  SteerScale,            // <vehicle>.steer: a factor on the steer table's angles (ours)
+  SteerTime,             // <vehicle>.steer_time: a shift (s) of the steer table's times (ours)
+  // The event data recorder's nuisance parameters (docs/fit.md, "EDR evidence"); they change the
+  // comparison with the record, not the simulation:
+  EdrTimeZero,          // <vehicle>.edr_time_zero: recorder time zero minus first contact (s)
+  EdrScale,             // <vehicle>.edr_scale: the recorder's gain on its delta-V pulse
+  BrakingDeceleration,  // <vehicle>.braking_deceleration: before contact, brake on (in g)
 };
 
 // Is this kind a dimensionless factor on a model input (stiffness, restitution)? Its prior is
 // log-normal and its nominal value is 1.
 bool is_factor(UnknownKind kind);
+
+// Does this kind change only the comparison with an EDR record, not the simulation?
+bool is_edr_nuisance(UnknownKind kind);
 
 // Is this kind an input of the model rather than of the event (a friction or a factor)? With a
 // prior it is a nuisance parameter.

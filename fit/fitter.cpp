@@ -12,6 +12,8 @@
 #include <thread>
 #include <unsupported/Eigen/SpecialFunctions>
 
+#include "fit/edr.h"
+
 namespace smacfit {
 
 namespace {
@@ -859,6 +861,7 @@ Scenario perturbed_evidence(const Scenario& base, const ResidualOptions& model_e
   }
   for (ScalarEvidence& e : s.evidence.delta_v) e.value = std::max(0.0, jitter(e.value, e.sigma));
   for (ScalarEvidence& e : s.evidence.speed) e.value = std::max(0.0, jitter(e.value, e.sigma));
+  perturb_edr(&s.evidence.edr, rng);
   return s;
 }
 

@@ -42,6 +42,17 @@ DefaultRange default_range(UnknownKind kind) {
     case UnknownKind::StiffnessScale:
     case UnknownKind::RestitutionScale:
       return {0.0, 0.05};  // absolute 0.2 .. 5
+    case UnknownKind::BrakeTime:
+    case UnknownKind::SteerTime:
+      return {1.0, 0.02};  // +- 1 s around the tables as written
+    case UnknownKind::SteerScale:
+      return {0.0, 0.05};  // absolute 0 .. 3
+    case UnknownKind::EdrTimeZero:
+      return {0.0, 0.001};  // absolute: the record's time_zero window
+    case UnknownKind::EdrScale:
+      return {0.0, 0.02};  // absolute 0.2 .. 5, narrowed by its prior
+    case UnknownKind::BrakingDeceleration:
+      return {0.0, 0.02};  // absolute 0.05 g .. the road friction
   }
   return {1.0, 1.0};
 }
@@ -73,15 +84,31 @@ double current_value(const Scenario& scenario, const UnknownSpec& spec) {
       return scenario.simulation.inter_vehicle_friction;
     case UnknownKind::StiffnessScale:
     case UnknownKind::RestitutionScale:
+    case UnknownKind::SteerScale:
+    case UnknownKind::EdrScale:
       return 1.0;
+    case UnknownKind::BrakeTime:
+    case UnknownKind::SteerTime:
+    case UnknownKind::EdrTimeZero:
+      return 0.0;
+    case UnknownKind::BrakingDeceleration:
+      return kBrakingDecelerationFraction * scenario.surface.friction;
   }
   return 0.0;
+}
+
+// The EDR item of a vehicle, or nullptr.
+const EdrEvidence* edr_of(const Scenario& scenario, int vehicle) {
+  for (const EdrEvidence& edr : scenario.evidence.edr) {
+    if (edr.vehicle == vehicle) return &edr;
+  }
+  return nullptr;
 }
 
 // Does the case have evidence a collision alone explains (crush, departure, delta-V), or of
 // the motion after it (rest, positions, marks)?
 bool has_collision_evidence(const Evidence& e) {
-  return !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty();
+  return !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty() || !e.edr.empty();
 }
 bool has_trajectory_evidence(const Evidence& e) {
   return !e.rest.empty() || !e.positions.empty() || !e.marks.empty();
@@ -120,6 +147,26 @@ std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
     add("surface.friction", UnknownKind::SurfaceFriction, -1,
         kSurfaceFrictionRelativeSd * scenario.surface.friction);
   }
+  // Every event data recorder (docs/fit.md, "EDR evidence"): its time zero within the record's
+  // window (no prior: uniform over it), the gain on its delta-V pulse, and, with a brake on in
+  // its pre-crash record, the braking deceleration before contact.
+  for (const EdrEvidence& edr : e.edr) {
+    const std::string& id = scenario.vehicles[edr.vehicle].id;
+    UnknownSpec time_zero;
+    time_zero.name = id + ".edr_time_zero";
+    time_zero.kind = UnknownKind::EdrTimeZero;
+    time_zero.vehicle = edr.vehicle;
+    out.push_back(time_zero);
+    if (!edr.longitudinal.empty() || !edr.lateral.empty()) {
+      add(id + ".edr_scale", UnknownKind::EdrScale, edr.vehicle, kEdrScaleLogSd);
+    }
+    const bool braked = std::any_of(edr.pre_crash.begin(), edr.pre_crash.end(),
+                                    [](const EdrPreCrashSample& p) { return p.brake; });
+    if (braked) {
+      add(id + ".braking_deceleration", UnknownKind::BrakingDeceleration, edr.vehicle,
+          kBrakingDecelerationRelativeSd * scenario.surface.friction);
+    }
+  }
   return out;
 }
 
@@ -141,6 +188,17 @@ void scale_restitution(Structure* structure, double factor) {
   structure->restitution.c0 *= factor;
   structure->restitution.c1 *= factor;
   structure->restitution.c2 *= factor;
+}
+
+void shift_table(TimeTable* table, double shift) {
+  for (double& time : table->times) time += shift;
+}
+
+void shift_brake_tables(Vehicle* vehicle, double shift) {
+  for (TimeTable& table : vehicle->controls.brake) shift_table(&table, shift);
+  if (vehicle->trailer) {
+    for (TimeTable& table : vehicle->trailer->brake) shift_table(&table, shift);
+  }
 }
 
 double Prior::residual(double value) const {
@@ -235,8 +293,24 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
         break;
       case UnknownKind::StiffnessScale:
       case UnknownKind::RestitutionScale:
+      case UnknownKind::EdrScale:
         u.lower = 0.2;
         u.upper = 5.0;
+        break;
+      case UnknownKind::SteerScale:
+        u.lower = 0.0;
+        u.upper = 3.0;
+        break;
+      case UnknownKind::EdrTimeZero:
+        if (const EdrEvidence* edr = edr_of(scenario, s.vehicle)) {
+          u.lower = edr->time_zero_min;
+          u.upper = edr->time_zero_max;
+        }
+        break;
+      case UnknownKind::BrakingDeceleration:
+        // A tyre cannot decelerate the car by more than the road friction times g.
+        u.lower = kMinBrakingDeceleration;
+        u.upper = std::max(kMinBrakingDeceleration, scenario.surface.friction);
         break;
       default:
         u.lower = u.start - range.half_width;
@@ -257,9 +331,11 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
         const double reach = kPriorBoundSds * prior.sd;
         const double low = prior.log_normal ? prior.mean * std::exp(-reach) : prior.mean - reach;
         const double high = prior.log_normal ? prior.mean * std::exp(reach) : prior.mean + reach;
-        const bool limited = s.kind == UnknownKind::Speed || s.kind == UnknownKind::BrakeScale ||
-                             s.kind == UnknownKind::SurfaceFriction ||
-                             s.kind == UnknownKind::InterVehicleFriction || is_factor(s.kind);
+        const bool limited =
+            s.kind == UnknownKind::Speed || s.kind == UnknownKind::BrakeScale ||
+            s.kind == UnknownKind::SurfaceFriction || s.kind == UnknownKind::InterVehicleFriction ||
+            is_factor(s.kind) || s.kind == UnknownKind::SteerScale ||
+            s.kind == UnknownKind::EdrTimeZero || s.kind == UnknownKind::BrakingDeceleration;
         // A road friction with a prior keeps only its physical limits (ice to racing tyres), so
         // that a measured friction outside the search default 0.1 .. 1.2 stays inside.
         if (s.kind == UnknownKind::SurfaceFriction) {
@@ -324,6 +400,19 @@ Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
           for (double& value : table.values) value *= x;
         }
         break;
+      case UnknownKind::BrakeTime:
+        shift_brake_tables(&scenario.vehicles[u.vehicle], x);
+        break;
+      case UnknownKind::SteerScale:
+        for (double& value : scenario.vehicles[u.vehicle].controls.steer.values) value *= x;
+        break;
+      case UnknownKind::SteerTime:
+        shift_table(&scenario.vehicles[u.vehicle].controls.steer, x);
+        break;
+      case UnknownKind::EdrTimeZero:
+      case UnknownKind::EdrScale:
+      case UnknownKind::BrakingDeceleration:
+        break;  // compared with the record only (fit/edr.cpp)
       case UnknownKind::SurfaceFriction:
         scenario.surface.friction = x;
         break;

@@ -60,6 +60,15 @@ inline constexpr double kStiffnessLogSd = 0.30;    // ln of a vehicle's stiffnes
 inline constexpr double kRestitutionLogSd = 0.50;  // ln of the restitution factor
 inline constexpr double kInterVehicleFrictionSd = 0.15;
 inline constexpr double kSurfaceFrictionRelativeSd = 0.10;  // of the case's friction
+// The EDR's nuisance parameters (docs/fit.md, "EDR evidence"): the sd of ln of the recorder's
+// gain on its delta-V pulse (49 CFR 563.8, Table III: delta-V accurate to +-10 %, taken as the
+// gain error common to the samples of a pulse); the prior of the braking deceleration before
+// contact, in g, as fractions of the road friction (mean 0.75, sd 0.15: a driver's emergency
+// braking short of the tyres' limit; ours), and its lower bound.
+inline constexpr double kEdrScaleLogSd = 0.10;
+inline constexpr double kBrakingDecelerationFraction = 0.75;
+inline constexpr double kBrakingDecelerationRelativeSd = 0.15;
+inline constexpr double kMinBrakingDeceleration = 0.05;  // g
 // Default bounds of an unknown with a prior and no bounds of its own: mean +- this many sd.
 inline constexpr double kPriorBoundSds = 4.0;
 // Physical limits of a road friction with a prior.
@@ -72,6 +81,12 @@ void scale_stiffness(Structure* structure, double factor);
 // Multiplies the restitution fraction C(delta) = c0 - c1 delta + c2 delta^2 of a structure by
 // `factor`; its zero (the crush beyond which nothing is restored) stays where it is.
 void scale_restitution(Structure* structure, double factor);
+
+// Moves every entry of a table by `shift` seconds (later for shift > 0).
+void shift_table(TimeTable* table, double shift);
+// Moves every brake table of a vehicle (and of its trailer) by `shift` seconds: the onset of
+// braking moves with it where the table starts with the brake off.
+void shift_brake_tables(Vehicle* vehicle, double shift);
 
 // Builds the parameter set of a case: the fit section's unknowns (default: every moving
 // vehicle's start speed, 0 .. 60 m/s), with documented default bounds where a spec gives none

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "fit/edr.h"
+
 namespace smacfit {
 
 namespace {
@@ -200,8 +202,9 @@ ResidualModel::ResidualModel(Scenario base, ParameterSet parameters, ResidualOpt
     measurements += 1 + (d.speed ? 1 : 0) + (d.yaw_rate ? 1 : 0);
   }
   measurements += static_cast<int>(e.delta_v.size() + e.speed.size());
+  measurements += edr_residual_count(e);
   measurements += parameters_.prior_count();
-  needs_contact_ = !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty();
+  needs_contact_ = !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty() || !e.edr.empty();
   int movable = 0;
   for (const Vehicle& v : base_.vehicles) movable += v.fixed ? 0 : 1;
   needs_contact_ = needs_contact_ && base_.vehicles.size() >= 2 && movable >= 1;
@@ -226,7 +229,10 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
     if (m.wheel >= 0) wheels_needed[m.vehicle][m.wheel] = true;
   }
   PathRecorder recorder(scenario.vehicles.size(), wheels_needed);
-  out.simulation = simulate(scenario, &recorder);
+  EdrRecorder edr_recorder(evidence.edr, edr_time_zeros(evidence, parameters_, values));
+  TeeObserver observers(&recorder, &edr_recorder);
+  out.simulation = simulate(scenario, &observers);
+  edr_recorder.finish();
   if (out.simulation.status != RunStatus::Completed) {
     out.ok = false;
     out.failure = out.simulation.message;
@@ -342,6 +348,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
     add(&block, "speed", sp.value, scenario.start[sp.vehicle].speed, sp.sigma);
     out.blocks.push_back(block);
   }
+  add_edr_blocks(scenario, evidence, parameters_, values, edr_recorder, &out.blocks);
   if (needs_contact_) {
     ResidualBlock block;
     block.evidence = "contact";

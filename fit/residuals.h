@@ -17,6 +17,8 @@ struct ResidualBlock {
   std::vector<double> measured;         // SI, angles in degrees
   std::vector<double> simulated;        // SI, angles in degrees
   std::vector<double> sigma;            // SI, angles in degrees
+  // s, the record's time of each component for a time series (EDR evidence), else empty.
+  std::vector<double> times;
   // (simulated - measured) / sigma; for a crush station net of its profile's common offset,
   // for a factor's prior ln(simulated / measured) / sigma (docs/fit.md).
   std::vector<double> normalized;

@@ -33,6 +33,7 @@ smacfit_test(extensions_test physics/extensions_test.cpp)
 smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp)
 smacfit_test(fit_test fit/fit_test.cpp)
 smacfit_test(nuisance_test fit/nuisance_test.cpp)
+smacfit_test(edr_test fit/edr_test.cpp)
 # The calibration study of the error bars: 40 synthetic fits, the longest test.
 smacfit_test(calibration_test fit/calibration_test.cpp LABELS long)
 

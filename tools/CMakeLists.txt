@@ -15,6 +15,7 @@ add_library(smacfit_io
   report_data.cpp
   scene_svg.cpp
   html_report.cpp
+  edr_report.cpp
   report_command.cpp
 )
 add_library(smacfit::io ALIAS smacfit_io)

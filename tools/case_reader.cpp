@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -1619,7 +1620,8 @@ class CaseParser {
   // ---- evidence --------------------------------------------------------------------------
 
   void read_evidence(const Field& field) {
-    if (!expect_map(field, "a map {rest, positions, marks, crush, departure, delta_v, speed}")) {
+    if (!expect_map(field,
+                    "a map {rest, positions, marks, crush, departure, delta_v, speed, edr}")) {
       return;
     }
     MapFields map(reporter_, field);
@@ -1632,7 +1634,161 @@ class CaseParser {
     for_each_item(map, "departure", [&](const Field& item) { read_departure(item); });
     for_each_item(map, "delta_v", [&](const Field& item) { read_scalar(item, evidence.delta_v); });
     for_each_item(map, "speed", [&](const Field& item) { read_scalar(item, evidence.speed); });
+    for_each_item(map, "edr", [&](const Field& item) { read_edr(item); });
     map.finish();
+  }
+
+  // An event data recorder's download (evidence.edr; docs/case-format.md).
+  void read_edr(const Field& field) {
+    MapFields map(reporter_, field);
+    EdrEvidence item;
+    const auto vehicle = read_vehicle_reference(map);
+    bool vehicle_ok = vehicle.has_value();
+    if (vehicle) {
+      const auto vehicle_field = map.optional("vehicle");
+      if (scenario_.vehicles[*vehicle].fixed) {
+        error(*vehicle_field, "vehicle '" + scenario_.vehicles[*vehicle].id +
+                                  "' is a fixed object; it has no event data recorder");
+        vehicle_ok = false;
+      }
+      for (const EdrEvidence& earlier : scenario_.evidence.edr) {
+        if (earlier.vehicle == *vehicle) {
+          error(*vehicle_field, "vehicle '" + scenario_.vehicles[*vehicle].id +
+                                    "' already has an edr item; give one per vehicle");
+          vehicle_ok = false;
+        }
+      }
+    }
+    if (const auto module = map.optional("module")) {
+      if (const auto point = read_point(*module)) item.module = *point;
+    }
+    if (const auto window = map.optional("time_zero")) {
+      if (expect_map(*window, "a map {min, max}")) {
+        MapFields bounds(reporter_, *window);
+        const auto low = optional_quantity(bounds, "min", Dimension::Time);
+        const auto high = optional_quantity(bounds, "max", Dimension::Time);
+        if (low) item.time_zero_min = low->value;
+        if (high) item.time_zero_max = high->value;
+        if (low && high) {
+          require(*low, low->value <= high->value,
+                  "must be <= max (" + si_text(high->value, Dimension::Time) + ")");
+        } else if (low) {
+          require(*low, low->value <= item.time_zero_max,
+                  "must be <= the default max " + si_text(item.time_zero_max, Dimension::Time));
+        } else if (high) {
+          require(*high, high->value >= item.time_zero_min,
+                  "must be >= the default min " + si_text(item.time_zero_min, Dimension::Time));
+        }
+        bounds.finish();
+      }
+    }
+    bool has_record = false;
+    if (const auto delta_v = map.optional("delta_v")) {
+      if (expect_map(*delta_v, "a map {longitudinal, lateral, sigma}")) {
+        MapFields channels(reporter_, *delta_v);
+        const auto any = [](const Quantity&) {};
+        if (const auto longitudinal = channels.required("longitudinal")) {
+          item.longitudinal = read_table(*longitudinal, Dimension::Speed, any);
+          if (longitudinal->node.IsSequence() && longitudinal->node.size() == 0) {
+            error(*longitudinal, "needs at least 1 row [t, dv]");
+          }
+        }
+        if (const auto lateral = channels.optional("lateral")) {
+          item.lateral = read_table(*lateral, Dimension::Speed, any);
+        }
+        if (const auto sigma = channels.optional("sigma")) {
+          if (expect_map(*sigma, "a map {fraction, floor}")) {
+            MapFields sigmas(reporter_, *sigma);
+            read_positive(sigmas, "fraction", Dimension::Dimensionless,
+                          &item.delta_v_sigma_fraction);
+            read_positive(sigmas, "floor", Dimension::Speed, &item.delta_v_sigma_floor);
+            sigmas.finish();
+          }
+        }
+        channels.finish();
+        has_record = true;
+      }
+    }
+    if (const auto pre_crash = map.optional("pre_crash")) {
+      read_pre_crash(*pre_crash, &item.pre_crash);
+      has_record = true;
+    }
+    if (const auto sigma = map.optional("sigma")) {
+      if (expect_map(*sigma, "a map {speed}")) {
+        MapFields sigmas(reporter_, *sigma);
+        read_positive(sigmas, "speed", Dimension::Speed, &item.speed_sigma);
+        sigmas.finish();
+      }
+    }
+    if (!has_record) error(field, "needs delta_v or pre_crash (or both)");
+    map.finish();
+    if (!vehicle_ok || !has_record) return;
+    item.vehicle = *vehicle;
+    scenario_.evidence.edr.push_back(std::move(item));
+  }
+
+  // Service brake as an EDR report prints it: on/off (any case), or true/false.
+  std::optional<bool> read_on_off(const Field& field) {
+    if (field.node.IsScalar()) {
+      std::string text = field.node.Scalar();
+      std::transform(text.begin(), text.end(), text.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      if (text == "on" || text == "true") return true;
+      if (text == "off" || text == "false") return false;
+    }
+    error(field, "expected on or off (or true, false), got " + node_kind(field.node));
+    return std::nullopt;
+  }
+
+  // Pre-crash rows [t, speed, brake] with optional accelerator (fraction 0..1; null when not
+  // recorded) and steering (steering-wheel angle) columns; t <= 0, not decreasing.
+  void read_pre_crash(const Field& field, std::vector<EdrPreCrashSample>* samples) {
+    if (!expect_sequence(field, "a list of rows [t, speed, brake, accelerator, steering]")) return;
+    if (!within_count(field, limits::kMaxTableRows, "rows")) return;
+    if (field.node.size() == 0) error(field, "needs at least 1 row [t, speed, brake]");
+    std::optional<Quantity> previous_time;
+    for (std::size_t i = 0; i < field.node.size(); ++i) {
+      const Field row = element(field, i);
+      if (!row.node.IsSequence() || row.node.size() < 3 || row.node.size() > 5) {
+        error(row,
+              "each row must be [t, speed, brake] with optional accelerator and steering, "
+              "got " +
+                  node_kind(row.node));
+        continue;
+      }
+      EdrPreCrashSample sample;
+      const auto time = read_quantity(element(row, 0), Dimension::Time);
+      const auto speed = read_quantity(element(row, 1), Dimension::Speed);
+      const auto brake = read_on_off(element(row, 2));
+      bool ok = time && speed && brake;
+      if (time && !require(*time, time->value <= 0.0, "must be <= 0 s (before time zero)")) {
+        ok = false;
+      }
+      if (speed && !require_non_negative(*speed, Dimension::Speed)) ok = false;
+      if (row.node.size() >= 4 && !row.node[3].IsNull()) {
+        if (const auto accelerator = read_quantity(element(row, 3), Dimension::Dimensionless)) {
+          if (require(*accelerator, accelerator->value >= 0.0 && accelerator->value <= 1.0,
+                      "must be a fraction 0 .. 1 of full pedal")) {
+            sample.accelerator = accelerator->value;
+          }
+        }
+      }
+      if (row.node.size() == 5 && !row.node[4].IsNull()) {
+        if (const auto steering = read_quantity(element(row, 4), Dimension::Angle)) {
+          sample.steering = steering->value;
+        }
+      }
+      if (!ok) continue;
+      if (previous_time && time->value < previous_time->value) {
+        error(row, "times must not decrease: t = " + time->written +
+                       " comes after t = " + previous_time->written);
+      }
+      previous_time = time;
+      sample.time = time->value;
+      sample.speed = speed->value;
+      sample.brake = *brake;
+      samples->push_back(sample);
+    }
   }
 
   void for_each_item(MapFields& map, std::string_view key,
@@ -2034,8 +2190,9 @@ class CaseParser {
           error(*name_field, "unknown fit parameter '" + *name +
                                  "'; expected <vehicle>.speed, .heading, .x, .y, .sideslip, "
                                  ".yaw_rate, .brake, .articulation, .articulation_rate, "
-                                 ".stiffness, surface.friction, inter_vehicle_friction or "
-                                 "restitution");
+                                 ".stiffness, .brake_time, .steer, .steer_time, "
+                                 ".edr_time_zero, .edr_scale, .braking_deceleration, "
+                                 "surface.friction, inter_vehicle_friction or restitution");
         } else if (!vehicle_id.empty()) {
           unknown.vehicle = scenario_.vehicle_index(vehicle_id);
           const bool articulation =
@@ -2049,6 +2206,12 @@ class CaseParser {
               !scenario_.vehicles[unknown.vehicle].structure) {
             error(*name_field,
                   "'" + *name + "' needs a vehicle with a structure; " + vehicle_id + " has none");
+          }
+          if (unknown.vehicle >= 0 && is_edr_nuisance(*kind) &&
+              std::none_of(
+                  scenario_.evidence.edr.begin(), scenario_.evidence.edr.end(),
+                  [&](const EdrEvidence& edr) { return edr.vehicle == unknown.vehicle; })) {
+            error(*name_field, "'" + *name + "' needs an evidence.edr item of " + vehicle_id);
           }
           if (unknown.vehicle < 0) {
             vehicle_ok = false;

@@ -367,7 +367,7 @@ void describe_evidence(std::ostringstream& out, const Scenario& scenario) {
   const bool empty = evidence.rest.empty() && evidence.positions.empty() &&
                      evidence.marks.empty() && evidence.crush.empty() &&
                      evidence.departure.empty() && evidence.delta_v.empty() &&
-                     evidence.speed.empty();
+                     evidence.speed.empty() && evidence.edr.empty();
   if (empty) {
     out << "Evidence: none\n";
     return;
@@ -412,6 +412,16 @@ void describe_evidence(std::ostringstream& out, const Scenario& scenario) {
   for (const ScalarEvidence& item : evidence.speed) {
     out << "  speed at t = 0 " << vehicle_id(scenario, item.vehicle) << ": " << speed(item.value)
         << " (sigma " << speed(item.sigma) << ")\n";
+  }
+  for (const EdrEvidence& edr : evidence.edr) {
+    out << "  edr " << vehicle_id(scenario, edr.vehicle) << ": module at ("
+        << number(edr.module.x()) << ", " << number(edr.module.y()) << ") m; delta-V "
+        << edr.longitudinal.times.size() << " longitudinal and " << edr.lateral.times.size()
+        << " lateral samples (sigma " << number(edr.delta_v_sigma_fraction) << " of |dv|, at least "
+        << speed(edr.delta_v_sigma_floor) << "); " << edr.pre_crash.size()
+        << " pre-crash samples (sigma " << speed(edr.speed_sigma) << "); time zero "
+        << number(edr.time_zero_min) << " .. " << number(edr.time_zero_max)
+        << " s after first contact\n";
   }
 }
 

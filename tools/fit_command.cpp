@@ -17,6 +17,7 @@
 #include "tools/case_rules.h"
 #include "tools/case_summary.h"
 #include "tools/cli_support.h"
+#include "tools/edr_report.h"
 #include "tools/output_files.h"
 #include "tools/report_command.h"
 #include "tools/report_data.h"
@@ -297,6 +298,8 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
                            {"sigma", block.sigma},
                            {"normalized", block.normalized},
                            {"cost", block.cost()}});
+      // A time series (EDR evidence): the record's time of each component.
+      if (!block.times.empty()) residuals.back()["times"] = block.times;
     }
   }
   for (const LocalMinimum& m : summary.alternatives) {
@@ -337,6 +340,7 @@ nlohmann::json fit_json(const CaseFile& case_file, const ParameterSet& parameter
       {"run", run},
   };
   if (mc) result["monte_carlo"] = {{"samples", mc->samples}, {"failed", mc->failed}};
+  if (!scenario.evidence.edr.empty()) result["edr"] = edr_json(scenario, parameters, summary);
   if (summary.best.ok) {
     // Where the kinetic energy went at the best fit (J), as in `simulate --json`.
     const CollisionEnergy& energy = summary.best.simulation.energy;

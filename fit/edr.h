@@ -1,0 +1,142 @@
+// Event data recorder evidence (docs/fit.md, "EDR evidence"): the recorded delta-V pulse against
+// the simulated velocity change at the module, and the pre-crash speed record against the
+// approach modelled backwards from the impact state.
+#pragma once
+
+#include <array>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/simulate.h"
+#include "fit/parameters.h"
+#include "fit/residuals.h"
+
+namespace smacfit {
+
+// Coasting before contact (brake off, accelerator released): rolling resistance plus
+// aerodynamic drag, a = f_r g + rho Cd A v^2 / (2 m).
+//   f_r = 0.013: passenger-car tyres on a dry paved road, 0.010 .. 0.015 (T. D. Gillespie,
+//     Fundamentals of Vehicle Dynamics, SAE 1992, ch. 4);
+//   rho = 1.2 kg/m^3, air at 20 deg C at sea level;
+//   Cd A = 0.75 m^2, a mid-size car (Cd about 0.32, frontal area about 2.3 m^2; W.-H. Hucho,
+//     Aerodynamics of Road Vehicles, SAE 1998). Engine braking is not modelled.
+inline constexpr double kRollingResistance = 0.013;
+inline constexpr double kAirDensity = 1.2;  // kg/m^3
+inline constexpr double kDragArea = 0.75;   // m^2
+// An accelerator pedal above this fraction of full travel holds the speed (zero deceleration):
+// the propulsive force is not known, so the driver is taken to balance the resistances.
+inline constexpr double kAcceleratorOn = 0.05;
+// A pre-crash sample with the brake on whose recorded speed changes at this deceleration or
+// more (g) to or from a neighbouring sample is taken during hard braking: wheel-speed based
+// speeds under-read when the wheels lock or ABS cycles, so its sigma is widened by this
+// fraction of its speed, in quadrature (ours).
+inline constexpr double kHardBrakingDeceleration = 0.4;  // g
+inline constexpr double kHardBrakingSpeedFraction = 0.10;
+
+// The deceleration of a vehicle before contact (m/s^2 and 1/m).
+struct PreCrashModel {
+  double braking = 0;   // m/s^2, brake on (the fitted <vehicle>.braking_deceleration times g)
+  double coasting = 0;  // m/s^2, brake off: rolling resistance f_r g
+  double drag = 0;      // 1/m, rho Cd A / (2 m): drag deceleration drag * v^2, brake on or off
+};
+
+// The model of a vehicle of `mass` (kg) with a braking deceleration of `braking_g` (in g).
+PreCrashModel pre_crash_model(double mass, double braking_g);
+
+// The speed (m/s) at each pre-crash sample's time, the vehicle reaching `impact_speed` (m/s) at
+// recorder time `contact_time` (s). Backwards from contact, each interval between samples is
+// driven as the earlier sample records it (brake on: braking; accelerator on: constant speed;
+// else coasting), the last sample's state holding up to contact; with a constant deceleration
+// a0 and drag k, going back a time s from speed v0 gives
+//   v = c tan(atan(v0 / c) + sqrt(a0 k) s),  c = sqrt(a0 / k)   (k > 0),
+//   v = v0 + a0 s                                             (k = 0).
+// A sample at or after contact gets the impact speed.
+std::vector<double> pre_crash_speeds(const std::vector<EdrPreCrashSample>& samples,
+                                     double contact_time, double impact_speed,
+                                     const PreCrashModel& model);
+
+// Which pre-crash samples were taken during hard braking (kHardBrakingDeceleration).
+std::vector<bool> hard_braking_samples(const std::vector<EdrPreCrashSample>& samples);
+
+// Sigma (m/s) of a pre-crash speed, widened during hard braking.
+double pre_crash_sigma(const EdrEvidence& edr, const EdrPreCrashSample& sample, bool hard);
+
+// Sigma (m/s) of a recorded delta-V sample: max(fraction * |dv|, floor).
+double delta_v_sigma(const EdrEvidence& edr, double recorded);
+
+// Records, during a run, what the EDR residuals need: each recorder's first contact (time and
+// forward speed of its vehicle) and its simulated delta-V at the recorded times shifted by its
+// time zero. The delta-V is what the module's accelerometers integrate: the change of the
+// module point's velocity v_cg + omega x r, rotated into the vehicle axes step by step, from
+// the first record with a collision force on (that force acts over the step after it). Samples
+// between records are interpolated linearly; every array is sized before the run, so the
+// observer does not allocate while it records.
+class EdrRecorder : public StepObserver {
+ public:
+  // `time_zeros`: per item of `items`, recorder time zero minus first contact (s).
+  EdrRecorder(const std::vector<EdrEvidence>& items, const std::vector<double>& time_zeros);
+  void record(const StepRecord& step) override;
+  // Completes the samples past the end of the run (the last value holds).
+  void finish();
+
+  struct Track {
+    int vehicle = 0;
+    Vec2 module{0, 0};
+    double time_zero = 0;
+    bool started = false;          // a record has been seen
+    bool contact = false;          // the vehicle has been in contact
+    double contact_time = 0;       // s, simulation time of the first contact
+    double impact_speed = 0;       // m/s, forward speed at first contact
+    double initial_speed = 0;      // m/s, forward speed at the first record
+    double previous_time = 0;      // s
+    Vec2 previous_velocity{0, 0};  // m/s, earth, of the module point
+    double previous_heading = 0;   // rad
+    double previous_gap = 0;       // m, closest outline gap at the previous record (before contact)
+    Vec2 delta_v{0, 0};            // m/s, vehicle axes, cumulative from first contact
+    // Per channel (0 longitudinal, 1 lateral): recorder times, simulated values, next sample.
+    std::array<std::vector<double>, 2> times;
+    std::array<std::vector<double>, 2> simulated;
+    std::array<std::size_t, 2> next{0, 0};
+  };
+  const std::vector<Track>& tracks() const { return tracks_; }
+
+ private:
+  std::vector<Track> tracks_;
+};
+
+// Passes every step to two observers.
+class TeeObserver : public StepObserver {
+ public:
+  TeeObserver(StepObserver* first, StepObserver* second) : first_(first), second_(second) {}
+  void record(const StepRecord& step) override {
+    first_->record(step);
+    second_->record(step);
+  }
+
+ private:
+  StepObserver* first_;
+  StepObserver* second_;
+};
+
+// Number of residuals of the EDR items (all counted as measurements).
+int edr_residual_count(const Evidence& evidence);
+
+// The time zero of each EDR item at the unknowns `values` (0 when it is not fitted, clamped to
+// the item's window).
+std::vector<double> edr_time_zeros(const Evidence& evidence, const ParameterSet& parameters,
+                                   const std::vector<double>& values);
+
+// Appends the EDR blocks: per item "edr <vehicle> longitudinal delta-V", "... lateral delta-V"
+// (the simulated pulse times the recorder's gain <vehicle>.edr_scale against the record) and
+// "... pre-crash speed" (a hard-braking sample's component is marked "(hard braking)"), each
+// with the record's times. `scenario` is the simulated one (for the masses).
+void add_edr_blocks(const Scenario& scenario, const Evidence& evidence,
+                    const ParameterSet& parameters, const std::vector<double>& values,
+                    const EdrRecorder& recorder, std::vector<ResidualBlock>* blocks);
+
+// Perturbs every recorded value by a normal draw of its sigma (Monte Carlo): each delta-V
+// sample, and each pre-crash speed (kept >= 0) with its sigma widened during hard braking.
+void perturb_edr(std::vector<EdrEvidence>* items, std::mt19937_64& rng);
+
+}  // namespace smacfit

@@ -1,0 +1,371 @@
+// Event data recorder evidence (docs/fit.md, "EDR evidence"): the pre-crash model against its
+// closed forms, the simulated pulse against the collision impulse, the case format's edr item,
+// the control unknowns brake_time, steer and steer_time, and the round trips of a synthetic
+// EDR download: impact speeds recovered, within their sd under Part 563-level noise, and a
+// tighter fit with the EDR than with the crush profiles alone.
+#include "fit/edr.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/simulate.h"
+#include "fit/fitter.h"
+#include "fit/parameters.h"
+#include "fit/residuals.h"
+#include "tests/support/synthetic_edr.h"
+#include "tests/support/synthetic_evidence.h"
+#include "tests/support/test_scenarios.h"
+#include "tools/case_reader.h"
+
+namespace smacfit {
+namespace {
+
+EdrPreCrashSample sample_at(double time, bool brake, std::optional<double> accelerator = {}) {
+  EdrPreCrashSample sample;
+  sample.time = time;
+  sample.brake = brake;
+  sample.accelerator = accelerator;
+  return sample;
+}
+
+std::vector<EdrPreCrashSample> every_half_second(bool brake) {
+  std::vector<EdrPreCrashSample> samples;
+  for (int k = -10; k <= 0; ++k) samples.push_back(sample_at(0.5 * k, brake));
+  return samples;
+}
+
+// V1 into V2's right side (the nuisance tests' front-to-side of two crash3 cars), V1 braking;
+// a short run: the EDR and crush evidence are over within the first second.
+Scenario front_to_side() {
+  Vehicle v1 = testing::crash3_car("V1");
+  Vehicle v2 = testing::crash3_car("V2");
+  testing::brake_all(&v1, 0.6);
+  testing::brake_all(&v2, 0.6);
+  Scenario s = testing::two_body(v1, testing::start_at(0, 0, 0, 11.0), v2,
+                                 testing::start_at(3.2, -0.4, 90.0 * kDegToRad, 8.0));
+  s.simulation.max_time = 1.0;
+  return s;
+}
+
+constexpr double kTrueSpeedV1 = 11.0;
+constexpr double kTrueSpeedV2 = 8.0;
+
+// The evidence of the front-to-side's own run: both crush profiles, and (with_edr) V1's EDR
+// with its module 0.3 m ahead of and 0.2 m left of the CG and its time zero 4 ms after contact.
+Scenario front_to_side_with_evidence(bool with_edr) {
+  Scenario s = front_to_side();
+  const SimulationResult r = simulate(s);
+  EXPECT_EQ(r.status, RunStatus::Completed);
+  s.evidence.crush = {testing::crush_from(s, r, 0, Side::Front),
+                      testing::crush_from(s, r, 1, Side::Right)};
+  if (with_edr) {
+    testing::EdrTruth truth;
+    truth.module = Vec2(0.3, -0.2);
+    truth.time_zero = 0.004;
+    // The braking deceleration at its prior's mean (0.75 of the road friction): the evidence
+    // and the priors then agree with the truth, and the truth's cost is zero.
+    truth.braking_g = kBrakingDecelerationFraction * s.surface.friction;
+    s.evidence.edr = {testing::edr_from(s, 0, truth)};
+  }
+  return s;
+}
+
+ParameterSet parameters_of(const Scenario& s, const FitSpec& spec) {
+  std::vector<std::string> errors;
+  ParameterSet p = build_parameters(s, spec, &errors);
+  EXPECT_TRUE(errors.empty());
+  return p;
+}
+
+double value_of(const FitSummary& summary, const ParameterSet& p, UnknownKind kind, int vehicle) {
+  return summary.values[static_cast<std::size_t>(p.find(kind, vehicle))];
+}
+
+double sd_of(const FitSummary& summary, const ParameterSet& p, UnknownKind kind, int vehicle) {
+  return summary.sd ? (*summary.sd)[static_cast<std::size_t>(p.find(kind, vehicle))] : -1.0;
+}
+
+}  // namespace
+
+// Braking all the way at a constant deceleration without drag, the speed falls linearly to
+// the impact speed: v(t) = v_c + a (t_c - t).
+TEST(EdrPreCrash, ConstantDecelerationIsLinear) {
+  PreCrashModel model;
+  model.braking = 0.7 * kGravity;
+  const double contact = 0.01;  // recorder time of first contact (time zero 10 ms before it)
+  const std::vector<double> v = pre_crash_speeds(every_half_second(true), contact, 12.0, model);
+  for (int k = -10; k <= 0; ++k) {
+    EXPECT_NEAR(v[static_cast<std::size_t>(k + 10)], 12.0 + model.braking * (contact - 0.5 * k),
+                1e-12);
+  }
+}
+
+// Coasting under rolling resistance and drag, going back from contact is the closed form of
+// dv/ds = a0 + k v^2 (checked against a fine numerical integration); the accelerator holds the
+// speed; a sample after contact takes the impact speed.
+TEST(EdrPreCrash, CoastingFollowsRollingResistanceAndDrag) {
+  const PreCrashModel model = pre_crash_model(1500.0, 0.7);
+  EXPECT_DOUBLE_EQ(model.coasting, kRollingResistance * kGravity);
+  EXPECT_DOUBLE_EQ(model.drag, kAirDensity * kDragArea / 3000.0);
+  const std::vector<double> v = pre_crash_speeds(every_half_second(false), 0.0, 25.0, model);
+  double speed = 25.0;
+  const double h = 1e-5;
+  for (int step = 0; step < 500000; ++step) {  // 5 s backwards, midpoint rule
+    const double mid = speed + 0.5 * h * (model.coasting + model.drag * speed * speed);
+    speed += h * (model.coasting + model.drag * mid * mid);
+  }
+  EXPECT_NEAR(v.front(), speed, 1e-6);
+  // About 0.13 m/s^2 of rolling resistance and 0.19 m/s^2 of drag at 25 m/s.
+  EXPECT_NEAR(v.front() - 25.0, 5.0 * (0.1275 + 0.1875), 0.1);
+
+  std::vector<EdrPreCrashSample> held = {sample_at(-1.0, false, 0.3), sample_at(-0.5, true),
+                                         sample_at(0.0, false)};
+  PreCrashModel braking_only;
+  braking_only.braking = 5.0;
+  const std::vector<double> w = pre_crash_speeds(held, -0.2, 10.0, braking_only);
+  EXPECT_DOUBLE_EQ(w[2], 10.0);              // after contact
+  EXPECT_DOUBLE_EQ(w[1], 10.0 + 5.0 * 0.3);  // braked from -0.5 s to contact at -0.2 s
+  EXPECT_DOUBLE_EQ(w[0], w[1]);              // accelerator on: the speed held
+}
+
+// Records whose speed falls at 0.4 g or more with the brake on are hard braking: flagged, their
+// sigma widened by 10 % of the speed in quadrature.
+TEST(EdrPreCrash, HardBrakingIsFlaggedAndWidened) {
+  std::vector<EdrPreCrashSample> samples = {sample_at(-1.5, false), sample_at(-1.0, false),
+                                            sample_at(-0.5, true), sample_at(0.0, true)};
+  const double speeds[] = {20.0, 19.9, 17.0, 14.5};
+  for (std::size_t k = 0; k < samples.size(); ++k) samples[k].speed = speeds[k];
+  const std::vector<bool> hard = hard_braking_samples(samples);
+  EXPECT_EQ(hard, (std::vector<bool>{false, false, true, true}));
+  EdrEvidence edr;
+  EXPECT_DOUBLE_EQ(pre_crash_sigma(edr, samples[0], false), 1.0 / 3.6);
+  EXPECT_DOUBLE_EQ(pre_crash_sigma(edr, samples[3], true), std::hypot(1.0 / 3.6, 1.45));
+}
+
+// Without tire forces, the pulse recorded at the CG ends at the collision impulse over the
+// mass in vehicle axes (the engine's impulse_body), sampled every 10 ms from its time zero.
+TEST(EdrPulse, AtTheCgItIsTheImpulseOverTheMass) {
+  Scenario s = front_to_side();
+  testing::tires_off(&s);
+  EdrEvidence edr;
+  edr.vehicle = 0;
+  for (int k = 0; k <= 30; ++k) edr.longitudinal.times.push_back(0.01 * k);
+  edr.lateral = edr.longitudinal;
+  edr.longitudinal.values.assign(31, 0.0);
+  edr.lateral.values.assign(31, 0.0);
+  EdrRecorder recorder({edr}, {0.0});
+  const SimulationResult r = simulate(s, &recorder);
+  ASSERT_EQ(r.status, RunStatus::Completed);
+  recorder.finish();
+  const EdrRecorder::Track& track = recorder.tracks()[0];
+  ASSERT_TRUE(track.contact);
+  EXPECT_NEAR(track.impact_speed, kTrueSpeedV1, 1e-9);  // no tires: the start speed
+  const Vec2 expected = r.vehicles[0].impulse_body / s.vehicles[0].mass;
+  EXPECT_LT(expected.x(), -1.0);  // a frontal pulse is negative
+  EXPECT_NEAR(track.simulated[0].back(), expected.x(), 0.01 * expected.norm());
+  EXPECT_NEAR(track.simulated[1].back(), expected.y(), 0.01 * expected.norm());
+  EXPECT_DOUBLE_EQ(track.simulated[0].front(), 0.0);  // cumulative from first contact
+}
+
+// The case format's edr item: units, defaults, the on/off brake column; and its errors, each
+// at the line and column of the bad value.
+TEST(EdrCaseFormat, ReadsTheItemAndLocatesItsErrors) {
+  const std::string head = R"(format: smacfit/1
+name: edr
+vehicles:
+  - id: V1
+    mass: 1500
+    yaw_inertia: 2500
+    geometry: {length: 4.5, width: 1.8, cg_to_front: 2.2, wheelbase: 2.7,
+               cg_to_front_axle: 1.2, track: 1.5}
+start:
+  V1: {speed: 10}
+evidence:
+  edr:
+    - vehicle: V1
+)";
+  const std::string good = head + R"(      module: [0.4, -0.1]
+      time_zero: {min: -30 ms, max: 10 ms}
+      delta_v:
+        longitudinal: [[0, 0], [0.01, "-3 km/h"], [0.02, "-9 km/h"]]
+        lateral: [[0, 0], [0.01, 0.2]]
+        sigma: {fraction: 0.05}
+      pre_crash: [[-1.0, "50 km/h", Off, 0.2], [-0.5, "48 km/h", On, 0, 15], [0, "40 km/h", true]]
+)";
+  const CaseReadResult read = read_case_text(good, "case.yaml");
+  ASSERT_TRUE(read.ok()) << (read.diagnostics.empty() ? "" : read.diagnostics[0].to_string());
+  const EdrEvidence& edr = read.case_file.scenario.evidence.edr.at(0);
+  EXPECT_EQ(edr.module, Vec2(0.4, -0.1));
+  EXPECT_DOUBLE_EQ(edr.time_zero_min, -0.03);
+  EXPECT_DOUBLE_EQ(edr.time_zero_max, 0.01);
+  EXPECT_NEAR(edr.longitudinal.values[2], -9.0 / 3.6, 1e-12);
+  EXPECT_EQ(edr.lateral.times.size(), 2u);
+  EXPECT_DOUBLE_EQ(edr.delta_v_sigma_fraction, 0.05);
+  EXPECT_DOUBLE_EQ(edr.delta_v_sigma_floor, 1.0 / 3.6);  // Part 563 resolution, the default
+  ASSERT_EQ(edr.pre_crash.size(), 3u);
+  EXPECT_FALSE(edr.pre_crash[0].brake);
+  EXPECT_TRUE(edr.pre_crash[1].brake);
+  EXPECT_DOUBLE_EQ(*edr.pre_crash[0].accelerator, 0.2);
+  EXPECT_NEAR(*edr.pre_crash[1].steering, 15.0 * kDegToRad, 1e-12);
+  EXPECT_FALSE(edr.pre_crash[2].steering.has_value());
+
+  const std::string bad = head + R"(      pre_crash: [[0.5, 10, off], [-0.5, 10, maybe]]
+)";
+  const CaseReadResult wrong = read_case_text(bad, "case.yaml");
+  ASSERT_EQ(wrong.diagnostics.size(), 2u);
+  EXPECT_EQ(wrong.diagnostics[0].to_string(),
+            "case.yaml:14:20: evidence.edr[0].pre_crash[0][0]: must be <= 0 s (before time zero), "
+            "got 0.5");
+  EXPECT_EQ(
+      wrong.diagnostics[1].to_string(),
+      "case.yaml:14:46: evidence.edr[0].pre_crash[1][2]: expected on or off (or true, false), "
+      "got 'maybe'");
+  const CaseReadResult empty = read_case_text(head, "case.yaml");
+  ASSERT_EQ(empty.diagnostics.size(), 1u);
+  EXPECT_NE(empty.diagnostics[0].message.find("needs delta_v or pre_crash"), std::string::npos);
+}
+
+// Round trip of each control unknown: a car's rest (and a point it passed) from a truth run,
+// the fit of the one unknown from a wrong start recovers the truth.
+TEST(ControlUnknowns, BrakeTimeSteerAndSteerTimeRoundTrip) {
+  struct Case {
+    const char* name;
+    UnknownKind kind;
+    double truth;
+    double tolerance;
+  };
+  for (const Case& c : {Case{"V1.brake_time", UnknownKind::BrakeTime, 0.3, 0.01},
+                        Case{"V1.steer", UnknownKind::SteerScale, 1.4, 0.02},
+                        Case{"V1.steer_time", UnknownKind::SteerTime, -0.25, 0.01}}) {
+    Vehicle car = testing::mid_size_car("V1");
+    // Brake off until 0.5 s, then 0.8 from 0.7 s; steer 3 deg right from 0.6 s to 1.0 s. The
+    // tables ramp: the engine reads them at its steps, so a step in a table would move the
+    // response in steps of 10 ms.
+    for (TimeTable& table : car.controls.brake) {
+      table.times = {0.0, 0.5, 0.7};
+      table.values = {0.0, 0.0, 0.8};
+    }
+    car.controls.steer.times = {0.0, 0.4, 0.6, 1.0, 1.2};
+    car.controls.steer.values = {0.0, 0.0, 3.0 * kDegToRad, 3.0 * kDegToRad, 0.0};
+    Scenario s = testing::single_vehicle(car, 15.0);
+    s.simulation.max_time = 6.0;
+    FitSpec spec;
+    spec.model_uncertainty.automatic = false;
+    UnknownSpec unknown;
+    unknown.name = c.name;
+    unknown.kind = c.kind;
+    unknown.vehicle = 0;
+    spec.unknowns = {unknown};
+    const ParameterSet p = parameters_of(s, spec);
+    const Scenario truth = apply_parameters(s, p, {c.truth});
+    const SimulationResult r = simulate(truth);
+    ASSERT_EQ(r.status, RunStatus::Completed);
+    s.evidence.rest = {testing::rest_from(r, 0)};
+    for (RestEvidence& rest : s.evidence.rest) rest.sigma_position = 0.05;
+    const ResidualModel model(s, p);
+    FitOptions options;
+    options.starts = 2;
+    const FitSummary summary = fit(model, options);
+    ASSERT_NE(summary.status, FitStatus::Failed) << summary.message;
+    std::printf("[ measured ] %s truth %.3f fit %.4f sd %.4f\n", c.name, c.truth, summary.values[0],
+                summary.sd ? (*summary.sd)[0] : -1.0);
+    EXPECT_NEAR(summary.values[0], c.truth, c.tolerance) << c.name;
+  }
+}
+
+// The EDR's nuisance parameters come with the item: its time zero over its window, the gain on
+// the pulse (log-normal, sd 0.10) and the braking deceleration (prior 0.75 +- 0.15 of the road
+// friction, bounded by it); at the truth the EDR blocks' cost is zero.
+TEST(EdrFit, NuisanceParametersAndBlocks) {
+  const Scenario s = front_to_side_with_evidence(true);
+  const ParameterSet p = parameters_of(s, FitSpec{});
+  const Unknown& time_zero =
+      p.unknowns[static_cast<std::size_t>(p.find(UnknownKind::EdrTimeZero, 0))];
+  EXPECT_FALSE(time_zero.prior.has_value());
+  EXPECT_DOUBLE_EQ(time_zero.lower, -0.02);
+  EXPECT_DOUBLE_EQ(time_zero.upper, 0.02);
+  const Unknown& gain = p.unknowns[static_cast<std::size_t>(p.find(UnknownKind::EdrScale, 0))];
+  EXPECT_TRUE(gain.prior->log_normal);
+  EXPECT_DOUBLE_EQ(gain.prior->sd, kEdrScaleLogSd);
+  const Unknown& braking =
+      p.unknowns[static_cast<std::size_t>(p.find(UnknownKind::BrakingDeceleration, 0))];
+  EXPECT_DOUBLE_EQ(braking.prior->mean, 0.75 * 0.75);
+  EXPECT_DOUBLE_EQ(braking.upper, 0.75);
+
+  const ResidualModel model(s, p);
+  std::vector<double> values = p.start_values();
+  values[static_cast<std::size_t>(p.find(UnknownKind::Speed, 0))] = kTrueSpeedV1;
+  values[static_cast<std::size_t>(p.find(UnknownKind::Speed, 1))] = kTrueSpeedV2;
+  values[static_cast<std::size_t>(p.find(UnknownKind::EdrTimeZero, 0))] = 0.004;
+  const Evaluation e = model.evaluate(values);
+  ASSERT_TRUE(e.ok);
+  int edr_rows = 0;
+  for (const ResidualBlock& b : e.blocks) {
+    if (b.evidence.rfind("edr ", 0) != 0) continue;
+    EXPECT_EQ(b.times.size(), b.components.size());
+    edr_rows += static_cast<int>(b.components.size());
+    EXPECT_LT(b.cost(), 1e-18) << b.evidence;
+  }
+  EXPECT_EQ(edr_rows, 26 + 26 + 11);
+  EXPECT_EQ(static_cast<int>(e.residuals.size()), model.residual_count());
+}
+
+// The round trips: noise-free, V1's EDR and both crush profiles recover both impact speeds to
+// 0.1 %; with Part 563-level noise (a recorder gain off by 6 %, 1 km/h per delta-V sample and
+// per pre-crash speed) the truth is within 2 sd; and with the EDR the speeds' sd are smaller
+// than with the crush profiles alone.
+TEST(EdrFit, RoundTripsRecoverTheImpactSpeeds) {
+  const Scenario with_edr = front_to_side_with_evidence(true);
+  FitOptions options;
+  options.starts = 1;
+  options.basins = 1;
+
+  const ParameterSet p = parameters_of(with_edr, FitSpec{});
+  const FitSummary clean = fit(ResidualModel(with_edr, p), options);
+  ASSERT_NE(clean.status, FitStatus::Failed) << clean.message;
+  const double v1 = value_of(clean, p, UnknownKind::Speed, 0);
+  const double v2 = value_of(clean, p, UnknownKind::Speed, 1);
+  std::printf("[ measured ] noise-free: V1 %.4f V2 %.4f m/s (truth 11, 8), time zero %.4f s\n", v1,
+              v2, value_of(clean, p, UnknownKind::EdrTimeZero, 0));
+  EXPECT_NEAR(v1, kTrueSpeedV1, 0.001 * kTrueSpeedV1);
+  EXPECT_NEAR(v2, kTrueSpeedV2, 0.001 * kTrueSpeedV2);
+
+  Scenario noisy = with_edr;
+  std::mt19937_64 rng(20261217);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  EdrEvidence& edr = noisy.evidence.edr[0];
+  for (TimeTable* channel : {&edr.longitudinal, &edr.lateral}) {
+    for (double& dv : channel->values) dv = 1.06 * dv + normal(rng) / 3.6;
+  }
+  for (EdrPreCrashSample& sample : edr.pre_crash) sample.speed += normal(rng) / 3.6;
+  const ParameterSet pn = parameters_of(noisy, FitSpec{});
+  const FitSummary rough = fit(ResidualModel(noisy, pn), options);
+  ASSERT_TRUE(rough.sd.has_value()) << rough.message;
+  const double sd1 = sd_of(rough, pn, UnknownKind::Speed, 0);
+  const double sd2 = sd_of(rough, pn, UnknownKind::Speed, 1);
+  std::printf("[ measured ] noisy: V1 %.3f +- %.3f, V2 %.3f +- %.3f m/s; braking %.3f g\n",
+              value_of(rough, pn, UnknownKind::Speed, 0), sd1,
+              value_of(rough, pn, UnknownKind::Speed, 1), sd2,
+              value_of(rough, pn, UnknownKind::BrakingDeceleration, 0));
+  EXPECT_LT(std::abs(value_of(rough, pn, UnknownKind::Speed, 0) - kTrueSpeedV1), 2.0 * sd1);
+  EXPECT_LT(std::abs(value_of(rough, pn, UnknownKind::Speed, 1) - kTrueSpeedV2), 2.0 * sd2);
+
+  const Scenario crush_only = front_to_side_with_evidence(false);
+  const ParameterSet pc = parameters_of(crush_only, FitSpec{});
+  const FitSummary without = fit(ResidualModel(crush_only, pc), options);
+  ASSERT_TRUE(without.sd.has_value()) << without.message;
+  const double sd1_without = sd_of(without, pc, UnknownKind::Speed, 0);
+  const double sd2_without = sd_of(without, pc, UnknownKind::Speed, 1);
+  std::printf("[ measured ] sd with EDR V1 %.3f V2 %.3f, crush only V1 %.3f V2 %.3f m/s\n",
+              sd_of(clean, p, UnknownKind::Speed, 0), sd_of(clean, p, UnknownKind::Speed, 1),
+              sd1_without, sd2_without);
+  EXPECT_LT(sd_of(clean, p, UnknownKind::Speed, 0), sd1_without);
+  EXPECT_LT(sd_of(clean, p, UnknownKind::Speed, 1), sd2_without);
+}
+
+}  // namespace smacfit
