@@ -70,7 +70,7 @@ Series read_series(const nlohmann::json& j) {
 std::string plot_svg(const std::string& title, const std::string& unit, double scale,
                      const std::vector<std::pair<std::string, Series>>& curves,
                      const std::vector<double>& flagged_times) {
-  constexpr double kWidth = 520, kHeight = 260, kLeft = 56, kRight = 12, kTop = 26, kBottom = 40;
+  constexpr double kWidth = 520, kHeight = 260, kLeft = 56, kRight = 12, kTop = 52, kBottom = 40;
   double t_lo = std::numeric_limits<double>::infinity(), t_hi = -t_lo;
   double y_lo = 0.0, y_hi = 0.0;
   for (const auto& [name, s] : curves) {
@@ -145,8 +145,7 @@ std::string plot_svg(const std::string& title, const std::string& unit, double s
           << "<circle cx=\"" << fixed(px(s.t[k]), 1) << "\" cy=\"" << fixed(py(s.recorded[k]), 1)
           << "\" r=\"3\" fill=\"" << (hollow ? "#fff" : colour) << "\"/>\n";
     }
-    out << "</g>\n<text x=\"" << kWidth - kRight - 4 << "\" y=\""
-        << kTop + 12 + 13 * static_cast<double>(c)
+    out << "</g>\n<text x=\"" << kWidth - kRight << "\" y=\"" << 30 + 13 * static_cast<double>(c)
         << "\" font-size=\"11\" text-anchor=\"end\" fill=\"" << colour << "\">"
         << xml_escape(curves[c].first) << ": points recorded (+-1 sigma), line simulated</text>\n";
   }
@@ -161,7 +160,7 @@ std::string value_text(const nlohmann::json& j, double unit, int decimals,
   if (j.contains("sd") && j["sd"].is_number()) {
     text += " &#177; " + fixed(j["sd"].get<double>() * unit, decimals);
   }
-  return text + " " + suffix;
+  return suffix.empty() ? text : text + " " + suffix;
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "tests/support/synthetic_evidence.h"
 #include "tests/support/test_scenarios.h"
 #include "tools/case_reader.h"
+#include "tools/edr_report.h"
 
 namespace smacfit {
 namespace {
@@ -366,6 +367,70 @@ TEST(EdrFit, RoundTripsRecoverTheImpactSpeeds) {
               sd1_without, sd2_without);
   EXPECT_LT(sd_of(clean, p, UnknownKind::Speed, 0), sd1_without);
   EXPECT_LT(sd_of(clean, p, UnknownKind::Speed, 1), sd2_without);
+}
+
+// The bundled synthetic case, made by tools/make_synthetic_edr.py from the engine's trace with
+// its own implementation of the recorder: at the truth its notes give, the fitter's pulse
+// agrees with the generator's to the recorder's rounding (1 km/h), and its pre-crash model with
+// the generator's to the pre-crash noise. The result's edr array and the report's plots.
+TEST(EdrBundledCase, AgreesWithItsGeneratorAndIsReported) {
+  const CaseReadResult read =
+      read_case_file(std::string(SMACFIT_SOURCE_DIR) + "/cases/edr-synthetic.yaml");
+  ASSERT_TRUE(read.ok()) << read.diagnostics.front().to_string();
+  Scenario s = read.case_file.scenario;
+  s.surface.friction = 0.72;  // the truth's
+  const ParameterSet p = parameters_of(s, read.case_file.fit);
+  const ResidualModel model(s, p);
+  std::vector<double> truth = p.start_values();
+  const auto set = [&](UnknownKind kind, int vehicle, double value) {
+    truth[static_cast<std::size_t>(p.find(kind, vehicle))] = value;
+  };
+  set(UnknownKind::Speed, 0, 17.0);
+  set(UnknownKind::Speed, 1, 8.5);
+  set(UnknownKind::StiffnessScale, 0, 1.1);
+  set(UnknownKind::StiffnessScale, 1, 0.9);
+  set(UnknownKind::EdrTimeZero, 0, 0.005);
+  set(UnknownKind::EdrScale, 0, 1.04);
+  set(UnknownKind::BrakingDeceleration, 0, 0.62);
+  FitSummary summary;
+  summary.values = truth;
+  summary.best = model.evaluate(truth);
+  ASSERT_TRUE(summary.best.ok);
+  int rows = 0;
+  for (const ResidualBlock& b : summary.best.blocks) {
+    if (b.evidence.rfind("edr ", 0) != 0) continue;
+    const bool pulse = b.evidence.find("delta-V") != std::string::npos;
+    for (std::size_t k = 0; k < b.components.size(); ++k, ++rows) {
+      // Rounding: at most 0.5 km/h against a sigma of at least 1 km/h; and on the steep rise
+      // of the pulse (about 0.6 km/h per ms) the generator's first contact, the first step with
+      // a force, lies up to a step (1 ms) after the fitter's, interpolated where the outlines
+      // meet. The pre-crash speeds carry a normal error of their sigma.
+      EXPECT_LT(std::abs(b.normalized[k]), pulse ? 1.2 : 3.0)
+          << b.evidence << " " << b.components[k];
+    }
+  }
+  EXPECT_EQ(rows, 26 + 26 + 11);
+
+  nlohmann::json result = {{"edr", edr_json(s, p, summary)}};
+  const nlohmann::json& edr = result["edr"][0];
+  EXPECT_EQ(edr["vehicle"], "V1");
+  EXPECT_DOUBLE_EQ(edr["time_zero"]["value"].get<double>(), 0.005);
+  EXPECT_NEAR(edr["braking_deceleration"]["value"].get<double>(), 0.62 * kGravity, 1e-12);
+  EXPECT_EQ(edr["hard_braking_times"], nlohmann::json({-1.0, -0.5, 0.0}));
+  EXPECT_EQ(edr["longitudinal"]["t"].size(), 26u);
+  EXPECT_EQ(edr["pre_crash"]["recorded"].size(), 11u);
+  const std::string html = edr_section_html(result);
+  EXPECT_NE(html.find("<section id=\"edr\">"), std::string::npos);
+  EXPECT_NE(html.find("V1 delta-V pulse"), std::string::npos);
+  EXPECT_NE(html.find("V1 pre-crash speed"), std::string::npos);
+  EXPECT_NE(html.find("Hard braking at -1.0 -0.5 0.0 s"), std::string::npos);
+  std::size_t svgs = 0;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos;
+       at = html.find("<svg", at + 1)) {
+    ++svgs;
+  }
+  EXPECT_EQ(svgs, 2u);
+  EXPECT_EQ(edr_section_html(nlohmann::json::object()), "");
 }
 
 }  // namespace smacfit
