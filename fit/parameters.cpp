@@ -147,17 +147,17 @@ std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
     add("surface.friction", UnknownKind::SurfaceFriction, -1,
         kSurfaceFrictionRelativeSd * scenario.surface.friction);
   }
-  // Every event data recorder (docs/fit.md, "EDR evidence"): its time zero within the record's
-  // window (no prior: uniform over it), the gain on its delta-V pulse, and, with a brake on in
-  // its pre-crash record, the braking deceleration before contact.
+  // Every event data recorder (docs/fit.md, "EDR evidence"): with a delta-V pulse, its time
+  // zero within the record's window (no prior: uniform over it) and the recorder's gain on the
+  // pulse; with a brake on in its pre-crash record, the braking deceleration before contact.
   for (const EdrEvidence& edr : e.edr) {
     const std::string& id = scenario.vehicles[edr.vehicle].id;
-    UnknownSpec time_zero;
-    time_zero.name = id + ".edr_time_zero";
-    time_zero.kind = UnknownKind::EdrTimeZero;
-    time_zero.vehicle = edr.vehicle;
-    out.push_back(time_zero);
     if (!edr.longitudinal.empty() || !edr.lateral.empty()) {
+      UnknownSpec time_zero;
+      time_zero.name = id + ".edr_time_zero";
+      time_zero.kind = UnknownKind::EdrTimeZero;
+      time_zero.vehicle = edr.vehicle;
+      out.push_back(time_zero);
       add(id + ".edr_scale", UnknownKind::EdrScale, edr.vehicle, kEdrScaleLogSd);
     }
     const bool braked = std::any_of(edr.pre_crash.begin(), edr.pre_crash.end(),

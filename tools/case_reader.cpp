@@ -2128,10 +2128,11 @@ class CaseParser {
           if (!name) continue;
           std::string vehicle_id;
           const auto kind = parse_unknown_name(*name, &vehicle_id);
-          if (!kind || !is_model_input(*kind)) {
+          if (!kind || !(is_model_input(*kind) || is_edr_nuisance(*kind))) {
             error(item, "'" + *name +
                             "' is not a nuisance parameter; expected <vehicle>.stiffness, "
-                            "restitution, inter_vehicle_friction or surface.friction");
+                            "restitution, inter_vehicle_friction, surface.friction, "
+                            "<vehicle>.edr_time_zero, .edr_scale or .braking_deceleration");
           } else if (!vehicle_id.empty() && vehicles_listed_ &&
                      scenario_.vehicle_index(vehicle_id) < 0) {
             error(item, "no vehicle '" + vehicle_id + "' in vehicles" + defined_vehicles());

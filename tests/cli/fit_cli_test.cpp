@@ -400,4 +400,42 @@ TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
                                                 "inter_vehicle_friction", "surface.friction"}));
 }
 
+// The EDR worked example, as the README runs it: V1's EDR download and both crush profiles
+// (tools/make_synthetic_edr.py: truth 17.0 and 8.5 m/s, recorder time zero 5 ms after first
+// contact) give both impact speeds within 2 sd, a good fit, the result's `edr` array with the
+// fitted time zero and braking deceleration, residual rows with their times, and the report's
+// plots.
+TEST_F(FitCliTest, EdrWorkedExampleRecoversItsTruthAndPlotsTheRecord) {
+  const std::string case_path = smacfit::testing::bundled_case("edr-synthetic.yaml");
+  const fs::path json_path = dir_ / "edr.json";
+  const fs::path html_path = dir_ / "edr.html";
+  const CommandResult r = smacfit("fit " + case_path + " --threads 2 --json " + json_path.string() +
+                                  " --html " + html_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
+  EXPECT_EQ(j["quality"], "good");
+  for (const nlohmann::json& u : j["unknowns"]) {
+    const double truth = u["name"] == "V1.speed" ? 17.0 : 8.5;
+    ASSERT_TRUE(u["sd"].is_number()) << u["name"];
+    const double error = u["value"].get<double>() - truth;
+    std::printf("[ measured ] edr case %s error %.3f m/s, sd %.3f m/s\n",
+                u["name"].get<std::string>().c_str(), error, u["sd"].get<double>());
+    EXPECT_LE(std::abs(error), 2.0 * u["sd"].get<double>()) << u["name"];
+  }
+  ASSERT_EQ(j["edr"].size(), 1u);
+  const nlohmann::json& edr = j["edr"][0];
+  EXPECT_NEAR(edr["time_zero"]["value"].get<double>(), 0.005,
+              2.0 * edr["time_zero"]["sd"].get<double>());
+  EXPECT_TRUE(edr["braking_deceleration"]["sd"].is_number());
+  EXPECT_EQ(edr["pre_crash"]["t"].size(), 11u);
+  bool timed = false;
+  for (const nlohmann::json& block : j["residuals"]) {
+    if (block["evidence"] == "edr V1 longitudinal delta-V") timed = block["times"].size() == 26;
+  }
+  EXPECT_TRUE(timed);
+  const std::string html = read_file(html_path);
+  EXPECT_NE(html.find("<section id=\"edr\">"), std::string::npos);
+  EXPECT_NE(html.find("V1 pre-crash speed"), std::string::npos);
+}
+
 }  // namespace

@@ -73,6 +73,9 @@ Scenario front_to_side_with_evidence(bool with_edr) {
     truth.braking_g = kBrakingDecelerationFraction * s.surface.friction;
     s.evidence.edr = {testing::edr_from(s, 0, truth)};
   }
+  // The fit starts from wrong speeds.
+  s.start[0].speed = 9.0;
+  s.start[1].speed = 10.0;
   return s;
 }
 
@@ -226,6 +229,14 @@ evidence:
       wrong.diagnostics[1].to_string(),
       "case.yaml:14:46: evidence.edr[0].pre_crash[1][2]: expected on or off (or true, false), "
       "got 'maybe'");
+  const std::string without_edr = head.substr(0, head.find("evidence:")) +
+                                  "evidence:\n  rest: [{vehicle: V1, x: 1, y: 1}]\n"
+                                  "fit:\n  unknowns:\n    - {name: V1.edr_scale}\n";
+  const CaseReadResult no_item = read_case_text(without_edr, "case.yaml");
+  ASSERT_EQ(no_item.diagnostics.size(), 1u);
+  EXPECT_EQ(no_item.diagnostics[0].to_string(),
+            "case.yaml:15:14: fit.unknowns[0].name: 'V1.edr_scale' needs an evidence.edr item "
+            "of V1");
   const CaseReadResult empty = read_case_text(head, "case.yaml");
   ASSERT_EQ(empty.diagnostics.size(), 1u);
   EXPECT_NE(empty.diagnostics[0].message.find("needs delta_v or pre_crash"), std::string::npos);
@@ -298,6 +309,15 @@ TEST(EdrFit, NuisanceParametersAndBlocks) {
   EXPECT_DOUBLE_EQ(braking.prior->mean, 0.75 * 0.75);
   EXPECT_DOUBLE_EQ(braking.upper, 0.75);
 
+  // A pre-crash record alone brings only the braking deceleration.
+  Scenario pre_crash_only = s;
+  pre_crash_only.evidence.edr[0].longitudinal = {};
+  pre_crash_only.evidence.edr[0].lateral = {};
+  const ParameterSet q = parameters_of(pre_crash_only, FitSpec{});
+  EXPECT_EQ(q.find(UnknownKind::EdrTimeZero, 0), -1);
+  EXPECT_EQ(q.find(UnknownKind::EdrScale, 0), -1);
+  EXPECT_GE(q.find(UnknownKind::BrakingDeceleration, 0), 0);
+
   const ResidualModel model(s, p);
   std::vector<double> values = p.start_values();
   values[static_cast<std::size_t>(p.find(UnknownKind::Speed, 0))] = kTrueSpeedV1;
@@ -322,9 +342,13 @@ TEST(EdrFit, NuisanceParametersAndBlocks) {
 // than with the crush profiles alone.
 TEST(EdrFit, RoundTripsRecoverTheImpactSpeeds) {
   const Scenario with_edr = front_to_side_with_evidence(true);
+  // A small budget (the case is smooth): one quasi-random start besides the case's values, one
+  // basin refined.
   FitOptions options;
   options.starts = 1;
   options.basins = 1;
+  options.global_evaluations_per_unknown = 15;
+  options.refine_evaluations_per_unknown = 50;
 
   const ParameterSet p = parameters_of(with_edr, FitSpec{});
   const FitSummary clean = fit(ResidualModel(with_edr, p), options);
