@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
+#include <thread>
 
 namespace smacfit::testing {
 
@@ -69,7 +72,16 @@ class CliHarness : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  // A helper process the test started (the browser of the report tests) may still be writing
+  // into the directory as it exits: the clean-up tries again and never fails the test.
+  void TearDown() override {
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      std::error_code error;
+      fs::remove_all(dir_, error);
+      if (!error) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  }
 
   // Runs smacfit with the arguments, stdout and stderr captured separately, no stdin.
   CommandResult smacfit(const std::string& arguments) const {
