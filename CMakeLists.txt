@@ -16,6 +16,7 @@ option(SMACFIT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SMACFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SMACFIT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SMACFIT_BUILD_FUZZERS "Build the libFuzzer targets (clang; tools/sanitize.sh)" OFF)
+option(SMACFIT_BUILD_PYTHON "Build the Python module (pybind11; python/)" ON)
 
 # Warnings for our own targets only (not for third-party headers).
 add_library(smacfit_warnings INTERFACE)
@@ -32,6 +33,8 @@ endif()
 # Bit-for-bit reproducibility: forbid fused multiply-add contraction, whose use
 # depends on the compiler's whim and would change results between builds.
 add_compile_options(-ffp-contract=off)
+# The libraries also go into the Python module (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -41,6 +44,9 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(fit)
 add_subdirectory(tools)
+if(SMACFIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(SMACFIT_BUILD_TESTS)
   enable_testing()

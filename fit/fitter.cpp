@@ -897,20 +897,20 @@ Percentiles percentiles(std::vector<double> values) {
 
 }  // namespace
 
-MonteCarloSummary monte_carlo(const ResidualModel& model, const FitSummary& best, int samples,
-                              const std::vector<UncertainInput>& uncertain,
-                              const FitOptions& options) {
-  MonteCarloSummary out;
-  out.samples = samples;
+std::vector<MonteCarloSample> monte_carlo_samples(const ResidualModel& model,
+                                                  const std::vector<double>& best_values, int first,
+                                                  int count,
+                                                  const std::vector<UncertainInput>& uncertain,
+                                                  const FitOptions& options) {
   const int n = model.parameters().size();
   const std::size_t vehicles = model.base().vehicles.size();
-  std::vector<std::optional<std::vector<double>>> values(samples);
-  std::vector<std::vector<double>> delta_v(samples);
-  Progress progress(options.progress, samples);
+  std::vector<MonteCarloSample> samples(static_cast<std::size_t>(std::max(0, count)));
+  Progress progress(options.progress, count);
   std::atomic<long> evaluations{0};
-  parallel_for(samples, options.threads, [&](int s) {
+  parallel_for(count, options.threads, [&](int k) {
+    const int s = first + k;
     // Each sample has its own generator, seeded from the fit's seed and its index, so the
-    // draws do not depend on the thread schedule.
+    // draws depend neither on the thread schedule nor on how the samples are split up.
     std::mt19937_64 rng(options.random_seed * 7919ULL +
                         104729ULL * static_cast<std::uint64_t>(s + 1));
     Scenario sample = perturbed_evidence(model.base(), model.options(), rng);
@@ -930,30 +930,50 @@ MonteCarloSummary monte_carlo(const ResidualModel& model, const FitSummary& best
     const ResidualModel sample_model(sample, sample_parameters, model.options());
     const Box box(model.parameters());
     LocalMinimum refit = nlopt_search(
-        sample_model, box, nlopt::LN_SBPLX, best.values, options.refine_evaluations_per_unknown * n,
+        sample_model, box, nlopt::LN_SBPLX, best_values, options.refine_evaluations_per_unknown * n,
         1e-5, options.random_seed + static_cast<std::uint64_t>(s), &evaluations);
     const Evaluation e = sample_model.evaluate(refit.values);
+    MonteCarloSample& out = samples[static_cast<std::size_t>(k)];
     if (e.ok && refit.cost < kFailedCost) {
-      values[s] = refit.values;
-      for (std::size_t v = 0; v < vehicles; ++v)
-        delta_v[s].push_back(e.simulation.vehicles[v].delta_v);
+      out.ok = true;
+      out.values = refit.values;
+      for (std::size_t v = 0; v < vehicles; ++v) {
+        out.delta_v.push_back(e.simulation.vehicles[v].delta_v);
+      }
     }
     progress.tick();
   });
-  std::vector<std::vector<double>> per_unknown(n);
+  return samples;
+}
+
+MonteCarloSummary combine_monte_carlo(const std::vector<MonteCarloSample>& samples, int unknowns,
+                                      std::size_t vehicles) {
+  MonteCarloSummary out;
+  out.samples = static_cast<int>(samples.size());
+  std::vector<std::vector<double>> per_unknown(static_cast<std::size_t>(std::max(0, unknowns)));
   std::vector<std::vector<double>> per_vehicle(vehicles);
-  for (int s = 0; s < samples; ++s) {
-    if (!values[s]) {
+  for (const MonteCarloSample& sample : samples) {
+    if (!sample.ok) {
       ++out.failed;
       continue;
     }
-    out.values.push_back(*values[s]);
-    for (int i = 0; i < n; ++i) per_unknown[i].push_back((*values[s])[i]);
-    for (std::size_t v = 0; v < vehicles; ++v) per_vehicle[v].push_back(delta_v[s][v]);
+    out.values.push_back(sample.values);
+    for (std::size_t i = 0; i < per_unknown.size(); ++i) {
+      per_unknown[i].push_back(sample.values[i]);
+    }
+    for (std::size_t v = 0; v < vehicles; ++v) per_vehicle[v].push_back(sample.delta_v[v]);
   }
   for (auto& u : per_unknown) out.unknowns.push_back(percentiles(u));
   for (auto& v : per_vehicle) out.delta_v.push_back(percentiles(v));
   return out;
+}
+
+MonteCarloSummary monte_carlo(const ResidualModel& model, const FitSummary& best, int samples,
+                              const std::vector<UncertainInput>& uncertain,
+                              const FitOptions& options) {
+  return combine_monte_carlo(
+      monte_carlo_samples(model, best.values, 0, samples, uncertain, options),
+      model.parameters().size(), model.base().vehicles.size());
 }
 
 }  // namespace smacfit

@@ -117,4 +117,22 @@ MonteCarloSummary monte_carlo(const ResidualModel& model, const FitSummary& best
                               const std::vector<UncertainInput>& uncertain,
                               const FitOptions& options);
 
+// The same run split up, for spreading the samples over processes or machines: sample i
+// (0-based) draws its evidence from a generator seeded from options.random_seed and i alone,
+// and re-fits from `best_values`, so any split gives the samples of one monte_carlo() run.
+struct MonteCarloSample {
+  bool ok = false;              // the re-fit succeeded (a failed one is counted, left out)
+  std::vector<double> values;   // SI, per unknown
+  std::vector<double> delta_v;  // m/s, per vehicle
+};
+// Samples [first, first + count), in index order.
+std::vector<MonteCarloSample> monte_carlo_samples(const ResidualModel& model,
+                                                  const std::vector<double>& best_values, int first,
+                                                  int count,
+                                                  const std::vector<UncertainInput>& uncertain,
+                                                  const FitOptions& options);
+// The summary of samples 0 .. N-1 given in index order: monte_carlo() = this of all of them.
+MonteCarloSummary combine_monte_carlo(const std::vector<MonteCarloSample>& samples, int unknowns,
+                                      std::size_t vehicles);
+
 }  // namespace smacfit

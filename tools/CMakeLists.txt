@@ -16,6 +16,8 @@ add_library(smacfit_io
   scene_svg.cpp
   html_report.cpp
   report_command.cpp
+  fit_command.cpp
+  batch_command.cpp
 )
 add_library(smacfit::io ALIAS smacfit_io)
 target_link_libraries(smacfit_io
@@ -23,7 +25,7 @@ target_link_libraries(smacfit_io
   PRIVATE yaml-cpp OpenSSL::Crypto smacfit_warnings)
 target_compile_definitions(smacfit_io PRIVATE SMACFIT_VERSION="${PROJECT_VERSION}")
 
-add_executable(smacfit main.cpp fit_command.cpp)
+add_executable(smacfit main.cpp)
 target_link_libraries(smacfit PRIVATE smacfit::io CLI11::CLI11 smacfit_warnings)
 
 # The HTML report's stylesheet and script (tools/report/) are embedded into the program as

@@ -24,6 +24,21 @@
 
 namespace smacfit {
 
+std::string sha256_hex(const std::string& bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int digest_length = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &digest_length, EVP_sha256(), nullptr) != 1) {
+    return "";
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < digest_length; ++i) {
+    hex.push_back(kHex[digest[i] >> 4]);
+    hex.push_back(kHex[digest[i] & 0x0F]);
+  }
+  return hex;
+}
+
 std::string Diagnostic::to_string() const {
   std::string text = file;
   if (line > 0) {
@@ -59,21 +74,6 @@ std::string si_text(double value_si, Dimension dimension) {
   std::string text = number_text(si_to_display(dimension, value_si));
   if (!unit.empty()) text += " " + std::string(unit);
   return text;
-}
-
-std::string sha256_hex(const std::string& bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int digest_length = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest, &digest_length, EVP_sha256(), nullptr) != 1) {
-    return "";
-  }
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string hex;
-  for (unsigned int i = 0; i < digest_length; ++i) {
-    hex.push_back(kHex[digest[i] >> 4]);
-    hex.push_back(kHex[digest[i] & 0x0F]);
-  }
-  return hex;
 }
 
 std::string node_kind(const YAML::Node& node) {
@@ -2192,6 +2192,7 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
   CaseReadResult result;
   result.case_file.path = file_label;
   result.case_file.sha256 = sha256_hex(text);
+  result.case_file.text = text;
   YAML::Mark start_mark;  // line 0, column 0: the start of the document
   start_mark.pos = 0;
   start_mark.line = 0;

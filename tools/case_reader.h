@@ -33,6 +33,7 @@ struct FieldLocation {
 struct CaseFile {
   std::string path;
   std::string sha256;  // of the file's bytes, hex
+  std::string text;    // the file's bytes
   Scenario scenario;
   FitSpec fit;
   bool has_fit_section = false;  // the case has a `fit` section: it is meant to be fitted
@@ -50,6 +51,9 @@ struct CaseReadResult {
   std::vector<Diagnostic> diagnostics;  // every problem found
   bool ok() const { return diagnostics.empty(); }
 };
+
+// The SHA-256 of `bytes`, in hex.
+std::string sha256_hex(const std::string& bytes);
 
 // Reads and validates the file at `path`.
 CaseReadResult read_case_file(const std::string& path);

@@ -10,6 +10,7 @@ namespace smacfit {
 namespace {
 
 std::atomic<long> g_non_finite{0};
+thread_local long t_non_finite = 0;
 
 // The classic formatting, counting what is not finite (float is formatted as double).
 class CountingNumPut : public std::num_put<char> {
@@ -36,6 +37,11 @@ void install_finite_guard() {
 
 long non_finite_numbers() { return g_non_finite.load(); }
 
-void count_non_finite() { ++g_non_finite; }
+long non_finite_numbers_on_this_thread() { return t_non_finite; }
+
+void count_non_finite() {
+  ++g_non_finite;
+  ++t_non_finite;
+}
 
 }  // namespace smacfit

@@ -14,6 +14,10 @@ void install_finite_guard();
 // How many values that are not finite have been formatted since the program started.
 long non_finite_numbers();
 
+// The same, formatted by the calling thread (`smacfit batch` runs cases on several threads and
+// judges each case by its own numbers).
+long non_finite_numbers_on_this_thread();
+
 // Counts one, for a formatter that does not go through a stream (snprintf).
 void count_non_finite();
 

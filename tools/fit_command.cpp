@@ -355,23 +355,26 @@ void show_progress(const char* stage, int done, int total) {
 
 }  // namespace
 
-int run_fit_command(const FitCommandOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
-  CaseReadResult read = read_case_file(options.case_path);
-  if (!report_case_problems(read, options.case_path, std::cerr)) return kExitBadInput;
-  const CaseFile& case_file = read.case_file;
+FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options) {
+  FitPlan plan;
   const Scenario& scenario = case_file.scenario;
-  if (!report_command_problems(case_file, CaseCommand::Fit, std::cerr)) return kExitBadInput;
-
+  const std::vector<Diagnostic> problems = case_problems(case_file, CaseCommand::Fit);
+  if (!problems.empty()) {
+    for (const Diagnostic& d : problems) plan.problems.push_back(d.to_string());
+    plan.problems_closing = "smacfit: " + std::to_string(problems.size()) + " problem" +
+                            (problems.size() == 1 ? "" : "s") + " in " + case_file.path +
+                            "; nothing was written";
+    return plan;
+  }
   std::vector<std::string> errors;
-  const ParameterSet parameters = build_parameters(scenario, case_file.fit, &errors);
-  FitOptions fit_options;
+  plan.parameters = build_parameters(scenario, case_file.fit, &errors);
+  FitOptions& fit_options = plan.fit_options;
   fit_options.optimizer = options.optimizer.empty() ? case_file.fit.optimizer : options.optimizer;
   fit_options.starts = case_file.fit.starts;
-  fit_options.random_seed = case_file.fit.random_seed;
+  fit_options.random_seed = options.random_seed.value_or(case_file.fit.random_seed);
   fit_options.threads = options.threads;
   for (const std::string& e : fit_options.validate()) errors.push_back(e);
-  if (parameters.size() == 0) errors.push_back("fit.unknowns: nothing to fit");
+  if (plan.parameters.size() == 0) errors.push_back("fit.unknowns: nothing to fit");
   if (options.monte_carlo < 0 || options.monte_carlo > limits::kMaxMonteCarloSamples) {
     errors.push_back("--monte-carlo: must be between 0 and " +
                      std::to_string(limits::kMaxMonteCarloSamples) + " (each sample is a re-fit)");
@@ -380,55 +383,97 @@ int run_fit_command(const FitCommandOptions& options) {
     errors.push_back("--threads: at most " + std::to_string(limits::kMaxThreads));
   }
   if (!errors.empty()) {
-    for (const std::string& e : errors) std::cerr << options.case_path << ": " << e << '\n';
-    std::cerr << "smacfit: nothing was written\n";
-    return kExitBadInput;
+    for (const std::string& e : errors) plan.problems.push_back(case_file.path + ": " + e);
+    plan.problems_closing = "smacfit: nothing was written";
+    return plan;
   }
+  plan.monte_carlo = options.monte_carlo;
+  plan.threads = options.threads;
+  plan.crash3 = crash3_seed(scenario, plan.parameters);
+  add_crash3_seed(plan.crash3, &fit_options);
+  plan.model.emplace(scenario, plan.parameters, residual_options(case_file.fit));
+  return plan;
+}
 
-  const Crash3Seed crash3 = crash3_seed(scenario, parameters);
-  add_crash3_seed(crash3, &fit_options);
-  const bool terminal = isatty(STDERR_FILENO) != 0;
-  if (terminal) fit_options.progress = [](int d, int t) { show_progress("start", d, t); };
+FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSummary& summary,
+                  const std::optional<MonteCarloSummary>& mc, double wall_seconds) {
+  FitRun run_result;
+  // Every simulation of the search failed: there is no result (README, exit 4).
+  if (summary.status == FitStatus::Failed) {
+    run_result.exit_status = kExitNumericalFailure;
+    run_result.errors.push_back(case_file.path + ": numerical failure: " + summary.message);
+    run_result.errors_closing = "smacfit: the fit has no usable result; nothing was written";
+    return run_result;
+  }
+  const nlohmann::json run = {{"version", program_version()},
+                              {"input_sha256", case_file.sha256},
+                              {"optimizer", plan.fit_options.optimizer},
+                              {"random_seed", plan.fit_options.random_seed},
+                              {"starts", plan.fit_options.starts},
+                              {"monte_carlo", plan.monte_carlo},
+                              {"evaluations", summary.evaluations},
+                              {"threads", plan.threads},
+                              {"wall_seconds", wall_seconds}};
+  run_result.report = markdown_report(case_file, plan.parameters, summary, plan.crash3, mc, run);
+  run_result.result = fit_json(case_file, plan.parameters, summary, plan.crash3, mc, run);
+  add_fit_report_data(case_file, plan.parameters, summary, mc, &run_result.result);
+  run_result.exit_status = summary.status == FitStatus::Converged ? kExitOk : kExitNotConverged;
+  return run_result;
+}
 
-  const ResidualModel model(scenario, parameters, residual_options(case_file.fit));
-  const FitSummary summary = fit(model, fit_options);
+FitRun run_fit(const CaseFile& case_file, const FitRunOptions& options,
+               std::chrono::steady_clock::time_point started) {
+  FitPlan plan = plan_fit(case_file, options);
+  if (!plan.problems.empty()) {
+    FitRun bad;
+    bad.exit_status = kExitBadInput;
+    bad.errors = plan.problems;
+    bad.errors_closing = plan.problems_closing;
+    return bad;
+  }
+  FitOptions search_options = plan.fit_options;
+  if (options.progress) {
+    search_options.progress = [&options](int d, int t) { options.progress("start", d, t); };
+  }
+  const FitSummary summary = fit(*plan.model, search_options);
   std::optional<MonteCarloSummary> mc;
-  if (options.monte_carlo > 0 && summary.status != FitStatus::Failed) {
-    FitOptions mc_options = fit_options;
-    if (terminal) mc_options.progress = [](int d, int t) { show_progress("Monte Carlo", d, t); };
-    mc = monte_carlo(model, summary, options.monte_carlo, case_file.fit.uncertain, mc_options);
+  if (plan.monte_carlo > 0 && summary.status != FitStatus::Failed) {
+    FitOptions mc_options = plan.fit_options;
+    if (options.progress) {
+      mc_options.progress = [&options](int d, int t) { options.progress("Monte Carlo", d, t); };
+    }
+    mc = monte_carlo(*plan.model, summary, plan.monte_carlo, case_file.fit.uncertain, mc_options);
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  nlohmann::json run = {{"version", program_version()},
-                        {"input_sha256", case_file.sha256},
-                        {"optimizer", fit_options.optimizer},
-                        {"random_seed", fit_options.random_seed},
-                        {"starts", fit_options.starts},
-                        {"monte_carlo", options.monte_carlo},
-                        {"evaluations", summary.evaluations},
-                        {"threads", options.threads},
-                        {"wall_seconds", wall}};
+  return finish_fit(case_file, plan, summary, mc, wall);
+}
 
-  // Every simulation of the search failed: there is no result to write (README, exit 4).
-  if (summary.status == FitStatus::Failed) {
-    std::cerr << options.case_path << ": numerical failure: " << summary.message
-              << "\nsmacfit: the fit has no usable result; nothing was written\n";
-    return kExitNumericalFailure;
+int run_fit_command(const FitCommandOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  CaseReadResult read = read_case_file(options.case_path);
+  if (!report_case_problems(read, options.case_path, std::cerr)) return kExitBadInput;
+  const CaseFile& case_file = read.case_file;
+
+  FitRunOptions run_options;
+  run_options.monte_carlo = options.monte_carlo;
+  run_options.threads = options.threads;
+  run_options.optimizer = options.optimizer;
+  if (isatty(STDERR_FILENO) != 0) run_options.progress = show_progress;
+  const FitRun run = run_fit(case_file, run_options, started);
+  if (run.exit_status == kExitBadInput || run.exit_status == kExitNumericalFailure) {
+    for (const std::string& e : run.errors) std::cerr << e << '\n';
+    std::cerr << run.errors_closing << '\n';
+    return run.exit_status;
   }
-  const std::string report = markdown_report(case_file, parameters, summary, crash3, mc, run);
   OutputFiles outputs;
-  if (!options.json_path.empty() || !options.svg_path.empty() || !options.html_path.empty()) {
-    nlohmann::json result = fit_json(case_file, parameters, summary, crash3, mc, run);
-    add_fit_report_data(case_file, parameters, summary, mc, &result);
-    if (!options.json_path.empty()) outputs.add_json(options.json_path, result, 2);
-    add_figure_outputs(result, options.svg_path, options.html_path, &outputs);
-  }
-  if (!options.report_path.empty()) outputs.add(options.report_path, report);
-  outputs.set_stdout(report);
+  if (!options.json_path.empty()) outputs.add_json(options.json_path, run.result, 2);
+  add_figure_outputs(run.result, options.svg_path, options.html_path, &outputs);
+  if (!options.report_path.empty()) outputs.add(options.report_path, run.report);
+  outputs.set_stdout(run.report);
   const int status = outputs.commit(std::cout, std::cerr);
   if (status != kExitOk) return status;
-  return summary.status == FitStatus::Converged ? kExitOk : kExitNotConverged;
+  return run.exit_status;
 }
 
 }  // namespace smacfit

@@ -1,8 +1,21 @@
 // `smacfit fit`: the automatic reconstruction, its report (Markdown, also printed) and its
-// `--json` result object.
+// `--json` result object; and the same in process (plan_fit, run_fit), for `smacfit batch`
+// and the Python module.
 #pragma once
 
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "fit/crash3_seed.h"
+#include "fit/fitter.h"
+#include "fit/parameters.h"
+#include "fit/residuals.h"
+#include "tools/case_reader.h"
 
 namespace smacfit {
 
@@ -17,8 +30,53 @@ struct FitCommandOptions {
   std::string optimizer;    // --optimizer: overrides the case's fit.optimizer when set
 };
 
-// Runs the command; returns the exit status (0 converged, 3 not converged or failed, 2 bad
-// input).
+// Runs the command; returns the exit status (0 converged, 3 not converged, 2 bad input, 4
+// numerical failure).
 int run_fit_command(const FitCommandOptions& options);
+
+// How a fit runs in process: the command's options, and a seed in place of fit.random_seed.
+struct FitRunOptions {
+  int monte_carlo = 0;
+  int threads = 1;
+  std::string optimizer;                     // overrides fit.optimizer when not empty
+  std::optional<std::uint64_t> random_seed;  // overrides fit.random_seed when set
+  // Called with the stage ("start", "Monte Carlo") and (done, total); never concurrently.
+  std::function<void(const char*, int, int)> progress;
+};
+
+// A fit of a case, checked and set up: the unknowns, the search's options with the CRASH3
+// seed, and the model. When `problems` is not empty (each "file:line:col: field: message" or
+// "file: message"; `problems_closing` the line the command ends them with) nothing else is set.
+struct FitPlan {
+  std::vector<std::string> problems;
+  std::string problems_closing;
+  ParameterSet parameters;
+  FitOptions fit_options;
+  Crash3Seed crash3;
+  std::optional<ResidualModel> model;
+  int monte_carlo = 0;
+  int threads = 1;
+};
+FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options);
+
+// What a fit gives: the exit status of `smacfit fit` (kExitOk, kExitNotConverged,
+// kExitBadInput, kExitNumericalFailure); for the last two the problems, one a line, and the
+// closing line, and nothing else; otherwise the `--json` result object (report data
+// included) and the Markdown report.
+struct FitRun {
+  int exit_status = 0;
+  std::vector<std::string> errors;
+  std::string errors_closing;
+  nlohmann::json result;
+  std::string report;
+};
+
+// The result of a searched fit (and of its Monte Carlo samples, combined).
+FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSummary& summary,
+                  const std::optional<MonteCarloSummary>& mc, double wall_seconds);
+
+// The whole fit, as `smacfit fit` runs it; `started` is when the run began (the wall time).
+FitRun run_fit(const CaseFile& case_file, const FitRunOptions& options,
+               std::chrono::steady_clock::time_point started);
 
 }  // namespace smacfit

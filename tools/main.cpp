@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/simulate.h"
+#include "tools/batch_command.h"
 #include "tools/case_reader.h"
 #include "tools/case_rules.h"
 #include "tools/case_summary.h"
@@ -288,6 +289,35 @@ int run(int argc, char** argv) {
   stiffness_cmd->add_option("--json", stiffness_options.json_path,
                             "Write the result object (format smacfit-result/1) to this file");
 
+  BatchCommandOptions batch_options;
+  auto* batch_cmd = app.add_subcommand(
+      "batch",
+      "Fit many cases into one output directory: per case its --json result, Markdown report "
+      "and HTML page, and a summary (summary.csv, summary.json, index.html). A case that "
+      "fails is recorded with its error and the batch goes on; a case whose result is there "
+      "with the same input hash is kept. Exit 0 when every case converged (docs/batch.md)");
+  batch_cmd->add_option("INPUT", batch_options.inputs,
+                        "Directories (their .yaml, .yml and .json files), glob patterns (quoted) "
+                        "or case files");
+  batch_cmd->add_option("--manifest", batch_options.manifest_path,
+                        "A file listing cases, one a line: PATH [name=NAME] [monte_carlo=N] "
+                        "[optimizer=NAME] [seed=N]");
+  batch_cmd->add_option("--out", batch_options.output_dir, "Output directory")->required();
+  batch_cmd
+      ->add_option("--jobs", batch_options.jobs,
+                   "Fit N cases at once (results identical for any N, summary in input order)")
+      ->check(CLI::PositiveNumber);
+  batch_cmd->add_option("--threads", batch_options.threads, "Threads of each case's fit")
+      ->check(CLI::PositiveNumber);
+  batch_cmd
+      ->add_option("--monte-carlo", batch_options.monte_carlo,
+                   "Monte Carlo samples of every case (a manifest line may set its own)")
+      ->check(CLI::NonNegativeNumber);
+  batch_cmd->add_option("--optimizer", batch_options.optimizer,
+                        "Override every case's fit.optimizer");
+  batch_cmd->add_flag("--rerun", batch_options.rerun,
+                      "Fit every case again, even one whose result is there");
+
   ReportCommandOptions report_options;
   auto* report_cmd = app.add_subcommand(
       "report",
@@ -317,6 +347,7 @@ int run(int argc, char** argv) {
   if (stiffness_cmd->parsed())
     return run_stiffness_command(stiffness_options, std::cout, std::cerr);
   if (fit_cmd->parsed()) return run_fit_command(fit_options);
+  if (batch_cmd->parsed()) return run_batch_command(batch_options, std::cout, std::cerr);
   if (report_cmd->parsed()) return run_report_command(report_options, std::cout, std::cerr);
   if (simulate_cmd->parsed()) {
     return run_simulate(case_path, json_path, trace_path, outline_path, svg_path, html_path);

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
 
 #include "tools/cli_support.h"
@@ -26,6 +27,9 @@ constexpr std::size_t kMaxTemporaries = 64;
 constexpr std::size_t kMaxPathBytes = 4096;
 std::array<std::array<char, kMaxPathBytes>, kMaxTemporaries> g_temporary_paths;
 std::array<volatile sig_atomic_t, kMaxTemporaries> g_temporary_used{};
+// Commits may run on several threads at once (`smacfit batch --jobs`): the slots are taken and
+// given back under this lock (the signal handler only reads them).
+std::mutex g_temporary_mutex;
 
 // Signals that end the program are held back while the registry changes and while the
 // finished files are renamed, so that a file is never both renamed and removed, and an
@@ -75,6 +79,7 @@ class Temporary {
       return false;
     }
     SignalsHeld held;
+    const std::lock_guard<std::mutex> lock(g_temporary_mutex);
     for (std::size_t i = 0; i < kMaxTemporaries; ++i) {
       if (g_temporary_used[i]) continue;
       std::memcpy(g_temporary_paths[i].data(), name.c_str(), name.size() + 1);
@@ -101,6 +106,7 @@ class Temporary {
   // Renames the file over `path` (with signals held by the caller); false (errno set) if not.
   bool rename_to(const std::string& path) {
     if (std::rename(name(), path.c_str()) != 0) return false;
+    const std::lock_guard<std::mutex> lock(g_temporary_mutex);
     g_temporary_used[static_cast<std::size_t>(slot_)] = 0;
     slot_ = -1;
     return true;
@@ -110,6 +116,7 @@ class Temporary {
     if (fd_ >= 0) ::close(fd_);
     if (slot_ < 0) return;
     SignalsHeld held;
+    const std::lock_guard<std::mutex> lock(g_temporary_mutex);
     unlink(name());
     g_temporary_used[static_cast<std::size_t>(slot_)] = 0;
   }
@@ -188,7 +195,10 @@ void OutputFiles::check_json(const nlohmann::json& value, const std::string& wha
 }
 
 int OutputFiles::commit(std::ostream& out, std::ostream& err) const {
-  if (!non_finite_.empty() || non_finite_numbers() > 0) {
+  const bool non_finite_text = thread_baseline_
+                                   ? non_finite_numbers_on_this_thread() > *thread_baseline_
+                                   : non_finite_numbers() > 0;
+  if (!non_finite_.empty() || non_finite_text) {
     err << "smacfit: numerical failure: a result is not a finite number (inf or nan)";
     if (!non_finite_.empty()) err << ", in " << non_finite_;
     err << "; nothing was written\n";

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ class OutputFiles {
   void check_json(const nlohmann::json& value, const std::string& what);
   // Text printed on `out` once every file is written.
   void set_stdout(std::string text) { stdout_text_ = std::move(text); }
+  // Judges the text outputs by the numbers this thread formatted after it had formatted
+  // `baseline` (non_finite_numbers_on_this_thread()), not by those of the whole program: for a
+  // command that runs many cases, each on one thread.
+  void count_this_thread_since(long baseline) { thread_baseline_ = baseline; }
 
   // Writes everything, or nothing; returns the command's exit status: kExitOk, or
   // kExitNumericalFailure (a number that is not finite) or kExitBadInput (a file that cannot
@@ -41,6 +46,7 @@ class OutputFiles {
   std::vector<File> files_;
   std::string stdout_text_;
   std::string non_finite_;  // where a JSON document held a number that is not finite
+  std::optional<long> thread_baseline_;
 };
 
 // The first number in `value` that is not finite, as a JSON pointer ("/vehicles/0/delta_v"), or

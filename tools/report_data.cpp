@@ -133,7 +133,8 @@ nlohmann::json scene_json(const CaseFile& case_file, const Scenario& scenario) {
   }
   return {{"name", measured.name},
           {"case", case_file.path},
-          {"length_unit", drawing_length_unit(read_text(case_file.path))},
+          {"length_unit", drawing_length_unit(case_file.text.empty() ? read_text(case_file.path)
+                                                                     : case_file.text)},
           {"surface", {{"friction", scenario.surface.friction}, {"zones", zones}}},
           {"vehicles", vehicles},
           {"evidence", {{"rest", rest}, {"positions", positions}, {"marks", marks}}}};

@@ -1,0 +1,58 @@
+# python: the `smacfit` Python package, a pybind11 module (_smacfit) on the library code of the
+# command line plus pure-Python modules. The build tree's build/python is importable
+# (PYTHONPATH=build/python); `cmake --install` puts the package into SMACFIT_PYTHON_INSTALL_DIR.
+#
+# The interpreter is Debian's /usr/bin/python3 when there is one (python3-numpy and
+# python3-distributed install there), whatever `python3` is first on the PATH; pass
+# -DPython_EXECUTABLE=... for another.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+set(SMACFIT_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/smacfit)
+pybind11_add_module(smacfit_python MODULE NO_EXTRAS module.cpp)
+set_target_properties(smacfit_python PROPERTIES
+  OUTPUT_NAME _smacfit
+  LIBRARY_OUTPUT_DIRECTORY ${SMACFIT_PYTHON_PACKAGE_DIR})
+target_link_libraries(smacfit_python PRIVATE smacfit::io smacfit_warnings)
+target_include_directories(smacfit_python SYSTEM PRIVATE ${Python_INCLUDE_DIRS})
+
+set(SMACFIT_PYTHON_SOURCES __init__.py errors.py dask.py)
+foreach(source ${SMACFIT_PYTHON_SOURCES})
+  configure_file(smacfit/${source} ${SMACFIT_PYTHON_PACKAGE_DIR}/${source} COPYONLY)
+endforeach()
+
+execute_process(
+  COMMAND ${Python_EXECUTABLE} -c
+          "import sys; print(f'python{sys.version_info[0]}.{sys.version_info[1]}')"
+  OUTPUT_VARIABLE SMACFIT_PYTHON_VERSION_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(SMACFIT_PYTHON_INSTALL_DIR "lib/${SMACFIT_PYTHON_VERSION_DIR}/dist-packages" CACHE STRING
+  "Where `cmake --install` puts the smacfit package, relative to CMAKE_INSTALL_PREFIX")
+install(TARGETS smacfit_python LIBRARY DESTINATION ${SMACFIT_PYTHON_INSTALL_DIR}/smacfit)
+list(TRANSFORM SMACFIT_PYTHON_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/smacfit/
+     OUTPUT_VARIABLE SMACFIT_PYTHON_SOURCE_PATHS)
+install(FILES ${SMACFIT_PYTHON_SOURCE_PATHS} DESTINATION ${SMACFIT_PYTHON_INSTALL_DIR}/smacfit)
+
+if(SMACFIT_BUILD_TESTS)
+  # python_test(<name> <script> [LABELS ...]): a test script run by the module's interpreter
+  # against the build tree's package and program.
+  function(python_test name script)
+    cmake_parse_arguments(PARSE_ARGV 2 TEST "" "" "LABELS")
+    add_test(NAME python.${name}
+             COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/${script}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${name} PROPERTIES
+      ENVIRONMENT
+        "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SMACFIT_BINARY=$<TARGET_FILE:smacfit>;SMACFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+      TIMEOUT 600)
+    if(TEST_LABELS)
+      set_tests_properties(python.${name} PROPERTIES LABELS "${TEST_LABELS}")
+    endif()
+  endfunction()
+  python_test(bindings test_bindings.py)
+  python_test(round_trip test_round_trip.py)
+  python_test(dask test_dask.py)
+endif()

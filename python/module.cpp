@@ -1,0 +1,402 @@
+// The `smacfit._smacfit` extension module: the library code of the `smacfit` command (the case
+// reader, the rules, the engine, CRASH3, the fitter and the result objects) called in process.
+// Results are the `--json` objects converted to Python; the pure-Python package around it
+// (python/smacfit/) gives the public functions, the exceptions and the Dask helpers.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/limits.h"
+#include "core/simulate.h"
+#include "fit/fitter.h"
+#include "tools/case_reader.h"
+#include "tools/case_rules.h"
+#include "tools/case_summary.h"
+#include "tools/cli_support.h"
+#include "tools/crash_command.h"
+#include "tools/fit_command.h"
+#include "tools/output_files.h"
+#include "tools/report_command.h"
+#include "tools/report_data.h"
+#include "tools/results_json.h"
+
+namespace py = pybind11;
+
+namespace smacfit {
+namespace {
+
+// Problems with the input: raised in Python as smacfit.CaseError with every line.
+struct InputProblems : std::runtime_error {
+  explicit InputProblems(std::vector<std::string> lines)
+      : std::runtime_error(lines.empty() ? std::string("bad input") : lines.front()),
+        problems(std::move(lines)) {}
+  std::vector<std::string> problems;
+};
+
+// A numerical failure: raised in Python as smacfit.NumericalError.
+struct NumericalProblem : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<std::string> diagnostic_lines(const std::vector<Diagnostic>& diagnostics) {
+  std::vector<std::string> lines;
+  for (const Diagnostic& d : diagnostics) lines.push_back(d.to_string());
+  return lines;
+}
+
+py::object to_python(const nlohmann::json& value) {
+  switch (value.type()) {
+    case nlohmann::json::value_t::null:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(value.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(value.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(value.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(value.get<double>());
+    case nlohmann::json::value_t::string:
+      return py::str(value.get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list list(value.size());
+      for (std::size_t i = 0; i < value.size(); ++i) list[i] = to_python(value[i]);
+      return list;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict dict;
+      for (const auto& [key, item] : value.items()) dict[py::str(key)] = to_python(item);
+      return dict;
+    }
+    default:
+      return py::none();
+  }
+}
+
+nlohmann::json from_python(const py::handle& value) {
+  if (value.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
+  if (py::isinstance<py::int_>(value)) return value.cast<std::int64_t>();
+  if (py::isinstance<py::float_>(value)) return value.cast<double>();
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::dict>(value)) {
+    nlohmann::json object = nlohmann::json::object();
+    for (const auto& [key, item] : value.cast<py::dict>()) {
+      object[py::str(key).cast<std::string>()] = from_python(item);
+    }
+    return object;
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const py::handle& item : value) array.push_back(from_python(item));
+    return array;
+  }
+  // A numpy array or scalar (the time histories): through its own list or number.
+  if (py::hasattr(value, "tolist")) return from_python(value.attr("tolist")());
+  throw py::type_error("cannot convert a " +
+                       py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>() +
+                       " into a result value");
+}
+
+// A case read and checked field by field, with its text (for pickling: a case goes to Dask
+// workers as its text and its file name, and is read there again).
+struct Case {
+  CaseFile file;
+};
+
+std::shared_ptr<Case> read_case(const std::string& text, const std::string& label) {
+  CaseReadResult read = read_case_text(text, label);
+  if (!read.ok()) throw InputProblems(diagnostic_lines(read.diagnostics));
+  auto loaded = std::make_shared<Case>();
+  loaded->file = std::move(read.case_file);
+  return loaded;
+}
+
+std::shared_ptr<Case> read_case_path(const std::string& path) {
+  CaseReadResult read = read_case_file(path);
+  if (!read.ok()) throw InputProblems(diagnostic_lines(read.diagnostics));
+  auto loaded = std::make_shared<Case>();
+  loaded->file = std::move(read.case_file);
+  return loaded;
+}
+
+void require(const CaseFile& case_file, CaseCommand command) {
+  const std::vector<Diagnostic> problems = case_problems(case_file, command);
+  if (!problems.empty()) throw InputProblems(diagnostic_lines(problems));
+}
+
+py::dict check_case(const Case& loaded) {
+  const CaseFile& case_file = loaded.file;
+  require(case_file, case_file.has_fit_section ? CaseCommand::Fit : CaseCommand::Simulate);
+  py::dict would_not_run;
+  would_not_run["crash"] = diagnostic_lines(case_problems(case_file, CaseCommand::Crash));
+  would_not_run["fit"] = case_file.has_fit_section
+                             ? std::vector<std::string>()
+                             : diagnostic_lines(case_problems(case_file, CaseCommand::Fit));
+  py::dict out;
+  out["case"] = case_file.path;
+  out["name"] = case_file.scenario.name;
+  out["input_sha256"] = case_file.sha256;
+  out["has_fit_section"] = case_file.has_fit_section;
+  out["summary"] = describe_case(case_file);
+  out["would_not_run"] = would_not_run;
+  return out;
+}
+
+// `simulate --json` (report data included); without `history` unless asked for.
+py::object simulate_case(const Case& loaded, bool history) {
+  const CaseFile& case_file = loaded.file;
+  require(case_file, CaseCommand::Simulate);
+  nlohmann::json result_json;
+  {
+    py::gil_scoped_release released;
+    HistoryRecorder recorder(case_file.scenario);
+    const SimulationResult result = simulate(case_file.scenario, &recorder);
+    if (result.status == RunStatus::InvalidInput) {
+      throw InputProblems({case_file.path + ": " + result.message});
+    }
+    if (result.status == RunStatus::NumericalFailure) {
+      throw NumericalProblem(case_file.path + ": numerical failure: " + result.message);
+    }
+    result_json = simulation_result_json(case_file, result);
+    add_report_data(case_file, case_file.scenario, result, recorder, &result_json);
+  }
+  const std::string non_finite = first_non_finite(result_json);
+  if (!non_finite.empty()) {
+    throw NumericalProblem(case_file.path + ": numerical failure: not a finite number at " +
+                           non_finite);
+  }
+  if (!history) result_json.erase("history");
+  return to_python(result_json);
+}
+
+py::object crash_case(const Case& loaded, double restitution) {
+  const CaseFile& case_file = loaded.file;
+  CrashCommandOptions options;
+  options.restitution = restitution;
+  nlohmann::json result_json;
+  {
+    py::gil_scoped_release released;
+    const CrashCaseAnalysis analysis = analyze_case_crash3(case_file, options);
+    if (!analysis.problems.empty()) throw InputProblems(diagnostic_lines(analysis.problems));
+    result_json = crash_result_json(case_file, analysis);
+  }
+  const std::string non_finite = first_non_finite(result_json);
+  if (!non_finite.empty()) {
+    throw NumericalProblem(case_file.path + ": numerical failure: not a finite number at " +
+                           non_finite);
+  }
+  return to_python(result_json);
+}
+
+FitRunOptions run_options(int threads, int monte_carlo, std::optional<std::uint64_t> seed,
+                          const std::string& optimizer) {
+  FitRunOptions options;
+  options.threads = threads;
+  options.monte_carlo = monte_carlo;
+  options.random_seed = seed;
+  options.optimizer = optimizer;
+  return options;
+}
+
+// The result of a fit as Python gets it, or the exception.
+py::object fit_result(const CaseFile& case_file, const FitRun& run) {
+  if (run.exit_status == kExitBadInput) throw InputProblems(run.errors);
+  if (run.exit_status == kExitNumericalFailure) {
+    throw NumericalProblem(run.errors.empty() ? case_file.path + ": numerical failure"
+                                              : run.errors.front());
+  }
+  const std::string non_finite = first_non_finite(run.result);
+  if (!non_finite.empty()) {
+    throw NumericalProblem(case_file.path + ": numerical failure: not a finite number at " +
+                           non_finite);
+  }
+  py::dict out;
+  out["result"] = to_python(run.result);
+  out["report"] = run.report;
+  return out;
+}
+
+py::object fit_case(const Case& loaded, int threads, int monte_carlo,
+                    std::optional<std::uint64_t> seed, const std::string& optimizer) {
+  FitRun run;
+  {
+    py::gil_scoped_release released;
+    run = run_fit(loaded.file, run_options(threads, monte_carlo, seed, optimizer),
+                  std::chrono::steady_clock::now());
+  }
+  return fit_result(loaded.file, run);
+}
+
+// A fit split up for a cluster: the search here, the Monte Carlo samples anywhere (each
+// sample's draws depend only on the seed and its index), the result from all of them.
+class SplitFit {
+ public:
+  SplitFit(std::shared_ptr<Case> loaded, int threads, int monte_carlo,
+           std::optional<std::uint64_t> seed, const std::string& optimizer)
+      : case_(std::move(loaded)), started_(std::chrono::steady_clock::now()) {
+    plan_ = plan_fit(case_->file, run_options(threads, monte_carlo, seed, optimizer));
+    if (!plan_.problems.empty()) throw InputProblems(plan_.problems);
+    py::gil_scoped_release released;
+    summary_ = fit(*plan_.model, plan_.fit_options);
+  }
+
+  bool failed() const { return summary_.status == FitStatus::Failed; }
+  std::vector<double> best_values() const { return summary_.values; }
+  int monte_carlo() const { return plan_.monte_carlo; }
+
+  // The result, with the samples 0 .. N-1 in index order (as monte_carlo_samples gives them).
+  py::object finish(const py::list& samples) {
+    std::optional<MonteCarloSummary> mc;
+    if (plan_.monte_carlo > 0 && !failed()) {
+      std::vector<MonteCarloSample> all;
+      for (const py::handle& item : samples) {
+        const auto sample = item.cast<py::tuple>();
+        all.push_back({sample[0].cast<bool>(), sample[1].cast<std::vector<double>>(),
+                       sample[2].cast<std::vector<double>>()});
+      }
+      if (static_cast<int>(all.size()) != plan_.monte_carlo) {
+        throw py::value_error("expected " + std::to_string(plan_.monte_carlo) +
+                              " Monte Carlo samples, got " + std::to_string(all.size()));
+      }
+      mc = combine_monte_carlo(all, plan_.parameters.size(), case_->file.scenario.vehicles.size());
+    }
+    FitRun run;
+    {
+      py::gil_scoped_release released;
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+      run = finish_fit(case_->file, plan_, summary_, mc, wall);
+    }
+    return fit_result(case_->file, run);
+  }
+
+ private:
+  std::shared_ptr<Case> case_;
+  std::chrono::steady_clock::time_point started_;
+  FitPlan plan_;
+  FitSummary summary_;
+};
+
+// Monte Carlo samples [first, first + count) of a fit whose search ended at `best_values`:
+// (ok, unknowns SI, delta-V per vehicle) each.
+py::list monte_carlo_sample_range(const Case& loaded, const std::vector<double>& best_values,
+                                  int first, int count, std::optional<std::uint64_t> seed,
+                                  const std::string& optimizer, int threads) {
+  if (first < 0 || count < 0 || first + count > limits::kMaxMonteCarloSamples) {
+    throw py::value_error("samples out of range");
+  }
+  const FitPlan plan = plan_fit(loaded.file, run_options(threads, 0, seed, optimizer));
+  if (!plan.problems.empty()) throw InputProblems(plan.problems);
+  if (static_cast<int>(best_values.size()) != plan.parameters.size()) {
+    throw py::value_error("best_values: one value per unknown");
+  }
+  std::vector<MonteCarloSample> samples;
+  {
+    py::gil_scoped_release released;
+    samples = monte_carlo_samples(*plan.model, best_values, first, count, loaded.file.fit.uncertain,
+                                  plan.fit_options);
+  }
+  py::list out;
+  for (const MonteCarloSample& s : samples) out.append(py::make_tuple(s.ok, s.values, s.delta_v));
+  return out;
+}
+
+// Writes the scene diagram and the HTML page of a result, all-or-nothing.
+std::vector<std::string> write_report(const py::handle& result, const std::string& html,
+                                      const std::string& svg) {
+  const nlohmann::json result_json = from_python(result);
+  if (html.empty() && svg.empty()) throw py::value_error("nothing to write: give html= or svg=");
+  if (!result_json.is_object() || !result_json.contains("scene")) {
+    throw InputProblems(
+        {"the result carries no report data (`scene`, `history`, `outlines`): "
+         "give the result of simulate(case, history=True) or fit()"});
+  }
+  OutputFiles outputs;
+  std::ostringstream out;
+  std::ostringstream err;
+  int status = kExitOk;
+  {
+    py::gil_scoped_release released;
+    add_figure_outputs(result_json, svg, html, &outputs);
+    status = outputs.commit(out, err);
+  }
+  if (status == kExitNumericalFailure) throw NumericalProblem(err.str());
+  if (status != kExitOk) throw py::value_error(err.str());
+  std::vector<std::string> written;
+  if (!svg.empty()) written.push_back(svg);
+  if (!html.empty()) written.push_back(html);
+  return written;
+}
+
+}  // namespace
+}  // namespace smacfit
+
+PYBIND11_MODULE(_smacfit, m) {
+  using namespace smacfit;
+  m.doc() = "smacfit in process: the case reader, the SMAC engine, CRASH3 and the fitter";
+  m.attr("version") = program_version();
+
+  // The exceptions are the package's own (python/smacfit/errors.py).
+  py::register_exception_translator([](std::exception_ptr raised) {
+    try {
+      if (raised) std::rethrow_exception(raised);
+    } catch (const InputProblems& e) {
+      const py::object errors = py::module_::import("smacfit.errors");
+      const py::object error = errors.attr("CaseError")(py::cast(e.problems));
+      PyErr_SetObject(errors.attr("CaseError").ptr(), error.ptr());
+    } catch (const NumericalProblem& e) {
+      const py::object errors = py::module_::import("smacfit.errors");
+      PyErr_SetString(errors.attr("NumericalError").ptr(), e.what());
+    }
+  });
+
+  py::class_<Case, std::shared_ptr<Case>>(m, "Case")
+      .def_property_readonly("path", [](const Case& c) { return c.file.path; })
+      .def_property_readonly("name", [](const Case& c) { return c.file.scenario.name; })
+      .def_property_readonly("input_sha256", [](const Case& c) { return c.file.sha256; })
+      .def_property_readonly("text", [](const Case& c) { return py::bytes(c.file.text); })
+      .def("__repr__",
+           [](const Case& c) {
+             return "<smacfit.Case " + c.file.path + ": " + c.file.scenario.name + ">";
+           })
+      .def(py::pickle(
+          [](const Case& c) { return py::make_tuple(py::bytes(c.file.text), c.file.path); },
+          [](const py::tuple& state) {
+            return read_case(state[0].cast<std::string>(), state[1].cast<std::string>());
+          }));
+
+  m.def("read_case_file", &read_case_path, py::arg("path"));
+  m.def("read_case_text", &read_case, py::arg("text"), py::arg("label"));
+  m.def("check", &check_case, py::arg("case"));
+  m.def("simulate", &simulate_case, py::arg("case"), py::arg("history"));
+  m.def("crash", &crash_case, py::arg("case"), py::arg("restitution"));
+  m.def("fit", &fit_case, py::arg("case"), py::arg("threads"), py::arg("monte_carlo"),
+        py::arg("seed"), py::arg("optimizer"));
+  m.def("monte_carlo_samples", &monte_carlo_sample_range, py::arg("case"), py::arg("best_values"),
+        py::arg("first"), py::arg("count"), py::arg("seed"), py::arg("optimizer"),
+        py::arg("threads"));
+  m.def("report", &write_report, py::arg("result"), py::arg("html"), py::arg("svg"));
+  m.def("to_json_text", [](const py::handle& value) { return from_python(value).dump(2); });
+
+  py::class_<SplitFit>(m, "SplitFit")
+      .def(py::init<std::shared_ptr<Case>, int, int, std::optional<std::uint64_t>,
+                    const std::string&>(),
+           py::arg("case"), py::arg("threads"), py::arg("monte_carlo"), py::arg("seed"),
+           py::arg("optimizer"))
+      .def_property_readonly("failed", &SplitFit::failed)
+      .def_property_readonly("best_values", &SplitFit::best_values)
+      .def_property_readonly("monte_carlo", &SplitFit::monte_carlo)
+      .def("finish", &SplitFit::finish, py::arg("samples"));
+}

@@ -1,0 +1,134 @@
+"""smacfit from Python: SMAC-style reconstruction of highway collisions.
+
+The functions call the library code of the ``smacfit`` command in process (no subprocess) and
+return the same objects as its ``--json`` results, as dicts; time histories (``history``) are
+numpy arrays. See docs/python.md.
+
+    import smacfit
+    case = smacfit.load_case("cases/ricsac-01.yaml")
+    result = smacfit.fit(case, threads=2)
+    for row in smacfit.residual_table(result):
+        print(row["evidence"], row["component"], row["normalized"])
+"""
+
+import json
+import os
+
+import numpy
+
+from . import _smacfit
+from .errors import CaseError, NumericalError
+
+__all__ = [
+    "Case",
+    "CaseError",
+    "NumericalError",
+    "check",
+    "crash",
+    "fit",
+    "fit_with_report",
+    "load_case",
+    "report",
+    "residual_table",
+    "simulate",
+    "version",
+]
+
+Case = _smacfit.Case
+version = _smacfit.version
+
+
+def load_case(path_or_dict, label=None):
+    """Reads a case: a path to a YAML or JSON case file, a dict of the same structure (named
+    ``label`` in its error messages, ``<dict>`` by default), or a Case (returned as it is).
+    Every field is checked; problems raise CaseError with all of them."""
+    if isinstance(path_or_dict, Case):
+        return path_or_dict
+    if isinstance(path_or_dict, dict):
+        text = json.dumps(path_or_dict, indent=1, allow_nan=False)
+        return _smacfit.read_case_text(text, label or "<dict>")
+    if isinstance(path_or_dict, (str, os.PathLike)):
+        return _smacfit.read_case_file(os.fspath(path_or_dict))
+    raise TypeError("load_case: give a path, a dict or a smacfit.Case")
+
+
+def check(case):
+    """What ``smacfit check`` finds: raises CaseError when the case would not simulate (or
+    fit, when it has a fit section); otherwise a dict with the description of what was read
+    (``summary``, as printed) and what would stop ``crash`` and ``fit`` (``would_not_run``)."""
+    return _smacfit.check(load_case(case))
+
+
+def _arrays(history):
+    """The history's series as numpy arrays (the rest as it is)."""
+    if isinstance(history, dict):
+        return {key: _arrays(value) for key, value in history.items()}
+    if isinstance(history, list):
+        if history and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in history):
+            return numpy.asarray(history)
+        if not history:
+            return numpy.asarray(history, dtype=float)
+        return [_arrays(value) for value in history]
+    return history
+
+
+def _with_arrays(result):
+    if "history" in result:
+        result["history"] = _arrays(result["history"])
+    return result
+
+
+def simulate(case, history=False):
+    """``smacfit simulate --json``: the result object, with the report data (``scene``,
+    ``outlines``) and, with ``history=True``, the sampled time history as numpy arrays. The
+    GIL is released while the engine runs."""
+    return _with_arrays(_smacfit.simulate(load_case(case), bool(history)))
+
+
+def crash(case, restitution=0.0):
+    """``smacfit crash --json``: the CRASH3 estimate."""
+    return _smacfit.crash(load_case(case), float(restitution))
+
+
+def fit_with_report(case, threads=1, monte_carlo=0, seed=None, optimizer=None):
+    """``fit`` and the Markdown report ``smacfit fit`` prints: ``(result, report)``."""
+    out = _smacfit.fit(load_case(case), int(threads), int(monte_carlo), seed, optimizer or "")
+    return _with_arrays(out["result"]), out["report"]
+
+
+def fit(case, threads=1, monte_carlo=0, seed=None, optimizer=None):
+    """``smacfit fit --json``: the best fit, its uncertainty, the residuals, CRASH3 beside it
+    and the alternatives; with ``monte_carlo=N`` the 5/50/95 % percentiles of N re-fits. ``seed``
+    replaces the case's ``fit.random_seed``, ``optimizer`` its ``fit.optimizer``. A fit that
+    did not converge is returned (its ``status`` says so); one with no usable result raises
+    NumericalError. The GIL is released while it runs."""
+    return fit_with_report(case, threads, monte_carlo, seed, optimizer)[0]
+
+
+def report(result, html=None, svg=None):
+    """Writes the HTML report and/or the scene diagram of a ``simulate`` (with its history)
+    or ``fit`` result, all-or-nothing; returns the paths written."""
+    return _smacfit.report(result, os.fspath(html) if html else "", os.fspath(svg) if svg else "")
+
+
+def residual_table(result):
+    """The residual table of a fit result as a list of flat dicts, one per component of every
+    evidence item and prior (``pandas.DataFrame(residual_table(result))`` gives the table):
+    evidence, component, measured, simulated, sigma, normalized, share_of_cost (fraction)."""
+    total = result.get("cost") or 0.0
+    rows = []
+    for block in result.get("residuals", []):
+        for i, component in enumerate(block["components"]):
+            normalized = block["normalized"][i]
+            rows.append(
+                {
+                    "evidence": block["evidence"],
+                    "component": component,
+                    "measured": block["measured"][i],
+                    "simulated": block["simulated"][i],
+                    "sigma": block["sigma"][i],
+                    "normalized": normalized,
+                    "share_of_cost": normalized * normalized / total if total > 0 else 0.0,
+                }
+            )
+    return rows

@@ -1,0 +1,175 @@
+"""The smacfit Python module: reading, checking, simulating, CRASH3, fitting, reports and the
+exceptions, in process."""
+
+import os
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import numpy
+
+sys.path.insert(0, os.path.dirname(__file__))
+import support  # noqa: E402
+
+import smacfit  # noqa: E402
+
+
+class BindingsTest(unittest.TestCase):
+    def setUp(self):
+        self.directory = tempfile.TemporaryDirectory()
+        self.braking = support.write(self.directory.name, "braking.yaml", support.STRAIGHT_BRAKING)
+
+    def tearDown(self):
+        self.directory.cleanup()
+
+    def test_a_case_reads_from_a_path_and_from_a_dict(self):
+        case = smacfit.load_case(support.bundled_case("ricsac-01.yaml"))
+        self.assertIn("RICSAC 1", case.name)
+        self.assertEqual(len(case.input_sha256), 64)
+        as_dict = {
+            "format": "smacfit/1",
+            "name": "one car coasting",
+            "vehicles": [
+                {
+                    "id": "V1",
+                    "mass": 1500,
+                    "yaw_inertia": 2500,
+                    "geometry": {"length": 4.6, "width": 1.8, "cg_to_front": 2.1,
+                                 "wheelbase": 2.7, "cg_to_front_axle": 1.2, "track": 1.5},
+                    "controls": {"brake": {"all": [[0, 0.8]]}},
+                }
+            ],
+            "start": {"V1": {"x": 0, "y": 0, "heading": 0, "speed": "20 mph"}},
+        }
+        result = smacfit.simulate(as_dict)
+        self.assertTrue(result["vehicles"][0]["at_rest"])
+        self.assertGreater(result["vehicles"][0]["rest"]["x"], 3.0)
+        self.assertNotIn("history", result)
+
+    def test_every_problem_of_a_bad_case_is_in_the_case_error(self):
+        bad = {"format": "smacfit/1", "name": "bad", "vehicles": [{"id": "V1", "mass": -5}]}
+        with self.assertRaises(smacfit.CaseError) as raised:
+            smacfit.load_case(bad, label="bad.json")
+        errors = raised.exception.errors
+        self.assertGreaterEqual(len(errors), 3)
+        self.assertTrue(any(e.startswith("bad.json:") and "vehicles[0].mass: must be > 0 kg" in e
+                            for e in errors), errors)
+        self.assertTrue(all(e.startswith("bad.json:") for e in errors), errors)
+        self.assertIsInstance(raised.exception, ValueError)
+        missing = os.path.join(self.directory.name, "missing.yaml")
+        with self.assertRaises(smacfit.CaseError) as raised:
+            smacfit.load_case(missing)
+        self.assertIn("cannot open the case file", raised.exception.errors[0])
+
+    def test_check_lists_what_would_stop_the_other_commands(self):
+        checked = smacfit.check(support.bundled_case("spin-out-gravel-shoulder.yaml"))
+        self.assertEqual(len(checked["would_not_run"]["fit"]), 1)
+        self.assertIn("evidence: nothing to fit against", checked["would_not_run"]["fit"][0])
+        self.assertIn("evidence.crush: no crush evidence", checked["would_not_run"]["crash"][0])
+        self.assertIn("spin-out", checked["summary"].lower() + checked["case"])
+        self.assertEqual(smacfit.check(self.braking)["would_not_run"]["fit"], [])
+
+    def test_a_case_a_command_refuses_raises_with_the_field_located(self):
+        with self.assertRaises(smacfit.CaseError) as raised:
+            smacfit.fit(support.bundled_case("spin-out-gravel-shoulder.yaml"))
+        self.assertTrue(all("spin-out-gravel-shoulder.yaml" in e for e in raised.exception.errors))
+
+    def test_the_time_history_is_numpy_arrays(self):
+        result = smacfit.simulate(support.bundled_case("ricsac-01.yaml"), history=True)
+        history = result["history"]
+        self.assertIsInstance(history["t"], numpy.ndarray)
+        self.assertEqual(history["t"].dtype, numpy.float64)
+        for vehicle in history["vehicles"]:
+            self.assertIsInstance(vehicle["x"], numpy.ndarray)
+            self.assertEqual(vehicle["x"].shape, history["t"].shape)
+        self.assertAlmostEqual(history["vehicles"][0]["delta_v"][-1],
+                               result["vehicles"][0]["delta_v"], places=3)
+
+    def test_a_runaway_raises_numerical_error(self):
+        with open(support.bundled_case("ricsac-01.yaml"), encoding="utf-8") as text:
+            case = text.read()
+        case = case.replace("V2: {x: 3.89, y: 0.28", "V2: {x: 3.3, y: 0.28", 1)
+        for side in ("front", "right"):
+            case = case.replace(f"      crash3:\n        {side}:",
+                                f"      kv: 1e10\n      crash3:\n        {side}:", 1)
+        case = case.replace("restitution: normal", "restitution: elastic")
+        path = support.write(self.directory.name, "runaway.yaml", case)
+        with self.assertRaises(smacfit.NumericalError):
+            smacfit.simulate(path)
+
+    def test_crash_gives_the_crash3_estimate(self):
+        result = smacfit.crash(support.bundled_case("ricsac-01.yaml"))
+        self.assertEqual(result["command"], "crash")
+        self.assertEqual([v["id"] for v in result["vehicles"]], ["V1", "V2"])
+
+    def test_a_fit_gives_the_result_object_and_a_residual_table(self):
+        result, report = smacfit.fit_with_report(self.braking)
+        self.assertEqual(result["command"], "fit")
+        self.assertEqual(result["status"], "converged")
+        self.assertIn("# smacfit fit", report)
+        speed = result["unknowns"][0]
+        self.assertEqual(speed["name"], "V1.speed")
+        self.assertGreater(speed["value"], 10.0)
+        rows = smacfit.residual_table(result)
+        self.assertEqual({r["component"] for r in rows} >= {"x", "y"}, True, rows)
+        self.assertAlmostEqual(sum(r["share_of_cost"] for r in rows), 1.0, places=9)
+        for row in rows:
+            self.assertEqual(set(row), {"evidence", "component", "measured", "simulated",
+                                        "sigma", "normalized", "share_of_cost"})
+
+    def test_a_seed_changes_the_monte_carlo_draws_and_is_recorded(self):
+        one = smacfit.fit(self.braking, monte_carlo=6, seed=3)
+        again = smacfit.fit(self.braking, monte_carlo=6, seed=3)
+        other = smacfit.fit(self.braking, monte_carlo=6, seed=4)
+        self.assertEqual(one["run"]["random_seed"], 3)
+        self.assertEqual(support.without_wall_time(one), support.without_wall_time(again))
+        self.assertNotEqual(one["unknowns"][0]["p50"], other["unknowns"][0]["p50"])
+
+    def test_the_gil_is_released_while_fitting(self):
+        ticks = []
+        stop = threading.Event()
+
+        def count():
+            while not stop.is_set():
+                ticks.append(1)
+                time.sleep(0.001)
+
+        counter = threading.Thread(target=count)
+        counter.start()
+        try:
+            started = len(ticks)
+            smacfit.fit(self.braking, monte_carlo=8)
+            during = len(ticks) - started
+        finally:
+            stop.set()
+            counter.join()
+        self.assertGreater(during, 20)
+
+    def test_report_writes_the_html_page_and_the_diagram(self):
+        result = smacfit.fit(self.braking)
+        html = os.path.join(self.directory.name, "fit.html")
+        svg = os.path.join(self.directory.name, "fit.svg")
+        self.assertEqual(smacfit.report(result, html=html, svg=svg), [svg, html])
+        with open(html, encoding="utf-8") as page:
+            self.assertIn("smacfit-result", page.read())
+        with open(svg, encoding="utf-8") as drawing:
+            self.assertTrue(drawing.read().lstrip().startswith("<"))
+        with self.assertRaises(smacfit.CaseError):
+            smacfit.report({"format": "smacfit-result/1"}, html=html)
+        with self.assertRaises(ValueError):
+            smacfit.report(result)
+
+    def test_a_case_pickles_as_its_text(self):
+        import pickle
+
+        case = smacfit.load_case(self.braking)
+        copy = pickle.loads(pickle.dumps(case))
+        self.assertEqual(copy.path, case.path)
+        self.assertEqual(copy.input_sha256, case.input_sha256)
+        self.assertEqual(copy.text, case.text)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
