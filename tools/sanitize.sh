@@ -12,7 +12,8 @@
 # extensions, fitting, CRASH3, every writer), less its three long fits (the thread-count
 # determinism fit, the articulated fit and the worked intersection example: minutes under the
 # sanitizers, through the same code as the other fits); the writer, text-check and fitter-failure suite and the units suite in
-# process; and the case reader in process through the fuzz targets.
+# process; and the case reader in process through the fuzz targets. The Python module is not
+# built here (an uninstrumented interpreter cannot load a sanitized module).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-asan"
@@ -20,14 +21,14 @@ fuzz_seconds="${SMACFIT_FUZZ_SECONDS:-30}"
 
 in_process=(robustness_test units_test)
 command_line=(cli_test crash_cli_test fit_cli_test extensions_cli_test robustness_cli_test
-              report_test)
+              batch_cli_test report_test)
 long_fits="JsonIsIdenticalForOneAndTwoThreads|FitOnAnArticulatedCaseRecoversTheSpeeds|IntersectionWorkedExampleRecoversItsTruth"
 fuzzers=(fuzz_case_reader fuzz_check_simulate)
 
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-O1 -g $sanitize -fsanitize=fuzzer-no-link" \
-  -DSMACFIT_BUILD_BENCHMARKS=OFF -DSMACFIT_BUILD_FUZZERS=ON >/dev/null
+  -DSMACFIT_BUILD_BENCHMARKS=OFF -DSMACFIT_BUILD_FUZZERS=ON -DSMACFIT_BUILD_PYTHON=OFF >/dev/null
 cmake --build "$build" -j2 --target smacfit "${in_process[@]}" "${fuzzers[@]}"
 
 logs="$build/sanitizer-logs"
