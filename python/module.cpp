@@ -388,7 +388,6 @@ PYBIND11_MODULE(_smacfit, m) {
         py::arg("first"), py::arg("count"), py::arg("seed"), py::arg("optimizer"),
         py::arg("threads"));
   m.def("report", &write_report, py::arg("result"), py::arg("html"), py::arg("svg"));
-  m.def("to_json_text", [](const py::handle& value) { return from_python(value).dump(2); });
 
   py::class_<SplitFit>(m, "SplitFit")
       .def(py::init<std::shared_ptr<Case>, int, int, std::optional<std::uint64_t>,
