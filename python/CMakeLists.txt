@@ -46,7 +46,7 @@ if(SMACFIT_BUILD_TESTS)
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(python.${name} PROPERTIES
       ENVIRONMENT
-        "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SMACFIT_BINARY=$<TARGET_FILE:smacfit>;SMACFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+        "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SMACFIT_BINARY=$<TARGET_FILE:smacfit>;SMACFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};SMACFIT_BUILD_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};PYTHONDONTWRITEBYTECODE=1"
       TIMEOUT 600)
     if(TEST_LABELS)
       set_tests_properties(python.${name} PROPERTIES LABELS "${TEST_LABELS}")
@@ -55,4 +55,5 @@ if(SMACFIT_BUILD_TESTS)
   python_test(bindings test_bindings.py)
   python_test(round_trip test_round_trip.py)
   python_test(dask test_dask.py)
+  python_test(install test_install.py)
 endif()

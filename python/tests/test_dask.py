@@ -57,6 +57,25 @@ class DaskTest(unittest.TestCase):
             self.assertEqual(support.without_wall_time(entry["result"]),
                              support.without_wall_time(local))
 
+    def test_a_batch_on_the_cluster_equals_the_command_line_batch(self):
+        import json
+
+        cases = [self.bad, self.braking, self.faster]
+        entries = smacfit.dask.batch(cases, self.client, monte_carlo=3)
+        out = os.path.join(self.directory.name, "batch")
+        status, _, err = support.run_smacfit("batch", *cases, "--out", out, "--monte-carlo", "3")
+        self.assertEqual(status, 2, err)
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as summary:
+            rows = json.load(summary)["cases"]
+        self.assertEqual([r["status"] for r in rows], [e["status"] for e in entries])
+        self.assertEqual(rows[0]["errors"], entries[0]["errors"])
+        for row, entry in zip(rows[1:], entries[1:]):
+            with open(os.path.join(out, row["result"]), encoding="utf-8") as written:
+                from_command = json.load(written)
+            del from_command["batch"]
+            self.assertEqual(support.without_wall_time(entry["result"]),
+                             support.without_wall_time(from_command))
+
     def test_monte_carlo_on_the_cluster_equals_the_local_run(self):
         local = smacfit.fit(self.braking, monte_carlo=30)
         for chunks in (None, 1, 7):
