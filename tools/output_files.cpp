@@ -23,7 +23,7 @@ namespace {
 
 // The temporary files of the commit in progress, for the signal handler: fixed storage, as a
 // handler may not allocate. A slot is in use while its flag is set.
-constexpr std::size_t kMaxTemporaries = 64;
+constexpr std::size_t kMaxTemporaries = 1024;  // `smacfit batch --jobs 256`: 3 files a case
 constexpr std::size_t kMaxPathBytes = 4096;
 std::array<std::array<char, kMaxPathBytes>, kMaxTemporaries> g_temporary_paths;
 std::array<volatile sig_atomic_t, kMaxTemporaries> g_temporary_used{};
