@@ -139,13 +139,17 @@ class BindingsTest(unittest.TestCase):
         counter = threading.Thread(target=count)
         counter.start()
         try:
+            while not ticks:
+                time.sleep(0.001)
+            # A fit of some tenths of a second: with the GIL held the counter could not tick
+            # at all until it returned.
             started = len(ticks)
-            smacfit.fit(self.braking, monte_carlo=8)
+            smacfit.fit(self.braking, monte_carlo=100)
             during = len(ticks) - started
         finally:
             stop.set()
             counter.join()
-        self.assertGreater(during, 20)
+        self.assertGreater(during, 3)
 
     def test_report_writes_the_html_page_and_the_diagram(self):
         result = smacfit.fit(self.braking)
