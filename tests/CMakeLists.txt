@@ -60,3 +60,5 @@ smacfit_test(robustness_test unit/robustness_test.cpp LABELS unit)
 # tests/golden/ (tools/regenerate_golden.sh rewrites them).
 smacfit_test(golden_test cli/golden_test.cpp LABELS golden)
 add_dependencies(golden_test smacfit)
+smacfit_test(batch_cli_test cli/batch_cli_test.cpp LABELS cli)
+add_dependencies(batch_cli_test smacfit)
