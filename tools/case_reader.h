@@ -58,9 +58,6 @@ std::string sha256_hex(const std::string& bytes);
 // Reads and validates the file at `path`.
 CaseReadResult read_case_file(const std::string& path);
 
-// SHA-256 of a byte string, lower-case hex (the run record's input_sha256).
-std::string sha256_hex(const std::string& bytes);
-
 // Reads and validates case text; `file_label` names it in diagnostics.
 CaseReadResult read_case_text(const std::string& text, const std::string& file_label);
 
