@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,11 @@ struct GoldenRun {
   std::string case_name;  // file name in cases/ without .yaml
   GoldenCommand command;
 };
+
+// How a run is named in the test log.
+void PrintTo(const GoldenRun& run, std::ostream* out) {
+  *out << run.command.name << " cases/" << run.case_name << ".yaml";
+}
 
 std::vector<GoldenRun> golden_runs() {
   std::vector<std::string> cases;
