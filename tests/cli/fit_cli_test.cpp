@@ -29,30 +29,9 @@ using smacfit::testing::write_file;
 // One car braked on all wheels at 0.8 from 10 m/s (the fit's start), one rest item at
 // (14.0, 0.6) heading 15 deg with sigmas 0.3 m and 5 deg; the unknown is the speed. The road
 // friction is given exactly (no nuisance parameter), so that the residuals can be checked by
-// hand; the friction nuisance has its own tests (tests/fit/nuisance_test.cpp).
-const char* kStraightBrakingCase = R"(format: smacfit/1
-name: straight braking, one rest item
-vehicles:
-  - id: V1
-    mass: 1500
-    yaw_inertia: 2500
-    geometry: {length: 4.6, width: 1.8, cg_to_front: 2.1, wheelbase: 2.7, cg_to_front_axle: 1.2,
-               track: 1.5}
-    controls:
-      brake: {all: [[0, 0.8]]}
-start:
-  V1: {x: 0, y: 0, heading: 0, speed: 10}
-simulation:
-  max_time: 10
-evidence:
-  rest:
-    - {vehicle: V1, x: 14.0, y: 0.6, heading: 15, sigma: {position: 0.3, heading: 5}}
-fit:
-  unknowns:
-    - {name: V1.speed, min: 0, max: 40}
-  starts: 2
-  model_uncertainty: {nuisance: none}
-)";
+// hand; the friction nuisance has its own tests (tests/fit/nuisance_test.cpp). Shared with the
+// batch and Python tests and the batch benchmark.
+const std::string kStraightBrakingCase = smacfit::testing::test_case_text("straight-braking.yaml");
 
 class FitCliTest : public CliHarness {
  protected:

@@ -51,6 +51,11 @@ inline std::string smacfit_binary() {
   return other != nullptr && *other != '\0' ? std::string(other) : std::string(SMACFIT_BINARY);
 }
 
+// The text of a test case in tests/data/.
+inline std::string test_case_text(const std::string& name) {
+  return read_file(fs::path(SMACFIT_SOURCE_DIR) / "tests" / "data" / name);
+}
+
 // A case bundled in cases/.
 inline std::string bundled_case(const std::string& name) {
   return std::string(SMACFIT_SOURCE_DIR) + "/cases/" + name;
