@@ -9,9 +9,9 @@
 #
 # What is sanitized (docs/robustness.md): every command-line suite
 # but the browser test, through the sanitized program (reading, checking, simulating with the
-# extensions, fitting, CRASH3, every writer), less its three long fits (the thread-count
-# determinism fit, the articulated fit and the worked intersection example: minutes under the
-# sanitizers, through the same code as the other fits); the writer, text-check and fitter-failure suite and the units suite in
+# extensions, fitting, CRASH3, every writer), less its four long fits (the thread-count
+# determinism fit, the articulated fit and the worked intersection and EDR examples: minutes
+# under the sanitizers); the writer, text-check and fitter-failure suite and the units suite in
 # process; and the case reader in process through the fuzz targets. The Python module is not
 # built here (an uninstrumented interpreter cannot load a sanitized module).
 set -euo pipefail
@@ -22,7 +22,7 @@ fuzz_seconds="${SMACFIT_FUZZ_SECONDS:-30}"
 in_process=(robustness_test units_test)
 command_line=(cli_test crash_cli_test fit_cli_test extensions_cli_test robustness_cli_test
               batch_cli_test report_test)
-long_fits="JsonIsIdenticalForOneAndTwoThreads|FitOnAnArticulatedCaseRecoversTheSpeeds|IntersectionWorkedExampleRecoversItsTruth"
+long_fits="JsonIsIdenticalForOneAndTwoThreads|FitOnAnArticulatedCaseRecoversTheSpeeds|IntersectionWorkedExampleRecoversItsTruth|EdrWorkedExampleRecoversItsTruth"
 fuzzers=(fuzz_case_reader fuzz_check_simulate)
 
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"

@@ -118,8 +118,7 @@ class GoldenTest : public ::testing::TestWithParam<GoldenRun> {
  protected:
   void SetUp() override {
     const GoldenRun& run = GetParam();
-    dir_ = fs::temp_directory_path() /
-           ("smacfit_golden_" + run.case_name + "_" + std::string(run.command.name));
+    dir_ = testing::test_directory("golden_" + run.case_name + "_" + run.command.name);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

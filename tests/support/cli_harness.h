@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -67,13 +68,18 @@ struct CommandResult {
   std::string err;
 };
 
+// A directory of its own for one test of this process: the test's name and the process id, so
+// that two test runs at once (a sanitized and a plain one) never share one.
+inline fs::path test_directory(const std::string& name) {
+  return fs::temp_directory_path() / ("smacfit_" + name + "_" + std::to_string(getpid()));
+}
+
 // A fresh directory for each test (removed afterwards) and the `smacfit` command run in it.
 class CliHarness : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("smacfit_" + std::string(info->test_suite_name()) + "_" + info->name());
+    dir_ = test_directory(std::string(info->test_suite_name()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
