@@ -1,5 +1,6 @@
 #include "tools/cli_support.h"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -19,6 +20,15 @@ std::string markdown_table_head(const std::vector<std::string>& columns) {
     separator += "---|";
   }
   return header + "\n" + separator + "\n";
+}
+
+double nice_step(double raw) {
+  if (!(raw > 0)) return 1.0;
+  const double exponent = std::floor(std::log10(raw));
+  const double base = std::pow(10.0, exponent);
+  const double f = raw / base;
+  const double n = f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0;
+  return n * base;
 }
 
 std::string xml_escape(const std::string& text) {

@@ -20,6 +20,9 @@ inline constexpr int kExitNumericalFailure = 4;  // NaN or runaway; nothing writ
 // `value` with a fixed number of decimals, e.g. fixed(8.8049, 2) = "8.80".
 std::string fixed(double value, int decimals);
 
+// The smallest of 1, 2, 5 x 10^n that is at least `raw` (a grid or tick step); 1 for raw <= 0.
+double nice_step(double raw);
+
 // Text made safe for XML, SVG and HTML: & < > " ' escaped, control characters other than tab
 // and newline (not allowed in XML 1.0) replaced by spaces.
 std::string xml_escape(const std::string& text);

@@ -88,9 +88,13 @@ std::string plot_svg(const std::string& title, const std::string& unit, double s
     t_hi = t_lo + 2.0;
   }
   if (!(y_hi > y_lo)) y_hi = y_lo + 1.0;
-  const double pad = 0.05 * (y_hi - y_lo);
-  y_lo -= pad;
-  y_hi += pad;
+  // Ticks at round values: about four steps on each axis, the value range widened to whole steps.
+  const double t_step = nice_step((t_hi - t_lo) / 5.0);
+  const double y_step = nice_step((y_hi - y_lo) / 4.0);
+  y_lo = std::floor(y_lo / y_step) * y_step;
+  y_hi = std::ceil(y_hi / y_step) * y_step;
+  const int t_decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(t_step) - 1e-9)));
+  const int y_decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(y_step) - 1e-9)));
   const auto px = [&](double t) {
     return kLeft + (t - t_lo) / (t_hi - t_lo) * (kWidth - kLeft - kRight);
   };
@@ -105,21 +109,31 @@ std::string plot_svg(const std::string& title, const std::string& unit, double s
       << "\" fill=\"#fff\"/>\n"
       << "<text x=\"" << kLeft << "\" y=\"16\" font-size=\"13\">" << xml_escape(title)
       << "</text>\n";
-  // Axes with five ticks each.
+  // Grid lines and labels at the round ticks within the range.
   out << "<g stroke=\"#999\" stroke-width=\"1\" font-size=\"10\" fill=\"#333\">\n";
-  for (int i = 0; i <= 4; ++i) {
-    const double t = t_lo + (t_hi - t_lo) * i / 4.0;
-    const double y = y_lo + (y_hi - y_lo) * i / 4.0;
+  // A tick value by its index, exactly 0 at the origin (no "-0" label).
+  const auto tick = [](long index, double step) {
+    return index == 0 ? 0.0 : static_cast<double>(index) * step;
+  };
+  const long t_first = std::lround(std::ceil(t_lo / t_step - 1e-9));
+  const long t_last = std::lround(std::floor(t_hi / t_step + 1e-9));
+  for (long i = t_first; i <= t_last; ++i) {
+    const double t = tick(i, t_step);
     const double x_px = px(t);
-    const double y_px = kHeight - kBottom - (kHeight - kTop - kBottom) * i / 4.0;
     out << "<line x1=\"" << fixed(x_px, 1) << "\" y1=\"" << kHeight - kBottom << "\" x2=\""
         << fixed(x_px, 1) << "\" y2=\"" << kTop << "\" stroke=\"#eee\"/>"
         << "<text x=\"" << fixed(x_px, 1) << "\" y=\"" << kHeight - kBottom + 14
-        << "\" text-anchor=\"middle\" stroke=\"none\">" << fixed(t, 2) << "</text>\n"
-        << "<line x1=\"" << kLeft << "\" y1=\"" << fixed(y_px, 1) << "\" x2=\"" << kWidth - kRight
+        << "\" text-anchor=\"middle\" stroke=\"none\">" << fixed(t, t_decimals) << "</text>\n";
+  }
+  const long y_first = std::lround(y_lo / y_step);
+  const long y_last = std::lround(y_hi / y_step);
+  for (long i = y_first; i <= y_last; ++i) {
+    const double y = tick(i, y_step);
+    const double y_px = kHeight - kBottom - (y - y_lo) / (y_hi - y_lo) * (kHeight - kTop - kBottom);
+    out << "<line x1=\"" << kLeft << "\" y1=\"" << fixed(y_px, 1) << "\" x2=\"" << kWidth - kRight
         << "\" y2=\"" << fixed(y_px, 1) << "\" stroke=\"#eee\"/>"
         << "<text x=\"" << kLeft - 4 << "\" y=\"" << fixed(y_px + 3, 1)
-        << "\" text-anchor=\"end\" stroke=\"none\">" << fixed(y, 1) << "</text>\n";
+        << "\" text-anchor=\"end\" stroke=\"none\">" << fixed(y, y_decimals) << "</text>\n";
   }
   out << "<text x=\"" << (kLeft + kWidth - kRight) / 2 << "\" y=\"" << kHeight - 6
       << "\" text-anchor=\"middle\" stroke=\"none\">recorder time (s)</text>\n"
@@ -205,11 +219,16 @@ std::string edr_section_html(const nlohmann::json& result) {
     out << "<h3>" << xml_escape(id) << "</h3>\n<p class=\"key\">Fitted: recorder time zero "
         << value_text(edr["time_zero"], 1000.0, 1, "ms after first contact") << "; pulse gain "
         << value_text(edr["pulse_scale"], 1.0, 3, "") << "; braking deceleration before contact "
-        << value_text(edr["braking_deceleration"], 1.0, 2, "m/s&#178;") << ".";
+        << value_text(edr["braking_deceleration"], 1.0, 2, "m/s&#178;");
+    if (edr["braking_deceleration"].is_object() && edr["braking_deceleration"].contains("value")) {
+      out << " (" << value_text(edr["braking_deceleration"], 1.0 / kGravity, 2, "g") << ")";
+    }
+    out << ".";
     const std::vector<double> hard = numbers(edr, "hard_braking_times");
     if (!hard.empty()) {
       out << " <span class=\"warning\">Hard braking at";
-      for (double t : hard) out << " " << fixed(t, 1);
+      for (std::size_t k = 0; k < hard.size(); ++k)
+        out << (k == 0 ? " " : ", ") << fixed(hard[k], 1);
       out << " s: the wheel-speed based speeds may under-read (wheel lock, ABS); their sigma is "
              "widened (hollow points).</span>";
     }

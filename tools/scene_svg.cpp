@@ -49,16 +49,6 @@ std::string num(double v) {
   return s;
 }
 
-// The smallest of 1, 2, 5 x 10^n that is at least `raw`.
-double nice_step(double raw) {
-  if (!(raw > 0)) return 1.0;
-  const double exponent = std::floor(std::log10(raw));
-  const double base = std::pow(10.0, exponent);
-  const double f = raw / base;
-  const double n = f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0;
-  return n * base;
-}
-
 double number(const json& j, const char* key, double fallback = 0.0) {
   if (!j.is_object()) return fallback;
   const auto it = j.find(key);

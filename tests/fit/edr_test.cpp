@@ -447,7 +447,7 @@ TEST(EdrBundledCase, AgreesWithItsGeneratorAndIsReported) {
   EXPECT_NE(html.find("<section id=\"edr\">"), std::string::npos);
   EXPECT_NE(html.find("V1 delta-V pulse"), std::string::npos);
   EXPECT_NE(html.find("V1 pre-crash speed"), std::string::npos);
-  EXPECT_NE(html.find("Hard braking at -1.0 -0.5 0.0 s"), std::string::npos);
+  EXPECT_NE(html.find("Hard braking at -1.0, -0.5, 0.0 s"), std::string::npos);
   std::size_t svgs = 0;
   for (std::size_t at = html.find("<svg"); at != std::string::npos;
        at = html.find("<svg", at + 1)) {
