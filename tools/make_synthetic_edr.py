@@ -23,17 +23,13 @@ against the measured 0.75.
 Usage: python3 tools/make_synthetic_edr.py [--smacfit build/tools/smacfit]
 """
 import argparse
-import csv
-import json
 import math
 import os
 import random
-import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from make_synthetic_intersection import VEHICLES, start_yaml, vehicle_yaml  # noqa: E402
+from make_synthetic_intersection import VEHICLES, start_yaml, truth_run, vehicle_yaml  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -123,19 +119,7 @@ def main():
     parser.add_argument("--smacfit", default=os.path.join(ROOT, "build", "tools", "smacfit"))
     args = parser.parse_args()
     rng = random.Random(SEED)
-    truth_text = ("format: smacfit/1\nname: truth of the synthetic EDR case\n"
-                  f"surface: {{friction: {TRUE_FRICTION}}}\nvehicles:\n"
-                  + "".join(vehicle_yaml(v, TRUE_STIFFNESS[v]) for v in VEHICLES)
-                  + "start:\n" + start_yaml(TRUTH) + "simulation:\n  max_time: 10\n")
-    with tempfile.TemporaryDirectory() as tmp:
-        truth_path = os.path.join(tmp, "truth.yaml")
-        open(truth_path, "w").write(truth_text)
-        result_path = os.path.join(tmp, "truth.json")
-        trace_path = os.path.join(tmp, "truth.csv")
-        subprocess.run([args.smacfit, "simulate", truth_path, "--json", result_path, "--trace",
-                        trace_path], check=True, capture_output=True)
-        result = json.load(open(result_path))
-        rows = list(csv.DictReader(open(trace_path)))
+    result, rows = truth_run(args.smacfit, "EDR", TRUTH, TRUE_STIFFNESS, TRUE_FRICTION)
 
     gauss = rng.gauss
     evidence = ["evidence:", "  crush:"]

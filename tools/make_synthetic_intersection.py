@@ -82,24 +82,30 @@ def wheel_position(row, vid, wheel):
             y + along * math.sin(h) + across * math.cos(h))
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--smacfit", default=os.path.join(ROOT, "build", "tools", "smacfit"))
-    args = parser.parse_args()
-    rng = random.Random(SEED)
-    truth_text = ("format: smacfit/1\nname: truth of the synthetic intersection case\n"
-                  f"surface: {{friction: {TRUE_FRICTION}}}\nvehicles:\n"
-                  + "".join(vehicle_yaml(v, TRUE_STIFFNESS[v]) for v in VEHICLES)
-                  + "start:\n" + start_yaml(TRUTH) + "simulation:\n  max_time: 10\n")
+def truth_run(smacfit, label, truth, stiffness, friction):
+    """Simulates the truth of a synthetic case (its vehicles with `stiffness` factors on the
+    road of `friction`, from the `truth` start states) and returns the `simulate --json` result
+    and the trace rows."""
+    truth_text = (f"format: smacfit/1\nname: truth of the synthetic {label} case\n"
+                  f"surface: {{friction: {friction}}}\nvehicles:\n"
+                  + "".join(vehicle_yaml(v, stiffness[v]) for v in VEHICLES)
+                  + "start:\n" + start_yaml(truth) + "simulation:\n  max_time: 10\n")
     with tempfile.TemporaryDirectory() as tmp:
         truth_path = os.path.join(tmp, "truth.yaml")
         open(truth_path, "w").write(truth_text)
         result_path = os.path.join(tmp, "truth.json")
         trace_path = os.path.join(tmp, "truth.csv")
-        subprocess.run([args.smacfit, "simulate", truth_path, "--json", result_path, "--trace",
+        subprocess.run([smacfit, "simulate", truth_path, "--json", result_path, "--trace",
                         trace_path], check=True, capture_output=True)
-        result = json.load(open(result_path))
-        rows = list(csv.DictReader(open(trace_path)))
+        return json.load(open(result_path)), list(csv.DictReader(open(trace_path)))
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--smacfit", default=os.path.join(ROOT, "build", "tools", "smacfit"))
+    args = parser.parse_args()
+    rng = random.Random(SEED)
+    result, rows = truth_run(args.smacfit, "intersection", TRUTH, TRUE_STIFFNESS, TRUE_FRICTION)
 
     gauss = rng.gauss
     evidence = ["evidence:", "  rest:"]
