@@ -52,7 +52,7 @@ if(SMACFIT_BUILD_TESTS)
 endif()
 if(SMACFIT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
+  add_subdirectory(tests/bench bench)  # binaries in build/bench/
 endif()
 if(SMACFIT_BUILD_FUZZERS)
   add_subdirectory(fuzz)

@@ -29,7 +29,7 @@ struct FitOptions {
   // Extra start points (SI), e.g. the CRASH3 estimate; each is clipped to the bounds.
   std::vector<std::vector<double>> seeds;
   std::vector<std::string> seed_names;  // one per seed, for the report
-  // Budgets (were 40 / 150 / 3; cut for the RICSAC 1 target of bench/fit_bench.cpp with the
+  // Budgets (were 40 / 150 / 3; cut for the RICSAC 1 target of tests/bench/fit_bench.cpp with the
   // same result there and in tests/fit/fit_test.cpp; see docs/fit.md).
   int global_evaluations_per_unknown = 30;   // budget of each start's local search
   int refine_evaluations_per_unknown = 100;  // budget of each basin's refinement

@@ -2,7 +2,7 @@
 smacfit.dask.batch on a LocalCluster of two worker processes, and a Monte Carlo run locally
 and on the cluster; with the cluster's overhead per task. Not a test: run it by hand.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/batch_bench.py [--samples 1000]
+    PYTHONPATH=build/python /usr/bin/python3 tests/bench/batch_bench.py [--samples 1000]
 
 Prints a Markdown table (docs/python.md has the figures of this machine).
 """
@@ -19,7 +19,7 @@ import time
 import smacfit
 import smacfit.dask
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 # The bench case of the Monte Carlo run: one car braked to one rest item, its speed unknown
 # (a re-fit of about 40 simulations per sample; tests/data/straight-braking.yaml).
