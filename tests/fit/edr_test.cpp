@@ -42,16 +42,7 @@ std::vector<EdrPreCrashSample> every_half_second(bool brake) {
 
 // V1 into V2's right side (the nuisance tests' front-to-side of two crash3 cars), V1 braking;
 // a short run: the EDR and crush evidence are over within the first second.
-Scenario front_to_side() {
-  Vehicle v1 = testing::crash3_car("V1");
-  Vehicle v2 = testing::crash3_car("V2");
-  testing::brake_all(&v1, 0.6);
-  testing::brake_all(&v2, 0.6);
-  Scenario s = testing::two_body(v1, testing::start_at(0, 0, 0, 11.0), v2,
-                                 testing::start_at(3.2, -0.4, 90.0 * kDegToRad, 8.0));
-  s.simulation.max_time = 1.0;
-  return s;
-}
+Scenario front_to_side() { return testing::crash3_front_to_side(1.0); }
 
 constexpr double kTrueSpeedV1 = 11.0;
 constexpr double kTrueSpeedV2 = 8.0;

@@ -25,13 +25,7 @@ namespace {
 // A 90 degree front-to-side of two crash3 cars (V1 into V2's right side) with the evidence of
 // its own run: both crush profiles, both rests and departures.
 Scenario front_to_side_with_evidence() {
-  Vehicle v1 = testing::crash3_car("V1");
-  Vehicle v2 = testing::crash3_car("V2");
-  testing::brake_all(&v1, 0.6);
-  testing::brake_all(&v2, 0.6);
-  Scenario s = testing::two_body(v1, testing::start_at(0, 0, 0, 11.0), v2,
-                                 testing::start_at(3.2, -0.4, 90.0 * kDegToRad, 8.0));
-  s.simulation.max_time = 5.0;
+  Scenario s = testing::crash3_front_to_side(5.0);
   const SimulationResult r = simulate(s);
   EXPECT_EQ(r.status, RunStatus::Completed);
   s.evidence.crush = {testing::crush_from(s, r, 0, Side::Front),

@@ -69,4 +69,17 @@ inline Vehicle crash3_car(const std::string& id) {
   return car;
 }
 
+// The 90 degree front-to-side of the fit tests: two crash3 cars braked at 0.6, V1 at 11 m/s
+// into the right side of V2 crossing at 8 m/s, run for `max_time` (s).
+inline Scenario crash3_front_to_side(double max_time) {
+  Vehicle v1 = crash3_car("V1");
+  Vehicle v2 = crash3_car("V2");
+  brake_all(&v1, 0.6);
+  brake_all(&v2, 0.6);
+  Scenario s =
+      two_body(v1, start_at(0, 0, 0, 11.0), v2, start_at(3.2, -0.4, 90.0 * kDegToRad, 8.0));
+  s.simulation.max_time = max_time;
+  return s;
+}
+
 }  // namespace smacfit::testing
