@@ -19,3 +19,9 @@ target_compile_definitions(fit_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURC
 add_executable(articulated_bench articulated_bench.cpp)
 target_link_libraries(articulated_bench PRIVATE smacfit::core benchmark::benchmark smacfit_warnings)
 target_include_directories(articulated_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Cost per simulated second of a long run-out (the engine alone and with the report data) and
+# per vehicle-second as vehicles are added. Run: build/bench/scaling_bench
+add_executable(scaling_bench scaling_bench.cpp)
+target_link_libraries(scaling_bench PRIVATE smacfit::io benchmark::benchmark smacfit_warnings)
+target_include_directories(scaling_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(scaling_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
