@@ -401,7 +401,8 @@ FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options) {
 }
 
 FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSummary& summary,
-                  const std::optional<MonteCarloSummary>& mc, double wall_seconds) {
+                  const std::optional<MonteCarloSummary>& mc, double wall_seconds,
+                  bool report_data) {
   FitRun run_result;
   // Every simulation of the search failed: there is no result (README, exit 4).
   if (summary.status == FitStatus::Failed) {
@@ -421,7 +422,7 @@ FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSumma
                               {"wall_seconds", wall_seconds}};
   run_result.report = markdown_report(case_file, plan.parameters, summary, plan.crash3, mc, run);
   run_result.result = fit_json(case_file, plan.parameters, summary, plan.crash3, mc, run);
-  add_fit_report_data(case_file, plan.parameters, summary, mc, &run_result.result);
+  if (report_data) add_fit_report_data(case_file, plan.parameters, summary, mc, &run_result.result);
   run_result.exit_status = summary.status == FitStatus::Converged ? kExitOk : kExitNotConverged;
   return run_result;
 }
@@ -451,7 +452,7 @@ FitRun run_fit(const CaseFile& case_file, const FitRunOptions& options,
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return finish_fit(case_file, plan, summary, mc, wall);
+  return finish_fit(case_file, plan, summary, mc, wall, options.report_data);
 }
 
 int run_fit_command(const FitCommandOptions& options) {
@@ -464,6 +465,10 @@ int run_fit_command(const FitCommandOptions& options) {
   run_options.monte_carlo = options.monte_carlo;
   run_options.threads = options.threads;
   run_options.optimizer = options.optimizer;
+  // Only the files drawn from the result object need its report data; the printed report and
+  // --report do not.
+  run_options.report_data =
+      !options.json_path.empty() || !options.svg_path.empty() || !options.html_path.empty();
   if (isatty(STDERR_FILENO) != 0) run_options.progress = show_progress;
   const FitRun run = run_fit(case_file, run_options, started);
   if (run.exit_status == kExitBadInput || run.exit_status == kExitNumericalFailure) {

@@ -42,6 +42,10 @@ struct FitRunOptions {
   std::optional<std::uint64_t> random_seed;  // overrides fit.random_seed when set
   // Called with the stage ("start", "Monte Carlo") and (done, total); never concurrently.
   std::function<void(const char*, int, int)> progress;
+  // The result object with its report data (add_fit_report_data: the best fit re-run with its
+  // history recorded, and a Monte Carlo run's `unknown_values`): what --json, --svg and --html
+  // need. Without it the result has none of these; the report and exit status are the same.
+  bool report_data = true;
 };
 
 // A fit of a case, checked and set up: the unknowns, the search's options with the CRASH3
@@ -71,9 +75,11 @@ struct FitRun {
   std::string report;
 };
 
-// The result of a searched fit (and of its Monte Carlo samples, combined).
+// The result of a searched fit (and of its Monte Carlo samples, combined); with `report_data`
+// (FitRunOptions) the result object's report data too.
 FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSummary& summary,
-                  const std::optional<MonteCarloSummary>& mc, double wall_seconds);
+                  const std::optional<MonteCarloSummary>& mc, double wall_seconds,
+                  bool report_data = true);
 
 // The whole fit, as `smacfit fit` runs it; `started` is when the run began (the wall time).
 FitRun run_fit(const CaseFile& case_file, const FitRunOptions& options,

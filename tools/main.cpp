@@ -149,9 +149,16 @@ int run_simulate(const std::string& path, const std::string& json_path,
   if (!load_case(path, &case_file)) return kExitBadInput;
   if (!report_command_problems(case_file, CaseCommand::Simulate, std::cerr)) return kExitBadInput;
 
+  // Each output costs only what it needs: the result object with its report data (the history,
+  // sampled every step, and the outlines) only for --json, --svg and --html, and the trace's rows
+  // only for --trace. The printed summary and --outline come from the SimulationResult alone,
+  // which is the same with or without an observer; without either the engine runs on its own.
+  const bool report_data = !json_path.empty() || !svg_path.empty() || !html_path.empty();
   TraceCsv trace(case_file.scenario);
-  HistoryRecorder history(case_file.scenario, trace_path.empty() ? nullptr : &trace);
-  const SimulationResult result = simulate(case_file.scenario, &history);
+  StepObserver* const trace_observer = trace_path.empty() ? nullptr : &trace;
+  HistoryRecorder history(case_file.scenario, trace_observer);
+  StepObserver* const observer = report_data ? &history : trace_observer;
+  const SimulationResult result = simulate(case_file.scenario, observer);
   if (result.status == RunStatus::InvalidInput) {
     std::cerr << path << ": " << result.message << "\nsmacfit: nothing was written\n";
     return kExitBadInput;
@@ -171,10 +178,12 @@ int run_simulate(const std::string& path, const std::string& json_path,
   }
 
   OutputFiles outputs;
-  nlohmann::json result_json = simulation_result_json(case_file, result);
-  add_report_data(case_file, case_file.scenario, result, history, &result_json);
-  if (!json_path.empty()) outputs.add_json(json_path, result_json, 2);
-  add_figure_outputs(result_json, svg_path, html_path, &outputs);
+  if (report_data) {
+    nlohmann::json result_json = simulation_result_json(case_file, result);
+    add_report_data(case_file, case_file.scenario, result, history, &result_json);
+    if (!json_path.empty()) outputs.add_json(json_path, result_json, 2);
+    add_figure_outputs(result_json, svg_path, html_path, &outputs);
+  }
   if (!trace_path.empty()) outputs.add(trace_path, trace.text());
   if (!outline_path.empty()) outputs.add_json(outline_path, outline_json(result), 1);
   outputs.set_stdout(simulation_summary(case_file, result));

@@ -234,6 +234,71 @@ TEST_F(CliTest, SimulateSeparationIsPrimaryAndTheLastContactHasItsOwnName) {
   }
 }
 
+// Every output costs only what it needs (the history and the report data only for --json,
+// --svg and --html, the trace's rows only for --trace), and asking for one output changes no
+// other: on every bundled case, what `simulate` prints is the same byte for byte whatever
+// files it is asked for, and each file is the same asked for alone or with all the others.
+TEST_F(CliTest, SimulateOutputsAreTheSameAloneOrTogether) {
+  for (const auto& entry : fs::directory_iterator(fs::path(SMACFIT_SOURCE_DIR) / "cases")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string case_path = entry.path().string();
+    SCOPED_TRACE(case_path);
+    const CommandResult plain = smacfit("simulate " + case_path);
+    ASSERT_EQ(plain.exit_status, 0) << plain.err;
+    const fs::path all = dir_ / "all";
+    const fs::path alone = dir_ / "alone";
+    fs::create_directories(all);
+    fs::create_directories(alone);
+    const CommandResult together =
+        smacfit("simulate " + case_path + " --json " + (all / "r.json").string() + " --trace " +
+                (all / "t.csv").string() + " --outline " + (all / "o.json").string() + " --svg " +
+                (all / "s.svg").string() + " --html " + (all / "h.html").string());
+    ASSERT_EQ(together.exit_status, 0) << together.err;
+    EXPECT_EQ(together.out, plain.out);
+    for (const auto& [option, file] :
+         {std::pair{"--json", "r.json"}, std::pair{"--trace", "t.csv"},
+          std::pair{"--outline", "o.json"}, std::pair{"--svg", "s.svg"},
+          std::pair{"--html", "h.html"}}) {
+      SCOPED_TRACE(option);
+      const CommandResult one =
+          smacfit("simulate " + case_path + " " + option + " " + (alone / file).string());
+      ASSERT_EQ(one.exit_status, 0) << one.err;
+      EXPECT_EQ(one.out, plain.out);
+      const std::string text = read_file(alone / file);
+      EXPECT_FALSE(text.empty());
+      EXPECT_EQ(text, read_file(all / file));
+    }
+    fs::remove_all(all);
+    fs::remove_all(alone);
+  }
+}
+
+// `fit` needs the report data (the best fit re-run with its history) only for --json, --svg
+// and --html: without them the printed report is the same (but for the wall time).
+TEST_F(CliTest, FitReportIsTheSameWithoutTheResultFiles) {
+  const fs::path case_path = dir_ / "braking.yaml";
+  write_file(case_path, smacfit::testing::test_case_text("straight-braking.yaml"));
+  const auto without_wall_time = [](const std::string& report) {
+    std::istringstream lines(report);
+    std::string line;
+    std::string kept;
+    while (std::getline(lines, line)) {
+      if (line.find("wall_seconds") == std::string::npos) kept += line + "\n";
+    }
+    return kept;
+  };
+  const CommandResult plain = smacfit("fit " + case_path.string());
+  ASSERT_EQ(plain.exit_status, 0) << plain.err;
+  const fs::path json_path = dir_ / "fit.json";
+  const CommandResult with_json =
+      smacfit("fit " + case_path.string() + " --json " + json_path.string());
+  ASSERT_EQ(with_json.exit_status, 0) << with_json.err;
+  EXPECT_EQ(without_wall_time(with_json.out), without_wall_time(plain.out));
+  EXPECT_NE(plain.out.find("wall_seconds"), std::string::npos);
+  const nlohmann::json result = nlohmann::json::parse(read_file(json_path));
+  for (const char* key : {"scene", "history", "outlines"}) EXPECT_TRUE(result.contains(key)) << key;
+}
+
 TEST_F(CliTest, MissingCaseFileIsBadInput) {
   const CommandResult r = smacfit("simulate " + (dir_ / "nope.yaml").string());
   EXPECT_EQ(r.exit_status, 2);
