@@ -620,10 +620,14 @@ void Engine::compute_tire_forces(double t, double dt) {
     force_[i].setZero();
     moment_[i] = 0.0;
     if (bodies_[i]->fixed) continue;
-    // Wheels of a vehicle at rest are evaluated too, so that the records show its real contact
-    // points and friction and zero force, not the stale forces of its last moving step (or, when
-    // parked from the start, no wheel data at all). At rest the velocity is exactly zero, so
-    // the tires give no force; the totals and wheel forces are cleared to make that explicit.
+    // Wheels of a vehicle at rest are evaluated too when an observer records them, so that the
+    // records show its real contact points and friction and zero force, not the stale forces of
+    // its last moving step (or, when parked from the start, no wheel data at all). At rest the
+    // velocity is exactly zero, so the tires give no force; the totals and wheel forces are
+    // cleared to make that explicit. The engine itself reads the wheels of moving bodies only
+    // (update_rest, update_steering; a body struck while at rest is woken before this), so
+    // without an observer a body at rest costs nothing here.
+    if (at_rest_[i] && observer_ == nullptr) continue;
     tire_forces(i, t, dt);
     if (at_rest_[i]) {
       force_[i].setZero();
