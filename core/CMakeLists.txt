@@ -13,6 +13,7 @@ add_library(smacfit_core
   crush_summary.cpp
   simulate.cpp
   collision.cpp
+  broad_phase.cpp
   crash3.cpp
   trajectory_analysis.cpp
 )

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/broad_phase.h"
 #include "core/crash3.h"
 #include "core/crush_summary.h"
 #include "core/joints.h"
@@ -75,6 +76,10 @@ struct PairState {
   bool touched = false;     // has been in contact before
   bool in_contact = false;  // in contact during the current step
   int interval = -1;        // index of the open or last contact interval, -1: none
+  // outline_gap at the start of the current step, computed by collision_forces for choose_step
+  // (the states do not move in between); not valid when the pair was in static contact.
+  bool gap_valid = false;
+  double gap = 0;  // m
 };
 
 // The free steering of one vehicle (design note C2).
@@ -178,6 +183,11 @@ class Engine {
   void bring_to_rest(std::size_t body, double t);
   void wake(int vehicle);
   double choose_step(double t) const;
+  // The broad phase: this step's near pairs (near_pairs_) from the bodies' boxes.
+  void find_near_pairs();
+  // What the narrow checks find for a pair that is not in contact at time t: no force, and its
+  // open contact interval, if any, ends.
+  void no_contact(PairState* pair, double t);
   void notify(double t, double dt) const;
   void finish(SimulationResult* result);
   bool all_at_rest() const {
@@ -213,6 +223,18 @@ class Engine {
   std::vector<ConstraintOutcome> constraint_outcomes_;
   std::vector<Periphery> peripheries_;
   std::vector<PairState> pairs_;
+  // The broad phase (find_near_pairs). Per body the radius of the circle about the CG that holds
+  // its undeformed outline; the pair of each two bodies (-1: they cannot collide), row-major;
+  // the pairs near enough for the narrow checks this step and the last, by index (the order of
+  // pairs_, which every loop over pairs keeps: contact intervals are numbered and forces summed
+  // in it).
+  std::vector<double> bounding_radius_;
+  std::vector<int> pair_index_;
+  std::vector<Box> boxes_;
+  SweepAndPrune sweep_;
+  std::vector<std::pair<int, int>> overlaps_;
+  std::vector<int> near_pairs_;
+  std::vector<int> previous_near_pairs_;
   std::vector<ContactInterval> contacts_;
   std::vector<std::string> warnings_;
   CollisionSettings collision_settings_;
@@ -342,6 +364,7 @@ void Engine::prepare_collisions() {
     const int evidence_index = i < vehicle_count_ ? i : -1;
     peripheries_.push_back(prepare_periphery(scenario_, *bodies_[i], evidence_index, &warnings_));
   }
+  pair_index_.assign(static_cast<std::size_t>(n) * n, -1);
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       const Vehicle& vi = *bodies_[i];
@@ -349,6 +372,7 @@ void Engine::prepare_collisions() {
       if (vi.fixed && vj.fixed) continue;
       // No contact between a vehicle and its own trailer (as EDSMAC4; a jackknife is flagged).
       if (owner_[i] == owner_[j]) continue;
+      pair_index_[static_cast<std::size_t>(i) * n + j] = static_cast<int>(pairs_.size());
       PairState pair;
       const bool i_first = vj.fixed || (!vi.fixed && vi.mass <= vj.mass);
       pair.a = i_first ? i : j;
@@ -357,6 +381,14 @@ void Engine::prepare_collisions() {
       pairs_.push_back(std::move(pair));
     }
   }
+  for (const Periphery& p : peripheries_) {
+    bounding_radius_.push_back(std::hypot(std::max(p.cg_to_front, p.cg_to_rear), p.half_width));
+  }
+  boxes_.resize(n);
+  sweep_.reserve(n);
+  overlaps_.reserve(static_cast<std::size_t>(n) * (n - 1) / 2);
+  near_pairs_.reserve(pairs_.size());
+  previous_near_pairs_.reserve(pairs_.size());
   contacts_.reserve(16);
 }
 
@@ -490,6 +522,41 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
   moment_[i] += moment;
 }
 
+// The broad phase. A pair needs the narrow checks of a step when its outlines may overlap
+// (collision_forces) or, not having touched yet, may come closer than the approach distance of
+// the step choice, closing speed x 1.5 dt_trajectory (choose_step). A pair whose bodies' boxes
+// (body_box, over that horizon) are apart is neither, as the narrow checks compute them: leaving
+// it out changes no result, bit for bit (EngineOptions::broad_phase, and
+// tests/physics/broad_phase_test.cpp).
+void Engine::find_near_pairs() {
+  std::swap(previous_near_pairs_, near_pairs_);
+  near_pairs_.clear();
+  if (!options_.broad_phase) {
+    for (std::size_t k = 0; k < pairs_.size(); ++k) near_pairs_.push_back(static_cast<int>(k));
+    return;
+  }
+  const double horizon = 1.5 * scenario_.simulation.dt_trajectory;
+  const std::size_t n = states_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const VehicleState& s = states_[i];
+    boxes_[i] = body_box(s.position, s.velocity, s.yaw_rate, bounding_radius_[i], horizon);
+  }
+  sweep_.find_pairs(boxes_, &overlaps_);
+  for (const auto& [i, j] : overlaps_) {
+    const int k = pair_index_[static_cast<std::size_t>(i) * n + j];
+    if (k >= 0) near_pairs_.push_back(k);
+  }
+  std::sort(near_pairs_.begin(), near_pairs_.end());
+}
+
+void Engine::no_contact(PairState* pair, double t) {
+  pair->in_contact = false;
+  pair->force = PairForce{};
+  if (pair->interval >= 0 && contacts_[pair->interval].end < 0) {
+    contacts_[pair->interval].end = t;  // the outlines have separated
+  }
+}
+
 // Collision forces of every pair whose outlines are close enough to touch during this step.
 // Returns false (with a message) when vehicles without a structure overlap.
 bool Engine::collision_forces(double t, std::string* failure) {
@@ -498,9 +565,19 @@ bool Engine::collision_forces(double t, std::string* failure) {
     collision_force_[i].setZero();
     collision_moment_[i] = 0.0;
   }
-  for (PairState& pair : pairs_) {
+  find_near_pairs();
+  // A pair near at the last step and not at this one has moved apart (find_near_pairs): it gets
+  // what the narrow checks would give it. The pairs near at neither step are in that state.
+  auto near = near_pairs_.begin();
+  for (const int k : previous_near_pairs_) {
+    while (near != near_pairs_.end() && *near < k) ++near;
+    if (near == near_pairs_.end() || *near != k) no_contact(&pairs_[k], t);
+  }
+  for (const int k : near_pairs_) {
+    PairState& pair = pairs_[k];
     pair.in_contact = false;
     pair.force = PairForce{};
+    pair.gap_valid = false;
     Periphery& a = peripheries_[pair.a];
     Periphery& b = peripheries_[pair.b];
     const VehicleState& sa = states_[pair.a];
@@ -510,11 +587,12 @@ bool Engine::collision_forces(double t, std::string* failure) {
     // moves neither, so the contact is over (update_rest).
     const bool static_contact = (at_rest_[pair.a] || bodies_[pair.a]->fixed) &&
                                 (at_rest_[pair.b] || bodies_[pair.b]->fixed);
-    if (static_contact ||
-        outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading) > 0.0) {
-      if (pair.interval >= 0 && contacts_[pair.interval].end < 0) {
-        contacts_[pair.interval].end = t;  // the outlines have separated
-      }
+    if (!static_contact) {
+      pair.gap = outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading);
+      pair.gap_valid = true;
+    }
+    if (static_contact || pair.gap > 0.0) {
+      no_contact(&pair, t);
       continue;
     }
     const Vehicle& va = *bodies_[pair.a];
@@ -590,7 +668,8 @@ void Engine::record_impulses(double dt) {
 // mean of the start and end CG velocity and yaw rate; so this bookkeeping balances the
 // kinetic energy lost to round-off.
 void Engine::account_collision_work(double dt) {
-  for (const PairState& pair : pairs_) {
+  for (const int k : near_pairs_) {
+    const PairState& pair = pairs_[k];
     if (!pair.in_contact) continue;
     const VehicleState& a0 = previous_states_[pair.a];
     const VehicleState& a1 = states_[pair.a];
@@ -691,7 +770,8 @@ void Engine::update_constraint_windows(double t) {
       if (c.spec->start) {
         due = t >= *c.spec->start - kTimeTolerance;
       } else {
-        for (const PairState& pair : pairs_) {
+        for (const int near : near_pairs_) {
+          const PairState& pair = pairs_[near];
           const bool has_a = pair.a == c.a || pair.b == c.a;
           const bool has_b = c.b < 0 || pair.a == c.b || pair.b == c.b;
           due = due || (pair.in_contact && has_a && has_b);
@@ -1107,7 +1187,8 @@ void Engine::update_rest(double t) {
   bool merged = contact_this_step_;  // without contact the groups are the vehicles
   while (merged) {
     merged = false;
-    for (const PairState& pair : pairs_) {
+    for (const int k : near_pairs_) {
+      const PairState& pair = pairs_[k];
       if (!pair.in_contact) continue;
       const int low = std::min(rest_group_[pair.a], rest_group_[pair.b]);
       const int high = std::max(rest_group_[pair.a], rest_group_[pair.b]);
@@ -1173,22 +1254,23 @@ double Engine::choose_step(double t) const {
   const SimulationSettings& sim = scenario_.simulation;
   // An open impulsive constraint acts at the collision step (SMAC-87: TSBEG switches to DTCOLL).
   if (any_constraint_open_) return sim.dt_collision;
-  for (const PairState& pair : pairs_) {
+  // The pairs the broad phase left out are neither in contact nor approaching (find_near_pairs).
+  for (const int k : near_pairs_) {
+    const PairState& pair = pairs_[k];
     if (pair.in_contact) return sim.dt_collision;
+    if (pair.touched) continue;
     const VehicleState& sa = states_[pair.a];
     const VehicleState& sb = states_[pair.b];
-    const Periphery& a = peripheries_[pair.a];
-    const Periphery& b = peripheries_[pair.b];
-    if (pair.touched) continue;
     // Approach: the outlines could meet within the next trajectory step (closing speed bounded
     // by the CG speeds and the yaw rates times the outline radii).
-    const double radius_a = std::hypot(std::max(a.cg_to_front, a.cg_to_rear), a.half_width);
-    const double radius_b = std::hypot(std::max(b.cg_to_front, b.cg_to_rear), b.half_width);
-    const double closing = (sa.velocity - sb.velocity).norm() + std::abs(sa.yaw_rate) * radius_a +
-                           std::abs(sb.yaw_rate) * radius_b;
-    if (outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading) <
-        closing * sim.dt_trajectory * 1.5)
-      return sim.dt_collision;
+    const double closing = (sa.velocity - sb.velocity).norm() +
+                           std::abs(sa.yaw_rate) * bounding_radius_[pair.a] +
+                           std::abs(sb.yaw_rate) * bounding_radius_[pair.b];
+    // The gap as collision_forces found it at the same states, unless it did not need it.
+    const double gap = pair.gap_valid ? pair.gap
+                                      : outline_gap(peripheries_[pair.a], sa.position, sa.heading,
+                                                    peripheries_[pair.b], sb.position, sb.heading);
+    if (gap < closing * sim.dt_trajectory * 1.5) return sim.dt_collision;
   }
   if (t < last_contact_end_ + sim.separation_window - kTimeTolerance) return sim.dt_separation;
   return sim.dt_trajectory;

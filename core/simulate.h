@@ -187,6 +187,11 @@ struct EngineOptions {
   // Legacy (pre-SMAC-87 TRAJ correction) kinematics: every wheel sees the CG velocity instead
   // of its own rigid-body velocity. Only for comparison tests; never correct.
   bool cg_velocity_for_all_wheels = false;
+  // The broad phase of the pair checks: each step only the pairs of bodies near enough to touch
+  // or to approach within a step go through the narrow checks (the pair work grows about as the
+  // number of bodies). Off, every pair is checked at every step: the same results bit for bit,
+  // at a cost that grows as the square; only for the tests that prove it.
+  bool broad_phase = true;
   // How a trailer is held at the hitch: the exact point constraint (the model), or a stiff,
   // damped spring between the two hitch points as in the seed's check of its articulated
   // option (PIN = the heavier body's weight per inch, CFW = 0.5 sqrt(PIN * its mass)). The

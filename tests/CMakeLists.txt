@@ -29,6 +29,7 @@ smacfit_test(trajectory_analysis_test unit/trajectory_analysis_test.cpp LABELS u
 smacfit_test(crash_cli_test cli/crash_cli_test.cpp LABELS cli)
 add_dependencies(crash_cli_test smacfit)
 smacfit_test(collision_test physics/collision_test.cpp LABELS physics)
+smacfit_test(broad_phase_test physics/broad_phase_test.cpp LABELS physics)
 smacfit_test(extensions_test physics/extensions_test.cpp LABELS physics)
 smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp LABELS physics)
 smacfit_test(fit_test fit/fit_test.cpp LABELS fit)
