@@ -71,7 +71,8 @@ double kinetic_energy(const Vehicle& vehicle, const VehicleState& state) {
 struct PairState {
   int a = 0;
   int b = 1;
-  CollisionWorkspace workspace;
+  CollisionWorkspace workspace;  // reserved before the pair's first collide() (take_workspace)
+  bool has_workspace = false;
   PairForce force;
   bool touched = false;     // has been in contact before
   bool in_contact = false;  // in contact during the current step
@@ -188,6 +189,8 @@ class Engine {
   // What the narrow checks find for a pair that is not in contact at time t: no force, and its
   // open contact interval, if any, ends.
   void no_contact(PairState* pair, double t);
+  // Gives the pair its collision workspace, as reserved for it (a spare one when they fit).
+  void take_workspace(PairState* pair);
   void notify(double t, double dt) const;
   void finish(SimulationResult* result);
   bool all_at_rest() const {
@@ -235,6 +238,13 @@ class Engine {
   std::vector<std::pair<int, int>> overlaps_;
   std::vector<int> near_pairs_;
   std::vector<int> previous_near_pairs_;
+  // Collision workspaces reserved before the run for the first pairs to touch, each for
+  // spare_vectors_ radial vectors on both bodies: one per body, as a run where more pairs touch
+  // than there are bodies is rare. So the set-up does not grow as the square of the bodies (a
+  // workspace holds some 75 kB at 1 deg vectors) and the step loop does not allocate; a pair
+  // beyond them, or with other vector counts, reserves its own at its first contact.
+  std::vector<CollisionWorkspace> spare_workspaces_;
+  int spare_vectors_ = 0;
   std::vector<ContactInterval> contacts_;
   std::vector<std::string> warnings_;
   CollisionSettings collision_settings_;
@@ -377,12 +387,16 @@ void Engine::prepare_collisions() {
       const bool i_first = vj.fixed || (!vi.fixed && vi.mass <= vj.mass);
       pair.a = i_first ? i : j;
       pair.b = i_first ? j : i;
-      pair.workspace.reserve(peripheries_[pair.a].count(), peripheries_[pair.b].count());
       pairs_.push_back(std::move(pair));
     }
   }
   for (const Periphery& p : peripheries_) {
     bounding_radius_.push_back(std::hypot(std::max(p.cg_to_front, p.cg_to_rear), p.half_width));
+  }
+  spare_vectors_ = peripheries_.front().count();
+  spare_workspaces_.resize(std::min(pairs_.size(), static_cast<std::size_t>(n)));
+  for (CollisionWorkspace& workspace : spare_workspaces_) {
+    workspace.reserve(spare_vectors_, spare_vectors_);
   }
   boxes_.resize(n);
   sweep_.reserve(n);
@@ -549,6 +563,19 @@ void Engine::find_near_pairs() {
   std::sort(near_pairs_.begin(), near_pairs_.end());
 }
 
+void Engine::take_workspace(PairState* pair) {
+  const int vectors_a = peripheries_[pair->a].count();
+  const int vectors_b = peripheries_[pair->b].count();
+  // A spare one is as the pair's own would be when just reserved: no state of an earlier run.
+  if (!spare_workspaces_.empty() && vectors_a == spare_vectors_ && vectors_b == spare_vectors_) {
+    pair->workspace = std::move(spare_workspaces_.back());
+    spare_workspaces_.pop_back();
+  } else {
+    pair->workspace.reserve(vectors_a, vectors_b);
+  }
+  pair->has_workspace = true;
+}
+
 void Engine::no_contact(PairState* pair, double t) {
   pair->in_contact = false;
   pair->force = PairForce{};
@@ -607,6 +634,7 @@ bool Engine::collision_forces(double t, std::string* failure) {
     }
     const BodyPose pose_a{sa.position, sa.heading, sa.velocity, sa.yaw_rate};
     const BodyPose pose_b{sb.position, sb.heading, sb.velocity, sb.yaw_rate};
+    if (!pair.has_workspace) take_workspace(&pair);
     pair.force = collide(collision_settings_, pose_a, &a, pose_b, &b, &pair.workspace);
     pair.in_contact = pair.force.contact;
     if (pair.in_contact) {
