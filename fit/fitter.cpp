@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <nlopt.hpp>
 #include <random>
@@ -96,12 +100,62 @@ struct Box {
   }
 };
 
-double evaluate_cost(const ResidualModel& model, const std::vector<double>& x,
-                     std::atomic<long>* evaluations) {
-  ++*evaluations;
-  const Evaluation e = model.evaluate(x);
-  return e.ok ? e.cost : kFailedCost;
-}
+// The fit's access to the model: the cost and residuals of each point of the unknowns,
+// simulated once. The stages come back to points they have seen (an NLopt search re-evaluates
+// its final point, the one-sided differences of the covariance repeat the points of the central
+// ones, a polish starts where the refinement ended: about one request in eight on RICSAC 1), and
+// an evaluation is a pure function of the unknowns, so a repeat is answered from memory with the
+// same bits. Thread-safe. `requests` counts every evaluation asked for, the figure the fit
+// reports; which thread simulates a point first does not change any result.
+class CostMemory {
+ public:
+  struct Point {
+    bool ok = false;
+    double cost = kFailedCost;  // chi-square; kFailedCost when the simulation failed
+    std::vector<double> residuals;
+  };
+
+  explicit CostMemory(const ResidualModel& model) : model_(model) {}
+
+  const ResidualModel& model() const { return model_; }
+  const ParameterSet& parameters() const { return model_.parameters(); }
+  long requests() const { return requests_; }
+  // Distinct points simulated.
+  long simulations() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return static_cast<long>(points_.size());
+  }
+
+  std::shared_ptr<const Point> evaluate(const std::vector<double>& x) {
+    ++requests_;
+    // Keyed by the bit patterns: -0.0 and 0.0 are different inputs to the simulation.
+    std::vector<std::uint64_t> key(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) key[i] = std::bit_cast<std::uint64_t>(x[i]);
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      const auto found = points_.find(key);
+      if (found != points_.end()) return found->second;
+    }
+    const Evaluation e = model_.evaluate(x);
+    auto point = std::make_shared<Point>();
+    point->ok = e.ok;
+    if (e.ok) {
+      point->cost = e.cost;
+      point->residuals = e.residuals;
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    // Two threads may have simulated the same point at once: both got the same bits.
+    return points_.emplace(std::move(key), std::move(point)).first->second;
+  }
+
+  double cost(const std::vector<double>& x) { return evaluate(x)->cost; }
+
+ private:
+  const ResidualModel& model_;
+  std::atomic<long> requests_{0};
+  std::mutex mutex_;
+  std::map<std::vector<std::uint64_t>, std::shared_ptr<const Point>> points_;
+};
 
 // Scrambled Halton points in the unit cube: the radical inverse in the first primes, shifted
 // by a random vector (Cranley-Patterson rotation) drawn from the fit's seed.
@@ -152,28 +206,25 @@ Subspace whole_space(const std::vector<double>& x) {
 }
 
 struct NloptContext {
-  const ResidualModel* model;
+  CostMemory* memory;
   const Box* box;
   const Subspace* space;
-  std::atomic<long>* evaluations;
 };
 
 double nlopt_objective(const std::vector<double>& z, std::vector<double>& /*gradient*/,
                        void* data) {
   const auto* context = static_cast<const NloptContext*>(data);
-  return evaluate_cost(*context->model, context->space->full(*context->box, z),
-                       context->evaluations);
+  return context->memory->cost(context->space->full(*context->box, z));
 }
 
 // One NLopt search in the unit cube from `x0` (SI), moving the unknowns of `space` only.
-LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, const Subspace& space,
+LocalMinimum nlopt_search(CostMemory* memory, const Box& box, const Subspace& space,
                           nlopt::algorithm algorithm, const std::vector<double>& x0,
-                          int max_evaluations, double x_tolerance, std::uint64_t seed,
-                          std::atomic<long>* evaluations) {
+                          int max_evaluations, double x_tolerance, std::uint64_t seed) {
   const unsigned n = static_cast<unsigned>(space.free.size());
   Subspace from_x0 = space;
   from_x0.base = x0;
-  NloptContext context{&model, &box, &from_x0, evaluations};
+  NloptContext context{memory, &box, &from_x0};
   nlopt::opt opt(algorithm, n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
@@ -198,15 +249,15 @@ LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, const Subs
     result.converged = false;
   }
   result.values = from_x0.full(box, z);
-  result.cost = evaluate_cost(model, result.values, evaluations);
+  result.cost = memory->cost(result.values);
   return result;
 }
 
-LocalMinimum nlopt_search(const ResidualModel& model, const Box& box, nlopt::algorithm algorithm,
+LocalMinimum nlopt_search(CostMemory* memory, const Box& box, nlopt::algorithm algorithm,
                           const std::vector<double>& x0, int max_evaluations, double x_tolerance,
-                          std::uint64_t seed, std::atomic<long>* evaluations) {
-  return nlopt_search(model, box, whole_space(x0), algorithm, x0, max_evaluations, x_tolerance,
-                      seed, evaluations);
+                          std::uint64_t seed) {
+  return nlopt_search(memory, box, whole_space(x0), algorithm, x0, max_evaluations, x_tolerance,
+                      seed);
 }
 
 // How the Jacobian's differences are taken: central (the default), or one-sided (for the
@@ -217,10 +268,9 @@ enum class Differences { Central, Forward, Backward };
 // scale (one-sided at a bound). Parameters are the unknowns divided by their scales.
 class SimulationCost : public ceres::CostFunction {
  public:
-  SimulationCost(const ResidualModel& model, std::atomic<long>* evaluations)
-      : model_(model), evaluations_(evaluations) {
-    set_num_residuals(model.residual_count());
-    mutable_parameter_block_sizes()->push_back(model.parameters().size());
+  explicit SimulationCost(CostMemory* memory) : memory_(memory) {
+    set_num_residuals(memory->model().residual_count());
+    mutable_parameter_block_sizes()->push_back(memory->parameters().size());
   }
 
   void set_differences(Differences differences) { differences_ = differences; }
@@ -231,14 +281,14 @@ class SimulationCost : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const ParameterSet& set = model_.parameters();
+    const ParameterSet& set = memory_->parameters();
     const int n = set.size();
-    const int m = model_.residual_count();
+    const int m = memory_->model().residual_count();
     std::vector<double> x(n);
     for (int i = 0; i < n; ++i) x[i] = parameters[0][i] * set.unknowns[i].scale;
-    const Evaluation centre = run(x);
-    if (!centre.ok) return false;
-    std::copy(centre.residuals.begin(), centre.residuals.end(), residuals);
+    const std::shared_ptr<const CostMemory::Point> centre = memory_->evaluate(x);
+    if (!centre->ok) return false;
+    std::copy(centre->residuals.begin(), centre->residuals.end(), residuals);
     if (jacobians == nullptr || jacobians[0] == nullptr) return true;
     // The columns in parallel: each writes only its own column, so the Jacobian does not
     // depend on the schedule.
@@ -253,27 +303,22 @@ class SimulationCost : public ceres::CostFunction {
       // One-sided differences on request, except where that side is cut off by a bound.
       if (differences_ == Differences::Forward && plus[i] > x[i]) minus[i] = x[i];
       if (differences_ == Differences::Backward && minus[i] < x[i]) plus[i] = x[i];
-      const Evaluation high = plus[i] > x[i] ? run(plus) : centre;
-      const Evaluation low = minus[i] < x[i] ? run(minus) : centre;
-      if (!high.ok || !low.ok) {
+      const auto high = plus[i] > x[i] ? memory_->evaluate(plus) : centre;
+      const auto low = minus[i] < x[i] ? memory_->evaluate(minus) : centre;
+      if (!high->ok || !low->ok) {
         column_ok[i] = 0;
         return;
       }
       const double span = (plus[i] - minus[i]) / u.scale;
       for (int r = 0; r < m; ++r) {
-        jacobians[0][r * n + i] = (high.residuals[r] - low.residuals[r]) / span;
+        jacobians[0][r * n + i] = (high->residuals[r] - low->residuals[r]) / span;
       }
     });
     return std::all_of(column_ok.begin(), column_ok.end(), [](char ok) { return ok != 0; });
   }
 
  private:
-  Evaluation run(const std::vector<double>& x) const {
-    ++*evaluations_;
-    return model_.evaluate(x);
-  }
-  const ResidualModel& model_;
-  std::atomic<long>* evaluations_;
+  CostMemory* memory_;
   Differences differences_ = Differences::Central;
   std::vector<double> steps_;
   int threads_ = 1;
@@ -329,11 +374,10 @@ struct LeastSquaresProblem {
     return options;
   }
 
-  LeastSquaresProblem(const ResidualModel& model, const std::vector<double>& x0, int threads,
-                      std::atomic<long>* evaluations)
-      : problem(owning()), cost(new SimulationCost(model, evaluations)) {
+  LeastSquaresProblem(CostMemory* memory, const std::vector<double>& x0, int threads)
+      : problem(owning()), cost(new SimulationCost(memory)) {
     cost->set_threads(threads);
-    const ParameterSet& set = model.parameters();
+    const ParameterSet& set = memory->parameters();
     for (int i = 0; i < set.size(); ++i) y.push_back(x0[i] / set.unknowns[i].scale);
     problem.AddResidualBlock(cost, nullptr, y.data());
     for (int i = 0; i < set.size(); ++i) {
@@ -368,11 +412,11 @@ struct LeastSquaresProblem {
 };
 
 // Levenberg-Marquardt from `x0` (max_iterations = 0: no iterations, covariance only).
-PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>& x0,
-                          int max_iterations, int threads, std::atomic<long>* evaluations) {
-  const ParameterSet& set = model.parameters();
+PolishResult ceres_polish(CostMemory* memory, const std::vector<double>& x0, int max_iterations,
+                          int threads) {
+  const ParameterSet& set = memory->parameters();
   const int n = set.size();
-  LeastSquaresProblem least_squares(model, x0, threads, evaluations);
+  LeastSquaresProblem least_squares(memory, x0, threads);
   ceres::Problem& problem = least_squares.problem;
   SimulationCost* cost = least_squares.cost;
   std::vector<double>& y = least_squares.y;
@@ -382,7 +426,7 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
     result.minimum.converged = least_squares.solve(max_iterations, &result.report);
   }
   result.minimum.values = least_squares.values(set);
-  result.minimum.cost = evaluate_cost(model, result.minimum.values, evaluations);
+  result.minimum.cost = memory->cost(result.minimum.values);
 
   // Covariance of the unknowns from the Jacobian at the optimum (residuals are already
   // divided by their sigmas, so it needs no further scaling).
@@ -458,18 +502,18 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
 
 // One point of the profile of unknown `held`: the chi-square minimised over every other
 // unknown (Levenberg-Marquardt from `x0`, at most `iterations`) with `held` fixed at `value`.
-double profile_cost(const ResidualModel& model, std::vector<double> x0, int held, double value,
-                    int iterations, std::atomic<long>* evaluations) {
+double profile_cost(CostMemory* memory, std::vector<double> x0, int held, double value,
+                    int iterations) {
   x0[held] = value;
-  const ParameterSet& set = model.parameters();
-  if (set.size() == 1) return evaluate_cost(model, x0, evaluations);
-  LeastSquaresProblem least_squares(model, x0, 1, evaluations);
+  const ParameterSet& set = memory->parameters();
+  if (set.size() == 1) return memory->cost(x0);
+  LeastSquaresProblem least_squares(memory, x0, 1);
   least_squares.problem.SetManifold(least_squares.y.data(),
                                     new ceres::SubsetManifold(set.size(), {held}));
   least_squares.solve(iterations);
   std::vector<double> x = least_squares.values(set);
   x[held] = value;
-  return evaluate_cost(model, x, evaluations);
+  return memory->cost(x);
 }
 
 // The covariance's sd of the unknowns without a prior widened where the profile of the
@@ -480,10 +524,10 @@ double profile_cost(const ResidualModel& model, std::vector<double> x0, int held
 // quadratic profile), the flatter side counts, and the sd becomes the larger of the two. Rows
 // and columns of the covariance are scaled with it, so the correlations stay. A profile point
 // below the best cost is said in `notes`: the search stopped short of the minimum there.
-void widen_by_profile(const ResidualModel& model, const LocalMinimum& best, int iterations,
-                      int threads, std::vector<std::vector<double>>* covariance,
-                      std::vector<std::string>* notes, std::atomic<long>* evaluations) {
-  const ParameterSet& set = model.parameters();
+void widen_by_profile(CostMemory* memory, const LocalMinimum& best, int iterations, int threads,
+                      std::vector<std::vector<double>>* covariance,
+                      std::vector<std::string>* notes) {
+  const ParameterSet& set = memory->parameters();
   const int n = set.size();
   std::vector<int> profiled;
   for (int i = 0; i < n; ++i) {
@@ -504,7 +548,7 @@ void widen_by_profile(const ResidualModel& model, const LocalMinimum& best, int 
           std::clamp(best.values[i] + direction * reach_sds * sd, u.lower, u.upper);
       const double reach = std::abs(target - best.values[i]);
       if (reach < 0.25 * sd) return;  // against a bound: nothing to measure on this side
-      const double cost = profile_cost(model, best.values, i, target, iterations, evaluations);
+      const double cost = profile_cost(memory, best.values, i, target, iterations);
       if (cost < lowest[k]) {
         lowest[k] = cost;
         lowest_at[k] = target;
@@ -651,7 +695,9 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   const ParameterSet& set = model.parameters();
   const int n = set.size();
   const Box box(set);
-  std::atomic<long> evaluations{0};
+  CostMemory memory(model);
+  // Evaluations run outside the memory (the full results at the end), counted with its requests.
+  long full_evaluations = 0;
   summary.degrees_of_freedom = model.measurement_count() - n;
 
   // The global stage searches the unknowns without a prior; those with one (the nuisance
@@ -686,15 +732,15 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   // Where the simulation fails at every start point (vehicles overlapping at the start, say),
   // the searches would spend their whole budget on failures: the fit ends here.
   std::vector<char> start_failed(start_count, 0);
-  parallel_for(start_count, options.threads, [&](int i) {
-    start_failed[i] = evaluate_cost(model, starts[i].values, &evaluations) >= kFailedCost;
-  });
+  parallel_for(start_count, options.threads,
+               [&](int i) { start_failed[i] = memory.cost(starts[i].values) >= kFailedCost; });
   if (std::all_of(start_failed.begin(), start_failed.end(), [](char f) { return f != 0; })) {
-    ++evaluations;
+    ++full_evaluations;
     const Evaluation first = model.evaluate(starts.front().values);
     summary.status = FitStatus::Failed;
     summary.message = "the simulation failed at every start point (" + first.failure + ")";
-    summary.evaluations = evaluations;
+    summary.evaluations = memory.requests() + full_evaluations;
+    summary.simulations = memory.simulations() + full_evaluations;
     return summary;
   }
 
@@ -706,18 +752,15 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   if (options.optimizer == "ceres") {
     // Levenberg-Marquardt alone from every start.
     parallel_for(start_count, options.threads, [&](int i) {
-      found[i] =
-          ceres_polish(model, starts[i].values, options.polish_iterations * 2, 1, &evaluations)
-              .minimum;
+      found[i] = ceres_polish(&memory, starts[i].values, options.polish_iterations * 2, 1).minimum;
       found[i].origin = starts[i].origin;
       progress.tick();
     });
     summary.notes.push_back("Ceres Levenberg-Marquardt from every start");
   } else if (single_algorithm) {
     parallel_for(start_count, options.threads, [&](int i) {
-      found[i] = nlopt_search(model, box, *single_algorithm, starts[i].values,
-                              options.refine_evaluations_per_unknown * n, 1e-5, start_seed(i),
-                              &evaluations);
+      found[i] = nlopt_search(&memory, box, *single_algorithm, starts[i].values,
+                              options.refine_evaluations_per_unknown * n, 1e-5, start_seed(i));
       found[i].origin = starts[i].origin;
       progress.tick();
     });
@@ -726,9 +769,9 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
     // Global stage: a short derivative-free local search (Subplex) from every start, in the
     // unknowns of the event.
     parallel_for(start_count, options.threads, [&](int i) {
-      found[i] = nlopt_search(model, box, search, nlopt::LN_SBPLX, starts[i].values,
-                              options.global_evaluations_per_unknown * searched, 1e-3,
-                              start_seed(i), &evaluations);
+      found[i] =
+          nlopt_search(&memory, box, search, nlopt::LN_SBPLX, starts[i].values,
+                       options.global_evaluations_per_unknown * searched, 1e-3, start_seed(i));
       found[i].origin = starts[i].origin;
       progress.tick();
     });
@@ -737,9 +780,9 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
     const int refine = std::min<int>(options.basins, static_cast<int>(basins.size()));
     std::vector<LocalMinimum> refined(refine);
     parallel_for(refine, options.threads, [&](int i) {
-      refined[i] = nlopt_search(model, box, nlopt::LN_SBPLX, basins[i].values,
+      refined[i] = nlopt_search(&memory, box, nlopt::LN_SBPLX, basins[i].values,
                                 options.refine_evaluations_per_unknown * n, 1e-6,
-                                start_seed(start_count + i), &evaluations);
+                                start_seed(start_count + i));
       refined[i].origin = basins[i].origin;
       if (refined[i].cost > basins[i].cost) refined[i] = basins[i];
     });
@@ -759,14 +802,15 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   if (minima.empty() || minima.front().cost >= kFailedCost) {
     summary.status = FitStatus::Failed;
     summary.message = "every simulation of the search failed numerically";
-    summary.evaluations = evaluations;
+    summary.evaluations = memory.requests() + full_evaluations;
+    summary.simulations = memory.simulations() + full_evaluations;
     return summary;
   }
   LocalMinimum best = minima.front();
   // Polish (auto) or covariance only (the single-stage choices).
   const bool polish = options.optimizer == "auto";
-  const PolishResult polished = ceres_polish(
-      model, best.values, polish ? options.polish_iterations : 0, options.threads, &evaluations);
+  const PolishResult polished =
+      ceres_polish(&memory, best.values, polish ? options.polish_iterations : 0, options.threads);
   if (polish) {
     summary.notes.push_back("Ceres Levenberg-Marquardt polish: " + polished.report);
     if (polished.minimum.cost <= best.cost) {
@@ -781,8 +825,8 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
     std::vector<double> curvature(n);
     for (int i = 0; i < n; ++i) curvature[i] = std::sqrt(std::max(0.0, (*covariance)[i][i]));
     summary.sd_curvature = curvature;
-    widen_by_profile(model, best, kProfileIterations, options.threads, &*covariance, &summary.notes,
-                     &evaluations);
+    widen_by_profile(&memory, best, kProfileIterations, options.threads, &*covariance,
+                     &summary.notes);
   }
 
   summary.values = best.values;
@@ -807,9 +851,10 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
     for (int i = 0; i < n; ++i) sd[i] = std::sqrt(std::max(0.0, (*covariance)[i][i]));
     summary.sd = sd;
   }
-  ++evaluations;
+  ++full_evaluations;
   summary.best = model.evaluate(best.values);
-  summary.evaluations = evaluations;
+  summary.evaluations = memory.requests() + full_evaluations;
+  summary.simulations = memory.simulations() + full_evaluations;
   if (!summary.best.ok) {
     summary.status = FitStatus::Failed;
     summary.message = "the simulation at the best fit failed: " + summary.best.failure;
@@ -909,7 +954,6 @@ std::vector<MonteCarloSample> monte_carlo_samples(const ResidualModel& model,
   const std::size_t vehicles = model.base().vehicles.size();
   std::vector<MonteCarloSample> samples(static_cast<std::size_t>(std::max(0, count)));
   Progress progress(options.progress, count);
-  std::atomic<long> evaluations{0};
   parallel_for(count, options.threads, [&](int k) {
     const int s = first + k;
     // Each sample has its own generator, seeded from the fit's seed and its index, so the
@@ -932,9 +976,10 @@ std::vector<MonteCarloSample> monte_carlo_samples(const ResidualModel& model,
     }
     const ResidualModel sample_model(sample, sample_parameters, model.options());
     const Box box(model.parameters());
-    LocalMinimum refit = nlopt_search(
-        sample_model, box, nlopt::LN_SBPLX, best_values, options.refine_evaluations_per_unknown * n,
-        1e-5, options.random_seed + static_cast<std::uint64_t>(s), &evaluations);
+    CostMemory memory(sample_model);
+    LocalMinimum refit = nlopt_search(&memory, box, nlopt::LN_SBPLX, best_values,
+                                      options.refine_evaluations_per_unknown * n, 1e-5,
+                                      options.random_seed + static_cast<std::uint64_t>(s));
     const Evaluation e = sample_model.evaluate(refit.values);
     MonteCarloSample& out = samples[static_cast<std::size_t>(k)];
     if (e.ok && refit.cost < kFailedCost) {

@@ -75,7 +75,8 @@ struct FitSummary {
   Evaluation best;                                             // the evaluation at the best fit
   std::vector<LocalMinimum> minima;                            // distinct minima found, best first
   std::vector<LocalMinimum> alternatives;  // those close to the best (not the best)
-  long evaluations = 0;                    // simulations run
+  long evaluations = 0;  // cost evaluations asked for (repeats answered from memory)
+  long simulations = 0;  // of which simulated (distinct points)
   // Measurement and prior residuals - unknowns (penalties and estimated offsets not counted).
   int degrees_of_freedom = 0;
   std::optional<double> p_value;   // of the cost under chi-square(dof); nullopt when dof < 1

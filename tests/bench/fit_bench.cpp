@@ -59,7 +59,8 @@ void run_fit(benchmark::State& state, const CaseFile& case_file, const FitSpec& 
     benchmark::ClobberMemory();
   }
   state.counters["evaluations"] = static_cast<double>(summary.evaluations);
-  state.counters["evals_per_s"] = static_cast<double>(summary.evaluations) / seconds;
+  state.counters["simulations"] = static_cast<double>(summary.simulations);
+  state.counters["sims_per_s"] = static_cast<double>(summary.simulations) / seconds;
   state.counters["chi_square"] = summary.cost;
   state.counters["V1_speed"] = summary.values.empty() ? 0.0 : summary.values[0];
   state.counters["V2_speed"] = summary.values.size() < 2 ? 0.0 : summary.values[1];
