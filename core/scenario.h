@@ -101,6 +101,11 @@ struct Restitution {
 struct Structure {
   std::array<std::optional<double>, 4> kv{};               // N/m^2 per Side
   std::array<std::optional<Crash3Stiffness>, 4> crash3{};  // per Side
+  // m, per Side: the crush depth at which a side's Kv is matched to its crash3 A, B (equal
+  // energy, docs/collision.md). A model input like the stiffness itself: the case reader sets it
+  // from the case's crush evidence (resolve_matching_depths, core/structure.h), so the engine
+  // never reads the evidence; unset: kDefaultMatchingDepth.
+  std::array<std::optional<double>, 4> matching_depth{};
   Restitution restitution = Restitution::normal();
 };
 

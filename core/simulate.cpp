@@ -339,8 +339,8 @@ void Engine::prepare_collisions() {
   collision_settings_.friction_full_speed = scenario_.simulation.inter_vehicle_friction_speed;
   peripheries_.reserve(n);
   for (int i = 0; i < n; ++i) {
-    const int evidence_index = i < vehicle_count_ ? i : -1;
-    peripheries_.push_back(prepare_periphery(scenario_, *bodies_[i], evidence_index, &warnings_));
+    peripheries_.push_back(
+        prepare_periphery(*bodies_[i], scenario_.simulation.vector_spacing, &warnings_));
   }
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {

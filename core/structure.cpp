@@ -6,14 +6,6 @@
 
 namespace smacfit {
 
-namespace {
-
-// Crush depth at which Kv is matched to CRASH3 A, B when the case has no crush measurement of
-// that side (ours; docs/collision.md), m.
-constexpr double kDefaultMatchingDepth = 0.25;
-
-}  // namespace
-
 // Crush depth (m) at which each side's Kv is matched to CRASH3 A, B: the mean measured crush of
 // that side when the case's evidence has a profile of it (the crush the simulation must
 // reproduce), else kDefaultMatchingDepth.
@@ -33,12 +25,28 @@ std::array<double, 4> matching_depths(const Scenario& scenario, int vehicle) {
   return depths;
 }
 
+void resolve_matching_depths(Scenario* scenario) {
+  for (std::size_t i = 0; i < scenario->vehicles.size(); ++i) {
+    std::optional<Structure>& structure = scenario->vehicles[i].structure;
+    if (!structure) continue;
+    const std::array<double, 4> depths = matching_depths(*scenario, static_cast<int>(i));
+    for (int side = 0; side < 4; ++side) {
+      if (!structure->matching_depth[side]) structure->matching_depth[side] = depths[side];
+    }
+  }
+}
+
 // The periphery of a vehicle, and notes on how the stiffness of each side was obtained.
-// `evidence_index` is the vehicle's index in the scenario for its crush evidence, -1 for none.
-Periphery prepare_periphery(const Scenario& scenario, const Vehicle& vehicle, int evidence_index,
+Periphery prepare_periphery(const Vehicle& vehicle, double vector_spacing,
                             std::vector<std::string>* notes) {
-  const std::array<double, 4> depths = matching_depths(scenario, evidence_index);
-  Periphery periphery = make_periphery(vehicle, scenario.simulation.vector_spacing, depths);
+  std::array<double, 4> depths;
+  depths.fill(kDefaultMatchingDepth);
+  if (vehicle.structure) {
+    for (int side = 0; side < 4; ++side) {
+      depths[side] = vehicle.structure->matching_depth[side].value_or(kDefaultMatchingDepth);
+    }
+  }
+  Periphery periphery = make_periphery(vehicle, vector_spacing, depths);
   if (!vehicle.structure) return periphery;
   const Structure& structure = *vehicle.structure;
   for (int side = 0; side < 4; ++side) {

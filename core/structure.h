@@ -11,13 +11,22 @@
 
 namespace smacfit {
 
+// Crush depth at which Kv is matched to CRASH3 A, B when the case has no crush measurement of
+// that side (ours; docs/collision.md), m.
+inline constexpr double kDefaultMatchingDepth = 0.25;
+
 // Crush depth (m) at which each side's Kv of `vehicle` (its index in the scenario) is matched to
-// CRASH3 A, B.
+// CRASH3 A, B: the mean measured crush of that side in the scenario's evidence, else
+// kDefaultMatchingDepth.
 std::array<double, 4> matching_depths(const Scenario& scenario, int vehicle);
 
+// Sets every vehicle's unset Structure::matching_depth from matching_depths(): done once, when
+// the case is read, so that the stiffness is a fixed input of the model. A fit's Monte Carlo
+// perturbs the evidence, not the stiffness it was matched with.
+void resolve_matching_depths(Scenario* scenario);
+
 // The periphery of a vehicle, with a note per side on how its stiffness was obtained.
-// `evidence_index` is the vehicle's index in the scenario for its crush evidence, -1 for none.
-Periphery prepare_periphery(const Scenario& scenario, const Vehicle& vehicle, int evidence_index,
+Periphery prepare_periphery(const Vehicle& vehicle, double vector_spacing,
                             std::vector<std::string>* notes);
 
 }  // namespace smacfit

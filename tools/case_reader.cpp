@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "core/limits.h"
+#include "core/structure.h"
 #include "fit/fitter.h"
 #include "tools/case_text_checks.h"
 
@@ -2408,6 +2409,8 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
         result.case_file.has_fit_section = document.IsMap() && document["fit"].IsDefined();
         CaseParser parser(reporter, result.case_file);
         parser.read_root(Field{root, "", root_mark});
+        // The stiffness matched once, from the evidence as read (core/structure.h).
+        resolve_matching_depths(&result.case_file.scenario);
       }
     }
   }

@@ -13,11 +13,13 @@
 
 #include "core/crash3.h"
 #include "core/simulate.h"
+#include "core/structure.h"
 #include "fit/fitter.h"
 #include "fit/parameters.h"
 #include "fit/residuals.h"
 #include "tests/support/synthetic_evidence.h"
 #include "tests/support/test_scenarios.h"
+#include "tools/case_reader.h"
 
 namespace smacfit {
 namespace {
@@ -453,6 +455,38 @@ TEST(FitQualityTest, PValueIsTheChiSquareUpperTail) {
   EXPECT_EQ(fit_quality(summary), FitQuality::Unassessed);
   summary.status = FitStatus::Failed;
   EXPECT_STREQ(fit_quality_name(fit_quality(summary)), "failed");
+}
+
+// The stiffness is a model input fixed when the case is read: each crash3 side is matched to
+// A, B at the mean measured crush of that side (RICSAC 1: V1's front, V2's right), the default
+// depth elsewhere, and evidence changed afterwards (a Monte Carlo draw) leaves the Kv as it was.
+TEST(StiffnessMatching, IsFixedWhenTheCaseIsReadAndNotMovedByTheEvidence) {
+  const CaseReadResult read =
+      read_case_file(std::string(SMACFIT_SOURCE_DIR) + "/cases/ricsac-01.yaml");
+  ASSERT_TRUE(read.ok());
+  Scenario scenario = read.case_file.scenario;
+  const Structure& v1 = *scenario.vehicles[0].structure;
+  const Structure& v2 = *scenario.vehicles[1].structure;
+  const int front = static_cast<int>(Side::Front);
+  const int right = static_cast<int>(Side::Right);
+  const int rear = static_cast<int>(Side::Rear);
+  ASSERT_TRUE(v1.matching_depth[front] && v2.matching_depth[right] && v1.matching_depth[rear]);
+  EXPECT_DOUBLE_EQ(*v1.matching_depth[front], average_crush(scenario.evidence.crush[0].depths));
+  EXPECT_DOUBLE_EQ(*v2.matching_depth[right], average_crush(scenario.evidence.crush[1].depths));
+  EXPECT_DOUBLE_EQ(*v1.matching_depth[rear], kDefaultMatchingDepth);
+
+  std::vector<std::string> notes;
+  const double spacing = scenario.simulation.vector_spacing;
+  const Periphery as_read = prepare_periphery(scenario.vehicles[1], spacing, &notes);
+  for (double& depth : scenario.evidence.crush[1].depths) depth *= 1.5;
+  const Periphery after_draw = prepare_periphery(scenario.vehicles[1], spacing, &notes);
+  EXPECT_EQ(after_draw.kv[right], as_read.kv[right]);
+
+  // Matching to the changed evidence would have moved it: the coupling this removes.
+  scenario.vehicles[1].structure->matching_depth = {};
+  resolve_matching_depths(&scenario);
+  const Periphery rematched = prepare_periphery(scenario.vehicles[1], spacing, &notes);
+  EXPECT_GT(std::abs(rematched.kv[right] / as_read.kv[right] - 1.0), 0.01);
 }
 
 }  // namespace smacfit
