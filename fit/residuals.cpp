@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/crash3.h"
+#include "core/structure.h"
 #include "fit/edr.h"
 
 namespace smacfit {
@@ -255,6 +256,9 @@ double ResidualBlock::cost() const {
 
 ResidualModel::ResidualModel(Scenario base, ParameterSet parameters, ResidualOptions options)
     : base_(std::move(base)), parameters_(std::move(parameters)), options_(options) {
+  // The stiffness matched to the evidence once, as the case reader does (a scenario built in
+  // code arrives unmatched): every evaluation, Monte Carlo draws included, then runs one model.
+  resolve_matching_depths(&base_);
   const Evidence& e = base_.evidence;
   // Measurements (counted in the degrees of freedom) and the other residuals: the still-moving
   // penalty of each rest item, a crush profile's common offset, the contact penalty.

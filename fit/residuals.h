@@ -61,6 +61,8 @@ ResidualOptions residual_options(const FitSpec& spec);
 
 class ResidualModel {
  public:
+  // Sets the base's unset stiffness matching depths from its evidence
+  // (resolve_matching_depths, core/structure.h).
   ResidualModel(Scenario base, ParameterSet parameters, ResidualOptions options = {});
 
   const Scenario& base() const { return base_; }
