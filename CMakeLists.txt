@@ -16,7 +16,7 @@ option(SMACFIT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SMACFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SMACFIT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SMACFIT_BUILD_FUZZERS "Build the libFuzzer targets (clang; tools/sanitize.sh)" OFF)
-option(SMACFIT_BUILD_PYTHON "Build the Python module (pybind11; python/)" ON)
+option(SMACFIT_BUILD_PYTHON "Build the Python module (pybind11; tools/python/)" ON)
 
 # Warnings for our own targets only (not for third-party headers).
 add_library(smacfit_warnings INTERFACE)
@@ -33,7 +33,7 @@ endif()
 # Bit-for-bit reproducibility: forbid fused multiply-add contraction, whose use
 # depends on the compiler's whim and would change results between builds.
 add_compile_options(-ffp-contract=off)
-# The libraries also go into the Python module (python/), a shared object.
+# The libraries also go into the Python module (tools/python/), a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -59,5 +59,5 @@ if(SMACFIT_BUILD_FUZZERS)
 endif()
 # After the tests: the module's tests are registered with them.
 if(SMACFIT_BUILD_PYTHON)
-  add_subdirectory(python)
+  add_subdirectory(tools/python python)  # the package in build/python/
 endif()

@@ -12,8 +12,8 @@ packages=(
   # The sanitizer and fuzzing run (tools/sanitize.sh): clang with its sanitizer and libFuzzer
   # runtimes.
   clang libclang-rt-14-dev
-  # The Python module (python/) and its tests: pybind11, the headers of Debian's Python, numpy
-  # for the time histories and dask.distributed for the cluster helpers.
+  # The Python module (tools/python/) and its tests: pybind11, the headers of Debian's Python,
+  # numpy for the time histories and dask.distributed for the cluster helpers.
   pybind11-dev python3-dev python3-numpy python3-distributed
 )
 

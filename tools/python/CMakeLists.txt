@@ -1,6 +1,7 @@
-# python: the `smacfit` Python package, a pybind11 module (_smacfit) on the library code of the
-# command line plus pure-Python modules. The build tree's build/python is importable
-# (PYTHONPATH=build/python); `cmake --install` puts the package into SMACFIT_PYTHON_INSTALL_DIR.
+# tools/python: the `smacfit` Python package, a pybind11 module (_smacfit) on the library code of
+# the command line plus pure-Python modules. It is built into build/python (the top level adds
+# this folder with that binary directory), which is importable (PYTHONPATH=build/python);
+# `cmake --install` puts the package into SMACFIT_PYTHON_INSTALL_DIR.
 #
 # The interpreter is Debian's /usr/bin/python3 when there is one (python3-numpy and
 # python3-distributed install there), whatever `python3` is first on the PATH; pass

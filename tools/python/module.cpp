@@ -1,7 +1,7 @@
 // The `smacfit._smacfit` extension module: the library code of the `smacfit` command (the case
 // reader, the rules, the engine, CRASH3, the fitter and the result objects) called in process.
 // Results are the `--json` objects converted to Python; the pure-Python package around it
-// (python/smacfit/) gives the public functions, the exceptions and the Dask helpers.
+// (tools/python/smacfit/) gives the public functions, the exceptions and the Dask helpers.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -348,7 +348,7 @@ PYBIND11_MODULE(_smacfit, m) {
   m.doc() = "smacfit in process: the case reader, the SMAC engine, CRASH3 and the fitter";
   m.attr("version") = program_version();
 
-  // The exceptions are the package's own (python/smacfit/errors.py).
+  // The exceptions are the package's own (tools/python/smacfit/errors.py).
   py::register_exception_translator([](std::exception_ptr raised) {
     try {
       if (raised) std::rethrow_exception(raised);

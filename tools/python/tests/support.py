@@ -5,7 +5,8 @@ import subprocess
 
 import numpy
 
-SOURCE_DIR = os.environ.get("SMACFIT_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SOURCE_DIR = os.environ.get("SMACFIT_SOURCE_DIR",
+                            os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 SMACFIT_BINARY = os.environ.get("SMACFIT_BINARY", "smacfit")
 
 
