@@ -55,7 +55,7 @@ if(SMACFIT_BUILD_BENCHMARKS)
   add_subdirectory(tests/bench bench)  # binaries in build/bench/
 endif()
 if(SMACFIT_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
+  add_subdirectory(tests/fuzz fuzz)  # binaries in build-asan/fuzz/
 endif()
 # After the tests: the module's tests are registered with them.
 if(SMACFIT_BUILD_PYTHON)

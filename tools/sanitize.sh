@@ -2,10 +2,10 @@
 # The sanitizer run: smacfit built with clang at -O1 with AddressSanitizer and
 # UndefinedBehaviorSanitizer into build-asan/, the command-line suites of build/ run against that
 # program, the in-process robustness suites run sanitized, and a short fixed-time run of each
-# libFuzzer target (fuzz/). Any sanitizer report (logged to build-asan/sanitizer-logs/) or fuzz
-# finding (build-asan/fuzz-findings/) fails the run. Needs build/ (tools/build.sh) first;
-# tools/test.sh runs both. The tree is also instrumented for libFuzzer, so that the fuzz
-# targets link against the same libraries.
+# libFuzzer target (tests/fuzz/, built into build-asan/fuzz/). Any sanitizer report (logged to
+# build-asan/sanitizer-logs/) or fuzz finding (build-asan/fuzz-findings/) fails the run. Needs
+# build/ (tools/build.sh) first; tools/test.sh runs both. The tree is also instrumented for
+# libFuzzer, so that the fuzz targets link against the same libraries.
 #
 # What is sanitized (docs/robustness.md): every command-line suite
 # but the browser test, through the sanitized program (reading, checking, simulating with the
@@ -41,15 +41,15 @@ ctest --test-dir "$build" --output-on-failure -j2 -R "^($(joined "${in_process[@
 SMACFIT_TEST_BINARY="$build/tools/smacfit" ctest --test-dir "$root/build" --output-on-failure \
   -j2 -R "^($(joined "${command_line[@]}"))\\." -E "$long_fits"
 
-# Fuzzing: each target from its seed corpus (the bundled cases and fuzz/corpus) for a fixed
-# time; a crash, leak, timeout or sanitizer report leaves its input in fuzz-findings/.
+# Fuzzing: each target from its seed corpus (the bundled cases and tests/fuzz/corpus) for a
+# fixed time; a crash, leak, timeout or sanitizer report leaves its input in fuzz-findings/.
 for fuzzer in "${fuzzers[@]}"; do
   corpus="$build/fuzz-corpus/$fuzzer"
   mkdir -p "$corpus"
   ASAN_OPTIONS="detect_leaks=1" UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
     "$build/fuzz/$fuzzer" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len=16384 -print_final_stats=1 -artifact_prefix="$build/fuzz-findings/$fuzzer-" \
-    -dict="$root/fuzz/case.dict" "$corpus" "$root/fuzz/corpus" "$root/cases" \
+    -dict="$root/tests/fuzz/case.dict" "$corpus" "$root/tests/fuzz/corpus" "$root/cases" \
     >"$build/$fuzzer.log" 2>&1 || true
   grep -E "^stat::(number_of_executed_units|average_exec_per_sec|new_units_added)" \
     "$build/$fuzzer.log" | sed "s/^/$fuzzer: /"
