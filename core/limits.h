@@ -1,4 +1,4 @@
-// The limits every input must respect (docs/case-format.md, "Limits"). They are wide enough for
+// The limits every input must respect (cases/case-format.md, "Limits"). They are wide enough for
 // any real vehicle, road scene and reconstruction, and narrow enough that the engine, the
 // CRASH3 estimate and the fitter stay within finite arithmetic and a bounded run time and
 // memory. The case reader reports a value outside them as an input error, with its location;

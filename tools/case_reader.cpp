@@ -1638,7 +1638,7 @@ class CaseParser {
     map.finish();
   }
 
-  // An event data recorder's download (evidence.edr; docs/case-format.md).
+  // An event data recorder's download (evidence.edr; cases/case-format.md).
   void read_edr(const Field& field) {
     MapFields map(reporter_, field);
     EdrEvidence item;

@@ -1,4 +1,4 @@
-// Event data recorder evidence in the results of `fit` (docs/case-format.md, "Results"): the
+// Event data recorder evidence in the results of `fit` (cases/case-format.md, "Results"): the
 // `edr` array of the `--json` result (per recorder its fitted time zero, pulse gain and braking
 // deceleration with their sd, the hard-braking samples, and the recorded against the simulated
 // pulse and pre-crash speed), and the HTML report's plots of it, drawn from that array alone.

@@ -184,7 +184,7 @@ int run_simulate(const std::string& path, const std::string& json_path,
 int run(int argc, char** argv) {
   CLI::App app{
       "smacfit: SMAC-style reconstruction of highway collisions.\n"
-      "Reads a case file (YAML or JSON; see docs/case-format.md): `fit` finds the impact speeds\n"
+      "Reads a case file (YAML or JSON; see cases/case-format.md): `fit` finds the impact speeds\n"
       "that best explain the evidence, `simulate` runs the vehicles from their start state to\n"
       "rest, `crash` gives the CRASH3 estimate."};
   app.require_subcommand(1);

@@ -1,6 +1,6 @@
 // What a scene diagram and an HTML report need beyond the contract's result fields, added to
 // the `--json` result object of `simulate` and `fit` as documented extensions
-// (docs/case-format.md, "Results"): `scene` (the road, the vehicles' geometry, the measured
+// (cases/case-format.md, "Results"): `scene` (the road, the vehicles' geometry, the measured
 // evidence and the length unit of the drawing), `history` (the sampled time history of the run)
 // and `outlines` (every vehicle's outline at start, first contact, separation and rest, and for
 // a fit the alternatives' rest outlines); an articulated vehicle's trailer under `trailer` in

@@ -1,5 +1,5 @@
 // The `--json` result objects of ../shared/spec/case-format.md ("Results"), plus our own
-// additions (marked in docs/case-format.md). SI units, angles in degrees.
+// additions (marked in cases/case-format.md). SI units, angles in degrees.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -23,7 +23,7 @@ void add_vehicle_extensions(const Scenario& scenario, const SimulationResult& re
 void add_constraints(const Scenario& scenario, const SimulationResult& result,
                      nlohmann::json* json);
 
-// A body's separations in the results (docs/case-format.md, "Results"): `separation` is its
+// A body's separations in the results (cases/case-format.md, "Results"): `separation` is its
 // primary separation, the end of the primary collision, which departure evidence is compared
 // with; `last_contact` the end of the last contact of the whole run (a later collision's, in
 // the run-out, included), with the same fields. Each: time, speed, direction (earth heading of
