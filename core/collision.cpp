@@ -79,7 +79,7 @@ BearingSample sample_at(const Periphery& p, double bearing) {
 // side: its crush perpendicular to the side is the radial crush times the obliquity
 // c = face distance / rho0 (the cosine between the vector and the side's normal), and its
 // width shrinks from rho0 dpsi to s dpsi as it is pushed in. Per unit of the interface width its
-// pressure is therefore Kv * c * (rho0 - s) * rho0 / s (ours; docs/collision.md).
+// pressure is therefore Kv * c * (rho0 - s) * rho0 / s (ours; core/collision.md).
 double pressure_law(double kv, double obliquity, double undeformed, double deepest, double free,
                     double s) {
   if (s >= free) return 0.0;

@@ -2,7 +2,7 @@
 // by radial vectors from its CG; where two peripheries overlap, the interface is found along
 // the vectors of both vehicles so that the two contact pressures are equal (Kv1 d1 = Kv2 d2),
 // the vectors shorten plastically, and equal and opposite forces act at the interface points
-// (design note B1-B5; docs/collision.md).
+// (design note B1-B5; core/collision.md).
 //
 // The periphery state (deepest crush of every vector) is the collision model's "state" in the
 // model/state split; everything else here is a pure function of it and the vehicle states.

@@ -1,7 +1,7 @@
 // Velocity-level joints between planar rigid bodies: the hitch of an articulated vehicle (an
 // exact point constraint), the articulation friction (a Coulomb angular constraint), and the
 // impulsive constraints between interlocked structures (soft point and angular constraints
-// with an impulse capacity). Design note B9 and C1; docs/extensions.md.
+// with an impulse capacity). Design note B9 and C1; core/extensions.md.
 //
 // Each joint is solved as an impulse within the semi-implicit step, after the forces have
 // changed the velocities and before the positions move (sequential impulses, as in Box2D):

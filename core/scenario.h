@@ -119,7 +119,7 @@ struct PropertyChange {
 };
 
 // Steering degree of freedom (SMAC-87 / m-smac cards 25-26, HVOSM-like; design note C2;
-// docs/extensions.md). While free, the front road-wheel angle delta obeys
+// core/extensions.md). While free, the front road-wheel angle delta obeys
 //   I_s delta'' = -t_p (F_s,LF + F_s,RF) - friction - stops,
 // the front tires' aligning torque (pneumatic trail x side force) steering the wheels toward
 // their direction of travel, against a Coulomb friction torque (driver restraint and system
@@ -141,7 +141,7 @@ struct SteeringSystem {
 };
 
 // Dynamic weight transfer from the pitch response to a frontal or rear impact (the seed's
-// planned extension; docs/extensions.md). The body pitches on its suspension, a damped
+// planned extension; core/extensions.md). The body pitches on its suspension, a damped
 // oscillator driven by the pitching moment of the longitudinal collision force (an impulsive
 // constraint's impulse included) acting `arm` below the CG: with q = I_pitch * theta,
 //   q'' + 2 zeta Omega q' + Omega^2 q = -F_x,collision * arm,
@@ -157,7 +157,7 @@ struct WeightTransfer {
 };
 
 // An articulated vehicle's trailer (SMAC-87 tractor-semitrailer option, EDSMAC4 hitch;
-// design note C1; docs/extensions.md). The trailer is a second rigid body joined to the
+// design note C1; core/extensions.md). The trailer is a second rigid body joined to the
 // vehicle at the hitch by an exact point constraint (no spring), with an articulation friction
 // moment and stops. Trailer axes: x forward, y right, origin at the trailer CG.
 struct Trailer {
@@ -239,7 +239,7 @@ struct StartState {
 };
 
 // An impulsive constraint between interlocked structures (SMAC-87's generalised SNAG; design
-// note B9; docs/extensions.md): over a time window, a material point of one vehicle is held to
+// note B9; core/extensions.md): over a time window, a material point of one vehicle is held to
 // the coincident point of another vehicle (or to the point of the road where it was when the
 // window opened) by a linear spring-damper, and the relative heading by a torsional one, each
 // solved implicitly, equal and opposite on the two bodies, and each limited to a maximum

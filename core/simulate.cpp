@@ -743,7 +743,7 @@ void Engine::hitch_springs() {
 // the joint impulses, then positions from the new velocities. One force evaluation per step,
 // first-order accurate, and it conserves the linear and angular momentum of a pair of bodies
 // exactly under equal and opposite forces (and impulses) applied at the same earth point (see
-// docs/engine.md).
+// core/engine.md).
 void Engine::integrate(double dt) {
   // Without joints each body moves on at once (one pass, as the plain model always did).
   const bool joints = !hitches_.empty() || any_constraint_open_;

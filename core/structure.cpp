@@ -9,7 +9,7 @@ namespace smacfit {
 namespace {
 
 // Crush depth at which Kv is matched to CRASH3 A, B when the case has no crush measurement of
-// that side (ours; docs/collision.md), m.
+// that side (ours; core/collision.md), m.
 constexpr double kDefaultMatchingDepth = 0.25;
 
 }  // namespace

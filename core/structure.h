@@ -1,5 +1,5 @@
 // A vehicle's crushable structure as the engine builds it: the periphery of radial vectors
-// with each side's Kv, matched to CRASH3 A, B where only those are given (docs/collision.md).
+// with each side's Kv, matched to CRASH3 A, B where only those are given (core/collision.md).
 #pragma once
 
 #include <array>

@@ -26,7 +26,7 @@ struct TireInput {
   double rolling_resistance = 0;     // fraction of the load
   double longitudinal_velocity = 0;  // m/s, wheel-centre velocity along the wheel heading
   double lateral_velocity = 0;       // m/s, across the wheel, + to the wheel's right
-  // Friction null band (ours, see docs/engine.md): no friction force may exceed the force that
+  // Friction null band (ours, see core/engine.md): no friction force may exceed the force that
   // would bring its own sliding velocity component to zero within one step. This is
   // stopping_gain * |velocity component|, with stopping_gain = (tire share of mass) / dt, kg/s.
   double stopping_gain = 0;

@@ -1,5 +1,5 @@
 // An articulated vehicle's trailer as a body of its own (SMAC-87 tractor-semitrailer option;
-// docs/extensions.md): described as a vehicle so that the tire, periphery and crush code serves
+// core/extensions.md): described as a vehicle so that the tire, periphery and crush code serves
 // it too, and the load it puts on the hitch.
 #pragma once
 

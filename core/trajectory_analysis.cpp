@@ -1,6 +1,6 @@
 // Impact-to-rest analysis by shooting with the trajectory engine (design note D8 steps 1-2).
 // Tags [P] [D] [I] are the design note's provenance tags; "[ours]" marks our own choices, each
-// with its reason (docs/crash3.md lists them).
+// with its reason (core/crash3.md lists them).
 #include "core/trajectory_analysis.h"
 
 #include <Eigen/Dense>

@@ -15,7 +15,7 @@
 // system whose residuals are smooth where it matters (a single vehicle, no collision, so none of
 // the contact/no-contact discontinuities that make the full fit need derivative-free global
 // searches), a hand-written 3x3 solve is a few dozen lines, and core/ must not depend on NLopt or
-// Ceres. See docs/crash3.md.
+// Ceres. See core/crash3.md.
 //
 // Everything here is a pure function of its arguments: no I/O, no printing.
 #pragma once

@@ -650,7 +650,7 @@ TEST(CrushProfile, RearImpactOnTheLeftIsDeepestAtC1) {
 }
 
 // Perpendicular residual crush of each of a side's vectors (the crush of its own surface), by
-// bearing: residual radial crush times the obliquity face / rho0 (docs/collision.md).
+// bearing: residual radial crush times the obliquity face / rho0 (core/collision.md).
 struct VectorCrush {
   double along = 0;  // undeformed position along the side (front: y)
   double crush = 0;  // m

@@ -1,4 +1,4 @@
-// The SMAC-87 extensions (docs/extensions.md): articulated vehicles, the steer degree of
+// The SMAC-87 extensions (core/extensions.md): articulated vehicles, the steer degree of
 // freedom, impulsive constraints, weight transfer after impact.
 #include <gtest/gtest.h>
 
