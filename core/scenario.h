@@ -354,7 +354,7 @@ struct ScalarEvidence {  // delta_v, speed
 // An event data recorder's download (49 CFR Part 563 and its equivalents; cases/case-format.md,
 // evidence.edr). Times are the recorder's own, from its time zero; the recorder's time zero lies
 // `time_zero_min .. time_zero_max` after the vehicle's first contact (negative: before it) and is
-// fitted in that window (docs/fit.md, "EDR evidence").
+// fitted in that window (fit/fit.md, "EDR evidence").
 struct EdrPreCrashSample {
   double time = 0;                    // s, <= 0
   double speed = 0;                   // m/s, indicated (wheel-speed based)

@@ -1,5 +1,5 @@
 // The CRASH3 closed-form estimate of a case as a start point for the fit: the speed unknowns
-// set to CRASH3's impact speeds where it gives them (docs/fit.md, "Start points").
+// set to CRASH3's impact speeds where it gives them (fit/fit.md, "Start points").
 #pragma once
 
 #include <optional>

@@ -249,7 +249,7 @@ void add_edr_blocks(const Scenario& scenario, const Evidence& evidence,
     const EdrEvidence& edr = evidence.edr[i];
     const EdrRecorder::Track& track = recorder.tracks()[i];
     const std::string& id = scenario.vehicles[static_cast<std::size_t>(edr.vehicle)].id;
-    // The recorder's gain: the record is gain times the true pulse (docs/fit.md).
+    // The recorder's gain: the record is gain times the true pulse (fit/fit.md).
     const double gain = value_of(UnknownKind::EdrScale, edr.vehicle, 1.0);
     const std::array<const TimeTable*, 2> channels = {&edr.longitudinal, &edr.lateral};
     const std::array<const char*, 2> names = {"longitudinal", "lateral"};

@@ -1,4 +1,4 @@
-// Event data recorder evidence (docs/fit.md, "EDR evidence"): the recorded delta-V pulse against
+// Event data recorder evidence (fit/fit.md, "EDR evidence"): the recorded delta-V pulse against
 // the simulated velocity change at the module, and the pre-crash speed record against the
 // approach modelled backwards from the impact state.
 #pragma once

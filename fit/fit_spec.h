@@ -28,7 +28,7 @@ enum class UnknownKind {
   BrakeTime,             // <vehicle>.brake_time: a shift (s) of the brake tables' times (ours)
   SteerScale,            // <vehicle>.steer: a factor on the steer table's angles (ours)
   SteerTime,             // <vehicle>.steer_time: a shift (s) of the steer table's times (ours)
-  // The event data recorder's nuisance parameters (docs/fit.md, "EDR evidence"); they change the
+  // The event data recorder's nuisance parameters (fit/fit.md, "EDR evidence"); they change the
   // comparison with the record, not the simulation:
   EdrTimeZero,          // <vehicle>.edr_time_zero: recorder time zero minus first contact (s)
   EdrScale,             // <vehicle>.edr_scale: the recorder's gain on its delta-V pulse
@@ -47,7 +47,7 @@ bool is_edr_nuisance(UnknownKind kind);
 bool is_model_input(UnknownKind kind);
 
 // A prior on an unknown: a residual (value - mean) / sd that enters the same chi-square as the
-// evidence (docs/fit.md, "Priors and nuisance parameters"). For a factor (is_factor) the prior
+// evidence (fit/fit.md, "Priors and nuisance parameters"). For a factor (is_factor) the prior
 // is log-normal: the residual is ln(value / mean) / sd, sd being that of ln(value).
 struct PriorSpec {
   std::optional<double> mean;  // SI; default: the case's own value (1 for a factor)
@@ -84,7 +84,7 @@ struct UncertainInput {
   double max = 0;
 };
 
-// How the fit accounts for the uncertainty of the model's own inputs (docs/fit.md).
+// How the fit accounts for the uncertainty of the model's own inputs (fit/fit.md).
 struct ModelUncertaintySpec {
   // auto: the default nuisance parameters (stiffness of every vehicle with crush evidence,
   // restitution, inter-vehicle friction, and surface friction where there is trajectory
@@ -92,12 +92,12 @@ struct ModelUncertaintySpec {
   // lists them with a prior of its own; none: only what `unknowns` lists.
   bool automatic = true;
   std::vector<std::string> fixed;  // nuisance parameters held at their nominal values
-  // Crush model error beyond the stiffness (docs/fit.md, "Crush evidence"): an error common to
+  // Crush model error beyond the stiffness (fit/fit.md, "Crush evidence"): an error common to
   // all stations of a profile (sd, m) and an independent shape error per station, as a
   // fraction of the profile's deepest measured crush.
   double crush_offset_sd = 0.05;
   double crush_shape_fraction = 0.15;
-  // Collision-model error of the departure evidence (docs/fit.md, "Departure evidence"): the sd
+  // Collision-model error of the departure evidence (fit/fit.md, "Departure evidence"): the sd
   // of the error in the impulse the two vehicles exchange, as a fraction of its CRASH3 estimate.
   double impulse_fraction = 0.15;
 };

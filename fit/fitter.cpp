@@ -24,7 +24,7 @@ constexpr double kFailedCost = 1e12;
 // Finite-difference step of the Levenberg-Marquardt Jacobian, in units of each unknown's scale
 // (0.05 m/s, 0.05 deg, 5 mm, ...): large enough to step over the simulation's small
 // discontinuities (time-step quantisation, contact on/off of single vectors), small enough to
-// resolve the cost's curvature (docs/fit.md).
+// resolve the cost's curvature (fit/fit.md).
 constexpr double kJacobianStep = 0.05;
 // Passes that widen the covariance's steps to half of each sd (see ceres_polish).
 constexpr int kCovarianceStepPasses = 2;
@@ -404,7 +404,7 @@ PolishResult ceres_polish(const ResidualModel& model, const std::vector<double>&
   // too small where the cost is flat but rough (a weakly determined speed). So the covariance
   // is taken again with each unknown's step at half its sd (never below the fixed step, never
   // beyond a quarter of its range), until the steps agree with the sd they give: the
-  // differences then measure the curvature over the error bar itself (docs/fit.md). Found by
+  // differences then measure the curvature over the error bar itself (fit/fit.md). Found by
   // the calibration study, tests/fit/calibration_test.cpp.
   // No covariance where the simulation fails: Ceres would invert an unevaluated Jacobian.
   if (result.minimum.cost >= kFailedCost) return result;
@@ -473,7 +473,7 @@ double profile_cost(const ResidualModel& model, std::vector<double> x0, int held
 }
 
 // The covariance's sd of the unknowns without a prior widened where the profile of the
-// chi-square is flatter than its curvature at the optimum says (docs/fit.md, "Standard
+// chi-square is flatter than its curvature at the optimum says (fit/fit.md, "Standard
 // deviations"). For such an unknown, the profile is evaluated at kProfileReach covariance sd
 // on either side, and where it has risen by less than 1 there, once more twice as far out; a
 // side whose rise is Delta at distance `reach` gives sd' = reach / sqrt(Delta) (exact for a

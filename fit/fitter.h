@@ -1,4 +1,4 @@
-// The search for the unknowns that best explain the evidence (docs/fit.md):
+// The search for the unknowns that best explain the evidence (fit/fit.md):
 //   1. seeds (the CRASH3 estimate, the case's own start values) and quasi-random start points
 //      over the bounded box;
 //   2. a derivative-free local search with NLopt from every start (the global stage);
@@ -30,7 +30,7 @@ struct FitOptions {
   std::vector<std::vector<double>> seeds;
   std::vector<std::string> seed_names;  // one per seed, for the report
   // Budgets (were 40 / 150 / 3; cut for the RICSAC 1 target of tests/bench/fit_bench.cpp with the
-  // same result there and in tests/fit/fit_test.cpp; see docs/fit.md).
+  // same result there and in tests/fit/fit_test.cpp; see fit/fit.md).
   int global_evaluations_per_unknown = 30;   // budget of each start's local search
   int refine_evaluations_per_unknown = 100;  // budget of each basin's refinement
   int basins = 2;                            // distinct basins refined
@@ -67,7 +67,7 @@ struct FitSummary {
   std::vector<double> values;  // SI, the best fit
   double cost = 0;             // chi-square at the best fit
   // SI, from the covariance of the whole problem at the optimum, its diagonal widened where the
-  // profile of the chi-square is flatter than the curvature (docs/fit.md).
+  // profile of the chi-square is flatter than the curvature (fit/fit.md).
   std::optional<std::vector<double>> sd;
   std::optional<std::vector<double>> sd_curvature;             // SI, from the curvature alone
   std::optional<std::vector<std::vector<double>>> covariance;  // SI
@@ -88,7 +88,7 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options);
 // the regularised upper incomplete gamma function Q(dof / 2, cost / 2). nullopt for dof < 1.
 std::optional<double> chi_square_p_value(double cost, int dof);
 
-// How well the best fit explains the evidence, from its p-value (docs/fit.md): good for
+// How well the best fit explains the evidence, from its p-value (fit/fit.md): good for
 // p >= 0.05, questionable for 0.001 <= p < 0.05, poor below; unassessed without degrees of
 // freedom; failed when the fit failed.
 enum class FitQuality { Good, Questionable, Poor, Unassessed, Failed };

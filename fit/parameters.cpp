@@ -9,7 +9,7 @@ namespace smacfit {
 namespace {
 
 // Default search ranges where the fit section gives neither min/max nor within (ours,
-// docs/fit.md): wide enough for any passenger-car reconstruction, narrow enough that the
+// fit/fit.md): wide enough for any passenger-car reconstruction, narrow enough that the
 // optimiser's box is not mostly unphysical.
 struct DefaultRange {
   double half_width;  // +- around the start value, SI
@@ -114,7 +114,7 @@ bool has_trajectory_evidence(const Evidence& e) {
   return !e.rest.empty() || !e.positions.empty() || !e.marks.empty();
 }
 
-// The default nuisance parameters of a case, with their default priors (docs/fit.md):
+// The default nuisance parameters of a case, with their default priors (fit/fit.md):
 //   <vehicle>.stiffness for every movable vehicle with a structure, when there is crush evidence
 //     (a generic CRASH3 A, B is known to tens of percent, and it sets the simulated crush);
 //   restitution and inter_vehicle_friction, when a collision of two vehicles has evidence;
@@ -147,7 +147,7 @@ std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
     add("surface.friction", UnknownKind::SurfaceFriction, -1,
         kSurfaceFrictionRelativeSd * scenario.surface.friction);
   }
-  // Every event data recorder (docs/fit.md, "EDR evidence"): with a delta-V pulse, its time
+  // Every event data recorder (fit/fit.md, "EDR evidence"): with a delta-V pulse, its time
   // zero within the record's window (no prior: uniform over it) and the recorder's gain on the
   // pulse; with a brake on in its pre-crash record, the braking deceleration before contact.
   for (const EdrEvidence& edr : e.edr) {

@@ -12,7 +12,7 @@
 
 namespace smacfit {
 
-// The prior of an unknown as the residual model uses it (docs/fit.md).
+// The prior of an unknown as the residual model uses it (fit/fit.md).
 struct Prior {
   double mean = 0;          // SI (the nominal factor for a factor kind)
   double sd = 0;            // SI, or of ln(value) when log_normal
@@ -28,7 +28,7 @@ struct Unknown {
   std::optional<Prior> prior;
   // A model input that is uncertain rather than sought (stiffness, restitution, friction),
   // fitted with the other unknowns under its prior so that its uncertainty widens theirs
-  // (docs/fit.md).
+  // (fit/fit.md).
   bool nuisance = false;
   // Listed by the fit section (or the default speeds); false for a default nuisance parameter,
   // which the results give apart from the unknowns.
@@ -55,12 +55,12 @@ struct ParameterSet {
   int prior_count() const;
 };
 
-// Default priors of the nuisance parameters (docs/fit.md, where their sources are given).
+// Default priors of the nuisance parameters (fit/fit.md, where their sources are given).
 inline constexpr double kStiffnessLogSd = 0.30;    // ln of a vehicle's stiffness factor
 inline constexpr double kRestitutionLogSd = 0.50;  // ln of the restitution factor
 inline constexpr double kInterVehicleFrictionSd = 0.15;
 inline constexpr double kSurfaceFrictionRelativeSd = 0.10;  // of the case's friction
-// The EDR's nuisance parameters (docs/fit.md, "EDR evidence"): the sd of ln of the recorder's
+// The EDR's nuisance parameters (fit/fit.md, "EDR evidence"): the sd of ln of the recorder's
 // gain on its delta-V pulse (49 CFR 563.8, Table III: delta-V accurate to +-10 %, taken as the
 // gain error common to the samples of a pulse); the prior of the braking deceleration before
 // contact, in g, as fractions of the road friction (mean 0.75, sd 0.15: a driver's emergency
@@ -90,7 +90,7 @@ void shift_brake_tables(Vehicle* vehicle, double shift);
 
 // Builds the parameter set of a case: the fit section's unknowns (default: every moving
 // vehicle's start speed, 0 .. 60 m/s), with documented default bounds where a spec gives none
-// (docs/fit.md), and, unless the fit section says otherwise, the default nuisance parameters
+// (fit/fit.md), and, unless the fit section says otherwise, the default nuisance parameters
 // with their priors. `errors` receives one message per impossible bound.
 ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
                               std::vector<std::string>* errors);

@@ -126,7 +126,7 @@ void add(ResidualBlock* block, const std::string& component, double measured, do
   block->counted.push_back(counted);
 }
 
-// The crush residuals of one profile with its model error (docs/fit.md, "Crush evidence").
+// The crush residuals of one profile with its model error (fit/fit.md, "Crush evidence").
 // Station k's error is e_k = o + s_k: o common to the profile, sd `offset_sd`; s_k independent,
 // variance d_k = sigma^2 + (shape_fraction * deepest measured)^2. The chi-square of the profile,
 // r^T (D + offset_sd^2 1 1^T)^-1 r with r = simulated - measured, equals the minimum over o of
@@ -169,7 +169,7 @@ double station_position(const CrushEvidence& crush, const Geometry& geometry, st
 }
 
 // The departure residuals of the two vehicles of a collision with the collision model's error
-// in the impulse they exchange (docs/fit.md, "Departure evidence"). An impulse error dJ (earth
+// in the impulse they exchange (fit/fit.md, "Departure evidence"). An impulse error dJ (earth
 // frame, N s, on the second vehicle; the first gets -dJ) changes vehicle i's separation velocity
 // by s_i dJ / m_i (s_1 = -1, s_2 = +1): its speed by e_i . dv and its direction by
 // n_i . dv / speed_i (rad), e_i the unit vector of the measured direction, n_i its normal. With

@@ -1,6 +1,6 @@
 // The SMAC simulation wrapped as a residual function against the evidence. Every evidence
 // item gives one block of residuals, each component (simulated - measured) / sigma, so that the
-// cost, the sum of their squares, is a chi-square a user can read (docs/fit.md).
+// cost, the sum of their squares, is a chi-square a user can read (fit/fit.md).
 #pragma once
 
 #include <array>
@@ -21,7 +21,7 @@ struct ResidualBlock {
   // s, the record's time of each component for a time series (EDR evidence), else empty.
   std::vector<double> times;
   // (simulated - measured) / sigma; for a crush station net of its profile's common offset,
-  // for a factor's prior ln(simulated / measured) / sigma (docs/fit.md).
+  // for a factor's prior ln(simulated / measured) / sigma (fit/fit.md).
   std::vector<double> normalized;
   // Whether each component counts in the degrees of freedom: measurements and priors do;
   // penalties (contact, still moving) and a crush profile's common offset, which the block
@@ -40,12 +40,12 @@ struct Evaluation {
   SimulationResult simulation;
 };
 
-// Model error of the crush evidence beyond the stiffness (docs/fit.md, "Crush evidence"): the
+// Model error of the crush evidence beyond the stiffness (fit/fit.md, "Crush evidence"): the
 // station residuals of a profile share an error of sd `crush_offset_sd` (m) and each has, besides
 // its measurement sigma, an independent shape error of `crush_shape_fraction` times the
 // profile's deepest measured crush.
 //
-// Model error of the departure evidence (docs/fit.md, "Departure evidence"): where both vehicles
+// Model error of the departure evidence (fit/fit.md, "Departure evidence"): where both vehicles
 // of a two-vehicle collision have a departure with direction and speed, the four components
 // share the error of the impulse the collision model exchanges, an earth-frame vector of sd
 // `impulse_fraction` times the CRASH3 estimate of that impulse in each axis. The total momentum
@@ -85,7 +85,7 @@ class ResidualModel {
   int measurement_count_ = 0;
   bool needs_contact_ = false;  // evidence that only a collision can explain
   // The departure items (indices into evidence.departure) that share the impulse error, and
-  // its sd per earth axis (N s); sd 0: none (docs/fit.md, "Departure evidence").
+  // its sd per earth axis (N s); sd 0: none (fit/fit.md, "Departure evidence").
   std::array<int, 2> exchange_departures_{-1, -1};
   double exchange_impulse_sd_ = 0;
 };

@@ -2105,7 +2105,7 @@ class CaseParser {
     map.finish();
   }
 
-  // fit.model_uncertainty (project extension, docs/fit.md): the default nuisance parameters
+  // fit.model_uncertainty (project extension, fit/fit.md): the default nuisance parameters
   // and the crush model error.
   void read_model_uncertainty(const Field& field) {
     if (!expect_map(field, "a map {nuisance, fixed, crush_offset, crush_shape, impulse}")) return;

@@ -453,7 +453,7 @@ void describe_fit(std::ostringstream& out, const Scenario& scenario, const FitSp
     out << "\n";
   }
   // What the fit will vary, with the default nuisance parameters and every prior as it will
-  // be used (docs/fit.md).
+  // be used (fit/fit.md).
   const ModelUncertaintySpec& model = fit.model_uncertainty;
   out << "  model uncertainty: nuisance " << (model.automatic ? "auto" : "none");
   for (const std::string& name : model.fixed) out << ", " << name << " fixed";

@@ -13,7 +13,7 @@ the module point (v_cg + omega x r), rotated into the vehicle axes step by step,
 step with a collision force on V1, every 10 ms from the recorder's time zero (5 ms after first
 contact) for 250 ms; and a pre-crash record every 0.5 s for 5 s before it, driven backwards from
 the impact speed with the brake on for the last second (at 0.62 g), coasting before that
-(rolling resistance 0.013 and drag, C_d A = 0.75 m^2, as docs/fit.md) and the accelerator held
+(rolling resistance 0.013 and drag, C_d A = 0.75 m^2, as fit/fit.md) and the accelerator held
 until 2.5 s. The recorder is given a gain error of +4 % and its values are rounded to its
 resolution of 1 km/h (49 CFR 563.8, Table III), the pre-crash speeds after a normal error of
 1 km/h from a fixed seed. The truth differs from what the case tells the fitter, as an accident

@@ -1,4 +1,4 @@
-// The calibration study of the fit's error bars (docs/fit.md, "Calibration"): synthetic
+// The calibration study of the fit's error bars (fit/fit.md, "Calibration"): synthetic
 // collisions whose truth the fit does not share. Each case's truth run uses a stiffness factor
 // per vehicle, a restitution factor, an inter-vehicle friction and a road friction drawn from
 // the default priors; its evidence carries measurement noise of its stated sigmas and, on the

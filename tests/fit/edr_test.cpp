@@ -1,4 +1,4 @@
-// Event data recorder evidence (docs/fit.md, "EDR evidence"): the pre-crash model against its
+// Event data recorder evidence (fit/fit.md, "EDR evidence"): the pre-crash model against its
 // closed forms, the simulated pulse against the collision impulse, the case format's edr item,
 // the control unknowns brake_time, steer and steer_time, and the round trips of a synthetic
 // EDR download: impact speeds recovered, within their sd under Part 563-level noise, and a

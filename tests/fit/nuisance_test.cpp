@@ -1,4 +1,4 @@
-// Tests of the model-uncertainty part of the fit metric (docs/fit.md): which nuisance
+// Tests of the model-uncertainty part of the fit metric (fit/fit.md): which nuisance
 // parameters a case gets and how a case changes them, the priors' residuals, the stiffness and
 // restitution factors, the crush profile's generalised chi-square, the degrees of freedom and
 // the p-value.
@@ -299,7 +299,7 @@ double departure_cost(const Scenario& s) {
 
 // The direction and speed rows of both departures, net of the estimated impulse error, and the
 // impulse-exchange rows add up to the generalised chi-square r^T (S + sd^2 A A^T)^-1 r of
-// docs/fit.md, computed here directly from the measured directions, speeds and masses; sd is
+// fit/fit.md, computed here directly from the measured directions, speeds and masses; sd is
 // 0.15 x m1 x CRASH3's momentum delta-V of V1.
 TEST(NuisanceParameters, DepartureRowsAddUpToTheGeneralisedChiSquareOfTheImpulseError) {
   const Scenario s = with_departure_velocities_changed({Vec2(2.0, -1.2), Vec2(-0.6, 1.8)});

@@ -1362,7 +1362,7 @@ TEST(CaseReaderErrors, UncertainInputNeedsARange) {
                          "must be > min (0.8)");
 }
 
-// Priors on unknowns and the model-uncertainty block (project extensions, docs/fit.md): units
+// Priors on unknowns and the model-uncertainty block (project extensions, fit/fit.md): units
 // as the unknown's, a factor's prior in ln units, nuisance defaults switched off or fixed.
 TEST(CaseReader, ReadsPriorsAndModelUncertainty) {
   std::string text = kMinimal;
