@@ -2,7 +2,7 @@
 // directory: per case its `fit --json` result, Markdown report and HTML page, each case's files
 // all-or-nothing; then a summary (CSV, JSON) and an HTML index linking every case's report. A
 // case that cannot be read or fitted is recorded with its error and the batch goes on. Cases
-// whose result is already there with the same input hash are not run again (docs/batch.md).
+// whose result is already there with the same input hash are not run again (tools/batch.md).
 #pragma once
 
 #include <iosfwd>

@@ -295,7 +295,7 @@ int run(int argc, char** argv) {
       "Fit many cases into one output directory: per case its --json result, Markdown report "
       "and HTML page, and a summary (summary.csv, summary.json, index.html). A case that "
       "fails is recorded with its error and the batch goes on; a case whose result is there "
-      "with the same input hash is kept. Exit 0 when every case converged (docs/batch.md)");
+      "with the same input hash is kept. Exit 0 when every case converged (tools/batch.md)");
   batch_cmd->add_option("INPUT", batch_options.inputs,
                         "Directories (their .yaml, .yml and .json files), glob patterns (quoted) "
                         "or case files");

@@ -4,7 +4,7 @@ and on the cluster; with the cluster's overhead per task. Not a test: run it by 
 
     PYTHONPATH=build/python /usr/bin/python3 tests/bench/batch_bench.py [--samples 1000]
 
-Prints a Markdown table (docs/python.md has the figures of this machine).
+Prints a Markdown table (tools/python/python.md has the figures of this machine).
 """
 
 import argparse

@@ -2,7 +2,7 @@
 
 The functions call the library code of the ``smacfit`` command in process (no subprocess) and
 return the same objects as its ``--json`` results, as dicts; time histories (``history``) are
-numpy arrays. See docs/python.md.
+numpy arrays. See tools/python/python.md.
 
     import smacfit
     case = smacfit.load_case("cases/ricsac-01.yaml")

@@ -1,7 +1,7 @@
 """smacfit on a Dask cluster (dask.distributed): many cases, or one case's Monte Carlo samples,
 spread over the workers of a ``distributed.Client``. The results are those of a local run,
 whatever the number of workers: a fit is deterministic, and Monte Carlo sample i draws its
-evidence from a generator seeded by the case's seed and i alone. See docs/python.md.
+evidence from a generator seeded by the case's seed and i alone. See tools/python/python.md.
 
     from distributed import Client, LocalCluster
     import smacfit, smacfit.dask
