@@ -7,7 +7,7 @@
 # build/ (tools/build.sh) first; tools/test.sh runs both. The tree is also instrumented for
 # libFuzzer, so that the fuzz targets link against the same libraries.
 #
-# What is sanitized (docs/robustness.md): every command-line suite
+# What is sanitized (tests/robustness.md): every command-line suite
 # but the browser test, through the sanitized program (reading, checking, simulating with the
 # extensions, fitting, CRASH3, every writer), less its four long fits (the thread-count
 # determinism fit, the articulated fit and the worked intersection and EDR examples: minutes

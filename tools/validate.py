@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerates docs/validation.md: `smacfit fit` and `smacfit crash` on the bundled RICSAC 1, 3
+"""Regenerates tests/validation.md: `smacfit fit` and `smacfit crash` on the bundled RICSAC 1, 3
 and 8 cases with their defaults, against the measured impact speeds.
 
 Usage: python3 tools/validate.py [--smacfit build/tools/smacfit] [--threads 2]
@@ -46,7 +46,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--smacfit", default=os.path.join(ROOT, "build", "tools", "smacfit"))
     parser.add_argument("--threads", default="2")
-    parser.add_argument("--output", default=os.path.join(ROOT, "docs", "validation.md"))
+    parser.add_argument("--output", default=os.path.join(ROOT, "tests", "validation.md"))
     args = parser.parse_args()
 
     rows = []

@@ -11,7 +11,7 @@
 // fails below 60 % or above 85 % within 1 sd, below 90 % within 2 sd, or when fewer than 80 %
 // of the fits are called good. The truth is drawn from the fit's own priors: this checks that
 // the error bars are what they claim under the model's stated uncertainty, not the model's
-// fidelity to real crashes (docs/validation.md does that). It is the project's longest test
+// fidelity to real crashes (tests/validation.md does that). It is the project's longest test
 // (label `long`): 40 fits.
 #include <gtest/gtest.h>
 
