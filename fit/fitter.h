@@ -38,7 +38,8 @@ struct FitOptions {
   // Two minima are distinct when they differ by more than this fraction of some unknown's
   // range.
   double distinct_fraction = 0.02;
-  // An alternative is a distinct minimum with cost <= best + margin + fraction * best (docs).
+  // An alternative is a distinct minimum with cost <= best + margin + fraction * best (fit.md,
+  // "Alternative solutions").
   double alternative_margin = 4.0;
   double alternative_fraction = 0.5;
   // Called after each start or sample with (done, total); may be called from worker threads,
