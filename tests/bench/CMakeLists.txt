@@ -19,3 +19,22 @@ target_compile_definitions(fit_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURC
 add_executable(articulated_bench articulated_bench.cpp)
 target_link_libraries(articulated_bench PRIVATE smacfit::core benchmark::benchmark smacfit_warnings)
 target_include_directories(articulated_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The bench-smoke tier (ctest -L bench-smoke): every benchmark binary run briefly by
+# bench_smoke.cmake, to show that it still runs and that its times and counters are sane; the
+# figures are not compared with anything. fit_bench runs only its single evaluation: each of its
+# whole fits takes seconds.
+if(SMACFIT_BUILD_TESTS)
+  function(bench_smoke target)
+    cmake_parse_arguments(PARSE_ARGV 1 SMOKE "" "FILTER" "")
+    add_test(NAME bench_smoke.${target}
+             COMMAND ${CMAKE_COMMAND} -DBENCHMARK=$<TARGET_FILE:${target}>
+                     -DFILTER=${SMOKE_FILTER} -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
+    set_tests_properties(bench_smoke.${target} PROPERTIES LABELS bench-smoke TIMEOUT 120)
+  endfunction()
+  bench_smoke(smacfit_bench)
+  bench_smoke(smacfit_collision_bench)
+  bench_smoke(articulated_bench)
+  bench_smoke(crash3_bench)
+  bench_smoke(fit_bench FILTER BM_EvaluateRicsac1)
+endif()
