@@ -6,7 +6,7 @@ notes: >
   object (fixed: true): infinite mass, rigid without a structure. The closed form for a rigid
   barrier, 1/2 m v^2 = 1/2 Kv w C^2, gives a maximum crush of 0.444 m; smacfit's radial-vector
   model gives about 2 % less because the crushed front corners wrap part of the side into the
-  crush zone (docs/collision.md).
+  crush zone (core/collision.md).
 vehicles:
   - id: car
     description: mid-size car, typical values

@@ -10,7 +10,7 @@ notes: >
   wheel and a rail hooked behind each other's bumper once the corners have crushed in), they
   cannot slide apart: the impulsive constraint below holds V1's front corner to the coincident
   point of V2 from 0.04 s (23 ms after the first contact, when the corners have crushed about
-  0.3 m) until it tears after delivering 15,000 N s (docs/extensions.md). The closing speed is
+  0.3 m) until it tears after delivering 15,000 N s (core/extensions.md). The closing speed is
   then stopped at the corner and V1 turns counter-clockwise instead: at rest after 3.5 s at a
   heading of -28 deg, with a delta-V of 11.9 m/s instead of 4.3 m/s. The constraint absorbs
   159 kJ, the radial vectors' crush 29 kJ: in this model the work of tearing the interlocked

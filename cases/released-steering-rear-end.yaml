@@ -5,7 +5,7 @@ notes: >
   steer degree of freedom was made for (the seed's RICSAC 4 illustration). A mid-size sedan at
   20 m/s, braking from 0.3 s, strikes the left rear of a compact car moving at 5 m/s at a 20 deg
   angle; nobody holds the compact car's wheel (its driver is incapacitated and does not brake),
-  so its steering is released from the first contact (docs/extensions.md, mode from_contact;
+  so its steering is released from the first contact (core/extensions.md, mode from_contact;
   the m-smac sample steering system: inertia 500 lb s^2 in at the road wheels, Coulomb friction
   1000 lb in, stops at 25 deg, pneumatic trail 1.5 in). During the spin the front tires'
   aligning torque (their side force times the pneumatic trail, which changes side when a wheel
@@ -14,7 +14,7 @@ notes: >
   struck car turns half a turn and rolls on backwards for more than 100 m (rolling resistance
   only); released, its wheels end at the 25 deg stop and the car rolls on in tight circles
   (heading -578 deg and 52 m of path after 15 s, still moving). The striking sedan has the
-  post-impact weight transfer on (docs/extensions.md; pitch mode 1.2 Hz, damping ratio 0.3,
+  post-impact weight transfer on (core/extensions.md; pitch mode 1.2 Hz, damping ratio 0.3,
   collision force 0.2 m below its CG): its frontal impact moves up to 5.4 kN from its rear axle
   to the front (rear axle 7.1 kN static, 1.8 kN at 0.11 s), its locked rear wheels lose grip,
   and it ends at a heading of 51 deg instead of 36 deg without the transfer. Vehicle data are

@@ -19,12 +19,12 @@ notes: >
   5.57 m/s at 68.2 deg, 0 deg/s; the departure items keep the measured directions (17 and 67
   deg) with Vossou's speed magnitudes and yaw rates (the RICSAC reports say the separation
   velocities are contaminated by rotation between impact and separation).
-  Fit (added for `smacfit fit`, docs/validation.md): the unknowns are both impact speeds, 0-30
+  Fit (added for `smacfit fit`, tests/validation.md): the unknowns are both impact speeds, 0-30
   m/s (wide for tests run at about 20 mph); everything else is as given above. The evidence is
   the two crush profiles and the two departures (direction, speed, yaw rate) with the case
   format's default sigmas (crush 0.05 m, direction 5 deg, speed 1.5 m/s, yaw rate 30 deg/s):
   ASSUMED, the measurement uncertainties are not published. Not used as evidence: the measured
-  delta-V (the quantity a reconstruction is judged by; docs/validation.md runs it as a variant)
+  delta-V (the quantity a reconstruction is judged by; tests/validation.md runs it as a variant)
   and rest positions (not public).
 vehicles:
   - id: V1

@@ -44,13 +44,13 @@ notes: >
   on the Pinto's left, neither changes the slope, which follows from the relative heading (the
   same fit with D = -0.50 m, placed the same way, has the same slope). The case keeps the
   recorded offsets and the mapped heading.
-  Fit (added for `smacfit fit`, docs/validation.md): the unknowns are both impact speeds, 0-30
+  Fit (added for `smacfit fit`, tests/validation.md): the unknowns are both impact speeds, 0-30
   m/s; the Pinto's speed is fitted too (the fitter is not told it was stationary). Everything
   else is as given above. The evidence is the two crush profiles and the two departures
   (direction, speed, yaw rate) with the case format's default sigmas (crush 0.05 m, direction
   5 deg, speed 1.5 m/s, yaw rate 30 deg/s): ASSUMED, the measurement uncertainties are not
   published. Not used as evidence: the measured delta-V (the quantity a reconstruction is
-  judged by; docs/validation.md runs it as a variant) and the rest positions (frame unknown).
+  judged by; tests/validation.md runs it as a variant) and the rest positions (frame unknown).
 vehicles:
   - id: V1
     description: 1974 Ford Torino (striking, front damage)

@@ -25,12 +25,12 @@ notes: >
   so that the centre of V1's front damage (on its centreline) meets the centre of V2's right-side
   damage (0.38 m forward of V2's wheelbase midpoint) 0.02 s after t = 0. Rest positions are not
   in the public record.
-  Fit (added for `smacfit fit`, docs/validation.md): the unknowns are both impact speeds, 0-30
+  Fit (added for `smacfit fit`, tests/validation.md): the unknowns are both impact speeds, 0-30
   m/s; everything else is as given above. The evidence is the two crush profiles and the two
   departures (direction, speed, yaw rate) with the case format's default sigmas (crush 0.05 m,
   direction 5 deg, speed 1.5 m/s, yaw rate 30 deg/s): ASSUMED, the measurement uncertainties
   are not published. Not used as evidence: the measured delta-V (the quantity a
-  reconstruction is judged by; docs/validation.md runs it as a variant) and rest positions (not
+  reconstruction is judged by; tests/validation.md runs it as a variant) and rest positions (not
   public).
 vehicles:
   - id: V1

@@ -2,7 +2,7 @@ format: smacfit/1
 name: Tractor-semitrailer strikes the side of a crossing car (illustrative)
 notes: >
   Illustrative case, not a staged test: an articulated vehicle against a car
-  (docs/extensions.md). A tractor-semitrailer at 35 mph strikes the left (driver's) side of a
+  (core/extensions.md). A tractor-semitrailer at 35 mph strikes the left (driver's) side of a
   sedan crossing its path from the right at 15 mph, from the front wheel to the front door. Both drivers
   brake: the truck's from 0.25 s at 0.8 of the available friction on every axle, the sedan's
   fully from 0.4 s. The truck's tires have 0.8 of the road friction (TIRMU; harder compound).
