@@ -1,5 +1,5 @@
 // A vehicle's crushable structure as the engine builds it: the periphery of radial vectors
-// with each side's Kv, matched to CRASH3 A, B where only those are given (docs/collision.md).
+// with each side's Kv, matched to CRASH3 A, B where only those are given (core/collision.md).
 #pragma once
 
 #include <array>
@@ -12,7 +12,7 @@
 namespace smacfit {
 
 // Crush depth at which Kv is matched to CRASH3 A, B when the case has no crush measurement of
-// that side (ours; docs/collision.md), m.
+// that side (ours; core/collision.md), m.
 inline constexpr double kDefaultMatchingDepth = 0.25;
 
 // Crush depth (m) at which each side's Kv of `vehicle` (its index in the scenario) is matched to

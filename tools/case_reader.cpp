@@ -1639,7 +1639,7 @@ class CaseParser {
     map.finish();
   }
 
-  // An event data recorder's download (evidence.edr; docs/case-format.md).
+  // An event data recorder's download (evidence.edr; cases/case-format.md).
   void read_edr(const Field& field) {
     MapFields map(reporter_, field);
     EdrEvidence item;
@@ -2106,7 +2106,7 @@ class CaseParser {
     map.finish();
   }
 
-  // fit.model_uncertainty (project extension, docs/fit.md): the default nuisance parameters
+  // fit.model_uncertainty (project extension, fit/fit.md): the default nuisance parameters
   // and the crush model error.
   void read_model_uncertainty(const Field& field) {
     if (!expect_map(field, "a map {nuisance, fixed, crush_offset, crush_shape, impulse}")) return;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerates docs/validation.md: `smacfit fit` and `smacfit crash` on the bundled RICSAC 1, 3
+"""Regenerates tests/validation.md: `smacfit fit` and `smacfit crash` on the bundled RICSAC 1, 3
 and 8 cases with their defaults, against the measured impact speeds.
 
 Usage: python3 tools/validate.py [--smacfit build/tools/smacfit] [--threads 2]
@@ -46,7 +46,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--smacfit", default=os.path.join(ROOT, "build", "tools", "smacfit"))
     parser.add_argument("--threads", default="2")
-    parser.add_argument("--output", default=os.path.join(ROOT, "docs", "validation.md"))
+    parser.add_argument("--output", default=os.path.join(ROOT, "tests", "validation.md"))
     args = parser.parse_args()
 
     rows = []
@@ -108,7 +108,7 @@ def main():
         "",
         "- **Unknowns**: both impact speeds, 0–30 m/s (in RICSAC 3 the struck Pinto was stationary;",
         "  the fitter is not told so), and the default nuisance parameters with their priors",
-        "  (docs/fit.md): each car's stiffness factor, restitution and inter-vehicle friction.",
+        "  (fit/fit.md): each car's stiffness factor, restitution and inter-vehicle friction.",
         "- **Evidence**: the two crush profiles (Neades 2011 App. D, raw, rear profiles with C1 at",
         "  the left) and the two departures: the measured post-impact direction of travel (Neades",
         "  Table 5.9) with the separation speed and yaw rate of Vossou 2018 Table 1. Default sigmas",
@@ -140,7 +140,7 @@ def main():
         "## Reading the table",
         "",
         "- **Error bars.** The sd is the marginal sd with the nuisance parameters free, widened where",
-        "  the profile of the chi-square is flatter than its curvature (docs/fit.md). No test has rest",
+        "  the profile of the chi-square is flatter than its curvature (fit/fit.md). No test has rest",
         "  positions (not in the public record): crush and departures alone determine the speeds, and",
         "  the sd say how well. A fit is judged by its error in sd as much as by its error.",
         "- **The CRASH3 column is the momentum of the measured departures**: CRASH3's impact speeds",
@@ -150,7 +150,7 @@ def main():
         "  its measured impact speed; in RICSAC 1 the components differ by 14-15 %. No simulation",
         "  that conserves momentum matches both the measured impact speeds and these departures; the",
         "  crush decides how far the fit leaves the momentum solution.",
-        "- **The departures share the collision model's impulse error** (docs/fit.md, \"Departure",
+        "- **The departures share the collision model's impulse error** (fit/fit.md, \"Departure",
         "  evidence\"): the total momentum of the two departures is compared as measured, how the",
         "  collision shares it carries the model's error. Before that term (the same cases and",
         "  defaults otherwise) the fits were RICSAC 1 6.20 ± 3.54 / 6.25 ± 2.81, RICSAC 3",
