@@ -371,8 +371,8 @@ void Engine::prepare_collisions() {
   collision_settings_.friction_full_speed = scenario_.simulation.inter_vehicle_friction_speed;
   peripheries_.reserve(n);
   for (int i = 0; i < n; ++i) {
-    const int evidence_index = i < vehicle_count_ ? i : -1;
-    peripheries_.push_back(prepare_periphery(scenario_, *bodies_[i], evidence_index, &warnings_));
+    peripheries_.push_back(
+        prepare_periphery(*bodies_[i], scenario_.simulation.vector_spacing, &warnings_));
   }
   pair_index_.assign(static_cast<std::size_t>(n) * n, -1);
   for (int i = 0; i < n; ++i) {
@@ -855,7 +855,7 @@ void Engine::hitch_springs() {
 // the joint impulses, then positions from the new velocities. One force evaluation per step,
 // first-order accurate, and it conserves the linear and angular momentum of a pair of bodies
 // exactly under equal and opposite forces (and impulses) applied at the same earth point (see
-// docs/engine.md).
+// core/engine.md).
 void Engine::integrate(double dt) {
   // Without joints each body moves on at once (one pass, as the plain model always did).
   const bool joints = !hitches_.empty() || any_constraint_open_;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/crash3.h"
+#include "core/structure.h"
 #include "fit/edr.h"
 
 namespace smacfit {
@@ -126,7 +127,7 @@ void add(ResidualBlock* block, const std::string& component, double measured, do
   block->counted.push_back(counted);
 }
 
-// The crush residuals of one profile with its model error (docs/fit.md, "Crush evidence").
+// The crush residuals of one profile with its model error (fit/fit.md, "Crush evidence").
 // Station k's error is e_k = o + s_k: o common to the profile, sd `offset_sd`; s_k independent,
 // variance d_k = sigma^2 + (shape_fraction * deepest measured)^2. The chi-square of the profile,
 // r^T (D + offset_sd^2 1 1^T)^-1 r with r = simulated - measured, equals the minimum over o of
@@ -169,7 +170,7 @@ double station_position(const CrushEvidence& crush, const Geometry& geometry, st
 }
 
 // The departure residuals of the two vehicles of a collision with the collision model's error
-// in the impulse they exchange (docs/fit.md, "Departure evidence"). An impulse error dJ (earth
+// in the impulse they exchange (fit/fit.md, "Departure evidence"). An impulse error dJ (earth
 // frame, N s, on the second vehicle; the first gets -dJ) changes vehicle i's separation velocity
 // by s_i dJ / m_i (s_1 = -1, s_2 = +1): its speed by e_i . dv and its direction by
 // n_i . dv / speed_i (rad), e_i the unit vector of the measured direction, n_i its normal. With
@@ -255,6 +256,9 @@ double ResidualBlock::cost() const {
 
 ResidualModel::ResidualModel(Scenario base, ParameterSet parameters, ResidualOptions options)
     : base_(std::move(base)), parameters_(std::move(parameters)), options_(options) {
+  // The stiffness matched to the evidence once, as the case reader does (a scenario built in
+  // code arrives unmatched): every evaluation, Monte Carlo draws included, then runs one model.
+  resolve_matching_depths(&base_);
   const Evidence& e = base_.evidence;
   // Measurements (counted in the degrees of freedom) and the other residuals: the still-moving
   // penalty of each rest item, a crush profile's common offset, the contact penalty.

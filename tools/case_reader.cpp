@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "core/limits.h"
+#include "core/structure.h"
 #include "fit/fitter.h"
 #include "tools/case_text_checks.h"
 
@@ -1638,7 +1639,7 @@ class CaseParser {
     map.finish();
   }
 
-  // An event data recorder's download (evidence.edr; docs/case-format.md).
+  // An event data recorder's download (evidence.edr; cases/case-format.md).
   void read_edr(const Field& field) {
     MapFields map(reporter_, field);
     EdrEvidence item;
@@ -2105,7 +2106,7 @@ class CaseParser {
     map.finish();
   }
 
-  // fit.model_uncertainty (project extension, docs/fit.md): the default nuisance parameters
+  // fit.model_uncertainty (project extension, fit/fit.md): the default nuisance parameters
   // and the crush model error.
   void read_model_uncertainty(const Field& field) {
     if (!expect_map(field, "a map {nuisance, fixed, crush_offset, crush_shape, impulse}")) return;
@@ -2408,6 +2409,8 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
         result.case_file.has_fit_section = document.IsMap() && document["fit"].IsDefined();
         CaseParser parser(reporter, result.case_file);
         parser.read_root(Field{root, "", root_mark});
+        // The stiffness matched once, from the evidence as read (core/structure.h).
+        resolve_matching_depths(&result.case_file.scenario);
       }
     }
   }

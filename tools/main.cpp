@@ -193,7 +193,7 @@ int run_simulate(const std::string& path, const std::string& json_path,
 int run(int argc, char** argv) {
   CLI::App app{
       "smacfit: SMAC-style reconstruction of highway collisions.\n"
-      "Reads a case file (YAML or JSON; see docs/case-format.md): `fit` finds the impact speeds\n"
+      "Reads a case file (YAML or JSON; see cases/case-format.md): `fit` finds the impact speeds\n"
       "that best explain the evidence, `simulate` runs the vehicles from their start state to\n"
       "rest, `crash` gives the CRASH3 estimate."};
   app.require_subcommand(1);
@@ -304,7 +304,7 @@ int run(int argc, char** argv) {
       "Fit many cases into one output directory: per case its --json result, Markdown report "
       "and HTML page, and a summary (summary.csv, summary.json, index.html). A case that "
       "fails is recorded with its error and the batch goes on; a case whose result is there "
-      "with the same input hash is kept. Exit 0 when every case converged (docs/batch.md)");
+      "with the same input hash is kept. Exit 0 when every case converged (tools/batch.md)");
   batch_cmd->add_option("INPUT", batch_options.inputs,
                         "Directories (their .yaml, .yml and .json files), glob patterns (quoted) "
                         "or case files");
