@@ -5,7 +5,7 @@
 #
 # Passes when the binary exits 0 and its JSON report holds at least one benchmark, none with an
 # error, each with at least one iteration, positive real and CPU times and every counter a
-# positive number. (A NaN or an infinity is not valid JSON, so it fails the parse.)
+# number >= 0. (A NaN or an infinity is not valid JSON, so it fails the parse.)
 cmake_minimum_required(VERSION 3.20)
 if(NOT DEFINED BENCHMARK)
   message(FATAL_ERROR "bench_smoke: give -DBENCHMARK=<binary>")
@@ -51,9 +51,15 @@ foreach(i RANGE ${last})
     endif()
     string(JSON type TYPE "${report}" benchmarks ${i} ${key})
     string(JSON value GET "${report}" benchmarks ${i} ${key})
-    if(NOT type STREQUAL "NUMBER" OR NOT value GREATER 0)
-      message(FATAL_ERROR "bench_smoke: ${name}: ${key} is ${value} (${type}), not a positive "
-                          "number")
+    # Times and iterations are positive; a counter may be zero (scaling_bench's `contact` of
+    # vehicles that never touch) but never negative.
+    if(key MATCHES "^(real_time|cpu_time|iterations)$")
+      if(NOT type STREQUAL "NUMBER" OR NOT value GREATER 0)
+        message(FATAL_ERROR "bench_smoke: ${name}: ${key} is ${value} (${type}), not a positive "
+                            "number")
+      endif()
+    elseif(NOT type STREQUAL "NUMBER" OR value LESS 0)
+      message(FATAL_ERROR "bench_smoke: ${name}: ${key} is ${value} (${type}), not a number >= 0")
     endif()
     string(APPEND shown " ${key}=${value}")
   endforeach()
