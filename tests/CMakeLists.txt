@@ -35,8 +35,17 @@ smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp LABELS phys
 smacfit_test(fit_test fit/fit_test.cpp LABELS fit)
 smacfit_test(nuisance_test fit/nuisance_test.cpp LABELS fit)
 smacfit_test(edr_test fit/edr_test.cpp LABELS fit)
-# The calibration study of the error bars: 40 synthetic fits, the longest test.
-smacfit_test(calibration_test fit/calibration_test.cpp LABELS fit long)
+# The calibration study of the error bars: 40 synthetic fits, the longest test. Registered by
+# name, not discovered: the properties of discovered tests cannot hold a list, so the second
+# label (long, which `ctest -LE long` leaves out) would be lost.
+add_executable(calibration_test fit/calibration_test.cpp)
+target_link_libraries(calibration_test PRIVATE smacfit::io GTest::gtest_main smacfit_warnings)
+target_compile_definitions(calibration_test PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME calibration_test.FitCalibration.ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare
+         COMMAND calibration_test)
+set_tests_properties(
+  calibration_test.FitCalibration.ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare
+  PROPERTIES LABELS "fit;long")
 
 # Scene diagrams and HTML reports: the SVG parsed with expat, the screenshots read with libpng;
 # the browser test drives headless Chromium (tests/report/browser_test.cpp).
