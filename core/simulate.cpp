@@ -148,119 +148,6 @@ struct ConstraintState {
   double step_angular_rate_before = 0;
 };
 
-class Engine {
- public:
-  Engine(const Scenario& scenario, StepObserver* observer, const EngineOptions& options);
-
-  SimulationResult run();
-
- private:
-  void prepare_trailers();
-  void prepare_collisions();
-  void prepare_constraints();
-  void apply_due_changes(double t);
-  double next_change_time(double t) const;
-  void compute_tire_forces(double t, double dt);
-  void record_impulses(double dt);
-  void tire_forces(std::size_t i, double t, double dt);
-  bool collision_forces(double t, std::string* failure);
-  void account_collision_work(double dt);
-  void update_steering_modes(double t);
-  void update_constraint_windows(double t);
-  void hitch_springs();
-  void integrate(double dt);
-  void solve_joints(double dt);
-  // Adds a constraint's step impulse to the body's collision impulse; `acted`: the constraint
-  // delivered a linear or angular impulse this step (which counts as contact).
-  void record_joint_impulse(int body, const Vec2& impulse, bool acted);
-  void update_steering(double dt);
-  void update_pitch(double dt);
-  void track_articulation(double t);
-  bool check_numerics(double t, std::string* message) const;
-  void update_rest(double t);
-  // The rest criterion of one body's CG speed and yaw rate (simulation.rest).
-  bool below_rest_thresholds(const VehicleState& state) const;
-  // Holds a body still from time t on.
-  void bring_to_rest(std::size_t body, double t);
-  void wake(int vehicle);
-  double choose_step(double t) const;
-  // The broad phase: this step's near pairs (near_pairs_) from the bodies' boxes.
-  void find_near_pairs();
-  // What the narrow checks find for a pair that is not in contact at time t: no force, and its
-  // open contact interval, if any, ends.
-  void no_contact(PairState* pair, double t);
-  // Gives the pair its collision workspace, as reserved for it (a spare one when they fit).
-  void take_workspace(PairState* pair);
-  void notify(double t, double dt) const;
-  void finish(SimulationResult* result);
-  bool all_at_rest() const {
-    return std::all_of(at_rest_.begin(), at_rest_.end(), [](bool rest) { return rest; });
-  }
-  JointBody joint_body(int body);
-  bool constraint_holds(int body) const;
-
-  const Scenario& scenario_;
-  StepObserver* observer_;
-  EngineOptions options_;
-  int vehicle_count_ = 0;
-  std::vector<Vehicle> trailer_bodies_;  // the trailers described as vehicles
-  std::vector<const Vehicle*> bodies_;   // vehicles, then trailers
-  std::vector<int> owner_;               // per body: the vehicle it belongs to
-  std::vector<int> trailer_body_;        // per vehicle: its trailer's body, or -1
-  std::vector<TireSet> tires_;
-  std::vector<VehicleState> states_;
-  std::vector<VehicleState> previous_states_;  // at the start of the current step
-  std::vector<std::array<WheelState, kWheelCount>> wheels_;
-  std::vector<Vec2> force_;            // N, earth frame, sum of all forces on the vehicle this step
-  std::vector<double> moment_;         // N m, about the CG, + clockwise
-  std::vector<Vec2> collision_force_;  // N, the collision part of force_
-  std::vector<double> collision_moment_;  // N m, the collision part of moment_
-  std::vector<bool> at_rest_;
-  std::vector<int> rest_group_;  // per body, update_rest's grouping (kept to avoid allocation)
-  std::vector<VehicleOutcome> outcomes_;
-  std::vector<SteeringState> steering_;  // per vehicle
-  std::vector<PitchState> pitch_;        // per vehicle
-  std::vector<HitchState> hitches_;
-  std::vector<TrailerOutcome> trailer_outcomes_;  // per hitch
-  std::vector<ConstraintState> constraints_;
-  std::vector<ConstraintOutcome> constraint_outcomes_;
-  std::vector<Periphery> peripheries_;
-  std::vector<PairState> pairs_;
-  // The broad phase (find_near_pairs). Per body the radius of the circle about the CG that holds
-  // its undeformed outline; the pair of each two bodies (-1: they cannot collide), row-major;
-  // the pairs near enough for the narrow checks this step and the last, by index (the order of
-  // pairs_, which every loop over pairs keeps: contact intervals are numbered and forces summed
-  // in it).
-  std::vector<double> bounding_radius_;
-  std::vector<int> pair_index_;
-  std::vector<Box> boxes_;
-  SweepAndPrune sweep_;
-  std::vector<std::pair<int, int>> overlaps_;
-  std::vector<int> near_pairs_;
-  std::vector<int> previous_near_pairs_;
-  // Collision workspaces reserved before the run for the first pairs to touch, each for
-  // spare_vectors_ radial vectors on both bodies: one per body, as a run where more pairs touch
-  // than there are bodies is rare. So the set-up does not grow as the square of the bodies (a
-  // workspace holds some 75 kB at 1 deg vectors) and the step loop does not allocate; a pair
-  // beyond them, or with other vector counts, reserves its own at its first contact.
-  std::vector<CollisionWorkspace> spare_workspaces_;
-  int spare_vectors_ = 0;
-  std::vector<ContactInterval> contacts_;
-  std::vector<std::string> warnings_;
-  CollisionSettings collision_settings_;
-  CollisionEnergy energy_;
-  double energy_limit_ = 0;                                             // J
-  double last_contact_end_ = -std::numeric_limits<double>::infinity();  // s
-  bool contact_this_step_ = false;
-  bool primary_over_ = false;  // the first collision event has ended (see run())
-  bool any_constraint_open_ = false;
-  // Which extensions the scenario uses: the plain model skips their per-step work.
-  bool any_steering_ = false;
-  bool any_weight_transfer_ = false;
-  double previous_time_ = 0;  // s, start of the current step
-  Phase phase_ = Phase::Trajectory;
-};
-
 // Position and velocity of a trailer at t = 0 from its vehicle's start state and the start
 // articulation: the hitch points coincide, and the trailer turns at r - articulation rate.
 VehicleState trailer_initial_state(const VehicleState& tractor, const Trailer& trailer,
@@ -278,167 +165,324 @@ VehicleState trailer_initial_state(const VehicleState& tractor, const Trailer& t
   return state;
 }
 
-Engine::Engine(const Scenario& scenario, StepObserver* observer, const EngineOptions& options)
-    : scenario_(scenario), observer_(observer), options_(options) {
-  vehicle_count_ = static_cast<int>(scenario.vehicles.size());
-  trailer_body_.assign(vehicle_count_, -1);
-  int trailers = 0;
-  for (const Vehicle& vehicle : scenario.vehicles) trailers += vehicle.trailer ? 1 : 0;
-  trailer_bodies_.reserve(trailers);
-  for (int i = 0; i < vehicle_count_; ++i) {
-    bodies_.push_back(&scenario.vehicles[i]);
-    owner_.push_back(i);
-  }
-  for (int i = 0; i < vehicle_count_; ++i) {
-    if (!scenario.vehicles[i].trailer) continue;
-    trailer_bodies_.push_back(trailer_body(scenario.vehicles[i]));
-    trailer_body_[i] = static_cast<int>(bodies_.size());
-    bodies_.push_back(&trailer_bodies_.back());
-    owner_.push_back(i);
-  }
-  const std::size_t n = bodies_.size();
-  tires_.reserve(n);
-  for (int i = 0; i < vehicle_count_; ++i) {
-    const Vehicle& vehicle = scenario.vehicles[i];
-    tires_.push_back(vehicle.trailer ? prepare_tires(vehicle, hitch_load(*vehicle.trailer),
-                                                     vehicle.trailer->tractor_hitch_x)
-                                     : prepare_tires(vehicle));
-  }
-  for (std::size_t b = vehicle_count_; b < n; ++b) {
-    tires_.push_back(prepare_trailer_tires(*bodies_[b]));
-  }
-  states_.resize(n);
-  previous_states_.resize(n);
-  wheels_.resize(n);
-  force_.assign(n, Vec2::Zero());
-  moment_.assign(n, 0.0);
-  collision_force_.assign(n, Vec2::Zero());
-  collision_moment_.assign(n, 0.0);
-  at_rest_.assign(n, false);
-  rest_group_.assign(n, 0);
-  outcomes_.resize(n);
-  steering_.resize(vehicle_count_);
-  pitch_.resize(vehicle_count_);
-  for (const Vehicle& vehicle : scenario.vehicles) {
-    any_steering_ = any_steering_ || vehicle.steering.active();
-    any_weight_transfer_ = any_weight_transfer_ || vehicle.weight_transfer.enabled;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const int owner = owner_[i];
-    states_[i] = i < static_cast<std::size_t>(vehicle_count_)
-                     ? initial_state(scenario.start[i])
-                     : trailer_initial_state(states_[owner], *scenario.vehicles[owner].trailer,
-                                             scenario.start[owner]);
-    outcomes_[i].id = bodies_[i]->id;
-    energy_limit_ += kinetic_energy(*bodies_[i], states_[i]);
-    if (bodies_[i]->fixed) {
-      states_[i].velocity.setZero();
-      states_[i].yaw_rate = 0.0;
-    }
-  }
-  energy_limit_ = kRunawayEnergyFactor * energy_limit_ + kRunawayEnergyMargin;
-  prepare_trailers();
-  if (n > 1) prepare_collisions();
-  prepare_constraints();
+// The engine's split of a run (as MuJoCo's mjModel / mjData, and named m and d as there): the
+// model is everything derived from the Scenario and the options before the first step, constant
+// during the run; the data is everything the run changes, reset per run. The parts of the state
+// that start from derived data (tires, peripheries, pairs, hitches, constraints, body states) are
+// held by the model as their values at t = 0, and make_data copies them.
+struct SimModel {
+  SimModel() = default;
+  // The bodies and specs point into the model's own scenario and trailer bodies, which a move
+  // keeps in place and a copy would not.
+  SimModel(const SimModel&) = delete;
+  SimModel& operator=(const SimModel&) = delete;
+  SimModel(SimModel&&) = default;
+  SimModel& operator=(SimModel&&) = default;
+
+  Scenario scenario;
+  EngineOptions options;
+  int vehicle_count = 0;
+  std::vector<Vehicle> trailer_bodies;       // the trailers described as vehicles
+  std::vector<const Vehicle*> bodies;        // vehicles, then trailers
+  std::vector<int> owner;                    // per body: the vehicle it belongs to
+  std::vector<int> trailer_body;             // per vehicle: its trailer's body, or -1
+  std::vector<TireSet> tires;                // before any property change
+  std::vector<VehicleState> initial_states;  // per body, at t = 0
+  double energy_limit = 0;                   // J, the runaway limit (check_numerics)
+  // Which extensions the scenario uses: the plain model skips their per-step work.
+  bool any_steering = false;
+  bool any_weight_transfer = false;
+  std::vector<HitchState> hitches;           // before the first step
+  std::vector<ConstraintState> constraints;  // closed, one per scenario constraint
+  CollisionSettings collision_settings;
+  std::vector<Periphery> peripheries;  // undeformed, per body (empty: no pair can collide)
+  std::vector<PairState> pairs;        // the pairs that can collide, before any contact
+  // The broad phase (find_near_pairs). Per body the radius of the circle about the CG that holds
+  // its undeformed outline; the pair of each two bodies (-1: they cannot collide), row-major.
+  std::vector<double> bounding_radius;
+  std::vector<int> pair_index;
+  // The radial vectors of the spare collision workspaces (SimData::spare_workspaces).
+  int spare_vectors = 0;
+  std::vector<std::string> warnings;  // found while building the model (the peripheries)
+};
+
+// What a run changes: the state of the bodies and of their joints, contacts and crush, the
+// per-step scratch, and the accumulators the results are built from (finish).
+struct SimData {
+  StepObserver* observer = nullptr;  // sees every step (set by run)
+  std::vector<TireSet> tires;        // with the property changes applied so far
+  std::vector<VehicleState> states;
+  std::vector<VehicleState> previous_states;  // at the start of the current step
+  std::vector<std::array<WheelState, kWheelCount>> wheels;
+  std::vector<Vec2> force;            // N, earth frame, sum of all forces on the vehicle this step
+  std::vector<double> moment;         // N m, about the CG, + clockwise
+  std::vector<Vec2> collision_force;  // N, the collision part of force
+  std::vector<double> collision_moment;  // N m, the collision part of moment
+  std::vector<bool> at_rest;
+  std::vector<int> rest_group;  // per body, update_rest's grouping (kept to avoid allocation)
+  std::vector<VehicleOutcome> outcomes;
+  std::vector<SteeringState> steering;  // per vehicle
+  std::vector<PitchState> pitch;        // per vehicle
+  std::vector<HitchState> hitches;
+  std::vector<TrailerOutcome> trailer_outcomes;  // per hitch
+  std::vector<ConstraintState> constraints;
+  std::vector<ConstraintOutcome> constraint_outcomes;
+  std::vector<Periphery> peripheries;  // crush state
+  std::vector<PairState> pairs;
+  // The broad phase's scratch (find_near_pairs): the bodies' boxes, and the pairs near enough
+  // for the narrow checks this step and the last, by index (the order of pairs, which every loop
+  // over pairs keeps: contact intervals are numbered and forces summed in it).
+  std::vector<Box> boxes;
+  SweepAndPrune sweep;
+  std::vector<std::pair<int, int>> overlaps;
+  std::vector<int> near_pairs;
+  std::vector<int> previous_near_pairs;
+  // Collision workspaces reserved before the run for the first pairs to touch, each for
+  // SimModel::spare_vectors radial vectors on both bodies: one per body, as a run where more
+  // pairs touch than there are bodies is rare. So the set-up does not grow as the square of the
+  // bodies (a workspace holds some 75 kB at 1 deg vectors) and the step loop does not allocate;
+  // a pair beyond them, or with other vector counts, reserves its own at its first contact.
+  std::vector<CollisionWorkspace> spare_workspaces;
+  std::vector<ContactInterval> contacts;
+  std::vector<std::string> warnings;
+  CollisionEnergy energy;
+  double last_contact_end = -std::numeric_limits<double>::infinity();  // s
+  bool contact_this_step = false;
+  bool primary_over = false;  // the first collision event has ended (see run())
+  bool any_constraint_open = false;
+  double previous_time = 0;  // s, start of the current step
+  Phase phase = Phase::Trajectory;
+};
+
+// The model, built once per run (make_model), and the data, reset per run (make_data).
+void prepare_trailers(SimModel* m);
+void prepare_collisions(SimModel* m);
+
+// The step and its parts: functions of the constant model and the changing data.
+JointBody joint_body(const SimModel& m, SimData& d, int body);
+void apply_due_changes(const SimModel& m, SimData& d, double t);
+double next_change_time(const SimModel& m, const SimData& d, double t);
+void compute_tire_forces(const SimModel& m, SimData& d, double t, double dt);
+void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double dt);
+void record_impulses(const SimModel& m, SimData& d, double dt);
+bool collision_forces(const SimModel& m, SimData& d, double t, std::string* failure);
+void account_collision_work(SimData& d, double dt);
+void update_steering_modes(const SimModel& m, SimData& d, double t);
+void update_constraint_windows(const SimModel& m, SimData& d, double t);
+void hitch_springs(const SimModel& m, SimData& d);
+void integrate(const SimModel& m, SimData& d, double dt);
+void solve_joints(const SimModel& m, SimData& d, double dt);
+// Adds a constraint's step impulse to the body's collision impulse; `acted`: the constraint
+// delivered a linear or angular impulse this step (which counts as contact).
+void record_joint_impulse(const SimModel& m, SimData& d, int body, const Vec2& impulse, bool acted);
+void update_steering(const SimModel& m, SimData& d, double dt);
+void update_pitch(const SimModel& m, SimData& d, double dt);
+void track_articulation(const SimModel& m, SimData& d, double t);
+bool check_numerics(const SimModel& m, const SimData& d, double t, std::string* message);
+void update_rest(const SimModel& m, SimData& d, double t);
+// The rest criterion of one body's CG speed and yaw rate (simulation.rest).
+bool below_rest_thresholds(const SimModel& m, const VehicleState& state);
+// Holds a body still from time t on.
+void bring_to_rest(SimData& d, std::size_t body, double t);
+void wake(const SimModel& m, SimData& d, int vehicle);
+double choose_step(const SimModel& m, const SimData& d, double t);
+// The broad phase: this step's near pairs (SimData::near_pairs) from the bodies' boxes.
+void find_near_pairs(const SimModel& m, SimData& d);
+// What the narrow checks find for a pair that is not in contact at time t: no force, and its
+// open contact interval, if any, ends.
+void no_contact(SimData& d, PairState* pair, double t);
+// Gives the pair its collision workspace, as reserved for it (a spare one when they fit).
+void take_workspace(const SimModel& m, SimData& d, PairState* pair);
+void notify(const SimModel& m, const SimData& d, double t, double dt);
+SimulationResult run(const SimModel& m, SimData& d);
+void finish(const SimModel& m, SimData& d, SimulationResult* result);
+bool constraint_holds(const SimModel& m, const SimData& d, int body);
+
+bool all_at_rest(const SimData& d) {
+  return std::all_of(d.at_rest.begin(), d.at_rest.end(), [](bool rest) { return rest; });
 }
 
-void Engine::prepare_trailers() {
-  for (int i = 0; i < vehicle_count_; ++i) {
-    if (trailer_body_[i] < 0) continue;
-    const Trailer& trailer = *scenario_.vehicles[i].trailer;
+SimModel make_model(const Scenario& scenario, const EngineOptions& options) {
+  SimModel m;
+  m.scenario = scenario;
+  m.options = options;
+  const Scenario& s = m.scenario;
+  m.vehicle_count = static_cast<int>(s.vehicles.size());
+  m.trailer_body.assign(m.vehicle_count, -1);
+  int trailers = 0;
+  for (const Vehicle& vehicle : s.vehicles) trailers += vehicle.trailer ? 1 : 0;
+  m.trailer_bodies.reserve(trailers);
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    m.bodies.push_back(&s.vehicles[i]);
+    m.owner.push_back(i);
+  }
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    if (!s.vehicles[i].trailer) continue;
+    m.trailer_bodies.push_back(trailer_body(s.vehicles[i]));
+    m.trailer_body[i] = static_cast<int>(m.bodies.size());
+    m.bodies.push_back(&m.trailer_bodies.back());
+    m.owner.push_back(i);
+  }
+  const std::size_t n = m.bodies.size();
+  m.tires.reserve(n);
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    const Vehicle& vehicle = s.vehicles[i];
+    m.tires.push_back(vehicle.trailer ? prepare_tires(vehicle, hitch_load(*vehicle.trailer),
+                                                      vehicle.trailer->tractor_hitch_x)
+                                      : prepare_tires(vehicle));
+  }
+  for (std::size_t b = m.vehicle_count; b < n; ++b) {
+    m.tires.push_back(prepare_trailer_tires(*m.bodies[b]));
+  }
+  for (const Vehicle& vehicle : s.vehicles) {
+    m.any_steering = m.any_steering || vehicle.steering.active();
+    m.any_weight_transfer = m.any_weight_transfer || vehicle.weight_transfer.enabled;
+  }
+  m.initial_states.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int owner = m.owner[i];
+    VehicleState& state = m.initial_states[i];
+    state = i < static_cast<std::size_t>(m.vehicle_count)
+                ? initial_state(s.start[i])
+                : trailer_initial_state(m.initial_states[owner], *s.vehicles[owner].trailer,
+                                        s.start[owner]);
+    m.energy_limit += kinetic_energy(*m.bodies[i], state);
+    if (m.bodies[i]->fixed) {
+      state.velocity.setZero();
+      state.yaw_rate = 0.0;
+    }
+  }
+  m.energy_limit = kRunawayEnergyFactor * m.energy_limit + kRunawayEnergyMargin;
+  prepare_trailers(&m);
+  if (n > 1) prepare_collisions(&m);
+  for (const ImpulsiveConstraint& spec : s.constraints) {
+    ConstraintState state;
+    state.spec = &spec;
+    state.a = spec.vehicle;
+    state.b = spec.other;
+    m.constraints.push_back(state);
+  }
+  return m;
+}
+
+void prepare_trailers(SimModel* m) {
+  for (int i = 0; i < m->vehicle_count; ++i) {
+    if (m->trailer_body[i] < 0) continue;
+    const Trailer& trailer = *m->scenario.vehicles[i].trailer;
     HitchState hitch;
     hitch.tractor = i;
-    hitch.trailer = trailer_body_[i];
+    hitch.trailer = m->trailer_body[i];
     hitch.tractor_point = {trailer.tractor_hitch_x, 0.0};
     hitch.trailer_point = {trailer.hitch_x, 0.0};
     hitch.spec = &trailer;
     hitch.stop_rate = trailer.stop_moment / (trailer.stop_end - trailer.stop_start);
     // The seed's spring coupling for its check: PIN = the heavier body's weight per inch (N/m),
     // CFW = 0.5 sqrt(PIN m) with m that body's mass.
-    const double heavier = std::max(scenario_.vehicles[i].mass, trailer.mass);
+    const double heavier = std::max(m->scenario.vehicles[i].mass, trailer.mass);
     hitch.spring_stiffness = heavier * kGravity / 0.0254;
     hitch.spring_damping = 0.5 * std::sqrt(hitch.spring_stiffness * heavier);
-    hitches_.push_back(hitch);
-    TrailerOutcome outcome;
-    outcome.vehicle = i;
-    trailer_outcomes_.push_back(outcome);
+    m->hitches.push_back(hitch);
   }
 }
 
-void Engine::prepare_collisions() {
-  const int n = static_cast<int>(bodies_.size());
-  collision_settings_.inter_vehicle_friction = scenario_.simulation.inter_vehicle_friction;
-  collision_settings_.friction_full_speed = scenario_.simulation.inter_vehicle_friction_speed;
-  peripheries_.reserve(n);
+void prepare_collisions(SimModel* m) {
+  const int n = static_cast<int>(m->bodies.size());
+  const SimulationSettings& sim = m->scenario.simulation;
+  m->collision_settings.inter_vehicle_friction = sim.inter_vehicle_friction;
+  m->collision_settings.friction_full_speed = sim.inter_vehicle_friction_speed;
+  m->peripheries.reserve(n);
   for (int i = 0; i < n; ++i) {
-    peripheries_.push_back(
-        prepare_periphery(*bodies_[i], scenario_.simulation.vector_spacing, &warnings_));
+    m->peripheries.push_back(prepare_periphery(*m->bodies[i], sim.vector_spacing, &m->warnings));
   }
-  pair_index_.assign(static_cast<std::size_t>(n) * n, -1);
+  m->pair_index.assign(static_cast<std::size_t>(n) * n, -1);
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
-      const Vehicle& vi = *bodies_[i];
-      const Vehicle& vj = *bodies_[j];
+      const Vehicle& vi = *m->bodies[i];
+      const Vehicle& vj = *m->bodies[j];
       if (vi.fixed && vj.fixed) continue;
       // No contact between a vehicle and its own trailer (as EDSMAC4; a jackknife is flagged).
-      if (owner_[i] == owner_[j]) continue;
-      pair_index_[static_cast<std::size_t>(i) * n + j] = static_cast<int>(pairs_.size());
+      if (m->owner[i] == m->owner[j]) continue;
+      m->pair_index[static_cast<std::size_t>(i) * n + j] = static_cast<int>(m->pairs.size());
       PairState pair;
       const bool i_first = vj.fixed || (!vi.fixed && vi.mass <= vj.mass);
       pair.a = i_first ? i : j;
       pair.b = i_first ? j : i;
-      pairs_.push_back(std::move(pair));
+      m->pairs.push_back(std::move(pair));
     }
   }
-  for (const Periphery& p : peripheries_) {
-    bounding_radius_.push_back(std::hypot(std::max(p.cg_to_front, p.cg_to_rear), p.half_width));
+  for (const Periphery& p : m->peripheries) {
+    m->bounding_radius.push_back(std::hypot(std::max(p.cg_to_front, p.cg_to_rear), p.half_width));
   }
-  spare_vectors_ = peripheries_.front().count();
-  spare_workspaces_.resize(std::min(pairs_.size(), static_cast<std::size_t>(n)));
-  for (CollisionWorkspace& workspace : spare_workspaces_) {
-    workspace.reserve(spare_vectors_, spare_vectors_);
-  }
-  boxes_.resize(n);
-  sweep_.reserve(n);
-  overlaps_.reserve(static_cast<std::size_t>(n) * (n - 1) / 2);
-  near_pairs_.reserve(pairs_.size());
-  previous_near_pairs_.reserve(pairs_.size());
-  contacts_.reserve(16);
+  m->spare_vectors = m->peripheries.front().count();
 }
 
-void Engine::prepare_constraints() {
-  for (const ImpulsiveConstraint& spec : scenario_.constraints) {
-    ConstraintState state;
-    state.spec = &spec;
-    state.a = spec.vehicle;
-    state.b = spec.other;
-    constraints_.push_back(state);
+SimData make_data(const SimModel& m) {
+  SimData d;
+  const std::size_t n = m.bodies.size();
+  d.tires = m.tires;
+  d.states = m.initial_states;
+  d.previous_states.resize(n);
+  d.wheels.resize(n);
+  d.force.assign(n, Vec2::Zero());
+  d.moment.assign(n, 0.0);
+  d.collision_force.assign(n, Vec2::Zero());
+  d.collision_moment.assign(n, 0.0);
+  d.at_rest.assign(n, false);
+  d.rest_group.assign(n, 0);
+  d.outcomes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) d.outcomes[i].id = m.bodies[i]->id;
+  d.steering.resize(m.vehicle_count);
+  d.pitch.resize(m.vehicle_count);
+  d.hitches = m.hitches;
+  for (const HitchState& hitch : m.hitches) {
+    TrailerOutcome outcome;
+    outcome.vehicle = hitch.tractor;
+    d.trailer_outcomes.push_back(outcome);
+  }
+  d.constraints = m.constraints;
+  for (const ConstraintState& c : m.constraints) {
     ConstraintOutcome outcome;
-    outcome.name = spec.name;
-    constraint_outcomes_.push_back(outcome);
+    outcome.name = c.spec->name;
+    d.constraint_outcomes.push_back(outcome);
   }
+  d.warnings = m.warnings;
+  if (n > 1) {
+    d.peripheries = m.peripheries;
+    d.pairs = m.pairs;
+    d.spare_workspaces.resize(std::min(m.pairs.size(), n));
+    for (CollisionWorkspace& workspace : d.spare_workspaces) {
+      workspace.reserve(m.spare_vectors, m.spare_vectors);
+    }
+    d.boxes.resize(n);
+    d.sweep.reserve(static_cast<int>(n));
+    d.overlaps.reserve(n * (n - 1) / 2);
+    d.near_pairs.reserve(m.pairs.size());
+    d.previous_near_pairs.reserve(m.pairs.size());
+    d.contacts.reserve(16);
+  }
+  return d;
 }
 
-JointBody Engine::joint_body(int body) {
+JointBody joint_body(const SimModel& m, SimData& d, int body) {
   JointBody joint;
   if (body < 0) return joint;  // ground
-  VehicleState& state = states_[body];
+  VehicleState& state = d.states[body];
   joint.position = &state.position;
   joint.heading = &state.heading;
   joint.velocity = &state.velocity;
   joint.yaw_rate = &state.yaw_rate;
-  const Vehicle& vehicle = *bodies_[body];
-  if (!vehicle.fixed && !at_rest_[body]) {
+  const Vehicle& vehicle = *m.bodies[body];
+  if (!vehicle.fixed && !d.at_rest[body]) {
     joint.inverse_mass = 1.0 / vehicle.mass;
     joint.inverse_inertia = 1.0 / vehicle.yaw_inertia;
   }
   return joint;
 }
 
-void Engine::apply_due_changes(double t) {
-  for (int i = 0; i < vehicle_count_; ++i) {
-    const auto& changes = scenario_.vehicles[i].changes;
-    TireSet& tires = tires_[i];
+void apply_due_changes(const SimModel& m, SimData& d, double t) {
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    const auto& changes = m.scenario.vehicles[i].changes;
+    TireSet& tires = d.tires[i];
     while (tires.next_change < changes.size() &&
            changes[tires.next_change].time <= t + kTimeTolerance) {
       apply_change(changes[tires.next_change], &tires);
@@ -447,16 +491,16 @@ void Engine::apply_due_changes(double t) {
   }
 }
 
-double Engine::next_change_time(double t) const {
+double next_change_time(const SimModel& m, const SimData& d, double t) {
   double next = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < vehicle_count_; ++i) {
-    const auto& changes = scenario_.vehicles[i].changes;
-    if (tires_[i].next_change < changes.size()) {
-      next = std::min(next, std::max(t, changes[tires_[i].next_change].time));
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    const auto& changes = m.scenario.vehicles[i].changes;
+    if (d.tires[i].next_change < changes.size()) {
+      next = std::min(next, std::max(t, changes[d.tires[i].next_change].time));
     }
   }
   // Impulsive constraint windows open and close on a step boundary.
-  for (const ConstraintState& c : constraints_) {
+  for (const ConstraintState& c : d.constraints) {
     if (c.done) continue;
     if (c.open) {
       next = std::min(next, std::max(t, c.close_time));
@@ -467,21 +511,22 @@ double Engine::next_change_time(double t) const {
   return next;
 }
 
-void Engine::tire_forces(std::size_t i, double t, double dt) {
-  const Vehicle& vehicle = *bodies_[i];
-  const VehicleState& state = states_[i];
-  const TireSet& tires = tires_[i];
+void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double dt) {
+  const Vehicle& vehicle = *m.bodies[i];
+  const VehicleState& state = d.states[i];
+  const TireSet& tires = d.tires[i];
   const double cos_heading = std::cos(state.heading);
   const double sin_heading = std::sin(state.heading);
   // CG velocity in vehicle axes (u forward, v right).
   const double u = state.velocity.x() * cos_heading + state.velocity.y() * sin_heading;
   const double v = -state.velocity.x() * sin_heading + state.velocity.y() * cos_heading;
   const double r = state.yaw_rate;
-  const bool is_vehicle = i < static_cast<std::size_t>(vehicle_count_);
+  const bool is_vehicle = i < static_cast<std::size_t>(m.vehicle_count);
   double front_steer = vehicle.controls.steer.empty() ? 0.0 : vehicle.controls.steer.at(t);
-  if (any_steering_ && is_vehicle && steering_[i].free) front_steer = steering_[i].angle;
+  if (m.any_steering && is_vehicle && d.steering[i].free) front_steer = d.steering[i].angle;
   // Weight transfer of the pitch mode: dW from the rear axle to the front, shared equally.
-  const double half_transfer = any_weight_transfer_ && is_vehicle ? 0.5 * pitch_[i].transfer : 0.0;
+  const double half_transfer =
+      m.any_weight_transfer && is_vehicle ? 0.5 * d.pitch[i].transfer : 0.0;
   const double cos_front_steer = std::cos(front_steer);
   const double sin_front_steer = std::sin(front_steer);
 
@@ -493,7 +538,7 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
     // v_wheel = v_cg + omega x rho with omega = r along +z (down): (-r y, r x).
     double wheel_u = u;
     double wheel_v = v;
-    if (!options_.cg_velocity_for_all_wheels) {
+    if (!m.options.cg_velocity_for_all_wheels) {
       wheel_u -= r * offset.y();
       wheel_v += r * offset.x();
     }
@@ -501,14 +546,14 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
     const double cs = is_front(w) ? cos_front_steer : 1.0;
     const double sn = is_front(w) ? sin_front_steer : 0.0;
 
-    WheelState& wheel = wheels_[i][w];
+    WheelState& wheel = d.wheels[i][w];
     wheel.position = state.position + to_earth(cos_heading, sin_heading, offset);
     wheel.steer = steer;
     wheel.load = tires.load[w] + (is_front(w) ? half_transfer : -half_transfer);
     const double tire_speed = std::sqrt(wheel_u * wheel_u + wheel_v * wheel_v);
-    wheel.friction = surface_friction(scenario_.surface, wheel.position) *
+    wheel.friction = surface_friction(m.scenario.surface, wheel.position) *
                      tires.friction_multiplier[w] *
-                     std::max(0.0, 1.0 - scenario_.surface.speed_decrement * tire_speed);
+                     std::max(0.0, 1.0 - m.scenario.surface.speed_decrement * tire_speed);
 
     TireInput input;
     input.load = wheel.load;
@@ -532,8 +577,8 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
     body_force += Vec2{fx, fy};
     moment += offset.x() * fy - offset.y() * fx;
   }
-  force_[i] += to_earth(cos_heading, sin_heading, body_force);
-  moment_[i] += moment;
+  d.force[i] += to_earth(cos_heading, sin_heading, body_force);
+  d.moment[i] += moment;
 }
 
 // The broad phase. A pair needs the narrow checks of a step when its outlines may overlap
@@ -542,88 +587,88 @@ void Engine::tire_forces(std::size_t i, double t, double dt) {
 // (body_box, over that horizon) are apart is neither, as the narrow checks compute them: leaving
 // it out changes no result, bit for bit (EngineOptions::broad_phase, and
 // tests/physics/broad_phase_test.cpp).
-void Engine::find_near_pairs() {
-  std::swap(previous_near_pairs_, near_pairs_);
-  near_pairs_.clear();
-  if (!options_.broad_phase) {
-    for (std::size_t k = 0; k < pairs_.size(); ++k) near_pairs_.push_back(static_cast<int>(k));
+void find_near_pairs(const SimModel& m, SimData& d) {
+  std::swap(d.previous_near_pairs, d.near_pairs);
+  d.near_pairs.clear();
+  if (!m.options.broad_phase) {
+    for (std::size_t k = 0; k < d.pairs.size(); ++k) d.near_pairs.push_back(static_cast<int>(k));
     return;
   }
-  const double horizon = 1.5 * scenario_.simulation.dt_trajectory;
-  const std::size_t n = states_.size();
+  const double horizon = 1.5 * m.scenario.simulation.dt_trajectory;
+  const std::size_t n = d.states.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const VehicleState& s = states_[i];
-    boxes_[i] = body_box(s.position, s.velocity, s.yaw_rate, bounding_radius_[i], horizon);
+    const VehicleState& s = d.states[i];
+    d.boxes[i] = body_box(s.position, s.velocity, s.yaw_rate, m.bounding_radius[i], horizon);
   }
-  sweep_.find_pairs(boxes_, &overlaps_);
-  for (const auto& [i, j] : overlaps_) {
-    const int k = pair_index_[static_cast<std::size_t>(i) * n + j];
-    if (k >= 0) near_pairs_.push_back(k);
+  d.sweep.find_pairs(d.boxes, &d.overlaps);
+  for (const auto& [i, j] : d.overlaps) {
+    const int k = m.pair_index[static_cast<std::size_t>(i) * n + j];
+    if (k >= 0) d.near_pairs.push_back(k);
   }
-  std::sort(near_pairs_.begin(), near_pairs_.end());
+  std::sort(d.near_pairs.begin(), d.near_pairs.end());
 }
 
-void Engine::take_workspace(PairState* pair) {
-  const int vectors_a = peripheries_[pair->a].count();
-  const int vectors_b = peripheries_[pair->b].count();
+void take_workspace(const SimModel& m, SimData& d, PairState* pair) {
+  const int vectors_a = d.peripheries[pair->a].count();
+  const int vectors_b = d.peripheries[pair->b].count();
   // A spare one is as the pair's own would be when just reserved: no state of an earlier run.
-  if (!spare_workspaces_.empty() && vectors_a == spare_vectors_ && vectors_b == spare_vectors_) {
-    pair->workspace = std::move(spare_workspaces_.back());
-    spare_workspaces_.pop_back();
+  if (!d.spare_workspaces.empty() && vectors_a == m.spare_vectors && vectors_b == m.spare_vectors) {
+    pair->workspace = std::move(d.spare_workspaces.back());
+    d.spare_workspaces.pop_back();
   } else {
     pair->workspace.reserve(vectors_a, vectors_b);
   }
   pair->has_workspace = true;
 }
 
-void Engine::no_contact(PairState* pair, double t) {
+void no_contact(SimData& d, PairState* pair, double t) {
   pair->in_contact = false;
   pair->force = PairForce{};
-  if (pair->interval >= 0 && contacts_[pair->interval].end < 0) {
-    contacts_[pair->interval].end = t;  // the outlines have separated
+  if (pair->interval >= 0 && d.contacts[pair->interval].end < 0) {
+    d.contacts[pair->interval].end = t;  // the outlines have separated
   }
 }
 
 // Collision forces of every pair whose outlines are close enough to touch during this step.
 // Returns false (with a message) when vehicles without a structure overlap.
-bool Engine::collision_forces(double t, std::string* failure) {
-  contact_this_step_ = false;
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    collision_force_[i].setZero();
-    collision_moment_[i] = 0.0;
+bool collision_forces(const SimModel& m, SimData& d, double t, std::string* failure) {
+  d.contact_this_step = false;
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    d.collision_force[i].setZero();
+    d.collision_moment[i] = 0.0;
   }
-  find_near_pairs();
+  find_near_pairs(m, d);
   // A pair near at the last step and not at this one has moved apart (find_near_pairs): it gets
   // what the narrow checks would give it. The pairs near at neither step are in that state.
-  auto near = near_pairs_.begin();
-  for (const int k : previous_near_pairs_) {
-    while (near != near_pairs_.end() && *near < k) ++near;
-    if (near == near_pairs_.end() || *near != k) no_contact(&pairs_[k], t);
+  auto near = d.near_pairs.begin();
+  for (const int k : d.previous_near_pairs) {
+    while (near != d.near_pairs.end() && *near < k) ++near;
+    if (near == d.near_pairs.end() || *near != k) no_contact(d, &d.pairs[k], t);
   }
-  for (const int k : near_pairs_) {
-    PairState& pair = pairs_[k];
+  for (const int k : d.near_pairs) {
+    PairState& pair = d.pairs[k];
     pair.in_contact = false;
     pair.force = PairForce{};
     pair.gap_valid = false;
-    Periphery& a = peripheries_[pair.a];
-    Periphery& b = peripheries_[pair.b];
-    const VehicleState& sa = states_[pair.a];
-    const VehicleState& sb = states_[pair.b];
+    Periphery& a = d.peripheries[pair.a];
+    Periphery& b = d.peripheries[pair.b];
+    const VehicleState& sa = d.states[pair.a];
+    const VehicleState& sb = d.states[pair.b];
     // Two bodies that came to rest pressed together (or a body at rest against a fixed object)
     // are in static contact: the residual pressure between them is balanced by their tires and
     // moves neither, so the contact is over (update_rest).
-    const bool static_contact = (at_rest_[pair.a] || bodies_[pair.a]->fixed) &&
-                                (at_rest_[pair.b] || bodies_[pair.b]->fixed);
+    const bool static_contact = (d.at_rest[pair.a] || m.bodies[pair.a]->fixed) &&
+                                (d.at_rest[pair.b] || m.bodies[pair.b]->fixed);
     if (!static_contact) {
       pair.gap = outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading);
       pair.gap_valid = true;
     }
     if (static_contact || pair.gap > 0.0) {
-      no_contact(&pair, t);
+      no_contact(d, &pair, t);
       continue;
     }
-    const Vehicle& va = *bodies_[pair.a];
-    const Vehicle& vb = *bodies_[pair.b];
+    const Vehicle& va = *m.bodies[pair.a];
+    const Vehicle& vb = *m.bodies[pair.b];
     if ((!va.structure && !va.fixed) || (!vb.structure && !vb.fixed)) {
       std::ostringstream out;
       out << "vehicles " << va.id << " and " << vb.id << " touch at t = " << t << " s, but "
@@ -634,59 +679,60 @@ bool Engine::collision_forces(double t, std::string* failure) {
     }
     const BodyPose pose_a{sa.position, sa.heading, sa.velocity, sa.yaw_rate};
     const BodyPose pose_b{sb.position, sb.heading, sb.velocity, sb.yaw_rate};
-    if (!pair.has_workspace) take_workspace(&pair);
-    pair.force = collide(collision_settings_, pose_a, &a, pose_b, &b, &pair.workspace);
+    if (!pair.has_workspace) take_workspace(m, d, &pair);
+    pair.force = collide(m.collision_settings, pose_a, &a, pose_b, &b, &pair.workspace);
     pair.in_contact = pair.force.contact;
     if (pair.in_contact) {
-      contact_this_step_ = true;
+      d.contact_this_step = true;
       pair.touched = true;
-      collision_force_[pair.a] += pair.force.force_on_a;
-      collision_moment_[pair.a] += pair.force.moment_on_a;
-      collision_force_[pair.b] -= pair.force.force_on_a;
-      collision_moment_[pair.b] += pair.force.moment_on_b;
+      d.collision_force[pair.a] += pair.force.force_on_a;
+      d.collision_moment[pair.a] += pair.force.moment_on_a;
+      d.collision_force[pair.b] -= pair.force.force_on_a;
+      d.collision_moment[pair.b] += pair.force.moment_on_b;
       // Contact bookkeeping: continue the open interval, bridge a short gap, or start anew.
       const bool bridge =
-          pair.interval >= 0 &&
-          (contacts_[pair.interval].end < 0 || t - contacts_[pair.interval].end <= kContactBridge);
+          pair.interval >= 0 && (d.contacts[pair.interval].end < 0 ||
+                                 t - d.contacts[pair.interval].end <= kContactBridge);
       if (bridge) {
-        contacts_[pair.interval].end = -1.0;
+        d.contacts[pair.interval].end = -1.0;
       } else {
-        contacts_.push_back({pair.a, pair.b, t, -1.0});
-        pair.interval = static_cast<int>(contacts_.size()) - 1;
+        d.contacts.push_back({pair.a, pair.b, t, -1.0});
+        pair.interval = static_cast<int>(d.contacts.size()) - 1;
       }
-    } else if (pair.interval >= 0 && contacts_[pair.interval].end < 0) {
-      contacts_[pair.interval].end = t;
+    } else if (pair.interval >= 0 && d.contacts[pair.interval].end < 0) {
+      d.contacts[pair.interval].end = t;
     }
   }
-  if (contact_this_step_) {
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      if (bodies_[i]->fixed || collision_force_[i].isZero(0.0)) continue;
-      outcomes_[i].contact = true;
-      if (at_rest_[i]) wake(owner_[i]);  // struck while at rest: it moves again
+  if (d.contact_this_step) {
+    for (std::size_t i = 0; i < d.states.size(); ++i) {
+      if (m.bodies[i]->fixed || d.collision_force[i].isZero(0.0)) continue;
+      d.outcomes[i].contact = true;
+      if (d.at_rest[i]) wake(m, d, m.owner[i]);  // struck while at rest: it moves again
     }
   }
   return true;
 }
 
-void Engine::wake(int vehicle) {
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    if (owner_[i] != vehicle || !at_rest_[i]) continue;
-    at_rest_[i] = false;
-    outcomes_[i].at_rest = false;
+void wake(const SimModel& m, SimData& d, int vehicle) {
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    if (m.owner[i] != vehicle || !d.at_rest[i]) continue;
+    d.at_rest[i] = false;
+    d.outcomes[i].at_rest = false;
   }
 }
 
 // The collision impulse of the step (tire forces excluded), in earth and in vehicle axes.
-void Engine::record_impulses(double dt) {
-  if (!contact_this_step_) return;
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    if (bodies_[i]->fixed || collision_force_[i].isZero(0.0)) continue;
-    outcomes_[i].impulse += collision_force_[i] * dt;
-    const double c = std::cos(states_[i].heading);
-    const double s = std::sin(states_[i].heading);
-    outcomes_[i].impulse_body += Vec2(c * collision_force_[i].x() + s * collision_force_[i].y(),
-                                      -s * collision_force_[i].x() + c * collision_force_[i].y()) *
-                                 dt;
+void record_impulses(const SimModel& m, SimData& d, double dt) {
+  if (!d.contact_this_step) return;
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    if (m.bodies[i]->fixed || d.collision_force[i].isZero(0.0)) continue;
+    d.outcomes[i].impulse += d.collision_force[i] * dt;
+    const double c = std::cos(d.states[i].heading);
+    const double s = std::sin(d.states[i].heading);
+    d.outcomes[i].impulse_body +=
+        Vec2(c * d.collision_force[i].x() + s * d.collision_force[i].y(),
+             -s * d.collision_force[i].x() + c * d.collision_force[i].y()) *
+        dt;
   }
 }
 
@@ -695,14 +741,14 @@ void Engine::record_impulses(double dt) {
 // (held over the step) is exactly F . v_mid dt, where v_mid is the point's velocity from the
 // mean of the start and end CG velocity and yaw rate; so this bookkeeping balances the
 // kinetic energy lost to round-off.
-void Engine::account_collision_work(double dt) {
-  for (const int k : near_pairs_) {
-    const PairState& pair = pairs_[k];
+void account_collision_work(SimData& d, double dt) {
+  for (const int k : d.near_pairs) {
+    const PairState& pair = d.pairs[k];
     if (!pair.in_contact) continue;
-    const VehicleState& a0 = previous_states_[pair.a];
-    const VehicleState& a1 = states_[pair.a];
-    const VehicleState& b0 = previous_states_[pair.b];
-    const VehicleState& b1 = states_[pair.b];
+    const VehicleState& a0 = d.previous_states[pair.a];
+    const VehicleState& a1 = d.states[pair.a];
+    const VehicleState& b0 = d.previous_states[pair.b];
+    const VehicleState& b1 = d.states[pair.b];
     const BodyPose mean_a{a0.position, a0.heading, 0.5 * (a0.velocity + a1.velocity),
                           0.5 * (a0.yaw_rate + a1.yaw_rate)};
     const BodyPose mean_b{b0.position, b0.heading, 0.5 * (b0.velocity + b1.velocity),
@@ -713,20 +759,20 @@ void Engine::account_collision_work(double dt) {
           mean_a.point_velocity(point.position) - mean_b.point_velocity(point.position);
       const double normal_work = point.normal_force.dot(relative) * dt;
       if (normal_work < 0.0) {
-        energy_.crush -= normal_work;
+        d.energy.crush -= normal_work;
       } else {
-        energy_.restitution += normal_work;
+        d.energy.restitution += normal_work;
       }
-      energy_.friction -= point.friction_force.dot(relative) * dt;
+      d.energy.friction -= point.friction_force.dot(relative) * dt;
     }
   }
 }
 
-void Engine::compute_tire_forces(double t, double dt) {
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    force_[i].setZero();
-    moment_[i] = 0.0;
-    if (bodies_[i]->fixed) continue;
+void compute_tire_forces(const SimModel& m, SimData& d, double t, double dt) {
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    d.force[i].setZero();
+    d.moment[i] = 0.0;
+    if (m.bodies[i]->fixed) continue;
     // Wheels of a vehicle at rest are evaluated too when an observer records them, so that the
     // records show its real contact points and friction and zero force, not the stale forces of
     // its last moving step (or, when parked from the start, no wheel data at all). At rest the
@@ -734,12 +780,12 @@ void Engine::compute_tire_forces(double t, double dt) {
     // cleared to make that explicit. The engine itself reads the wheels of moving bodies only
     // (update_rest, update_steering; a body struck while at rest is woken before this), so
     // without an observer a body at rest costs nothing here.
-    if (at_rest_[i] && observer_ == nullptr) continue;
-    tire_forces(i, t, dt);
-    if (at_rest_[i]) {
-      force_[i].setZero();
-      moment_[i] = 0.0;
-      for (WheelState& wheel : wheels_[i]) {
+    if (d.at_rest[i] && d.observer == nullptr) continue;
+    tire_forces(m, d, i, t, dt);
+    if (d.at_rest[i]) {
+      d.force[i].setZero();
+      d.moment[i] = 0.0;
+      for (WheelState& wheel : d.wheels[i]) {
         wheel.slip_angle = 0.0;
         wheel.longitudinal_force = 0.0;
         wheel.lateral_force = 0.0;
@@ -750,10 +796,10 @@ void Engine::compute_tire_forces(double t, double dt) {
 
 // The steer degree of freedom becomes free as its mode says (design note C2), at the angle the
 // steer table gives at that moment and with zero rate.
-void Engine::update_steering_modes(double t) {
-  for (int i = 0; i < vehicle_count_; ++i) {
-    const Vehicle& vehicle = scenario_.vehicles[i];
-    SteeringState& steering = steering_[i];
+void update_steering_modes(const SimModel& m, SimData& d, double t) {
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    const Vehicle& vehicle = m.scenario.vehicles[i];
+    SteeringState& steering = d.steering[i];
     if (!vehicle.steering.active() || steering.free) continue;
     const TimeTable& table = vehicle.controls.steer;
     bool release = false;
@@ -767,25 +813,25 @@ void Engine::update_steering_modes(double t) {
         release = table.empty() || t >= table.times.back() - kTimeTolerance;
         break;
       case SteeringSystem::Mode::FromContact:
-        release = outcomes_[i].contact;
+        release = d.outcomes[i].contact;
         break;
     }
     if (!release) continue;
     steering.free = true;
     steering.angle = table.empty() ? 0.0 : table.at(t);
     steering.rate = 0.0;
-    outcomes_[i].steering_free_from = t;
+    d.outcomes[i].steering_free_from = t;
   }
 }
 
 // Opens an impulsive constraint's window at its start time (or at the first contact of its
 // two vehicles, or of its vehicle for a point fixed in space), recording the material points
 // that coincide at that instant, and closes it at the end of the window.
-void Engine::update_constraint_windows(double t) {
-  any_constraint_open_ = false;
-  for (std::size_t k = 0; k < constraints_.size(); ++k) {
-    ConstraintState& c = constraints_[k];
-    ConstraintOutcome& outcome = constraint_outcomes_[k];
+void update_constraint_windows(const SimModel& m, SimData& d, double t) {
+  d.any_constraint_open = false;
+  for (std::size_t k = 0; k < d.constraints.size(); ++k) {
+    ConstraintState& c = d.constraints[k];
+    ConstraintOutcome& outcome = d.constraint_outcomes[k];
     if (c.done) continue;
     if (c.open && t >= c.close_time - kTimeTolerance) {
       c.open = false;
@@ -798,8 +844,8 @@ void Engine::update_constraint_windows(double t) {
       if (c.spec->start) {
         due = t >= *c.spec->start - kTimeTolerance;
       } else {
-        for (const int near : near_pairs_) {
-          const PairState& pair = pairs_[near];
+        for (const int near : d.near_pairs) {
+          const PairState& pair = d.pairs[near];
           const bool has_a = pair.a == c.a || pair.b == c.a;
           const bool has_b = c.b < 0 || pair.a == c.b || pair.b == c.b;
           due = due || (pair.in_contact && has_a && has_b);
@@ -810,44 +856,44 @@ void Engine::update_constraint_windows(double t) {
       c.close_time = t + c.spec->duration;
       c.linear_active = c.spec->max_impulse > 0;
       c.angular_active = c.spec->max_angular_impulse > 0;
-      const JointBody a = joint_body(c.a);
+      const JointBody a = joint_body(m, d, c.a);
       const Vec2 earth = body_point(a, c.spec->point);
       c.point_a = c.spec->point;
       if (c.b >= 0) {
-        const VehicleState& sb = states_[c.b];
+        const VehicleState& sb = d.states[c.b];
         const Vec2 rel = earth - sb.position;
         const double cb = std::cos(sb.heading);
         const double sn = std::sin(sb.heading);
         c.point_b = {cb * rel.x() + sn * rel.y(), -sn * rel.x() + cb * rel.y()};
-        c.heading_offset = states_[c.a].heading - sb.heading;
-        wake(owner_[c.b]);
+        c.heading_offset = d.states[c.a].heading - sb.heading;
+        wake(m, d, m.owner[c.b]);
       } else {
         c.point_b = earth;
-        c.heading_offset = states_[c.a].heading;
+        c.heading_offset = d.states[c.a].heading;
       }
-      wake(owner_[c.a]);
+      wake(m, d, m.owner[c.a]);
       outcome.opened = true;
       outcome.opened_at = t;
     }
-    any_constraint_open_ = true;
+    d.any_constraint_open = true;
   }
 }
 
 // The seed's spring coupling of the hitch (EngineOptions::Hitch::Spring): F = -k d - c d' on
 // the tractor at the midpoint of the two hitch points, the negative on the trailer.
-void Engine::hitch_springs() {
-  for (const HitchState& hitch : hitches_) {
-    const JointBody a = joint_body(hitch.tractor);
-    const JointBody b = joint_body(hitch.trailer);
+void hitch_springs(const SimModel& m, SimData& d) {
+  for (const HitchState& hitch : d.hitches) {
+    const JointBody a = joint_body(m, d, hitch.tractor);
+    const JointBody b = joint_body(m, d, hitch.trailer);
     const Vec2 pa = body_point(a, hitch.tractor_point);
     const Vec2 pb = body_point(b, hitch.trailer_point);
     const Vec2 mid = 0.5 * (pa + pb);
     const Vec2 gap_rate = point_velocity(a, pa) - point_velocity(b, pb);
     const Vec2 force = -hitch.spring_stiffness * (pa - pb) - hitch.spring_damping * gap_rate;
-    force_[hitch.tractor] += force;
-    moment_[hitch.tractor] += cross(mid - states_[hitch.tractor].position, force);
-    force_[hitch.trailer] -= force;
-    moment_[hitch.trailer] -= cross(mid - states_[hitch.trailer].position, force);
+    d.force[hitch.tractor] += force;
+    d.moment[hitch.tractor] += cross(mid - d.states[hitch.tractor].position, force);
+    d.force[hitch.trailer] -= force;
+    d.moment[hitch.trailer] -= cross(mid - d.states[hitch.trailer].position, force);
   }
 }
 
@@ -856,52 +902,52 @@ void Engine::hitch_springs() {
 // first-order accurate, and it conserves the linear and angular momentum of a pair of bodies
 // exactly under equal and opposite forces (and impulses) applied at the same earth point (see
 // core/engine.md).
-void Engine::integrate(double dt) {
+void integrate(const SimModel& m, SimData& d, double dt) {
   // Without joints each body moves on at once (one pass, as the plain model always did).
-  const bool joints = !hitches_.empty() || any_constraint_open_;
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    previous_states_[i] = states_[i];
-    const Vehicle& vehicle = *bodies_[i];
-    if (at_rest_[i] || vehicle.fixed) continue;
-    VehicleState& state = states_[i];
-    const Vec2 force = force_[i] + collision_force_[i];
-    const double moment = moment_[i] + collision_moment_[i];
+  const bool joints = !d.hitches.empty() || d.any_constraint_open;
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    d.previous_states[i] = d.states[i];
+    const Vehicle& vehicle = *m.bodies[i];
+    if (d.at_rest[i] || vehicle.fixed) continue;
+    VehicleState& state = d.states[i];
+    const Vec2 force = d.force[i] + d.collision_force[i];
+    const double moment = d.moment[i] + d.collision_moment[i];
     state.velocity += force * (dt / vehicle.mass);
     state.yaw_rate += moment * (dt / vehicle.yaw_inertia);
     if (joints) continue;
     state.position += state.velocity * dt;
     state.heading += state.yaw_rate * dt;
-    outcomes_[i].path_length += state.velocity.norm() * dt;
+    d.outcomes[i].path_length += state.velocity.norm() * dt;
   }
   if (joints) {
-    solve_joints(dt);
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      if (at_rest_[i] || bodies_[i]->fixed) continue;
-      VehicleState& state = states_[i];
+    solve_joints(m, d, dt);
+    for (std::size_t i = 0; i < d.states.size(); ++i) {
+      if (d.at_rest[i] || m.bodies[i]->fixed) continue;
+      VehicleState& state = d.states[i];
       state.position += state.velocity * dt;
       state.heading += state.yaw_rate * dt;
-      outcomes_[i].path_length += state.velocity.norm() * dt;
+      d.outcomes[i].path_length += state.velocity.norm() * dt;
     }
   }
-  if (any_steering_) update_steering(dt);
-  if (any_weight_transfer_) update_pitch(dt);
+  if (m.any_steering) update_steering(m, d, dt);
+  if (m.any_weight_transfer) update_pitch(m, d, dt);
 }
 
 // The joints of the step as sequential impulses (joints.h): each hitch an exact point
 // constraint (its drift corrected by a fraction kHitchDriftCorrection of the gap per step) and a
 // Coulomb articulation friction; each open impulsive constraint a soft point and/or angular
 // constraint. One pass is exact for a single joint; several joints are iterated.
-void Engine::solve_joints(double dt) {
+void solve_joints(const SimModel& m, SimData& d, double dt) {
   constexpr double kHitchDriftCorrection = 0.5;  // of the hitch gap closed per step
   constexpr int kJointIterations = 12;
   int active = 0;
-  for (const HitchState& hitch : hitches_) {
-    active += options_.hitch == EngineOptions::Hitch::Constraint ? 1 : 0;
+  for (const HitchState& hitch : d.hitches) {
+    active += m.options.hitch == EngineOptions::Hitch::Constraint ? 1 : 0;
     active += hitch.spec->articulation_friction > 0 ? 1 : 0;
-    const double gamma = states_[hitch.tractor].heading - states_[hitch.trailer].heading;
+    const double gamma = d.states[hitch.tractor].heading - d.states[hitch.trailer].heading;
     active += std::abs(gamma) > hitch.spec->stop_start ? 1 : 0;
   }
-  for (const ConstraintState& c : constraints_) {
+  for (const ConstraintState& c : d.constraints) {
     if (!c.open) continue;
     active += (c.linear_active ? 1 : 0) + (c.angular_active ? 1 : 0);
   }
@@ -909,9 +955,9 @@ void Engine::solve_joints(double dt) {
   const int iterations = active > 1 ? kJointIterations : 1;
 
   // Per-step joint data at the start-of-step positions (the positions do not move here).
-  for (HitchState& hitch : hitches_) {
-    const JointBody a = joint_body(hitch.tractor);
-    const JointBody b = joint_body(hitch.trailer);
+  for (HitchState& hitch : d.hitches) {
+    const JointBody a = joint_body(m, d, hitch.tractor);
+    const JointBody b = joint_body(m, d, hitch.trailer);
     const Vec2 pa = body_point(a, hitch.tractor_point);
     const Vec2 pb = body_point(b, hitch.trailer_point);
     hitch.step_point = 0.5 * (pa + pb);
@@ -925,7 +971,7 @@ void Engine::solve_joints(double dt) {
     // Articulation stops (m-smac cards 22/23): beyond stop_start a moment rising linearly to
     // stop_moment at stop_end, and at the same rate beyond, pushes the articulation back. Solved
     // as an implicit one-sided torsional spring, stable for any trailer inertia.
-    const double gamma = states_[hitch.tractor].heading - states_[hitch.trailer].heading;
+    const double gamma = d.states[hitch.tractor].heading - d.states[hitch.trailer].heading;
     const double excess = std::abs(gamma) - hitch.spec->stop_start;
     hitch.step_stop = 0.0;
     hitch.step_stop_excess = excess > 0.0 ? std::copysign(excess, gamma) : 0.0;
@@ -933,10 +979,10 @@ void Engine::solve_joints(double dt) {
     hitch.step_stop_gamma = stop.gamma;
     hitch.step_stop_bias_rate = stop.bias_rate;
   }
-  for (ConstraintState& c : constraints_) {
+  for (ConstraintState& c : d.constraints) {
     if (!c.open) continue;
-    const JointBody a = joint_body(c.a);
-    const JointBody b = joint_body(c.b);
+    const JointBody a = joint_body(m, d, c.a);
+    const JointBody b = joint_body(m, d, c.b);
     const Vec2 pa = body_point(a, c.point_a);
     const Vec2 pb = c.b >= 0 ? body_point(b, c.point_b) : c.point_b;
     c.step_point = 0.5 * (pa + pb);
@@ -949,9 +995,10 @@ void Engine::solve_joints(double dt) {
             .inverse();
     const Softness angular =
         spring_damper_softness(c.spec->angular_stiffness, c.spec->angular_damping, dt);
-    const double heading_b = c.b >= 0 ? states_[c.b].heading : 0.0;
+    const double heading_b = c.b >= 0 ? d.states[c.b].heading : 0.0;
     c.step_angular_gamma = angular.gamma;
-    c.step_angular_bias = angular.bias_rate * (states_[c.a].heading - heading_b - c.heading_offset);
+    c.step_angular_bias =
+        angular.bias_rate * (d.states[c.a].heading - heading_b - c.heading_offset);
     c.step_angular_mass = a.inverse_inertia + b.inverse_inertia + angular.gamma;
     c.step_impulse.setZero();
     c.step_angular = 0.0;
@@ -961,18 +1008,18 @@ void Engine::solve_joints(double dt) {
     // (account_collision_work).
     const auto start_velocity = [&](int body, const Vec2& p) -> Vec2 {
       if (body < 0) return Vec2::Zero();
-      const VehicleState& s0 = previous_states_[body];
+      const VehicleState& s0 = d.previous_states[body];
       return s0.velocity + s0.yaw_rate * perp(p - s0.position);
     };
     c.step_rate_before = start_velocity(c.a, c.step_point) - start_velocity(c.b, c.step_point);
     c.step_angular_rate_before =
-        previous_states_[c.a].yaw_rate - (c.b >= 0 ? previous_states_[c.b].yaw_rate : 0.0);
+        d.previous_states[c.a].yaw_rate - (c.b >= 0 ? d.previous_states[c.b].yaw_rate : 0.0);
   }
 
   for (int iteration = 0; iteration < iterations; ++iteration) {
-    for (HitchState& hitch : hitches_) {
-      const JointBody a = joint_body(hitch.tractor);
-      const JointBody b = joint_body(hitch.trailer);
+    for (HitchState& hitch : d.hitches) {
+      const JointBody a = joint_body(m, d, hitch.tractor);
+      const JointBody b = joint_body(m, d, hitch.trailer);
       const double friction = hitch.spec->articulation_friction;
       if (friction > 0 && (a.movable() || b.movable())) {
         // Coulomb: the angular impulse that stops the relative rotation, within +-NF dt.
@@ -995,7 +1042,7 @@ void Engine::solve_joints(double dt) {
         apply_angular_impulse(a, b, total - hitch.step_stop);
         hitch.step_stop = total;
       }
-      if (options_.hitch != EngineOptions::Hitch::Constraint || !(a.movable() || b.movable())) {
+      if (m.options.hitch != EngineOptions::Hitch::Constraint || !(a.movable() || b.movable())) {
         continue;
       }
       const Vec2 pa = body_point(a, hitch.tractor_point);
@@ -1005,10 +1052,10 @@ void Engine::solve_joints(double dt) {
       apply_point_impulse(a, b, hitch.step_point, impulse);
       hitch.step_impulse += impulse;
     }
-    for (ConstraintState& c : constraints_) {
+    for (ConstraintState& c : d.constraints) {
       if (!c.open) continue;
-      const JointBody a = joint_body(c.a);
-      const JointBody b = joint_body(c.b);
+      const JointBody a = joint_body(m, d, c.a);
+      const JointBody b = joint_body(m, d, c.b);
       if (c.linear_active) {
         const Vec2 pa = body_point(a, c.point_a);
         const Vec2 pb = c.b >= 0 ? body_point(b, c.point_b) : c.point_b;
@@ -1032,12 +1079,12 @@ void Engine::solve_joints(double dt) {
   // Capacities: a constraint that would exceed its maximum impulse delivers what is left of it
   // (the excess of the step impulse is taken back, exactly, since velocities are linear in the
   // impulses) and then releases.
-  for (std::size_t k = 0; k < constraints_.size(); ++k) {
-    ConstraintState& c = constraints_[k];
+  for (std::size_t k = 0; k < d.constraints.size(); ++k) {
+    ConstraintState& c = d.constraints[k];
     if (!c.open) continue;
-    ConstraintOutcome& outcome = constraint_outcomes_[k];
-    const JointBody a = joint_body(c.a);
-    const JointBody b = joint_body(c.b);
+    ConstraintOutcome& outcome = d.constraint_outcomes[k];
+    const JointBody a = joint_body(m, d, c.a);
+    const JointBody b = joint_body(m, d, c.b);
     if (c.linear_active) {
       const double magnitude = c.step_impulse.norm();
       const double left = c.spec->max_impulse - outcome.linear_impulse;
@@ -1068,54 +1115,55 @@ void Engine::solve_joints(double dt) {
     const double work = c.step_impulse.dot(0.5 * (c.step_rate_before + rate_after)) +
                         c.step_angular * 0.5 * (c.step_angular_rate_before + angular_rate_after);
     outcome.work += work;
-    energy_.constraint -= work;
+    d.energy.constraint -= work;
     // The constraint's impulse is part of the collision between the two vehicles: it counts in
     // their delta-V and PDOF.
     const bool acted = !c.step_impulse.isZero(0.0) || c.step_angular != 0.0;
-    record_joint_impulse(c.a, c.step_impulse, acted);
-    if (c.b >= 0) record_joint_impulse(c.b, -c.step_impulse, acted);
+    record_joint_impulse(m, d, c.a, c.step_impulse, acted);
+    if (c.b >= 0) record_joint_impulse(m, d, c.b, -c.step_impulse, acted);
     if (!c.linear_active && !c.angular_active) {
       c.open = false;
       c.done = true;
-      outcome.closed_at = previous_time_ + dt;
+      outcome.closed_at = d.previous_time + dt;
     }
   }
 }
 
-void Engine::record_joint_impulse(int body, const Vec2& impulse, bool acted) {
+void record_joint_impulse(const SimModel& m, SimData& d, int body, const Vec2& impulse,
+                          bool acted) {
   if (!acted) return;
-  outcomes_[body].impulse += impulse;
-  const double c = std::cos(previous_states_[body].heading);
-  const double s = std::sin(previous_states_[body].heading);
-  outcomes_[body].impulse_body +=
+  d.outcomes[body].impulse += impulse;
+  const double c = std::cos(d.previous_states[body].heading);
+  const double s = std::sin(d.previous_states[body].heading);
+  d.outcomes[body].impulse_body +=
       Vec2(c * impulse.x() + s * impulse.y(), -s * impulse.x() + c * impulse.y());
-  outcomes_[body].contact = true;
-  if (any_weight_transfer_ && body < vehicle_count_) pitch_[body].joint_impulse += impulse;
+  d.outcomes[body].contact = true;
+  if (m.any_weight_transfer && body < m.vehicle_count) d.pitch[body].joint_impulse += impulse;
 }
 
 // The free steering (design note C2): I_s delta'' = -t_p (F_s,LF + F_s,RF) with Coulomb
 // friction solved implicitly (the wheels stay put while the aligning torque is below the
 // friction torque) and inelastic stops at +-max_angle.
-void Engine::update_steering(double dt) {
-  for (int i = 0; i < vehicle_count_; ++i) {
-    SteeringState& steering = steering_[i];
-    if (!steering.free || at_rest_[i]) continue;
-    const SteeringSystem& system = scenario_.vehicles[i].steering;
+void update_steering(const SimModel& m, SimData& d, double dt) {
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    SteeringState& steering = d.steering[i];
+    if (!steering.free || d.at_rest[i]) continue;
+    const SteeringSystem& system = m.scenario.vehicles[i].steering;
     // The pneumatic trail lies behind the contact centre in the direction the wheel rolls, so
     // a wheel rolling backwards has it ahead: the torque of its side force changes sign.
     // The wheel's rolling velocity from the state its tire forces were computed with (the start
     // of the step): u_w = (u - r y_w) cos(delta) + (v + r x_w) sin(delta).
-    const VehicleState& state = previous_states_[i];
+    const VehicleState& state = d.previous_states[i];
     const double u = state.forward_velocity();
     const double v = state.lateral_velocity();
     double aligning = 0.0;
     for (const int w : {static_cast<int>(Wheel::LF), static_cast<int>(Wheel::RF)}) {
-      const Vec2& offset = tires_[i].offset[w];
-      const double steer = wheels_[i][w].steer;
+      const Vec2& offset = d.tires[i].offset[w];
+      const double steer = d.wheels[i][w].steer;
       const double rolling_velocity = (u - state.yaw_rate * offset.y()) * std::cos(steer) +
                                       (v + state.yaw_rate * offset.x()) * std::sin(steer);
       const double rolling = rolling_velocity < 0.0 ? -1.0 : 1.0;
-      aligning -= system.pneumatic_trail * rolling * wheels_[i][w].lateral_force;
+      aligning -= system.pneumatic_trail * rolling * d.wheels[i][w].lateral_force;
     }
     const double free_rate = steering.rate + aligning * dt / system.inertia;
     const double friction_change = system.friction_torque * dt / system.inertia;
@@ -1133,15 +1181,15 @@ void Engine::update_steering(double dt) {
 // The pitch mode of WeightTransfer, semi-implicit like the body, driven by the longitudinal
 // collision force of the step (impulsive constraints included); the load it moves is used from
 // the next step on.
-void Engine::update_pitch(double dt) {
-  for (int i = 0; i < vehicle_count_; ++i) {
-    const Vehicle& vehicle = scenario_.vehicles[i];
+void update_pitch(const SimModel& m, SimData& d, double dt) {
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    const Vehicle& vehicle = m.scenario.vehicles[i];
     if (!vehicle.weight_transfer.enabled) continue;
     const WeightTransfer& model = vehicle.weight_transfer;
-    PitchState& pitch = pitch_[i];
-    const double heading = previous_states_[i].heading;
+    PitchState& pitch = d.pitch[i];
+    const double heading = d.previous_states[i].heading;
     // The collision force and an impulsive constraint's impulse of the step, as a force.
-    const Vec2 force = collision_force_[i] + pitch.joint_impulse / dt;
+    const Vec2 force = d.collision_force[i] + pitch.joint_impulse / dt;
     pitch.joint_impulse.setZero();
     const double longitudinal = force.x() * std::cos(heading) + force.y() * std::sin(heading);
     const double omega = 2.0 * kPi * model.frequency;
@@ -1149,7 +1197,7 @@ void Engine::update_pitch(double dt) {
     pitch.q_rate +=
         (drive - 2.0 * model.damping_ratio * omega * pitch.q_rate - omega * omega * pitch.q) * dt;
     pitch.q += pitch.q_rate * dt;
-    const TireSet& tires = tires_[i];
+    const TireSet& tires = d.tires[i];
     const double front = tires.load[0] + tires.load[1];
     const double rear = tires.load[2] + tires.load[3];
     const double transfer =
@@ -1159,14 +1207,14 @@ void Engine::update_pitch(double dt) {
   }
 }
 
-void Engine::track_articulation(double t) {
-  for (std::size_t k = 0; k < hitches_.size(); ++k) {
-    const HitchState& hitch = hitches_[k];
-    TrailerOutcome& outcome = trailer_outcomes_[k];
-    const double gamma = states_[hitch.tractor].heading - states_[hitch.trailer].heading;
+void track_articulation(const SimModel& m, SimData& d, double t) {
+  for (std::size_t k = 0; k < d.hitches.size(); ++k) {
+    const HitchState& hitch = d.hitches[k];
+    TrailerOutcome& outcome = d.trailer_outcomes[k];
+    const double gamma = d.states[hitch.tractor].heading - d.states[hitch.trailer].heading;
     outcome.max_articulation = std::max(outcome.max_articulation, std::abs(gamma));
-    const JointBody a = joint_body(hitch.tractor);
-    const JointBody b = joint_body(hitch.trailer);
+    const JointBody a = joint_body(m, d, hitch.tractor);
+    const JointBody b = joint_body(m, d, hitch.trailer);
     const double gap =
         (body_point(a, hitch.tractor_point) - body_point(b, hitch.trailer_point)).norm();
     outcome.max_hitch_gap = std::max(outcome.max_hitch_gap, gap);
@@ -1174,19 +1222,19 @@ void Engine::track_articulation(double t) {
       outcome.jackknifed = true;
       outcome.jackknife_time = t;
       std::ostringstream note;
-      note << scenario_.vehicles[hitch.tractor].id << ": jackknife at t = " << t
+      note << m.scenario.vehicles[hitch.tractor].id << ": jackknife at t = " << t
            << " s (articulation " << gamma * kRadToDeg << " deg beyond the limit of "
            << hitch.spec->jackknife_angle * kRadToDeg
            << " deg); tractor-trailer contact is not modelled";
-      warnings_.push_back(note.str());
+      d.warnings.push_back(note.str());
     }
   }
 }
 
 // An open impulsive constraint keeps its vehicles awake.
-bool Engine::constraint_holds(int body) const {
-  for (const ConstraintState& c : constraints_) {
-    if (c.open && (owner_[c.a] == owner_[body] || (c.b >= 0 && owner_[c.b] == owner_[body]))) {
+bool constraint_holds(const SimModel& m, const SimData& d, int body) {
+  for (const ConstraintState& c : d.constraints) {
+    if (c.open && (m.owner[c.a] == m.owner[body] || (c.b >= 0 && m.owner[c.b] == m.owner[body]))) {
       return true;
     }
   }
@@ -1200,29 +1248,29 @@ bool Engine::constraint_holds(int body) const {
 // hold the contact force and moment). So a body pushed by a moving body keeps moving, and two slow
 // bodies left pressed against each other (or a car against a wall) come to rest together instead of
 // being held awake by the static contact force.
-void Engine::update_rest(double t) {
-  const std::size_t n = states_.size();
-  if (!contact_this_step_ && hitches_.empty() && constraints_.empty()) {
+void update_rest(const SimModel& m, SimData& d, double t) {
+  const std::size_t n = d.states.size();
+  if (!d.contact_this_step && d.hitches.empty() && d.constraints.empty()) {
     // The plain model without contact: every body is its own group.
     for (std::size_t i = 0; i < n; ++i) {
-      if (!at_rest_[i] && (bodies_[i]->fixed || below_rest_thresholds(states_[i]))) {
-        bring_to_rest(i, t);
+      if (!d.at_rest[i] && (m.bodies[i]->fixed || below_rest_thresholds(m, d.states[i]))) {
+        bring_to_rest(d, i, t);
       }
     }
     return;
   }
-  for (std::size_t i = 0; i < n; ++i) rest_group_[i] = owner_[i];
-  bool merged = contact_this_step_;  // without contact the groups are the vehicles
+  for (std::size_t i = 0; i < n; ++i) d.rest_group[i] = m.owner[i];
+  bool merged = d.contact_this_step;  // without contact the groups are the vehicles
   while (merged) {
     merged = false;
-    for (const int k : near_pairs_) {
-      const PairState& pair = pairs_[k];
+    for (const int k : d.near_pairs) {
+      const PairState& pair = d.pairs[k];
       if (!pair.in_contact) continue;
-      const int low = std::min(rest_group_[pair.a], rest_group_[pair.b]);
-      const int high = std::max(rest_group_[pair.a], rest_group_[pair.b]);
+      const int low = std::min(d.rest_group[pair.a], d.rest_group[pair.b]);
+      const int high = std::max(d.rest_group[pair.a], d.rest_group[pair.b]);
       if (low == high) continue;
       for (std::size_t i = 0; i < n; ++i) {
-        if (rest_group_[i] == high) rest_group_[i] = low;
+        if (d.rest_group[i] == high) d.rest_group[i] = low;
       }
       merged = true;
     }
@@ -1231,99 +1279,100 @@ void Engine::update_rest(double t) {
     bool rest = true;
     bool any_moving = false;
     for (std::size_t i = 0; i < n; ++i) {
-      if (rest_group_[i] != static_cast<int>(g) || at_rest_[i]) continue;
+      if (d.rest_group[i] != static_cast<int>(g) || d.at_rest[i]) continue;
       any_moving = true;
-      bool slow = below_rest_thresholds(states_[i]);
-      if (slow && !collision_force_[i].isZero(0.0)) {
+      bool slow = below_rest_thresholds(m, d.states[i]);
+      if (slow && !d.collision_force[i].isZero(0.0)) {
         // Pushed: at rest only when its tires can hold the contact force and moment without
         // sliding (a static equilibrium); a body passing through zero velocity at the height of
         // a collision, under more force than its tires can take, is not at rest.
         double grip = 0.0;         // N, friction force the tires can develop
         double grip_moment = 0.0;  // N m, friction moment about the CG
-        for (int w = tires_[i].first_wheel; w < kWheelCount; ++w) {
-          const double available = wheels_[i][w].friction * wheels_[i][w].load;
+        for (int w = d.tires[i].first_wheel; w < kWheelCount; ++w) {
+          const double available = d.wheels[i][w].friction * d.wheels[i][w].load;
           grip += available;
-          grip_moment += available * tires_[i].offset[w].norm();
+          grip_moment += available * d.tires[i].offset[w].norm();
         }
-        slow = collision_force_[i].norm() <= grip && std::abs(collision_moment_[i]) <= grip_moment;
+        slow =
+            d.collision_force[i].norm() <= grip && std::abs(d.collision_moment[i]) <= grip_moment;
       }
-      rest = rest && (bodies_[i]->fixed || slow);
+      rest = rest && (m.bodies[i]->fixed || slow);
     }
     if (!any_moving || !rest) continue;
     bool held = false;
-    for (std::size_t i = 0; i < n && !constraints_.empty(); ++i) {
-      held =
-          held || (rest_group_[i] == static_cast<int>(g) && constraint_holds(static_cast<int>(i)));
+    for (std::size_t i = 0; i < n && !d.constraints.empty(); ++i) {
+      held = held || (d.rest_group[i] == static_cast<int>(g) &&
+                      constraint_holds(m, d, static_cast<int>(i)));
     }
     if (held) continue;
     for (std::size_t i = 0; i < n; ++i) {
-      if (rest_group_[i] == static_cast<int>(g) && !at_rest_[i]) bring_to_rest(i, t);
+      if (d.rest_group[i] == static_cast<int>(g) && !d.at_rest[i]) bring_to_rest(d, i, t);
     }
   }
 }
 
-bool Engine::below_rest_thresholds(const VehicleState& state) const {
-  const SimulationSettings& sim = scenario_.simulation;
+bool below_rest_thresholds(const SimModel& m, const VehicleState& state) {
+  const SimulationSettings& sim = m.scenario.simulation;
   return state.speed() < sim.rest_speed && std::abs(state.yaw_rate) < sim.rest_yaw_rate;
 }
 
-void Engine::bring_to_rest(std::size_t body, double t) {
-  at_rest_[body] = true;
-  states_[body].velocity.setZero();
-  states_[body].yaw_rate = 0.0;
-  outcomes_[body].at_rest = true;
-  outcomes_[body].rest_time = t;
+void bring_to_rest(SimData& d, std::size_t body, double t) {
+  d.at_rest[body] = true;
+  d.states[body].velocity.setZero();
+  d.states[body].yaw_rate = 0.0;
+  d.outcomes[body].at_rest = true;
+  d.outcomes[body].rest_time = t;
 }
 
 // Phase-dependent step (SMAC's DTTRAJ / DTCOLL / DTCOLT): the collision step while any pair is
 // in contact or close enough to touch within a trajectory step; the separation step for
 // separation_window after a contact ends; the trajectory step otherwise.
-double Engine::choose_step(double t) const {
-  const SimulationSettings& sim = scenario_.simulation;
+double choose_step(const SimModel& m, const SimData& d, double t) {
+  const SimulationSettings& sim = m.scenario.simulation;
   // An open impulsive constraint acts at the collision step (SMAC-87: TSBEG switches to DTCOLL).
-  if (any_constraint_open_) return sim.dt_collision;
+  if (d.any_constraint_open) return sim.dt_collision;
   // The pairs the broad phase left out are neither in contact nor approaching (find_near_pairs).
-  for (const int k : near_pairs_) {
-    const PairState& pair = pairs_[k];
+  for (const int k : d.near_pairs) {
+    const PairState& pair = d.pairs[k];
     if (pair.in_contact) return sim.dt_collision;
     if (pair.touched) continue;
-    const VehicleState& sa = states_[pair.a];
-    const VehicleState& sb = states_[pair.b];
+    const VehicleState& sa = d.states[pair.a];
+    const VehicleState& sb = d.states[pair.b];
     // Approach: the outlines could meet within the next trajectory step (closing speed bounded
     // by the CG speeds and the yaw rates times the outline radii).
     const double closing = (sa.velocity - sb.velocity).norm() +
-                           std::abs(sa.yaw_rate) * bounding_radius_[pair.a] +
-                           std::abs(sb.yaw_rate) * bounding_radius_[pair.b];
+                           std::abs(sa.yaw_rate) * m.bounding_radius[pair.a] +
+                           std::abs(sb.yaw_rate) * m.bounding_radius[pair.b];
     // The gap as collision_forces found it at the same states, unless it did not need it.
     const double gap = pair.gap_valid ? pair.gap
-                                      : outline_gap(peripheries_[pair.a], sa.position, sa.heading,
-                                                    peripheries_[pair.b], sb.position, sb.heading);
+                                      : outline_gap(d.peripheries[pair.a], sa.position, sa.heading,
+                                                    d.peripheries[pair.b], sb.position, sb.heading);
     if (gap < closing * sim.dt_trajectory * 1.5) return sim.dt_collision;
   }
-  if (t < last_contact_end_ + sim.separation_window - kTimeTolerance) return sim.dt_separation;
+  if (t < d.last_contact_end + sim.separation_window - kTimeTolerance) return sim.dt_separation;
   return sim.dt_trajectory;
 }
 
-void Engine::notify(double t, double dt) const {
-  if (observer_ == nullptr) return;
+void notify(const SimModel& m, const SimData& d, double t, double dt) {
+  if (d.observer == nullptr) return;
   StepRecord record;
   record.time = t;
   record.dt = dt;
-  record.phase = phase_;
-  record.states = &states_;
-  record.wheels = &wheels_;
-  record.at_rest = &at_rest_;
-  record.collision_force = &collision_force_;
-  record.collision_moment = &collision_moment_;
-  record.peripheries = &peripheries_;
-  record.contact = contact_this_step_;
-  record.vehicle_count = vehicle_count_;
-  record.trailer_body = &trailer_body_;
-  observer_->record(record);
+  record.phase = d.phase;
+  record.states = &d.states;
+  record.wheels = &d.wheels;
+  record.at_rest = &d.at_rest;
+  record.collision_force = &d.collision_force;
+  record.collision_moment = &d.collision_moment;
+  record.peripheries = &d.peripheries;
+  record.contact = d.contact_this_step;
+  record.vehicle_count = m.vehicle_count;
+  record.trailer_body = &m.trailer_body;
+  d.observer->record(record);
 }
 
-SimulationResult Engine::run() {
-  const SimulationSettings& sim = scenario_.simulation;
+SimulationResult run(const SimModel& m, SimData& d) {
+  const SimulationSettings& sim = m.scenario.simulation;
   SimulationResult result;
 
   // Time runs in segments of constant step size: t = segment_start + k * dt, so that step
@@ -1336,61 +1385,61 @@ SimulationResult Engine::run() {
   long segment_steps = 0;
   double last_dt = 0.0;
   bool was_in_contact = false;
-  update_rest(t);
+  update_rest(m, d, t);
   while (true) {
-    apply_due_changes(t);
+    apply_due_changes(m, d, t);
     if (t >= sim.max_time - kTimeTolerance) break;
     // Contact first: a contact found now (a side-slap, say) gets the collision step at once.
-    if (!pairs_.empty() && !collision_forces(t, &result.message)) {
+    if (!d.pairs.empty() && !collision_forces(m, d, t, &result.message)) {
       result.status = RunStatus::InvalidInput;
       result.end_time = t;
       return result;
     }
-    if (!constraints_.empty()) update_constraint_windows(t);
-    if (any_steering_) update_steering_modes(t);
+    if (!d.constraints.empty()) update_constraint_windows(m, d, t);
+    if (m.any_steering) update_steering_modes(m, d, t);
     // The primary collision is over once no contact has begun for separation_window after
     // the last one ended; a later contact is a secondary collision (e.g. in the run-out).
-    if (!primary_over_ && !contact_this_step_ &&
-        t > last_contact_end_ + sim.separation_window + kTimeTolerance) {
-      primary_over_ = std::isfinite(last_contact_end_);
+    if (!d.primary_over && !d.contact_this_step &&
+        t > d.last_contact_end + sim.separation_window + kTimeTolerance) {
+      d.primary_over = std::isfinite(d.last_contact_end);
     }
     // A contact that ended at the start of this step: record the separation state.
-    if (was_in_contact && !contact_this_step_) {
-      last_contact_end_ = t;
-      for (std::size_t i = 0; i < states_.size(); ++i) {
-        if (!outcomes_[i].contact) continue;
-        outcomes_[i].last_contact = {true, t, states_[i]};
-        if (!primary_over_) outcomes_[i].primary_separation = outcomes_[i].last_contact;
+    if (was_in_contact && !d.contact_this_step) {
+      d.last_contact_end = t;
+      for (std::size_t i = 0; i < d.states.size(); ++i) {
+        if (!d.outcomes[i].contact) continue;
+        d.outcomes[i].last_contact = {true, t, d.states[i]};
+        if (!d.primary_over) d.outcomes[i].primary_separation = d.outcomes[i].last_contact;
       }
     }
-    const double nominal_dt = choose_step(t);
+    const double nominal_dt = choose_step(m, d, t);
     if (nominal_dt != segment_dt) {
       segment_start = t;
       segment_steps = 0;
       segment_dt = nominal_dt;
     }
-    const double event_time = std::min(next_change_time(t), sim.max_time);
+    const double event_time = std::min(next_change_time(m, d, t), sim.max_time);
     double dt = nominal_dt;
     bool truncated = false;
     if (event_time - t < nominal_dt - kTimeTolerance) {
       dt = event_time - t;
       truncated = true;
     }
-    compute_tire_forces(t, dt);
-    if (!hitches_.empty() && options_.hitch == EngineOptions::Hitch::Spring) hitch_springs();
-    record_impulses(dt);
-    was_in_contact = contact_this_step_;
+    compute_tire_forces(m, d, t, dt);
+    if (!d.hitches.empty() && m.options.hitch == EngineOptions::Hitch::Spring) hitch_springs(m, d);
+    record_impulses(m, d, dt);
+    was_in_contact = d.contact_this_step;
     // Separation is the window after the end of a contact, whatever the step.
     const bool in_separation_window =
-        t >= last_contact_end_ && t < last_contact_end_ + sim.separation_window - kTimeTolerance;
-    phase_ = contact_this_step_     ? Phase::Collision
-             : in_separation_window ? Phase::Separation
-                                    : Phase::Trajectory;
-    if (all_at_rest() && !contact_this_step_) break;
-    notify(t, last_dt);
-    previous_time_ = t;
-    integrate(dt);
-    if (contact_this_step_) account_collision_work(dt);
+        t >= d.last_contact_end && t < d.last_contact_end + sim.separation_window - kTimeTolerance;
+    d.phase = d.contact_this_step    ? Phase::Collision
+              : in_separation_window ? Phase::Separation
+                                     : Phase::Trajectory;
+    if (all_at_rest(d) && !d.contact_this_step) break;
+    notify(m, d, t, last_dt);
+    d.previous_time = t;
+    integrate(m, d, dt);
+    if (d.contact_this_step) account_collision_work(d, dt);
     ++result.steps;
     last_dt = dt;
 
@@ -1402,90 +1451,91 @@ SimulationResult Engine::run() {
       ++segment_steps;
       t = segment_start + static_cast<double>(segment_steps) * nominal_dt;
     }
-    if (!hitches_.empty()) track_articulation(t);
-    if (!check_numerics(t, &result.message)) {
+    if (!d.hitches.empty()) track_articulation(m, d, t);
+    if (!check_numerics(m, d, t, &result.message)) {
       result.status = RunStatus::NumericalFailure;
       result.end_time = t;
       return result;
     }
-    update_rest(t);
+    update_rest(m, d, t);
   }
 
   // A contact still open at the end: separation is the end state.
   if (was_in_contact) {
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      if (!outcomes_[i].contact) continue;
-      outcomes_[i].last_contact = {true, t, states_[i]};
-      if (!primary_over_) outcomes_[i].primary_separation = outcomes_[i].last_contact;
+    for (std::size_t i = 0; i < d.states.size(); ++i) {
+      if (!d.outcomes[i].contact) continue;
+      d.outcomes[i].last_contact = {true, t, d.states[i]};
+      if (!d.primary_over) d.outcomes[i].primary_separation = d.outcomes[i].last_contact;
     }
-    warnings_.push_back("the vehicles were still in contact at the end of the run");
+    d.warnings.push_back("the vehicles were still in contact at the end of the run");
   }
   // Final record: the end state with the forces acting on it.
-  if (observer_ != nullptr) {
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      collision_force_[i].setZero();
-      collision_moment_[i] = 0.0;
+  if (d.observer != nullptr) {
+    for (std::size_t i = 0; i < d.states.size(); ++i) {
+      d.collision_force[i].setZero();
+      d.collision_moment[i] = 0.0;
     }
-    contact_this_step_ = false;
-    compute_tire_forces(t, last_dt > 0 ? last_dt : sim.dt_trajectory);
-    notify(t, last_dt);
+    d.contact_this_step = false;
+    compute_tire_forces(m, d, t, last_dt > 0 ? last_dt : sim.dt_trajectory);
+    notify(m, d, t, last_dt);
   }
   result.status = RunStatus::Completed;
   result.end_time = t;
-  finish(&result);
+  finish(m, d, &result);
   return result;
 }
 
-void Engine::finish(SimulationResult* result) {
-  for (ContactInterval& contact : contacts_) {
+void finish(const SimModel& m, SimData& d, SimulationResult* result) {
+  for (ContactInterval& contact : d.contacts) {
     if (contact.end < 0) contact.end = result->end_time;
   }
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    VehicleOutcome& outcome = outcomes_[i];
-    outcome.final_state = states_[i];
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    VehicleOutcome& outcome = d.outcomes[i];
+    outcome.final_state = d.states[i];
     if (!outcome.at_rest) outcome.rest_time = result->end_time;
-    const Vehicle& vehicle = *bodies_[i];
+    const Vehicle& vehicle = *m.bodies[i];
     if (!vehicle.fixed && outcome.contact) {
       outcome.delta_v = outcome.impulse.norm() / vehicle.mass;
       // CRASH sense: the direction the force comes from, 0 = from ahead, + clockwise.
       outcome.pdof = std::atan2(-outcome.impulse_body.y(), -outcome.impulse_body.x());
     }
-    if (!peripheries_.empty()) {
+    if (!d.peripheries.empty()) {
       for (int side = 0; side < 4; ++side) {
         outcome.crush[side] =
-            summarise_side(peripheries_[i], static_cast<Side>(side), vehicle.geometry);
+            summarise_side(d.peripheries[i], static_cast<Side>(side), vehicle.geometry);
       }
     }
   }
-  for (int i = 0; i < vehicle_count_; ++i) {
-    const Vehicle& vehicle = scenario_.vehicles[i];
+  for (int i = 0; i < m.vehicle_count; ++i) {
+    const Vehicle& vehicle = m.scenario.vehicles[i];
     const TimeTable& table = vehicle.controls.steer;
-    outcomes_[i].final_steer =
-        steering_[i].free ? steering_[i].angle : (table.empty() ? 0.0 : table.at(result->end_time));
+    d.outcomes[i].final_steer = d.steering[i].free
+                                    ? d.steering[i].angle
+                                    : (table.empty() ? 0.0 : table.at(result->end_time));
   }
-  for (std::size_t k = 0; k < hitches_.size(); ++k) {
-    TrailerOutcome& trailer = trailer_outcomes_[k];
-    trailer.body = outcomes_[hitches_[k].trailer];
+  for (std::size_t k = 0; k < d.hitches.size(); ++k) {
+    TrailerOutcome& trailer = d.trailer_outcomes[k];
+    trailer.body = d.outcomes[d.hitches[k].trailer];
     trailer.articulation =
-        states_[hitches_[k].tractor].heading - states_[hitches_[k].trailer].heading;
+        d.states[d.hitches[k].tractor].heading - d.states[d.hitches[k].trailer].heading;
   }
-  for (std::size_t k = 0; k < constraints_.size(); ++k) {
-    if (constraints_[k].open) constraint_outcomes_[k].closed_at = result->end_time;
+  for (std::size_t k = 0; k < d.constraints.size(); ++k) {
+    if (d.constraints[k].open) d.constraint_outcomes[k].closed_at = result->end_time;
   }
-  result->vehicles.assign(outcomes_.begin(), outcomes_.begin() + vehicle_count_);
-  result->trailers = trailer_outcomes_;
-  result->constraints = constraint_outcomes_;
-  result->contact = !contacts_.empty();
-  result->contacts = contacts_;
-  result->energy = energy_;
-  result->peripheries = peripheries_;
-  result->warnings = warnings_;
+  result->vehicles.assign(d.outcomes.begin(), d.outcomes.begin() + m.vehicle_count);
+  result->trailers = d.trailer_outcomes;
+  result->constraints = d.constraint_outcomes;
+  result->contact = !d.contacts.empty();
+  result->contacts = d.contacts;
+  result->energy = d.energy;
+  result->peripheries = d.peripheries;
+  result->warnings = d.warnings;
 }
 
-bool Engine::check_numerics(double t, std::string* message) const {
+bool check_numerics(const SimModel& m, const SimData& d, double t, std::string* message) {
   double energy = 0;
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    const VehicleState& s = states_[i];
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    const VehicleState& s = d.states[i];
     const bool finite = std::isfinite(s.position.x()) && std::isfinite(s.position.y()) &&
                         std::isfinite(s.heading) && std::isfinite(s.velocity.x()) &&
                         std::isfinite(s.velocity.y()) && std::isfinite(s.yaw_rate);
@@ -1493,7 +1543,7 @@ bool Engine::check_numerics(double t, std::string* message) const {
         finite && (s.speed() > kRunawaySpeed || std::abs(s.yaw_rate) > kRunawayYawRate);
     if (!finite || runaway) {
       std::ostringstream out;
-      out << "vehicle " << bodies_[i]->id;
+      out << "vehicle " << m.bodies[i]->id;
       if (!finite) {
         out << ": state is not a finite number at t = " << t << " s";
       } else {
@@ -1503,9 +1553,9 @@ bool Engine::check_numerics(double t, std::string* message) const {
       *message = out.str();
       return false;
     }
-    energy += kinetic_energy(*bodies_[i], s);
+    energy += kinetic_energy(*m.bodies[i], s);
   }
-  if (energy > energy_limit_) {
+  if (energy > m.energy_limit) {
     std::ostringstream out;
     out << "runaway at t = " << t << " s: kinetic energy " << energy
         << " J exceeds what the start state can supply";
@@ -1514,7 +1564,6 @@ bool Engine::check_numerics(double t, std::string* message) const {
   }
   return true;
 }
-
 }  // namespace
 
 std::string validate_for_engine(const Scenario& scenario) {
@@ -1678,8 +1727,10 @@ SimulationResult simulate(const Scenario& scenario, StepObserver* observer,
     result.message = problems;
     return result;
   }
-  Engine engine(scenario, observer, options);
-  return engine.run();
+  const SimModel model = make_model(scenario, options);
+  SimData data = make_data(model);
+  data.observer = observer;
+  return run(model, data);
 }
 
 }  // namespace smacfit
