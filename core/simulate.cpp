@@ -86,8 +86,9 @@ struct PairState {
 // The free steering of one vehicle (design note C2).
 struct SteeringState {
   bool free = false;
-  double angle = 0;  // rad, front road-wheel angle
-  double rate = 0;   // rad/s
+  double free_from = -1;  // s, when it became free (-1: never)
+  double angle = 0;       // rad, front road-wheel angle
+  double rate = 0;        // rad/s
 };
 
 // The pitch mode of one vehicle's sprung mass (WeightTransfer): q = I_pitch theta, kg m^2.
@@ -218,7 +219,9 @@ struct SimData {
   std::vector<double> moment;         // N m, about the CG, + clockwise
   std::vector<Vec2> collision_force;  // N, the collision part of force
   std::vector<double> collision_moment;  // N m, the collision part of moment
-  std::vector<bool> at_rest;
+  std::vector<bool> at_rest;  // per body; SimData::outcomes[i].rest_time is when it came to rest
+  // Per body: has touched another body, or been acted on by an impulsive constraint.
+  std::vector<bool> touched;
   std::vector<int> rest_group;  // per body, update_rest's grouping (kept to avoid allocation)
   std::vector<VehicleOutcome> outcomes;
   std::vector<SteeringState> steering;  // per vehicle
@@ -285,6 +288,9 @@ bool below_rest_thresholds(const SimModel& m, const VehicleState& state);
 // Holds a body still from time t on.
 void bring_to_rest(SimData& d, std::size_t body, double t);
 void wake(const SimModel& m, SimData& d, int vehicle);
+// The separation state of every body that has touched another, at the end of a contact at t:
+// the last contact's, and the primary separation's while the primary collision lasts.
+void record_separation(SimData& d, double t);
 double choose_step(const SimModel& m, const SimData& d, double t);
 // The broad phase: this step's near pairs (SimData::near_pairs) from the bodies' boxes.
 void find_near_pairs(const SimModel& m, SimData& d);
@@ -428,6 +434,7 @@ SimData make_data(const SimModel& m) {
   d.collision_force.assign(n, Vec2::Zero());
   d.collision_moment.assign(n, 0.0);
   d.at_rest.assign(n, false);
+  d.touched.assign(n, false);
   d.rest_group.assign(n, 0);
   d.outcomes.resize(n);
   for (std::size_t i = 0; i < n; ++i) d.outcomes[i].id = m.bodies[i]->id;
@@ -706,18 +713,25 @@ bool collision_forces(const SimModel& m, SimData& d, double t, std::string* fail
   if (d.contact_this_step) {
     for (std::size_t i = 0; i < d.states.size(); ++i) {
       if (m.bodies[i]->fixed || d.collision_force[i].isZero(0.0)) continue;
-      d.outcomes[i].contact = true;
+      d.touched[i] = true;
       if (d.at_rest[i]) wake(m, d, m.owner[i]);  // struck while at rest: it moves again
     }
   }
   return true;
 }
 
+void record_separation(SimData& d, double t) {
+  for (std::size_t i = 0; i < d.states.size(); ++i) {
+    if (!d.touched[i]) continue;
+    d.outcomes[i].last_contact = {true, t, d.states[i]};
+    if (!d.primary_over) d.outcomes[i].primary_separation = d.outcomes[i].last_contact;
+  }
+}
+
 void wake(const SimModel& m, SimData& d, int vehicle) {
   for (std::size_t i = 0; i < d.states.size(); ++i) {
     if (m.owner[i] != vehicle || !d.at_rest[i]) continue;
     d.at_rest[i] = false;
-    d.outcomes[i].at_rest = false;
   }
 }
 
@@ -813,14 +827,14 @@ void update_steering_modes(const SimModel& m, SimData& d, double t) {
         release = table.empty() || t >= table.times.back() - kTimeTolerance;
         break;
       case SteeringSystem::Mode::FromContact:
-        release = d.outcomes[i].contact;
+        release = d.touched[i];
         break;
     }
     if (!release) continue;
     steering.free = true;
     steering.angle = table.empty() ? 0.0 : table.at(t);
     steering.rate = 0.0;
-    d.outcomes[i].steering_free_from = t;
+    steering.free_from = t;
   }
 }
 
@@ -1137,7 +1151,7 @@ void record_joint_impulse(const SimModel& m, SimData& d, int body, const Vec2& i
   const double s = std::sin(d.previous_states[body].heading);
   d.outcomes[body].impulse_body +=
       Vec2(c * impulse.x() + s * impulse.y(), -s * impulse.x() + c * impulse.y());
-  d.outcomes[body].contact = true;
+  d.touched[body] = true;
   if (m.any_weight_transfer && body < m.vehicle_count) d.pitch[body].joint_impulse += impulse;
 }
 
@@ -1320,7 +1334,6 @@ void bring_to_rest(SimData& d, std::size_t body, double t) {
   d.at_rest[body] = true;
   d.states[body].velocity.setZero();
   d.states[body].yaw_rate = 0.0;
-  d.outcomes[body].at_rest = true;
   d.outcomes[body].rest_time = t;
 }
 
@@ -1406,11 +1419,7 @@ SimulationResult run(const SimModel& m, SimData& d) {
     // A contact that ended at the start of this step: record the separation state.
     if (was_in_contact && !d.contact_this_step) {
       d.last_contact_end = t;
-      for (std::size_t i = 0; i < d.states.size(); ++i) {
-        if (!d.outcomes[i].contact) continue;
-        d.outcomes[i].last_contact = {true, t, d.states[i]};
-        if (!d.primary_over) d.outcomes[i].primary_separation = d.outcomes[i].last_contact;
-      }
+      record_separation(d, t);
     }
     const double nominal_dt = choose_step(m, d, t);
     if (nominal_dt != segment_dt) {
@@ -1462,11 +1471,7 @@ SimulationResult run(const SimModel& m, SimData& d) {
 
   // A contact still open at the end: separation is the end state.
   if (was_in_contact) {
-    for (std::size_t i = 0; i < d.states.size(); ++i) {
-      if (!d.outcomes[i].contact) continue;
-      d.outcomes[i].last_contact = {true, t, d.states[i]};
-      if (!d.primary_over) d.outcomes[i].primary_separation = d.outcomes[i].last_contact;
-    }
+    record_separation(d, t);
     d.warnings.push_back("the vehicles were still in contact at the end of the run");
   }
   // Final record: the end state with the forces acting on it.
@@ -1492,6 +1497,8 @@ void finish(const SimModel& m, SimData& d, SimulationResult* result) {
   for (std::size_t i = 0; i < d.states.size(); ++i) {
     VehicleOutcome& outcome = d.outcomes[i];
     outcome.final_state = d.states[i];
+    outcome.at_rest = d.at_rest[i];
+    outcome.contact = d.touched[i];
     if (!outcome.at_rest) outcome.rest_time = result->end_time;
     const Vehicle& vehicle = *m.bodies[i];
     if (!vehicle.fixed && outcome.contact) {
@@ -1509,6 +1516,7 @@ void finish(const SimModel& m, SimData& d, SimulationResult* result) {
   for (int i = 0; i < m.vehicle_count; ++i) {
     const Vehicle& vehicle = m.scenario.vehicles[i];
     const TimeTable& table = vehicle.controls.steer;
+    d.outcomes[i].steering_free_from = d.steering[i].free_from;
     d.outcomes[i].final_steer = d.steering[i].free
                                     ? d.steering[i].angle
                                     : (table.empty() ? 0.0 : table.at(result->end_time));
