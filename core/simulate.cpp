@@ -10,6 +10,7 @@
 #include "core/crush_summary.h"
 #include "core/joints.h"
 #include "core/limits.h"
+#include "core/sim_model.h"
 #include "core/structure.h"
 #include "core/terrain.h"
 #include "core/tire.h"
@@ -65,90 +66,6 @@ double kinetic_energy(const Vehicle& vehicle, const VehicleState& state) {
          0.5 * vehicle.yaw_inertia * state.yaw_rate * state.yaw_rate;
 }
 
-// A pair of bodies that can collide: `a` is the lighter one (or the moving one against a
-// fixed object). The interface is searched from both (collide()), so the order only fixes the
-// sign conventions of the pair's bookkeeping, never the result.
-struct PairState {
-  int a = 0;
-  int b = 1;
-  CollisionWorkspace workspace;  // reserved before the pair's first collide() (take_workspace)
-  bool has_workspace = false;
-  PairForce force;
-  bool touched = false;     // has been in contact before
-  bool in_contact = false;  // in contact during the current step
-  int interval = -1;        // index of the open or last contact interval, -1: none
-  // outline_gap at the start of the current step, computed by collision_forces for choose_step
-  // (the states do not move in between); not valid when the pair was in static contact.
-  bool gap_valid = false;
-  double gap = 0;  // m
-};
-
-// The free steering of one vehicle (design note C2).
-struct SteeringState {
-  bool free = false;
-  double free_from = -1;  // s, when it became free (-1: never)
-  double angle = 0;       // rad, front road-wheel angle
-  double rate = 0;        // rad/s
-};
-
-// The pitch mode of one vehicle's sprung mass (WeightTransfer): q = I_pitch theta, kg m^2.
-struct PitchState {
-  double q = 0;
-  double q_rate = 0;
-  double transfer = 0;       // N, load moved from the rear axle to the front this step
-  Vec2 joint_impulse{0, 0};  // N s, impulsive constraints' impulse on the vehicle this step
-};
-
-// The hitch of an articulated vehicle: body `tractor` and body `trailer` share a point.
-struct HitchState {
-  int tractor = 0;
-  int trailer = 0;
-  Vec2 tractor_point{0, 0};  // m, hitch in the tractor's axes
-  Vec2 trailer_point{0, 0};  // m, hitch in the trailer's axes
-  const Trailer* spec = nullptr;
-  double stop_rate = 0;         // N m/rad, of the articulation stops
-  double spring_stiffness = 0;  // N/m, EngineOptions::Hitch::Spring only
-  double spring_damping = 0;    // N s/m
-  // Per step (solve_joints).
-  Vec2 step_point{0, 0};  // m, where the hitch impulse acts
-  Vec2 step_bias{0, 0};   // m/s, drift correction
-  Eigen::Matrix2d step_mass_inverse = Eigen::Matrix2d::Zero();
-  Vec2 step_impulse{0, 0};      // N s, on the tractor
-  double step_friction = 0;     // N m s, articulation friction on the tractor
-  double step_stop = 0;         // N m s, articulation stop on the tractor
-  double step_stop_excess = 0;  // rad, signed articulation beyond stop_start (0: not in a stop)
-  double step_stop_gamma = 0;
-  double step_stop_bias_rate = 0;  // 1/s
-};
-
-// An impulsive constraint during the run.
-struct ConstraintState {
-  const ImpulsiveConstraint* spec = nullptr;
-  int a = 0;
-  int b = -1;  // -1: a point fixed in space
-  bool open = false;
-  bool done = false;
-  double close_time = 0;      // s
-  Vec2 point_a{0, 0};         // m, the material point in a's axes
-  Vec2 point_b{0, 0};         // m, the coincident point in b's axes (or in earth axes for ground)
-  double heading_offset = 0;  // rad, relative heading held (a - b, or a's heading)
-  bool linear_active = false;
-  bool angular_active = false;
-  // Per step (solve_joints).
-  Vec2 step_impulse{0, 0};  // N s, on a (sequential accumulation)
-  double step_angular = 0;  // N m s, on a
-  Vec2 step_point{0, 0};    // m, where the linear impulse acts
-  Vec2 step_gap{0, 0};      // m, separation of the two material points
-  Vec2 step_bias{0, 0};     // m/s
-  double step_gamma = 0;
-  Eigen::Matrix2d step_mass_inverse = Eigen::Matrix2d::Zero();
-  double step_angular_gamma = 0;
-  double step_angular_bias = 0;  // rad/s
-  double step_angular_mass = 0;  // 1/(kg m^2), effective inverse inertia plus softness
-  Vec2 step_rate_before{0, 0};   // m/s, relative velocity at step_point before the joints
-  double step_angular_rate_before = 0;
-};
-
 // Position and velocity of a trailer at t = 0 from its vehicle's start state and the start
 // articulation: the hitch points coincide, and the trailer turns at r - articulation rate.
 VehicleState trailer_initial_state(const VehicleState& tractor, const Trailer& trailer,
@@ -166,147 +83,58 @@ VehicleState trailer_initial_state(const VehicleState& tractor, const Trailer& t
   return state;
 }
 
-// The engine's split of a run (as MuJoCo's mjModel / mjData, and named m and d as there): the
-// model is everything derived from the Scenario and the options before the first step, constant
-// during the run; the data is everything the run changes, reset per run. The parts of the state
-// that start from derived data (tires, peripheries, pairs, hitches, constraints, body states) are
-// held by the model as their values at t = 0, and make_data copies them.
-struct SimModel {
-  SimModel() = default;
-  // The bodies and specs point into the model's own scenario and trailer bodies, which a move
-  // keeps in place and a copy would not.
-  SimModel(const SimModel&) = delete;
-  SimModel& operator=(const SimModel&) = delete;
-  SimModel(SimModel&&) = default;
-  SimModel& operator=(SimModel&&) = default;
-
-  Scenario scenario;
-  EngineOptions options;
-  int vehicle_count = 0;
-  std::vector<Vehicle> trailer_bodies;       // the trailers described as vehicles
-  std::vector<const Vehicle*> bodies;        // vehicles, then trailers
-  std::vector<int> owner;                    // per body: the vehicle it belongs to
-  std::vector<int> trailer_body;             // per vehicle: its trailer's body, or -1
-  std::vector<TireSet> tires;                // before any property change
-  std::vector<VehicleState> initial_states;  // per body, at t = 0
-  double energy_limit = 0;                   // J, the runaway limit (check_numerics)
-  // Which extensions the scenario uses: the plain model skips their per-step work.
-  bool any_steering = false;
-  bool any_weight_transfer = false;
-  std::vector<HitchState> hitches;           // before the first step
-  std::vector<ConstraintState> constraints;  // closed, one per scenario constraint
-  CollisionSettings collision_settings;
-  std::vector<Periphery> peripheries;  // undeformed, per body (empty: no pair can collide)
-  std::vector<PairState> pairs;        // the pairs that can collide, before any contact
-  // The broad phase (find_near_pairs). Per body the radius of the circle about the CG that holds
-  // its undeformed outline; the pair of each two bodies (-1: they cannot collide), row-major.
-  std::vector<double> bounding_radius;
-  std::vector<int> pair_index;
-  // The radial vectors of the spare collision workspaces (SimData::spare_workspaces).
-  int spare_vectors = 0;
-  std::vector<std::string> warnings;  // found while building the model (the peripheries)
-};
-
-// What a run changes: the state of the bodies and of their joints, contacts and crush, the
-// per-step scratch, and the accumulators the results are built from (finish).
-struct SimData {
-  StepObserver* observer = nullptr;  // sees every step (set by run)
-  std::vector<TireSet> tires;        // with the property changes applied so far
-  std::vector<VehicleState> states;
-  std::vector<VehicleState> previous_states;  // at the start of the current step
-  std::vector<std::array<WheelState, kWheelCount>> wheels;
-  std::vector<Vec2> force;            // N, earth frame, sum of all forces on the vehicle this step
-  std::vector<double> moment;         // N m, about the CG, + clockwise
-  std::vector<Vec2> collision_force;  // N, the collision part of force
-  std::vector<double> collision_moment;  // N m, the collision part of moment
-  std::vector<bool> at_rest;  // per body; SimData::outcomes[i].rest_time is when it came to rest
-  // Per body: has touched another body, or been acted on by an impulsive constraint.
-  std::vector<bool> touched;
-  std::vector<int> rest_group;  // per body, update_rest's grouping (kept to avoid allocation)
-  std::vector<VehicleOutcome> outcomes;
-  std::vector<SteeringState> steering;  // per vehicle
-  std::vector<PitchState> pitch;        // per vehicle
-  std::vector<HitchState> hitches;
-  std::vector<TrailerOutcome> trailer_outcomes;  // per hitch
-  std::vector<ConstraintState> constraints;
-  std::vector<ConstraintOutcome> constraint_outcomes;
-  std::vector<Periphery> peripheries;  // crush state
-  std::vector<PairState> pairs;
-  // The broad phase's scratch (find_near_pairs): the bodies' boxes, and the pairs near enough
-  // for the narrow checks this step and the last, by index (the order of pairs, which every loop
-  // over pairs keeps: contact intervals are numbered and forces summed in it).
-  std::vector<Box> boxes;
-  SweepAndPrune sweep;
-  std::vector<std::pair<int, int>> overlaps;
-  std::vector<int> near_pairs;
-  std::vector<int> previous_near_pairs;
-  // Collision workspaces reserved before the run for the first pairs to touch, each for
-  // SimModel::spare_vectors radial vectors on both bodies: one per body, as a run where more
-  // pairs touch than there are bodies is rare. So the set-up does not grow as the square of the
-  // bodies (a workspace holds some 75 kB at 1 deg vectors) and the step loop does not allocate;
-  // a pair beyond them, or with other vector counts, reserves its own at its first contact.
-  std::vector<CollisionWorkspace> spare_workspaces;
-  std::vector<ContactInterval> contacts;
-  std::vector<std::string> warnings;
-  CollisionEnergy energy;
-  double last_contact_end = -std::numeric_limits<double>::infinity();  // s
-  bool contact_this_step = false;
-  bool primary_over = false;  // the first collision event has ended (see run())
-  bool any_constraint_open = false;
-  double previous_time = 0;  // s, start of the current step
-  Phase phase = Phase::Trajectory;
-};
-
-// The model, built once per run (make_model), and the data, reset per run (make_data).
-void prepare_trailers(SimModel* m);
-void prepare_collisions(SimModel* m);
-
-// The step and its parts: functions of the constant model and the changing data.
-JointBody joint_body(const SimModel& m, SimData& d, int body);
-void apply_due_changes(const SimModel& m, SimData& d, double t);
-double next_change_time(const SimModel& m, const SimData& d, double t);
-void compute_tire_forces(const SimModel& m, SimData& d, double t, double dt);
-void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double dt);
-void record_impulses(const SimModel& m, SimData& d, double dt);
-bool collision_forces(const SimModel& m, SimData& d, double t, std::string* failure);
-void account_collision_work(SimData& d, double dt);
-void update_steering_modes(const SimModel& m, SimData& d, double t);
-void update_constraint_windows(const SimModel& m, SimData& d, double t);
-void hitch_springs(const SimModel& m, SimData& d);
-void integrate(const SimModel& m, SimData& d, double dt);
-void solve_joints(const SimModel& m, SimData& d, double dt);
-// Adds a constraint's step impulse to the body's collision impulse; `acted`: the constraint
-// delivered a linear or angular impulse this step (which counts as contact).
-void record_joint_impulse(const SimModel& m, SimData& d, int body, const Vec2& impulse, bool acted);
-void update_steering(const SimModel& m, SimData& d, double dt);
-void update_pitch(const SimModel& m, SimData& d, double dt);
-void track_articulation(const SimModel& m, SimData& d, double t);
-bool check_numerics(const SimModel& m, const SimData& d, double t, std::string* message);
-void update_rest(const SimModel& m, SimData& d, double t);
-// The rest criterion of one body's CG speed and yaw rate (simulation.rest).
-bool below_rest_thresholds(const SimModel& m, const VehicleState& state);
-// Holds a body still from time t on.
-void bring_to_rest(SimData& d, std::size_t body, double t);
-void wake(const SimModel& m, SimData& d, int vehicle);
-// The separation state of every body that has touched another, at the end of a contact at t:
-// the last contact's, and the primary separation's while the primary collision lasts.
-void record_separation(SimData& d, double t);
-double choose_step(const SimModel& m, const SimData& d, double t);
-// The broad phase: this step's near pairs (SimData::near_pairs) from the bodies' boxes.
-void find_near_pairs(const SimModel& m, SimData& d);
-// What the narrow checks find for a pair that is not in contact at time t: no force, and its
-// open contact interval, if any, ends.
-void no_contact(SimData& d, PairState* pair, double t);
-// Gives the pair its collision workspace, as reserved for it (a spare one when they fit).
-void take_workspace(const SimModel& m, SimData& d, PairState* pair);
-void notify(const SimModel& m, const SimData& d, double t, double dt);
-SimulationResult run(const SimModel& m, SimData& d);
-void finish(const SimModel& m, SimData& d, SimulationResult* result);
-bool constraint_holds(const SimModel& m, const SimData& d, int body);
-
-bool all_at_rest(const SimData& d) {
-  return std::all_of(d.at_rest.begin(), d.at_rest.end(), [](bool rest) { return rest; });
+void prepare_trailers(SimModel* m) {
+  for (int i = 0; i < m->vehicle_count; ++i) {
+    if (m->trailer_body[i] < 0) continue;
+    const Trailer& trailer = *m->scenario.vehicles[i].trailer;
+    HitchState hitch;
+    hitch.tractor = i;
+    hitch.trailer = m->trailer_body[i];
+    hitch.tractor_point = {trailer.tractor_hitch_x, 0.0};
+    hitch.trailer_point = {trailer.hitch_x, 0.0};
+    hitch.spec = &trailer;
+    hitch.stop_rate = trailer.stop_moment / (trailer.stop_end - trailer.stop_start);
+    // The seed's spring coupling for its check: PIN = the heavier body's weight per inch (N/m),
+    // CFW = 0.5 sqrt(PIN m) with m that body's mass.
+    const double heavier = std::max(m->scenario.vehicles[i].mass, trailer.mass);
+    hitch.spring_stiffness = heavier * kGravity / 0.0254;
+    hitch.spring_damping = 0.5 * std::sqrt(hitch.spring_stiffness * heavier);
+    m->hitches.push_back(hitch);
+  }
 }
+
+void prepare_collisions(SimModel* m) {
+  const int n = static_cast<int>(m->bodies.size());
+  const SimulationSettings& sim = m->scenario.simulation;
+  m->collision_settings.inter_vehicle_friction = sim.inter_vehicle_friction;
+  m->collision_settings.friction_full_speed = sim.inter_vehicle_friction_speed;
+  m->peripheries.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    m->peripheries.push_back(prepare_periphery(*m->bodies[i], sim.vector_spacing, &m->warnings));
+  }
+  m->pair_index.assign(static_cast<std::size_t>(n) * n, -1);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Vehicle& vi = *m->bodies[i];
+      const Vehicle& vj = *m->bodies[j];
+      if (vi.fixed && vj.fixed) continue;
+      // No contact between a vehicle and its own trailer (as EDSMAC4; a jackknife is flagged).
+      if (m->owner[i] == m->owner[j]) continue;
+      m->pair_index[static_cast<std::size_t>(i) * n + j] = static_cast<int>(m->pairs.size());
+      PairState pair;
+      const bool i_first = vj.fixed || (!vi.fixed && vi.mass <= vj.mass);
+      pair.a = i_first ? i : j;
+      pair.b = i_first ? j : i;
+      m->pairs.push_back(std::move(pair));
+    }
+  }
+  for (const Periphery& p : m->peripheries) {
+    m->bounding_radius.push_back(std::hypot(std::max(p.cg_to_front, p.cg_to_rear), p.half_width));
+  }
+  m->spare_vectors = m->peripheries.front().count();
+}
+
+}  // namespace
 
 SimModel make_model(const Scenario& scenario, const EngineOptions& options) {
   SimModel m;
@@ -371,57 +199,6 @@ SimModel make_model(const Scenario& scenario, const EngineOptions& options) {
   return m;
 }
 
-void prepare_trailers(SimModel* m) {
-  for (int i = 0; i < m->vehicle_count; ++i) {
-    if (m->trailer_body[i] < 0) continue;
-    const Trailer& trailer = *m->scenario.vehicles[i].trailer;
-    HitchState hitch;
-    hitch.tractor = i;
-    hitch.trailer = m->trailer_body[i];
-    hitch.tractor_point = {trailer.tractor_hitch_x, 0.0};
-    hitch.trailer_point = {trailer.hitch_x, 0.0};
-    hitch.spec = &trailer;
-    hitch.stop_rate = trailer.stop_moment / (trailer.stop_end - trailer.stop_start);
-    // The seed's spring coupling for its check: PIN = the heavier body's weight per inch (N/m),
-    // CFW = 0.5 sqrt(PIN m) with m that body's mass.
-    const double heavier = std::max(m->scenario.vehicles[i].mass, trailer.mass);
-    hitch.spring_stiffness = heavier * kGravity / 0.0254;
-    hitch.spring_damping = 0.5 * std::sqrt(hitch.spring_stiffness * heavier);
-    m->hitches.push_back(hitch);
-  }
-}
-
-void prepare_collisions(SimModel* m) {
-  const int n = static_cast<int>(m->bodies.size());
-  const SimulationSettings& sim = m->scenario.simulation;
-  m->collision_settings.inter_vehicle_friction = sim.inter_vehicle_friction;
-  m->collision_settings.friction_full_speed = sim.inter_vehicle_friction_speed;
-  m->peripheries.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    m->peripheries.push_back(prepare_periphery(*m->bodies[i], sim.vector_spacing, &m->warnings));
-  }
-  m->pair_index.assign(static_cast<std::size_t>(n) * n, -1);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const Vehicle& vi = *m->bodies[i];
-      const Vehicle& vj = *m->bodies[j];
-      if (vi.fixed && vj.fixed) continue;
-      // No contact between a vehicle and its own trailer (as EDSMAC4; a jackknife is flagged).
-      if (m->owner[i] == m->owner[j]) continue;
-      m->pair_index[static_cast<std::size_t>(i) * n + j] = static_cast<int>(m->pairs.size());
-      PairState pair;
-      const bool i_first = vj.fixed || (!vi.fixed && vi.mass <= vj.mass);
-      pair.a = i_first ? i : j;
-      pair.b = i_first ? j : i;
-      m->pairs.push_back(std::move(pair));
-    }
-  }
-  for (const Periphery& p : m->peripheries) {
-    m->bounding_radius.push_back(std::hypot(std::max(p.cg_to_front, p.cg_to_rear), p.half_width));
-  }
-  m->spare_vectors = m->peripheries.front().count();
-}
-
 SimData make_data(const SimModel& m) {
   SimData d;
   const std::size_t n = m.bodies.size();
@@ -468,6 +245,55 @@ SimData make_data(const SimModel& m) {
     d.contacts.reserve(16);
   }
   return d;
+}
+
+namespace {
+
+// The step and its parts: functions of the constant model and the changing data.
+JointBody joint_body(const SimModel& m, SimData& d, int body);
+void apply_due_changes(const SimModel& m, SimData& d, double t);
+double next_change_time(const SimModel& m, const SimData& d, double t);
+void compute_tire_forces(const SimModel& m, SimData& d, double t, double dt);
+void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double dt);
+void record_impulses(const SimModel& m, SimData& d, double dt);
+bool collision_forces(const SimModel& m, SimData& d, double t, std::string* failure);
+void account_collision_work(SimData& d, double dt);
+void update_steering_modes(const SimModel& m, SimData& d, double t);
+void update_constraint_windows(const SimModel& m, SimData& d, double t);
+void hitch_springs(const SimModel& m, SimData& d);
+void integrate(const SimModel& m, SimData& d, double dt);
+void solve_joints(const SimModel& m, SimData& d, double dt);
+// Adds a constraint's step impulse to the body's collision impulse; `acted`: the constraint
+// delivered a linear or angular impulse this step (which counts as contact).
+void record_joint_impulse(const SimModel& m, SimData& d, int body, const Vec2& impulse, bool acted);
+void update_steering(const SimModel& m, SimData& d, double dt);
+void update_pitch(const SimModel& m, SimData& d, double dt);
+void track_articulation(const SimModel& m, SimData& d, double t);
+bool check_numerics(const SimModel& m, const SimData& d, double t, std::string* message);
+void update_rest(const SimModel& m, SimData& d, double t);
+// The rest criterion of one body's CG speed and yaw rate (simulation.rest).
+bool below_rest_thresholds(const SimModel& m, const VehicleState& state);
+// Holds a body still from time t on.
+void bring_to_rest(SimData& d, std::size_t body, double t);
+void wake(const SimModel& m, SimData& d, int vehicle);
+// The separation state of every body that has touched another, at the end of a contact at t:
+// the last contact's, and the primary separation's while the primary collision lasts.
+void record_separation(SimData& d, double t);
+double choose_step(const SimModel& m, const SimData& d, double t);
+// The broad phase: this step's near pairs (SimData::near_pairs) from the bodies' boxes.
+void find_near_pairs(const SimModel& m, SimData& d);
+// What the narrow checks find for a pair that is not in contact at time t: no force, and its
+// open contact interval, if any, ends.
+void no_contact(SimData& d, PairState* pair, double t);
+// Gives the pair its collision workspace, as reserved for it (a spare one when they fit).
+void take_workspace(const SimModel& m, SimData& d, PairState* pair);
+void notify(const SimModel& m, const SimData& d, double t, double dt);
+SimulationResult run(const SimModel& m, SimData& d);
+void finish(const SimModel& m, SimData& d, SimulationResult* result);
+bool constraint_holds(const SimModel& m, const SimData& d, int body);
+
+bool all_at_rest(const SimData& d) {
+  return std::all_of(d.at_rest.begin(), d.at_rest.end(), [](bool rest) { return rest; });
 }
 
 JointBody joint_body(const SimModel& m, SimData& d, int body) {
@@ -1735,10 +1561,13 @@ SimulationResult simulate(const Scenario& scenario, StepObserver* observer,
     result.message = problems;
     return result;
   }
-  const SimModel model = make_model(scenario, options);
-  SimData data = make_data(model);
-  data.observer = observer;
-  return run(model, data);
+  return simulate(make_model(scenario, options), observer);
+}
+
+SimulationResult simulate(const SimModel& m, StepObserver* observer) {
+  SimData d = make_data(m);
+  d.observer = observer;
+  return run(m, d);
 }
 
 }  // namespace smacfit
