@@ -3,7 +3,8 @@
 // neither touching nor approaching as the narrow checks judge it; and so the engine with the
 // broad phase gives the same results bit for bit as with every pair checked at every step, on
 // random crowds of vehicles that collide and on every bundled case. Also: a run of many
-// vehicles does not allocate in its step loop.
+// vehicles does not allocate in its step loop, and a model built once (core/sim_model.h) runs as
+// its scenario does, run after run.
 #include "core/broad_phase.h"
 
 #include <gtest/gtest.h>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "core/collision.h"
+#include "core/sim_model.h"
 #include "core/simulate.h"
 #include "tests/support/counting_allocator.h"  // defines this executable's operator new
 #include "tests/support/physics_test_support.h"
@@ -253,14 +255,9 @@ void expect_same_outcome(const VehicleOutcome& x, const VehicleOutcome& y,
 // Every output of the two runs, bit for bit: status and message, steps, end time, per body the
 // outcome and final periphery, every contact interval, the energy, the warnings, and every step
 // record.
-void expect_identical_runs(const Scenario& scenario, const std::string& what) {
-  EngineOptions every_pair;
-  every_pair.broad_phase = false;
-  RecordBits reference_records;
-  RecordBits records;
-  const SimulationResult reference = simulate(scenario, &reference_records, every_pair);
-  const SimulationResult result = simulate(scenario, &records);
-  SCOPED_TRACE(what);
+void expect_identical_results(const SimulationResult& result, const RecordBits& records,
+                              const SimulationResult& reference,
+                              const RecordBits& reference_records) {
   ASSERT_EQ(result.status, reference.status);
   EXPECT_EQ(result.message, reference.message);
   EXPECT_EQ(result.steps, reference.steps);
@@ -299,6 +296,18 @@ void expect_identical_runs(const Scenario& scenario, const std::string& what) {
     }
   }
   EXPECT_TRUE(records.bits == reference_records.bits) << "the step records differ";
+}
+
+// The run with the broad phase is the run with every pair checked at every step.
+void expect_identical_runs(const Scenario& scenario, const std::string& what) {
+  EngineOptions every_pair;
+  every_pair.broad_phase = false;
+  RecordBits reference_records;
+  RecordBits records;
+  const SimulationResult reference = simulate(scenario, &reference_records, every_pair);
+  const SimulationResult result = simulate(scenario, &records);
+  SCOPED_TRACE(what);
+  expect_identical_results(result, records, reference, reference_records);
 }
 
 // A crowd of 3 to 12 crash cars (and in some crowds a rigid wall, or a tractor-semitrailer whose
@@ -424,6 +433,31 @@ TEST(BroadPhase, SameResultsAsEveryPairCheckedOnTheBundledCases) {
     const CaseReadResult read = read_case_file(entry.path().string());
     ASSERT_TRUE(read.ok()) << entry.path();
     expect_identical_runs(read.case_file.scenario, entry.path().filename().string());
+  }
+}
+
+// ---- A model built once -----------------------------------------------------------------------
+
+// Each run of a model makes its data afresh: the second run of one model is its first, and both
+// are the run of its scenario, on every bundled case (the crush of the first run, its contacts
+// and its rest leave the model as it was).
+TEST(SimModel, EachRunOfAModelIsTheRunOfItsScenario) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(SMACFIT_SOURCE_DIR) / "cases")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const CaseReadResult read = read_case_file(entry.path().string());
+    ASSERT_TRUE(read.ok()) << entry.path();
+    const Scenario& scenario = read.case_file.scenario;
+    SCOPED_TRACE(entry.path().filename().string());
+    RecordBits reference_records;
+    const SimulationResult reference = simulate(scenario, &reference_records);
+    const SimModel model = make_model(scenario);
+    for (int run = 0; run < 2; ++run) {
+      SCOPED_TRACE("run " + std::to_string(run));
+      RecordBits records;
+      const SimulationResult result = simulate(model, &records);
+      expect_identical_results(result, records, reference, reference_records);
+    }
   }
 }
 
