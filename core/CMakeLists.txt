@@ -2,6 +2,7 @@
 # depends on the standard library and Eigen only.
 add_library(smacfit_core
   scenario.cpp
+  rules.cpp
   units.cpp
   limits.cpp
   tire.cpp

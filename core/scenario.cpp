@@ -1,10 +1,6 @@
 #include "core/scenario.h"
 
 #include <algorithm>
-#include <cmath>
-#include <sstream>
-
-#include "core/limits.h"
 
 namespace smacfit {
 
@@ -33,56 +29,6 @@ Restitution Restitution::normal() {
 }
 Restitution Restitution::plastic() { return {5.0e-5, 0.10 / kInch, 50.0 / (kInch * kInch)}; }
 Restitution Restitution::elastic() { return {1.000, 2.0e-5 / kInch, 1.0e-10 / (kInch * kInch)}; }
-
-std::vector<std::string> SimulationSettings::validate() const {
-  std::vector<std::string> errors;
-  auto require_positive = [&errors](double value, const char* field) {
-    if (!(value > 0) || !std::isfinite(value)) {
-      std::ostringstream message;
-      message << field << ": must be > 0, got " << value;
-      errors.push_back(message.str());
-    }
-  };
-  require_positive(max_time, "simulation.max_time");
-  require_positive(dt_trajectory, "simulation.dt.trajectory");
-  require_positive(dt_collision, "simulation.dt.collision");
-  require_positive(dt_separation, "simulation.dt.separation");
-  // The limits that bound a run's time and memory (core/limits.h). A field already reported
-  // as not positive is not reported again.
-  auto require_within = [&errors](double value, double low, double high, const char* field) {
-    if (value > 0 && std::isfinite(value) && !(value >= low && value <= high)) {
-      std::ostringstream message;
-      message << field << ": must be >= " << low << " s and <= " << high << " s, got " << value
-              << " s";
-      errors.push_back(message.str());
-    }
-  };
-  require_within(max_time, 0, limits::kMaxRunTime, "simulation.max_time");
-  require_within(dt_trajectory, limits::kMinTimeStep, limits::kMaxTimeStep,
-                 "simulation.dt.trajectory");
-  require_within(dt_collision, limits::kMinTimeStep, limits::kMaxTimeStep,
-                 "simulation.dt.collision");
-  require_within(dt_separation, limits::kMinTimeStep, limits::kMaxTimeStep,
-                 "simulation.dt.separation");
-  const double smallest_step = std::min({dt_trajectory, dt_collision, dt_separation});
-  if (max_time > 0 && smallest_step > 0 && std::isfinite(max_time) &&
-      max_time <= limits::kMaxRunTime && smallest_step >= limits::kMinTimeStep &&
-      max_time / smallest_step > limits::kMaxSteps) {
-    std::ostringstream message;
-    message << "simulation.max_time: a run of " << max_time << " s at the smallest time step ("
-            << smallest_step << " s) may take " << max_time / smallest_step
-            << " steps, more than the limit of " << limits::kMaxSteps
-            << "; shorten max_time or lengthen the steps";
-    errors.push_back(message.str());
-  }
-  require_positive(rest_speed, "simulation.rest.speed");
-  require_positive(rest_yaw_rate, "simulation.rest.yaw_rate");
-  if (!(separation_window >= 0)) errors.push_back("simulation.separation_window: must be >= 0");
-  if (!(inter_vehicle_friction >= 0)) {
-    errors.push_back("simulation.inter_vehicle_friction: must be >= 0");
-  }
-  return errors;
-}
 
 CrushEnd default_c1_end(Side side) {
   return side == Side::Front || side == Side::Rear ? CrushEnd::Left : CrushEnd::Rear;

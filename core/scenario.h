@@ -6,6 +6,12 @@
 // headings and yaw rates are positive clockwise. Vehicle axes: x forward, y to the right.
 //
 // A Scenario is never modified by the engine; the fitter builds modified copies.
+//
+// The rules the data must satisfy are the structs' own: each `validate()` returns the problems
+// of its struct (core/problem.h), its fields named by their path relative to the struct as the
+// case format spells it; the rules are written once, in core/rules.cpp. Scenario::validate()
+// gathers them all, simulate() refuses a scenario that has any, and the case reader locates
+// each in the file.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,6 +20,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "core/problem.h"
 
 namespace smacfit {
 
@@ -49,6 +57,10 @@ struct TimeTable {
 
   bool empty() const { return times.empty(); }
   double at(double t) const;
+
+  // As many values as times, every entry finite, times non-decreasing ("[k]" is row k, "[k][0]"
+  // its time, "[k][1]" its value, as the case format writes a table [[t, value], ...]).
+  std::vector<Problem> validate() const;
 };
 
 struct Geometry {
@@ -62,6 +74,11 @@ struct Geometry {
 
   double cg_to_rear() const { return length - cg_to_front; }               // m, CG to rear bumper
   double cg_to_rear_axle() const { return wheelbase - cg_to_front_axle; }  // m, "b"
+
+  // The outline a fixed object needs: length and width > 0.
+  std::vector<Problem> validate_outline() const;
+  // A vehicle's: the outline, wheelbase > 0, 0 < cg_to_front_axle < wheelbase, tracks > 0.
+  std::vector<Problem> validate() const;
 };
 
 struct TireProperties {
@@ -74,6 +91,11 @@ struct TireProperties {
   // wheel's rolling direction. EDC's guidance for free-rolling undamaged tires is 0.01-0.02 of
   // the load (HVE EDCRASH manual, tables 2-6 and 5-1: 0.01/mu-0.02/mu of available friction).
   double rolling_resistance = 0.01;
+
+  // Friction multipliers finite and >= 0, cornering stiffnesses (where given) finite and >= 0,
+  // rolling resistance in [0, 1): the tire model clamps friction at zero (max(0, NaN) is 0), so
+  // a NaN or negative value would silently give a frictionless run instead of an error.
+  std::vector<Problem> validate() const;
 };
 
 enum class Side : int { Front = 0, Rear = 1, Left = 2, Right = 3 };
@@ -107,12 +129,20 @@ struct Structure {
   // never reads the evidence; unset: kDefaultMatchingDepth.
   std::array<std::optional<double>, 4> matching_depth{};
   Restitution restitution = Restitution::normal();
+
+  // Kv (where given) finite and > 0, CRASH3 A finite and >= 0 and B finite and > 0, matching
+  // depths finite and > 0, restitution coefficients finite. The periphery takes a Kv that is
+  // not > 0 for "not given" and would silently replace it by the mean of the other sides.
+  std::vector<Problem> validate() const;
 };
 
 // Driver inputs, functions of time from the start of the run.
 struct Controls {
   TimeTable steer;                           // rad, front road-wheel angle, + = right
   std::array<TimeTable, kWheelCount> brake;  // fraction 0..1 of the available friction
+
+  // Each table valid (TimeTable::validate), at "steer" and "brake.LF" ... "brake.RR".
+  std::vector<Problem> validate() const;
 };
 
 // A change of tire properties during the run (SMAC-87 REREAD). Unset entries keep their value.
@@ -121,6 +151,10 @@ struct PropertyChange {
   std::array<std::optional<double>, kWheelCount> friction_multiplier{};
   std::array<std::optional<double>, kWheelCount> cornering_stiffness{};  // N/rad
   std::optional<double> rolling_resistance;
+
+  // A finite time; the values given obey the rules of TireProperties, at "tires.<field>".
+  // (That the changes of a vehicle are sorted by time is the vehicle's rule.)
+  std::vector<Problem> validate() const;
 };
 
 // Steering degree of freedom (SMAC-87 / m-smac cards 25-26, HVOSM-like; design note C2;
@@ -143,6 +177,9 @@ struct SteeringSystem {
   double max_angle = 25.0 * kDegToRad;  // rad, the stops (OMGPS)
   double pneumatic_trail = 0.0381;      // m (1.5 in; design note C2: typical 1-2 in)
   bool active() const { return mode != Mode::Off; }
+
+  // When active: inertia > 0, friction_torque >= 0, max_angle > 0, pneumatic_trail >= 0.
+  std::vector<Problem> validate() const;
 };
 
 // Dynamic weight transfer from the pitch response to a frontal or rear impact (the seed's
@@ -159,6 +196,9 @@ struct WeightTransfer {
   double arm = 0.2;            // m, CG height above the collision force's line of action
   double frequency = 1.2;      // Hz, pitch natural frequency of the sprung mass
   double damping_ratio = 0.3;  // of the pitch mode
+
+  // When enabled: frequency > 0 and damping_ratio >= 0.
+  std::vector<Problem> validate() const;
 };
 
 // An articulated vehicle's trailer (SMAC-87 tractor-semitrailer option, EDSMAC4 hitch;
@@ -192,6 +232,14 @@ struct Trailer {
   double jackknife_angle = 70.0 * kDegToRad;  // rad
   std::optional<Structure> structure;         // crush properties; none: cannot be struck
   double cg_to_rear() const { return length - cg_to_front; }
+
+  // Mass, yaw inertia, length, width and track > 0; the axle behind the CG and the hitch ahead
+  // of it (axle_x < 0 < hitch_x), both finite, and the vehicle's hitch point finite; stops
+  // 0 < stop_start < stop_end, stop_moment > 0, articulation friction >= 0, a finite jackknife
+  // angle > 0; the tires as a vehicle's; the brake tables and the structure valid. Paths as the
+  // case format's trailer block: "geometry.axle_x", "hitch.trailer_x", "articulation.stops[1]".
+  // (That the hitch load leaves both of the vehicle's axles loaded is the vehicle's rule.)
+  std::vector<Problem> validate() const;
 };
 
 struct Vehicle {
@@ -210,6 +258,12 @@ struct Vehicle {
   SteeringSystem steering;              // off unless the case has a steering block
   WeightTransfer weight_transfer;       // off unless the case asks for it
   std::optional<Trailer> trailer;       // an articulated vehicle
+
+  // The rules of its parts, at their paths ("geometry.wheelbase", "changes[2].time",
+  // "trailer.hitch.x"), and its own: mass and yaw inertia > 0, changes sorted by time (the
+  // engine applies them in list order), no trailer behind a fixed object, and a hitch load that
+  // leaves both axles loaded. A fixed object needs only its outline and structure.
+  std::vector<Problem> validate() const;
 };
 
 // A region of the road with its own friction coefficient.
@@ -222,12 +276,19 @@ struct FrictionZone {
   Vec2 line_from{0, 0};       // directed line through two points, for Kind::HalfPlane
   Vec2 line_to{0, 0};
   bool right_side = true;  // the zone is the side right (true) or left of the directed line
+
+  // A finite friction >= 0.
+  std::vector<Problem> validate() const;
 };
 
 struct Surface {
   double friction = 0.75;           // default tire-road friction where no zone applies
   double speed_decrement = 0.0;     // s/m; mu = mu0 * (1 - speed_decrement * tire speed) (m-smac)
   std::vector<FrictionZone> zones;  // first zone containing a tire's contact point wins
+
+  // A finite friction >= 0, a finite speed decrement >= 0 ("friction_decrement" in the case
+  // format), every zone valid ("zones[k].friction").
+  std::vector<Problem> validate() const;
 };
 
 // State of a vehicle at t = 0.
@@ -262,6 +323,12 @@ struct ImpulsiveConstraint {
   double angular_stiffness = 0;    // N m/rad
   double angular_damping = 0;      // N m s/rad
   double max_angular_impulse = 0;  // N m s (0: no angular part)
+
+  // A finite duration > 0 and a finite start >= 0 (when given); a linear or an angular part
+  // (a capacity > 0), each with a stiffness or a damping > 0; stiffnesses and dampings >= 0.
+  // Paths as the case format's: "duration", "linear.stiffness", "angular". (The vehicles it
+  // joins are checked by the scenario, which has them.)
+  std::vector<Problem> validate() const;
 };
 // Numerical settings of a run ("Options" in the model/state/options/report split).
 struct SimulationSettings {
@@ -280,8 +347,10 @@ struct SimulationSettings {
   double rest_speed = 0.05;                // m/s
   double rest_yaw_rate = 1.0 * kDegToRad;  // rad/s
 
-  // One message per violated constraint, naming the field; empty when valid.
-  std::vector<std::string> validate() const;
+  // Steps and times finite and > 0; max_time and the steps within the limits of core/limits.h,
+  // and not more steps than limits::kMaxSteps; the rest thresholds > 0; separation window and
+  // inter-vehicle friction >= 0. Paths as in the case format's simulation block ("dt.collision").
+  std::vector<Problem> validate() const;
 };
 
 // ---- Evidence (measured at the scene). Every item refers to a vehicle by index. -----------
@@ -395,6 +464,11 @@ struct Evidence {
   std::vector<ScalarEvidence> delta_v;
   std::vector<ScalarEvidence> speed;
   std::vector<EdrEvidence> edr;  // at most one per vehicle
+
+  // Every item refers to one of `vehicles`; a trailer item or a trailer wheel's mark to a
+  // vehicle with a trailer, a mark to a wheel LF .. RT or the CG; at most one EDR item per
+  // vehicle, none of a fixed object. Paths as "rest[0].vehicle", "marks[2].wheel".
+  std::vector<Problem> validate(const std::vector<Vehicle>& vehicles) const;
 };
 
 struct Scenario {
@@ -409,6 +483,13 @@ struct Scenario {
 
   // Index of the vehicle with this id, or -1.
   int vehicle_index(std::string_view id) const;
+
+  // Every rule of the model, at the case format's paths: the simulation settings
+  // ("simulation.dt.collision"), at most limits::kMaxVehicles vehicles, one start per vehicle,
+  // each vehicle ("vehicles[1].geometry.wheelbase"), each constraint and the vehicles it joins
+  // ("constraints[0].between": two different vehicles, the first not fixed), the surface and
+  // the evidence's references. Empty: the engine can run it.
+  std::vector<Problem> validate() const;
 };
 
 }  // namespace smacfit

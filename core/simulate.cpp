@@ -8,7 +8,6 @@
 #include "core/crash3.h"
 #include "core/crush_summary.h"
 #include "core/joints.h"
-#include "core/limits.h"
 #include "core/structure.h"
 #include "core/terrain.h"
 #include "core/tire.h"
@@ -1403,165 +1402,14 @@ bool Engine::check_numerics(double t, std::string* message) const {
 
 }  // namespace
 
-std::string validate_for_engine(const Scenario& scenario) {
-  std::ostringstream out;
-  for (const std::string& error : scenario.simulation.validate()) out << error << "; ";
-  if (scenario.vehicles.size() > limits::kMaxVehicles) {
-    out << "vehicles: at most " << limits::kMaxVehicles << " vehicles and objects; ";
-  }
-  if (scenario.start.size() != scenario.vehicles.size()) {
-    out << "start: one entry per vehicle is required; ";
-  }
-  for (const Vehicle& v : scenario.vehicles) {
-    const Geometry& g = v.geometry;
-    if (!(g.length > 0) || !(g.width > 0)) out << v.id << ": length and width must be > 0; ";
-    if (v.fixed) continue;
-    if (!(v.mass > 0) || !(v.yaw_inertia > 0))
-      out << v.id << ": mass and yaw_inertia must be > 0; ";
-    if (!(g.wheelbase > 0) || !(g.cg_to_front_axle > 0) || !(g.cg_to_front_axle < g.wheelbase)) {
-      out << v.id << ": need 0 < cg_to_front_axle < wheelbase; ";
-    }
-    if (!(g.track_front > 0) || !(g.track_rear > 0)) out << v.id << ": track must be > 0; ";
-    // Tire data: the tire model clamps friction at zero (max(0, NaN) is 0), so a NaN or
-    // negative value here would silently give a frictionless run instead of an error.
-    auto check_tire_values = [&out](const std::string& where,
-                                    const std::array<std::optional<double>, kWheelCount>& mu,
-                                    const std::array<std::optional<double>, kWheelCount>& c,
-                                    const std::optional<double>& rr) {
-      for (int w = 0; w < kWheelCount; ++w) {
-        const std::string wheel = std::string(kWheelNames[w]);
-        if (mu[w] && !(*mu[w] >= 0 && std::isfinite(*mu[w]))) {
-          out << where << "friction_multiplier[" << wheel << "]: must be finite and >= 0; ";
-        }
-        if (c[w] && !(*c[w] >= 0 && std::isfinite(*c[w]))) {
-          out << where << "cornering_stiffness[" << wheel << "]: must be finite and >= 0; ";
-        }
-      }
-      if (rr && !(*rr >= 0 && *rr < 1)) out << where << "rolling_resistance: must be in [0, 1); ";
-    };
-    std::array<std::optional<double>, kWheelCount> multipliers;
-    for (int w = 0; w < kWheelCount; ++w) multipliers[w] = v.tires.friction_multiplier[w];
-    check_tire_values(v.id + ": tires.", multipliers, v.tires.cornering_stiffness,
-                      v.tires.rolling_resistance);
-    for (std::size_t k = 0; k < v.changes.size(); ++k) {
-      const PropertyChange& change = v.changes[k];
-      const std::string where = v.id + ": changes[" + std::to_string(k) + "].";
-      if (!std::isfinite(change.time)) out << where << "time: must be finite; ";
-      // The engine applies changes in list order (next_change), so an out-of-order entry would
-      // be held back until the later one before it comes due.
-      if (k > 0 && change.time < v.changes[k - 1].time) {
-        out << where << "time: changes must be sorted by time; ";
-      }
-      check_tire_values(where, change.friction_multiplier, change.cornering_stiffness,
-                        change.rolling_resistance);
-    }
-  }
-  for (const Vehicle& v : scenario.vehicles) {
-    if (v.steering.active() && !(v.steering.inertia > 0 && v.steering.friction_torque >= 0 &&
-                                 v.steering.max_angle > 0 && v.steering.pneumatic_trail >= 0)) {
-      out << v.id << ": steering: need inertia > 0, friction_torque >= 0, max_angle > 0, "
-          << "pneumatic_trail >= 0; ";
-    }
-    if (v.weight_transfer.enabled &&
-        !(v.weight_transfer.frequency > 0 && v.weight_transfer.damping_ratio >= 0)) {
-      out << v.id << ": weight_transfer: need frequency > 0 and damping_ratio >= 0; ";
-    }
-    if (!v.trailer) continue;
-    const Trailer& t = *v.trailer;
-    if (v.fixed) out << v.id << ": a fixed object cannot tow a trailer; ";
-    if (!(t.mass > 0) || !(t.yaw_inertia > 0) || !(t.length > 0) || !(t.width > 0) ||
-        !(t.track > 0)) {
-      out << v.id << ": trailer: mass, yaw_inertia, length, width and track must be > 0; ";
-    }
-    if (!(t.axle_x < 0) || !(t.hitch_x > 0)) {
-      out << v.id << ": trailer: need axle_x < 0 < hitch.trailer_x; ";
-    }
-    if (!(t.stop_start > 0 && t.stop_end > t.stop_start && t.stop_moment > 0 &&
-          t.articulation_friction >= 0)) {
-      out << v.id << ": trailer: need 0 < stops[0] < stops[1], stop_moment > 0, friction >= 0; ";
-    }
-    if (!std::isfinite(t.tractor_hitch_x) || !std::isfinite(t.hitch_x) ||
-        !std::isfinite(t.axle_x) || !(t.jackknife_angle > 0 && std::isfinite(t.jackknife_angle))) {
-      out << v.id << ": trailer: hitch, axle and jackknife angle must be finite; ";
-    }
-    for (int k = 0; k < 2; ++k) {
-      const char* wheel = k == 0 ? "LT" : "RT";
-      if (!(t.friction_multiplier[k] >= 0 && std::isfinite(t.friction_multiplier[k]))) {
-        out << v.id << ": trailer.tires.friction_multiplier[" << wheel
-            << "]: must be finite and >= 0; ";
-      }
-      const auto& c = t.cornering_stiffness[k];
-      if (c && !(*c >= 0 && std::isfinite(*c))) {
-        out << v.id << ": trailer.tires.cornering_stiffness[" << wheel
-            << "]: must be finite and >= 0; ";
-      }
-    }
-    // The hitch load must leave both of the vehicle's axles loaded (moments about the axles).
-    const double a = v.geometry.cg_to_front_axle;
-    const double b = v.geometry.cg_to_rear_axle();
-    const double weight = v.mass * kGravity;
-    if (t.hitch_x > t.axle_x && t.axle_x < 0) {
-      const double load = hitch_load(t);
-      if (!(weight * b + load * (t.tractor_hitch_x + b) > 0) ||
-          !(weight * a + load * (a - t.tractor_hitch_x) > 0)) {
-        out << v.id << ": trailer: the hitch at x = " << t.tractor_hitch_x
-            << " m lifts an axle of the vehicle off the road; ";
-      }
-    }
-  }
-  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
-  for (std::size_t k = 0; k < scenario.constraints.size(); ++k) {
-    const ImpulsiveConstraint& c = scenario.constraints[k];
-    const std::string where = "constraints[" + std::to_string(k) + "]: ";
-    if (c.vehicle < 0 || c.vehicle >= vehicle_count || c.other >= vehicle_count ||
-        c.other == c.vehicle || c.other < -1) {
-      out << where << "needs two different vehicles (or a vehicle and the ground); ";
-      continue;
-    }
-    if (scenario.vehicles[c.vehicle].fixed) out << where << "the first body cannot be fixed; ";
-    if (!(c.duration > 0) || !std::isfinite(c.duration)) {
-      out << where << "duration must be finite and > 0; ";
-    }
-    if (c.start && !(*c.start >= 0 && std::isfinite(*c.start))) {
-      out << where << "start must be finite and >= 0; ";
-    }
-    if (c.max_impulse > 0 && !(c.stiffness > 0 || c.damping > 0)) {
-      out << where << "the linear part needs a stiffness or a damping > 0; ";
-    }
-    if (c.max_angular_impulse > 0 && !(c.angular_stiffness > 0 || c.angular_damping > 0)) {
-      out << where << "the angular part needs a stiffness or a damping > 0; ";
-    }
-    if (!(c.max_impulse > 0) && !(c.max_angular_impulse > 0)) {
-      out << where << "needs a linear or an angular part; ";
-    }
-    if (!(c.stiffness >= 0 && c.damping >= 0 && c.angular_stiffness >= 0 &&
-          c.angular_damping >= 0)) {
-      out << where << "stiffness and damping must be >= 0; ";
-    }
-  }
-  const Surface& surface = scenario.surface;
-  if (!(surface.friction >= 0 && std::isfinite(surface.friction))) {
-    out << "surface.friction: must be finite and >= 0; ";
-  }
-  if (!(surface.speed_decrement >= 0 && std::isfinite(surface.speed_decrement))) {
-    out << "surface.speed_decrement: must be finite and >= 0; ";
-  }
-  for (std::size_t k = 0; k < surface.zones.size(); ++k) {
-    const double mu = surface.zones[k].friction;
-    if (!(mu >= 0 && std::isfinite(mu))) {
-      out << "surface.zones[" << k << "].friction: must be finite and >= 0; ";
-    }
-  }
-  return out.str();
-}
-
 SimulationResult simulate(const Scenario& scenario, StepObserver* observer,
                           const EngineOptions& options) {
-  const std::string problems = validate_for_engine(scenario);
+  // The rules of the model (core/rules.cpp); the engine relies on them from here on.
+  const std::vector<Problem> problems = scenario.validate();
   if (!problems.empty()) {
     SimulationResult result;
     result.status = RunStatus::InvalidInput;
-    result.message = problems;
+    result.message = join_problems(problems);
     return result;
   }
   Engine engine(scenario, observer, options);

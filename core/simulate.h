@@ -195,15 +195,12 @@ struct EngineOptions {
   Hitch hitch = Hitch::Constraint;
 };
 
-// Checks the parts of a Scenario the engine relies on, one "field: problem; " per problem (empty
-// when there is none); simulate() runs it first. The case reader reports the same problems with
-// file positions; this guards programmatic callers (the fitter, tests).
-std::string validate_for_engine(const Scenario& scenario);
-
 // Initial state of a vehicle from its start entry.
 VehicleState initial_state(const StartState& start);
 
-// Runs the scenario from its start state to rest of all vehicles or simulation.max_time.
+// Runs the scenario from its start state to rest of all vehicles or simulation.max_time. A
+// scenario with problems (Scenario::validate) is not run: InvalidInput, and the problems as
+// "field: message; field: message" in the message.
 SimulationResult simulate(const Scenario& scenario, StepObserver* observer = nullptr,
                           const EngineOptions& options = {});
 

@@ -351,7 +351,7 @@ class CaseParser {
     scenario_.start.assign(scenario_.vehicles.size(), StartState{});
     if (const auto start = map.required("start")) read_start(*start);
     if (const auto simulation = map.optional("simulation")) read_simulation(*simulation);
-    validate_simulation(map.self());
+    validate_simulation();
     if (const auto constraints = map.optional("constraints")) read_constraints(*constraints);
     if (const auto evidence = map.optional("evidence")) read_evidence(*evidence);
     if (const auto fit = map.optional("fit")) read_fit(*fit);
@@ -1555,7 +1555,6 @@ class CaseParser {
 
   void read_simulation(const Field& field) {
     if (!expect_map(field, "a map {max_time, dt, inter_vehicle_friction, ...}")) return;
-    simulation_mark_ = field.mark;
     MapFields map(reporter_, field);
     SimulationSettings& settings = scenario_.simulation;
     read_positive(map, "max_time", Dimension::Time, &settings.max_time);
@@ -1601,20 +1600,16 @@ class CaseParser {
     map.finish();
   }
 
-  // SimulationSettings::validate() has the last word; its messages ("field: what") are kept
-  // for the fields not already reported above.
-  void validate_simulation(const Field& root) {
-    for (const std::string& message : scenario_.simulation.validate()) {
-      const std::size_t colon = message.find(": ");
-      const std::string field =
-          colon == std::string::npos ? "simulation" : message.substr(0, colon);
-      const std::string what = colon == std::string::npos ? message : message.substr(colon + 2);
-      if (reporter_.has_reported(field)) continue;
-      if (case_file_.locations.contains(field)) {
-        reporter_.add(case_file_.diagnostic(field, what));
-      } else {
-        reporter_.error(simulation_mark_.is_null() ? root.mark : simulation_mark_, field, what);
-      }
+  // The rules of the simulation settings (SimulationSettings::validate, core/rules.cpp) have
+  // the last word on them, for every command: each problem is located at its field (or, for a
+  // field the file leaves at its default, at the simulation block or the file's start), unless
+  // the field already has a problem of its own from above. The rest of the model's rules are
+  // the commands' that simulate (tools/case_rules.h).
+  void validate_simulation() {
+    for (Problem& problem : scenario_.simulation.validate()) {
+      problem.field = "simulation." + problem.field;
+      if (reporter_.has_reported(problem.field)) continue;
+      reporter_.add(case_file_.diagnostic(problem.field, std::move(problem.message)));
     }
   }
 
@@ -2276,7 +2271,6 @@ class CaseParser {
   Scenario& scenario_;
   FitSpec& fit_;
   bool vehicles_listed_ = false;  // the vehicles section was a list: references can be checked
-  YAML::Mark simulation_mark_ = YAML::Mark::null_mark();
 };
 
 }  // namespace

@@ -2,10 +2,9 @@
 
 #include <cmath>
 #include <string>
-#include <string_view>
+#include <utility>
 
 #include "core/collision.h"
-#include "core/simulate.h"
 #include "fit/parameters.h"
 #include "fit/residuals.h"
 #include "tools/crash_command.h"
@@ -14,30 +13,12 @@ namespace smacfit {
 
 namespace {
 
-std::string vehicle_path(std::size_t i) { return "vehicles[" + std::to_string(i) + "]"; }
-
-// The engine's own checks (validate_for_engine), which the reader's normally make first; any
-// left are located at the part of the case they name ("V1: ...", "constraints[0]: ...").
+// The rules of the model (Scenario::validate, core/rules.cpp), which the reader's own checks
+// normally meet first; each problem that is left is located at the field its path names, or at
+// the deepest part of that path the file has (a value left at its default: its block).
 void engine_problems(const CaseFile& case_file, std::vector<Diagnostic>* problems) {
-  const Scenario& scenario = case_file.scenario;
-  const std::string all = validate_for_engine(scenario);
-  std::size_t begin = 0;
-  while (begin < all.size()) {
-    std::size_t end = all.find("; ", begin);
-    if (end == std::string::npos) end = all.size();
-    const std::string message = all.substr(begin, end - begin);
-    begin = end + 2;
-    if (message.empty()) continue;
-    std::string field;
-    const std::size_t colon = message.find(": ");
-    const std::string head = colon == std::string::npos ? "" : message.substr(0, colon);
-    if (const int vehicle = scenario.vehicle_index(head); vehicle >= 0) {
-      field = vehicle_path(static_cast<std::size_t>(vehicle));
-    } else if (head.find('.') != std::string::npos || head.starts_with("constraints[") ||
-               head == "start" || head == "vehicles") {
-      field = head;
-    }
-    problems->push_back(case_file.diagnostic(field, message));
+  for (Problem& problem : case_file.scenario.validate()) {
+    problems->push_back(case_file.diagnostic(problem.field, std::move(problem.message)));
   }
 }
 

@@ -317,18 +317,18 @@ TEST(EngineInputChecks, ExtensionDataIsValidated) {
   c.max_impulse = 1000.0;
   Scenario rigid = base;
   rigid.constraints = {c};  // no stiffness, no damping: it would lock rigidly
-  refused(rigid, "the linear part needs a stiffness or a damping > 0");
+  refused(rigid, "constraints[0].linear: needs stiffness or damping (or both) > 0");
   Scenario no_start = base;
   c.stiffness = 1e6;
   c.start = std::numeric_limits<double>::quiet_NaN();
   no_start.constraints = {c};
-  refused(no_start, "start must be finite");
+  refused(no_start, "constraints[0].start: must be finite");
   Scenario lifted = testing::single_vehicle(tractor_semitrailer(), 10.0);
   lifted.vehicles[0].trailer->tractor_hitch_x = -8.0;  // far behind the rear axle
   refused(lifted, "lifts an axle of the vehicle off the road");
   Scenario bad_tire = testing::single_vehicle(tractor_semitrailer(), 10.0);
   bad_tire.vehicles[0].trailer->friction_multiplier[1] = -1.0;
-  refused(bad_tire, "trailer.tires.friction_multiplier[RT]");
+  refused(bad_tire, "vehicles[0].trailer.tires.friction_multiplier.RT");
 }
 
 }  // namespace

@@ -842,7 +842,7 @@ TEST(NumericalTrouble, InvalidSurfaceAndTireInputsAreRejected) {
   cases.push_back({"negative zone friction", s, "surface.zones[0].friction"});
   s = locked_skid(20.0, 0.7);
   s.surface.speed_decrement = nan;
-  cases.push_back({"NaN speed decrement", s, "surface.speed_decrement"});
+  cases.push_back({"NaN speed decrement", s, "surface.friction_decrement"});
   s = locked_skid(20.0, 0.7);
   s.vehicles[0].tires.friction_multiplier[kRR] = nan;
   cases.push_back({"NaN TIRMU", s, "friction_multiplier"});

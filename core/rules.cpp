@@ -1,0 +1,554 @@
+// The rules of the model's inputs, once: the `validate()` of each struct of core/scenario.h.
+//
+// Each returns the problems of its own fields, named by their path relative to the struct as
+// the case format spells it ("wheelbase", "dt.collision", "articulation.stops[1]"); a struct
+// that holds another prefixes its part's paths ("geometry.wheelbase"), up to the Scenario
+// ("vehicles[1].geometry.wheelbase"). simulate() refuses a scenario with any problem; the case
+// reader locates each problem in the file by its path (tools/case_rules.cpp).
+//
+// The conditions are written as !(value > 0) and the like, so that a NaN fails them.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/limits.h"
+#include "core/scenario.h"
+#include "core/trailer.h"
+#include "core/units.h"
+
+namespace smacfit {
+
+namespace {
+
+// A number as the messages print it: 6 significant digits, like the case reader's.
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << std::setprecision(6) << value;
+  return text.str();
+}
+
+// An SI value as the user reads it, with its unit ("2.7 m", "25 deg"); nan and inf bare.
+std::string value_text(double value_si, Dimension dimension) {
+  if (!std::isfinite(value_si)) return number_text(value_si);
+  std::string text = number_text(si_to_display(dimension, value_si));
+  const std::string_view unit = display_unit(dimension);
+  if (!unit.empty()) {
+    text += ' ';
+    text += unit;
+  }
+  return text;
+}
+
+// `path` under `prefix`: "geometry" + "wheelbase" is "geometry.wheelbase", "changes" + "[2]"
+// is "changes[2]", and a problem of the part itself (no path) is at the prefix.
+std::string joined_path(std::string_view prefix, const std::string& path) {
+  if (path.empty()) return std::string(prefix);
+  if (prefix.empty()) return path;
+  std::string joined(prefix);
+  if (path.front() != '[') joined += '.';
+  return joined + path;
+}
+
+std::string indexed(std::string_view list, std::size_t index) {
+  return std::string(list) + "[" + std::to_string(index) + "]";
+}
+
+// The problems of one struct. Nothing is built (no string, no allocation) while the rules hold:
+// simulate() runs them before every run, thousands of times in a fit.
+class Rules {
+ public:
+  void add(std::string field, std::string message) {
+    problems_.push_back({std::move(field), std::move(message)});
+  }
+
+  // Unless `holds`: "<requirement>, got <value>".
+  void require(bool holds, std::string_view field, std::string_view requirement, double value,
+               Dimension dimension) {
+    if (!holds) {
+      add(std::string(field), std::string(requirement) + ", got " + value_text(value, dimension));
+    }
+  }
+
+  void positive(std::string_view field, double value, Dimension dimension) {
+    if (!(value > 0)) {
+      require(false, field, "must be > " + value_text(0, dimension), value, dimension);
+    }
+  }
+
+  void non_negative(std::string_view field, double value, Dimension dimension) {
+    if (!(value >= 0)) {
+      require(false, field, "must be >= " + value_text(0, dimension), value, dimension);
+    }
+  }
+
+  void finite_positive(std::string_view field, double value, Dimension dimension) {
+    if (!(value > 0 && std::isfinite(value))) {
+      require(false, field, "must be finite and > " + value_text(0, dimension), value, dimension);
+    }
+  }
+
+  void finite_non_negative(std::string_view field, double value, Dimension dimension) {
+    if (!(value >= 0 && std::isfinite(value))) {
+      require(false, field, "must be finite and >= " + value_text(0, dimension), value, dimension);
+    }
+  }
+
+  void finite(std::string_view field, double value, Dimension dimension) {
+    if (!std::isfinite(value)) require(false, field, "must be finite", value, dimension);
+  }
+
+  // The problems of a part, at their paths under `prefix`.
+  void part(std::string_view prefix, std::vector<Problem> inner) {
+    for (Problem& problem : inner) {
+      problem.field = joined_path(prefix, problem.field);
+      problems_.push_back(std::move(problem));
+    }
+  }
+
+  // The same for the part at `list[index]`, its path built only when it has problems.
+  void part_at(std::string_view list, std::size_t index, std::vector<Problem> inner) {
+    if (!inner.empty()) part(indexed(list, index), std::move(inner));
+  }
+
+  std::vector<Problem> take() { return std::move(problems_); }
+
+ private:
+  std::vector<Problem> problems_;
+};
+
+std::string wheel_field(std::string_view map, std::string_view wheel) {
+  return std::string(map) + "." + std::string(wheel);
+}
+
+// Tire values given per wheel (a vehicle's, a property change's or a trailer's, `wheels` naming
+// them): friction multipliers and cornering stiffnesses finite and >= 0.
+template <std::size_t N>
+void tire_values(Rules& rules, const std::array<std::string_view, N>& wheels,
+                 const std::array<std::optional<double>, N>& friction_multiplier,
+                 const std::array<std::optional<double>, N>& cornering_stiffness) {
+  for (std::size_t w = 0; w < N; ++w) {
+    const std::optional<double>& mu = friction_multiplier[w];
+    if (mu && !(*mu >= 0 && std::isfinite(*mu))) {
+      rules.finite_non_negative(wheel_field("friction_multiplier", wheels[w]), *mu,
+                                Dimension::Dimensionless);
+    }
+    const std::optional<double>& c = cornering_stiffness[w];
+    if (c && !(*c >= 0 && std::isfinite(*c))) {
+      rules.finite_non_negative(wheel_field("cornering_stiffness", wheels[w]), *c,
+                                Dimension::CorneringStiffness);
+    }
+  }
+}
+
+void check_rolling_resistance(Rules& rules, double value) {
+  rules.require(value >= 0 && value < 1, "rolling_resistance", "must be >= 0 and < 1", value,
+                Dimension::Dimensionless);
+}
+
+template <std::size_t N>
+std::array<std::optional<double>, N> given(const std::array<double, N>& values) {
+  std::array<std::optional<double>, N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = values[i];
+  return out;
+}
+
+constexpr std::array<std::string_view, 2> kTrailerWheels = {"LT", "RT"};
+
+// The axle loads of a vehicle towing `trailer`, front and rear, times its wheelbase (N m): its
+// weight and the hitch load, by moments about the rear and the front axle.
+std::pair<double, double> axle_moments(const Vehicle& vehicle, const Trailer& trailer) {
+  const double a = vehicle.geometry.cg_to_front_axle;
+  const double b = vehicle.geometry.cg_to_rear_axle();
+  const double weight = vehicle.mass * kGravity;
+  const double load = hitch_load(trailer);
+  const double x = trailer.tractor_hitch_x;
+  return {weight * b + load * (x + b), weight * a + load * (a - x)};
+}
+
+}  // namespace
+
+std::vector<Problem> TimeTable::validate() const {
+  Rules rules;
+  if (times.size() != values.size()) {
+    rules.add("", "has " + std::to_string(times.size()) + " times and " +
+                      std::to_string(values.size()) + " values; each row is [t, value]");
+    return rules.take();
+  }
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (!std::isfinite(times[k])) {
+      rules.finite(indexed("", k) + "[0]", times[k], Dimension::Time);
+    }
+    if (!std::isfinite(values[k])) {
+      rules.finite(indexed("", k) + "[1]", values[k], Dimension::Dimensionless);
+    }
+    // The lookup (at) finds a time's segment by bisection, which needs the order.
+    if (k > 0 && times[k] < times[k - 1]) {
+      rules.add(indexed("", k),
+                "times must not decrease: t = " + value_text(times[k], Dimension::Time) +
+                    " comes after t = " + value_text(times[k - 1], Dimension::Time));
+    }
+  }
+  return rules.take();
+}
+
+std::vector<Problem> Geometry::validate_outline() const {
+  Rules rules;
+  rules.positive("length", length, Dimension::Length);
+  rules.positive("width", width, Dimension::Length);
+  return rules.take();
+}
+
+std::vector<Problem> Geometry::validate() const {
+  Rules rules;
+  rules.part("", validate_outline());
+  rules.positive("wheelbase", wheelbase, Dimension::Length);
+  // Against the wheelbase only when it is valid (else its own problem says so).
+  if (!(cg_to_front_axle > 0) || (wheelbase > 0 && !(cg_to_front_axle < wheelbase))) {
+    const std::string requirement =
+        wheelbase > 0
+            ? "must be > 0 m and < wheelbase (" + value_text(wheelbase, Dimension::Length) + ")"
+            : "must be > 0 m";
+    rules.require(false, "cg_to_front_axle", requirement, cg_to_front_axle, Dimension::Length);
+  }
+  rules.positive("track_front", track_front, Dimension::Length);
+  rules.positive("track_rear", track_rear, Dimension::Length);
+  return rules.take();
+}
+
+std::vector<Problem> TireProperties::validate() const {
+  Rules rules;
+  tire_values(rules, kWheelNames, given(friction_multiplier), cornering_stiffness);
+  check_rolling_resistance(rules, rolling_resistance);
+  return rules.take();
+}
+
+std::vector<Problem> Structure::validate() const {
+  Rules rules;
+  for (std::size_t side = 0; side < kSideNames.size(); ++side) {
+    const std::string_view name = kSideNames[side];
+    if (const std::optional<double>& value = kv[side];
+        value && !(*value > 0 && std::isfinite(*value))) {
+      rules.finite_positive(wheel_field("kv", name), *value, Dimension::ForcePerArea);
+    }
+    if (const std::optional<Crash3Stiffness>& stiffness = crash3[side]) {
+      if (!(stiffness->A >= 0 && std::isfinite(stiffness->A))) {
+        rules.finite_non_negative(wheel_field("crash3", name) + ".A", stiffness->A,
+                                  Dimension::ForcePerLength);
+      }
+      if (!(stiffness->B > 0 && std::isfinite(stiffness->B))) {
+        rules.finite_positive(wheel_field("crash3", name) + ".B", stiffness->B,
+                              Dimension::ForcePerArea);
+      }
+    }
+    if (const std::optional<double>& depth = matching_depth[side];
+        depth && !(*depth > 0 && std::isfinite(*depth))) {
+      rules.finite_positive(wheel_field("matching_depth", name), *depth, Dimension::Length);
+    }
+  }
+  rules.finite("restitution.c0", restitution.c0, Dimension::Dimensionless);
+  rules.finite("restitution.c1", restitution.c1, Dimension::InverseLength);
+  rules.finite("restitution.c2", restitution.c2, Dimension::InverseArea);
+  return rules.take();
+}
+
+std::vector<Problem> Controls::validate() const {
+  Rules rules;
+  if (std::vector<Problem> inner = steer.validate(); !inner.empty()) {
+    rules.part("steer", std::move(inner));
+  }
+  for (int w = 0; w < kWheelCount; ++w) {
+    if (std::vector<Problem> inner = brake[w].validate(); !inner.empty()) {
+      rules.part(wheel_field("brake", kWheelNames[w]), std::move(inner));
+    }
+  }
+  return rules.take();
+}
+
+std::vector<Problem> PropertyChange::validate() const {
+  Rules rules;
+  rules.finite("time", time, Dimension::Time);
+  Rules tires;
+  tire_values(tires, kWheelNames, friction_multiplier, cornering_stiffness);
+  if (rolling_resistance) check_rolling_resistance(tires, *rolling_resistance);
+  rules.part("tires", tires.take());
+  return rules.take();
+}
+
+std::vector<Problem> SteeringSystem::validate() const {
+  Rules rules;
+  if (!active()) return rules.take();
+  rules.positive("inertia", inertia, Dimension::YawInertia);
+  rules.non_negative("friction_torque", friction_torque, Dimension::Torque);
+  rules.positive("max_angle", max_angle, Dimension::Angle);
+  rules.non_negative("pneumatic_trail", pneumatic_trail, Dimension::Length);
+  return rules.take();
+}
+
+std::vector<Problem> WeightTransfer::validate() const {
+  Rules rules;
+  if (!enabled) return rules.take();
+  rules.positive("frequency", frequency, Dimension::Frequency);
+  rules.non_negative("damping_ratio", damping_ratio, Dimension::Dimensionless);
+  return rules.take();
+}
+
+std::vector<Problem> Trailer::validate() const {
+  Rules rules;
+  rules.positive("mass", mass, Dimension::Mass);
+  rules.positive("yaw_inertia", yaw_inertia, Dimension::YawInertia);
+  rules.positive("geometry.length", length, Dimension::Length);
+  rules.positive("geometry.width", width, Dimension::Length);
+  rules.positive("geometry.track", track, Dimension::Length);
+  rules.require(axle_x < 0 && std::isfinite(axle_x), "geometry.axle_x",
+                "must be finite and < 0 m (behind the trailer CG)", axle_x, Dimension::Length);
+  rules.require(hitch_x > 0 && std::isfinite(hitch_x), "hitch.trailer_x",
+                "must be finite and > 0 m (ahead of the trailer CG)", hitch_x, Dimension::Length);
+  rules.finite("hitch.x", tractor_hitch_x, Dimension::Length);
+  rules.positive("articulation.stops[0]", stop_start, Dimension::Angle);
+  if (!(stop_end > stop_start)) {
+    rules.require(false, "articulation.stops[1]",
+                  "must be > the start (" + value_text(stop_start, Dimension::Angle) + ")",
+                  stop_end, Dimension::Angle);
+  }
+  rules.positive("articulation.stop_moment", stop_moment, Dimension::Torque);
+  rules.non_negative("articulation.friction", articulation_friction, Dimension::Torque);
+  rules.finite_positive("articulation.jackknife", jackknife_angle, Dimension::Angle);
+  Rules tires;
+  tire_values(tires, kTrailerWheels, given(friction_multiplier), cornering_stiffness);
+  rules.part("tires", tires.take());
+  for (std::size_t w = 0; w < brake.size(); ++w) {
+    if (std::vector<Problem> inner = brake[w].validate(); !inner.empty()) {
+      rules.part(wheel_field("controls.brake", kTrailerWheels[w]), std::move(inner));
+    }
+  }
+  if (structure) rules.part("structure", structure->validate());
+  return rules.take();
+}
+
+std::vector<Problem> Vehicle::validate() const {
+  Rules rules;
+  if (fixed) {
+    rules.part("geometry", geometry.validate_outline());
+  } else {
+    rules.positive("mass", mass, Dimension::Mass);
+    rules.positive("yaw_inertia", yaw_inertia, Dimension::YawInertia);
+    rules.part("geometry", geometry.validate());
+    rules.part("tires", tires.validate());
+    rules.part("controls", controls.validate());
+    for (std::size_t k = 0; k < changes.size(); ++k) {
+      rules.part_at("changes", k, changes[k].validate());
+      // The engine applies the changes in list order (next_change), so an entry out of order
+      // would be held back until the later one before it comes due.
+      if (k > 0 && changes[k].time < changes[k - 1].time) {
+        rules.add(
+            indexed("changes", k) + ".time",
+            "changes must be sorted by time: t = " + value_text(changes[k].time, Dimension::Time) +
+                " comes after t = " + value_text(changes[k - 1].time, Dimension::Time));
+      }
+    }
+  }
+  if (structure) rules.part("structure", structure->validate());
+  rules.part("steering", steering.validate());
+  rules.part("weight_transfer", weight_transfer.validate());
+  if (!trailer) return rules.take();
+  if (fixed) rules.add("trailer", "a fixed object cannot tow a trailer");
+  rules.part("trailer", trailer->validate());
+  // The hitch load must leave both of the vehicle's axles loaded (moments about the axles);
+  // judged only when the hitch and the axle lie on their sides of the trailer CG.
+  if (trailer->hitch_x > trailer->axle_x && trailer->axle_x < 0) {
+    const auto [front, rear] = axle_moments(*this, *trailer);
+    if (!(front > 0) || !(rear > 0)) {
+      const bool front_lifted = !(front > 0);
+      rules.add(
+          "trailer.hitch.x",
+          "the hitch at x = " + value_text(trailer->tractor_hitch_x, Dimension::Length) +
+              " lifts an axle of the vehicle off the road (the " +
+              (front_lifted ? "front" : "rear") + " axle would carry " +
+              value_text((front_lifted ? front : rear) / geometry.wheelbase, Dimension::Force) +
+              ")");
+    }
+  }
+  return rules.take();
+}
+
+std::vector<Problem> FrictionZone::validate() const {
+  Rules rules;
+  rules.finite_non_negative("friction", friction, Dimension::Dimensionless);
+  return rules.take();
+}
+
+std::vector<Problem> Surface::validate() const {
+  Rules rules;
+  rules.finite_non_negative("friction", friction, Dimension::Dimensionless);
+  rules.finite_non_negative("friction_decrement", speed_decrement, Dimension::InverseSpeed);
+  for (std::size_t k = 0; k < zones.size(); ++k) rules.part_at("zones", k, zones[k].validate());
+  return rules.take();
+}
+
+std::vector<Problem> ImpulsiveConstraint::validate() const {
+  Rules rules;
+  rules.finite_positive("duration", duration, Dimension::Time);
+  if (start && !(*start >= 0 && std::isfinite(*start))) {
+    rules.finite_non_negative("start", *start, Dimension::Time);
+  }
+  // A part with a capacity but neither spring nor damper would hold rigidly.
+  if (max_impulse > 0 && !(stiffness > 0 || damping > 0)) {
+    rules.add("linear", "needs stiffness or damping (or both) > 0");
+  }
+  if (max_angular_impulse > 0 && !(angular_stiffness > 0 || angular_damping > 0)) {
+    rules.add("angular", "needs stiffness or damping (or both) > 0");
+  }
+  if (!(max_impulse > 0) && !(max_angular_impulse > 0)) {
+    rules.add("", "needs a linear or an angular part (with a max_impulse > 0)");
+  }
+  rules.non_negative("linear.stiffness", stiffness, Dimension::ForcePerLength);
+  rules.non_negative("linear.damping", damping, Dimension::Damping);
+  rules.non_negative("angular.stiffness", angular_stiffness, Dimension::RotationalStiffness);
+  rules.non_negative("angular.damping", angular_damping, Dimension::RotationalDamping);
+  return rules.take();
+}
+
+std::vector<Problem> SimulationSettings::validate() const {
+  Rules rules;
+  rules.finite_positive("max_time", max_time, Dimension::Time);
+  rules.finite_positive("dt.trajectory", dt_trajectory, Dimension::Time);
+  rules.finite_positive("dt.collision", dt_collision, Dimension::Time);
+  rules.finite_positive("dt.separation", dt_separation, Dimension::Time);
+  // The limits that bound a run's time and memory (core/limits.h). A field already reported
+  // as not positive is not reported again.
+  const auto within = [&rules](double value, double low, double high, std::string_view field) {
+    if (value > 0 && std::isfinite(value) && !(value >= low && value <= high)) {
+      std::ostringstream message;
+      message << "must be >= " << low << " s and <= " << high << " s, got " << value << " s";
+      rules.add(std::string(field), message.str());
+    }
+  };
+  within(max_time, 0, limits::kMaxRunTime, "max_time");
+  within(dt_trajectory, limits::kMinTimeStep, limits::kMaxTimeStep, "dt.trajectory");
+  within(dt_collision, limits::kMinTimeStep, limits::kMaxTimeStep, "dt.collision");
+  within(dt_separation, limits::kMinTimeStep, limits::kMaxTimeStep, "dt.separation");
+  const double smallest_step = std::min({dt_trajectory, dt_collision, dt_separation});
+  if (max_time > 0 && smallest_step > 0 && std::isfinite(max_time) &&
+      max_time <= limits::kMaxRunTime && smallest_step >= limits::kMinTimeStep &&
+      max_time / smallest_step > limits::kMaxSteps) {
+    std::ostringstream message;
+    message << "a run of " << max_time << " s at the smallest time step (" << smallest_step
+            << " s) may take " << max_time / smallest_step << " steps, more than the limit of "
+            << limits::kMaxSteps << "; shorten max_time or lengthen the steps";
+    rules.add("max_time", message.str());
+  }
+  rules.finite_positive("rest.speed", rest_speed, Dimension::Speed);
+  rules.finite_positive("rest.yaw_rate", rest_yaw_rate, Dimension::AngularRate);
+  rules.non_negative("separation_window", separation_window, Dimension::Time);
+  rules.non_negative("inter_vehicle_friction", inter_vehicle_friction, Dimension::Dimensionless);
+  // The friction's null band divides the sliding speed.
+  rules.finite_positive("inter_vehicle_friction_speed", inter_vehicle_friction_speed,
+                        Dimension::Speed);
+  // The periphery's radial vectors go once round the body at this spacing.
+  const double vectors = 2.0 * kPi / vector_spacing;
+  rules.require(vector_spacing >= 0.1 * kDegToRad && vector_spacing <= 5.0 * kDegToRad &&
+                    std::abs(vectors - std::round(vectors)) < 1e-6,
+                "vector_spacing",
+                "must be between 0.1 and 5 deg and divide 360 deg into a whole number of vectors",
+                vector_spacing, Dimension::Angle);
+  return rules.take();
+}
+
+std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) const {
+  Rules rules;
+  const std::size_t count = vehicles.size();
+  // The vehicle an item refers to, or nullptr (reported) when there is none of that index.
+  const auto vehicle_of = [&](std::string_view list, std::size_t k, int vehicle) -> const Vehicle* {
+    if (vehicle >= 0 && static_cast<std::size_t>(vehicle) < count) return &vehicles[vehicle];
+    rules.add(indexed(list, k) + ".vehicle", "refers to vehicle " + std::to_string(vehicle) +
+                                                 "; the vehicles are 0 .. " +
+                                                 std::to_string(static_cast<long>(count) - 1));
+    return nullptr;
+  };
+  const auto located = [&](std::string_view list, const std::vector<RestEvidence>& items) {
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const Vehicle* vehicle = vehicle_of(list, k, items[k].vehicle);
+      if (vehicle && items[k].trailer && !vehicle->trailer) {
+        rules.add(indexed(list, k) + ".trailer", "vehicle " + vehicle->id + " has no trailer");
+      }
+    }
+  };
+  located("rest", rest);
+  located("positions", positions);
+  for (std::size_t k = 0; k < marks.size(); ++k) {
+    const Vehicle* vehicle = vehicle_of("marks", k, marks[k].vehicle);
+    const int wheel = marks[k].wheel;
+    if (wheel < -1 || wheel > kTrailerWheelRT) {
+      rules.add(indexed("marks", k) + ".wheel",
+                "must be a wheel LF, RF, LR, RR, LT, RT or the CG (index 0 .. 5, or -1), got " +
+                    std::to_string(wheel));
+    } else if (vehicle && wheel >= kTrailerWheelLT && !vehicle->trailer) {
+      rules.add(indexed("marks", k) + ".wheel", "wheel '" + std::string(mark_wheel_name(wheel)) +
+                                                    "' is a trailer's; vehicle " + vehicle->id +
+                                                    " has no trailer");
+    }
+  }
+  for (std::size_t k = 0; k < crush.size(); ++k) vehicle_of("crush", k, crush[k].vehicle);
+  for (std::size_t k = 0; k < departure.size(); ++k) {
+    vehicle_of("departure", k, departure[k].vehicle);
+  }
+  for (std::size_t k = 0; k < delta_v.size(); ++k) vehicle_of("delta_v", k, delta_v[k].vehicle);
+  for (std::size_t k = 0; k < speed.size(); ++k) vehicle_of("speed", k, speed[k].vehicle);
+  for (std::size_t k = 0; k < edr.size(); ++k) {
+    const Vehicle* vehicle = vehicle_of("edr", k, edr[k].vehicle);
+    if (!vehicle) continue;
+    if (vehicle->fixed) {
+      rules.add(indexed("edr", k) + ".vehicle",
+                "vehicle '" + vehicle->id + "' is a fixed object; it has no event data recorder");
+    }
+    const auto same = [&](const EdrEvidence& earlier) { return earlier.vehicle == edr[k].vehicle; };
+    if (std::any_of(edr.begin(), edr.begin() + static_cast<long>(k), same)) {
+      rules.add(indexed("edr", k) + ".vehicle",
+                "vehicle '" + vehicle->id + "' already has an edr item; give one per vehicle");
+    }
+  }
+  return rules.take();
+}
+
+std::vector<Problem> Scenario::validate() const {
+  Rules rules;
+  rules.part("simulation", simulation.validate());
+  if (vehicles.size() > limits::kMaxVehicles) {
+    rules.add("vehicles", "at most " + std::to_string(limits::kMaxVehicles) +
+                              " vehicles and objects (every pair is checked for contact), got " +
+                              std::to_string(vehicles.size()));
+  }
+  if (start.size() != vehicles.size()) {
+    rules.add("start", "one entry per vehicle is required: " + std::to_string(vehicles.size()) +
+                           " vehicles, " + std::to_string(start.size()) + " start states");
+  }
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    rules.part_at("vehicles", i, vehicles[i].validate());
+  }
+  const int vehicle_count = static_cast<int>(vehicles.size());
+  for (std::size_t k = 0; k < constraints.size(); ++k) {
+    const ImpulsiveConstraint& c = constraints[k];
+    if (c.vehicle < 0 || c.vehicle >= vehicle_count || c.other >= vehicle_count ||
+        c.other == c.vehicle || c.other < -1) {
+      rules.add(indexed("constraints", k) + ".between",
+                "needs two different vehicles (or a vehicle and the ground)");
+      continue;
+    }
+    if (vehicles[c.vehicle].fixed) {
+      rules.add(indexed("constraints", k) + ".between",
+                "the first body cannot be fixed (" + vehicles[c.vehicle].id +
+                    " is a fixed object); name the moving vehicle first");
+    }
+    rules.part_at("constraints", k, c.validate());
+  }
+  rules.part("surface", surface.validate());
+  rules.part("evidence", evidence.validate(vehicles));
+  return rules.take();
+}
+
+}  // namespace smacfit
