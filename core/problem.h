@@ -1,5 +1,5 @@
-// One violated rule of a model input, the error shape of the input checks (core/rules.cpp): the
-// field it concerns and what is wrong with it. Each struct of
+// One violated rule of a model input, the single error shape of the input checks (core/rules.cpp,
+// FitOptions::validate): the field it concerns and what is wrong with it. Each struct of
 // core/scenario.h validates itself with paths relative to itself ("wheelbase"); the struct that
 // holds it prefixes them ("vehicles[1].geometry.wheelbase"), so that a Scenario's problems name
 // the field as the case format spells its path. The case reader maps that path to the file's

@@ -670,26 +670,26 @@ const char* fit_quality_name(FitQuality quality) {
   return "failed";
 }
 
-std::vector<std::string> FitOptions::validate() const {
-  std::vector<std::string> errors;
+std::vector<Problem> FitOptions::validate() const {
+  std::vector<Problem> problems;
   const auto names = known_optimizers();
   if (std::find(names.begin(), names.end(), optimizer) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    errors.push_back("fit.optimizer: unknown optimizer '" + optimizer + "'; expected one of " +
-                     list);
+    problems.push_back(
+        {"fit.optimizer", "unknown optimizer '" + optimizer + "'; expected one of " + list});
   }
-  if (starts < 0) errors.push_back("fit.starts: must be >= 0");
-  if (threads < 1) errors.push_back("threads: must be >= 1");
-  if (seeds.size() != seed_names.size()) errors.push_back("seeds: one name per seed");
-  return errors;
+  if (starts < 0) problems.push_back({"fit.starts", "must be >= 0"});
+  if (threads < 1) problems.push_back({"threads", "must be >= 1"});
+  if (seeds.size() != seed_names.size()) problems.push_back({"seeds", "one name per seed"});
+  return problems;
 }
 
 FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   FitSummary summary;
-  const std::vector<std::string> problems = options.validate();
+  const std::vector<Problem> problems = options.validate();
   if (!problems.empty()) {
-    summary.message = problems.front();
+    summary.message = problems.front().to_string();
     return summary;
   }
   const ParameterSet& set = model.parameters();

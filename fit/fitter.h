@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/problem.h"
 #include "fit/residuals.h"
 
 namespace smacfit {
@@ -46,7 +47,9 @@ struct FitOptions {
   // never concurrently.
   std::function<void(int, int)> progress;
 
-  std::vector<std::string> validate() const;
+  // The options' problems (core/problem.h), at the case format's path of the field they come
+  // from ("fit.optimizer", "fit.starts") or the command line's option ("threads").
+  std::vector<Problem> validate() const;
 };
 
 // The optimiser names FitOptions::optimizer accepts.

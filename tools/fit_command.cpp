@@ -378,7 +378,7 @@ FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options) {
   fit_options.starts = case_file.fit.starts;
   fit_options.random_seed = options.random_seed.value_or(case_file.fit.random_seed);
   fit_options.threads = options.threads;
-  for (const std::string& e : fit_options.validate()) errors.push_back(e);
+  for (const Problem& problem : fit_options.validate()) errors.push_back(problem.to_string());
   if (plan.parameters.size() == 0) errors.push_back("fit.unknowns: nothing to fit");
   if (options.monte_carlo < 0 || options.monte_carlo > limits::kMaxMonteCarloSamples) {
     errors.push_back("--monte-carlo: must be between 0 and " +
