@@ -20,6 +20,7 @@ endfunction()
 
 smacfit_test(units_test unit/units_test.cpp LABELS unit)
 smacfit_test(case_reader_test unit/case_reader_test.cpp LABELS unit)
+smacfit_test(rules_test unit/rules_test.cpp LABELS unit)
 smacfit_test(tire_test unit/tire_test.cpp LABELS unit)
 smacfit_test(trajectory_test physics/trajectory_test.cpp LABELS physics)
 smacfit_test(crash3_test unit/crash3_test.cpp LABELS unit)

@@ -1,0 +1,585 @@
+// The rules of the model's inputs (core/rules.cpp), struct by struct: a valid value passes, and
+// each rule, broken alone, gives one problem naming its field by the case format's path
+// relative to the struct; a struct that holds another prefixes its part's paths, up to the
+// Scenario, whose problems simulate() reports.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/problem.h"
+#include "core/scenario.h"
+#include "core/simulate.h"
+#include "fit/fitter.h"
+#include "tests/support/test_scenarios.h"
+
+namespace smacfit {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string listed(const std::vector<Problem>& problems) {
+  std::string text;
+  for (const Problem& problem : problems) text += "\n  " + problem.to_string();
+  return text.empty() ? " (none)" : text;
+}
+
+// Exactly one problem, at `field`, its message containing `message_part`.
+::testing::AssertionResult only(const std::vector<Problem>& problems, const std::string& field,
+                                const std::string& message_part = "") {
+  if (problems.size() != 1 || problems[0].field != field ||
+      problems[0].message.find(message_part) == std::string::npos) {
+    return ::testing::AssertionFailure() << "expected one problem at " << field << " (\""
+                                         << message_part << "\"), got" << listed(problems);
+  }
+  return ::testing::AssertionSuccess();
+}
+
+::testing::AssertionResult none(const std::vector<Problem>& problems) {
+  if (problems.empty()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "expected no problem, got" << listed(problems);
+}
+
+// A problem at `field` among others.
+::testing::AssertionResult has(const std::vector<Problem>& problems, const std::string& field) {
+  for (const Problem& problem : problems) {
+    if (problem.field == field) return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << "no problem at " << field << "; got" << listed(problems);
+}
+
+TEST(Problem, NamesItsFieldAndJoinsWithOthers) {
+  EXPECT_EQ((Problem{"vehicles[0].mass", "must be > 0 kg, got 0 kg"}).to_string(),
+            "vehicles[0].mass: must be > 0 kg, got 0 kg");
+  EXPECT_EQ((Problem{"", "no field"}).to_string(), "no field");
+  EXPECT_EQ(join_problems({{"a", "x"}, {"b", "y"}}), "a: x; b: y");
+  EXPECT_EQ(join_problems({}), "");
+}
+
+TEST(TimeTableRules, RowsAreFiniteAndInOrder) {
+  TimeTable table;
+  EXPECT_TRUE(none(table.validate()));
+  table.times = {0.0, 1.0, 1.0, 2.0};  // a step at t = 1 s is allowed
+  table.values = {0.0, 0.5, 1.0, 1.0};
+  EXPECT_TRUE(none(table.validate()));
+
+  TimeTable t = table;
+  t.values.pop_back();
+  EXPECT_TRUE(only(t.validate(), "", "has 4 times and 3 values"));
+  t = table;
+  t.times[1] = kNaN;
+  EXPECT_TRUE(only(t.validate(), "[1][0]", "must be finite, got nan"));
+  t = table;
+  t.values[0] = kInf;
+  EXPECT_TRUE(only(t.validate(), "[0][1]", "must be finite"));
+  t = table;
+  t.times[3] = 0.5;
+  EXPECT_TRUE(only(t.validate(), "[3]", "times must not decrease: t = 0.5 s comes after t = 1 s"));
+}
+
+TEST(GeometryRules, AVehiclesGeometry) {
+  const Geometry valid = testing::mid_size_car().geometry;
+  EXPECT_TRUE(none(valid.validate()));
+  EXPECT_FALSE(none(Geometry{}.validate()));
+
+  Geometry g = valid;
+  g.length = 0;
+  EXPECT_TRUE(only(g.validate(), "length", "must be > 0 m, got 0 m"));
+  g = valid;
+  g.width = kNaN;
+  EXPECT_TRUE(only(g.validate(), "width", "must be > 0 m, got nan"));
+  g = valid;
+  g.wheelbase = -1;
+  // The CG's position against a wheelbase that is itself wrong is not judged.
+  EXPECT_TRUE(only(g.validate(), "wheelbase", "must be > 0 m, got -1 m"));
+  g = valid;
+  g.cg_to_front_axle = 2.7;
+  EXPECT_TRUE(
+      only(g.validate(), "cg_to_front_axle", "must be > 0 m and < wheelbase (2.7 m), got 2.7 m"));
+  g = valid;
+  g.cg_to_front_axle = 0;
+  EXPECT_TRUE(only(g.validate(), "cg_to_front_axle", "must be > 0 m"));
+  g = valid;
+  g.track_front = 0;
+  EXPECT_TRUE(only(g.validate(), "track_front"));
+  g = valid;
+  g.track_rear = -1.5;
+  EXPECT_TRUE(only(g.validate(), "track_rear"));
+}
+
+TEST(GeometryRules, AFixedObjectsOutline) {
+  const Geometry wall = testing::fixed_barrier("wall", 1.0, 6.0).geometry;
+  EXPECT_TRUE(none(wall.validate_outline()));  // no wheelbase, no tracks
+  EXPECT_FALSE(none(wall.validate()));
+  Geometry g = wall;
+  g.length = 0;
+  EXPECT_TRUE(only(g.validate_outline(), "length"));
+  g = wall;
+  g.width = -6;
+  EXPECT_TRUE(only(g.validate_outline(), "width"));
+}
+
+TEST(TireRules, FrictionStiffnessAndRollingResistance) {
+  const TireProperties valid;
+  EXPECT_TRUE(none(valid.validate()));
+  TireProperties t = valid;
+  t.friction_multiplier[static_cast<int>(Wheel::RR)] = kNaN;
+  EXPECT_TRUE(only(t.validate(), "friction_multiplier.RR", "must be finite and >= 0, got nan"));
+  t = valid;
+  t.friction_multiplier[static_cast<int>(Wheel::LF)] = -0.1;
+  EXPECT_TRUE(only(t.validate(), "friction_multiplier.LF", "got -0.1"));
+  t = valid;
+  t.cornering_stiffness[static_cast<int>(Wheel::LR)] = -1000.0;
+  EXPECT_TRUE(only(t.validate(), "cornering_stiffness.LR", "must be finite and >= 0 N/rad"));
+  t = valid;
+  t.rolling_resistance = 1.0;
+  EXPECT_TRUE(only(t.validate(), "rolling_resistance", "must be >= 0 and < 1, got 1"));
+  t = valid;
+  t.rolling_resistance = -0.01;
+  EXPECT_TRUE(only(t.validate(), "rolling_resistance"));
+}
+
+TEST(StructureRules, StiffnessMatchingDepthAndRestitution) {
+  Structure valid;
+  EXPECT_TRUE(none(valid.validate()));
+  valid.kv.fill(7.0e5);
+  valid.crash3[static_cast<int>(Side::Left)] = Crash3Stiffness{24600.0, 460000.0};
+  valid.matching_depth.fill(0.25);
+  EXPECT_TRUE(none(valid.validate()));
+
+  Structure s = valid;
+  s.kv[static_cast<int>(Side::Front)] = 0.0;
+  EXPECT_TRUE(only(s.validate(), "kv.front", "must be finite and > 0 N/m^2, got 0 N/m^2"));
+  s = valid;
+  s.crash3[static_cast<int>(Side::Left)]->A = -1.0;
+  EXPECT_TRUE(only(s.validate(), "crash3.left.A", "must be finite and >= 0 N/m"));
+  s = valid;
+  s.crash3[static_cast<int>(Side::Left)]->B = 0.0;
+  EXPECT_TRUE(only(s.validate(), "crash3.left.B", "must be finite and > 0 N/m^2"));
+  s = valid;
+  s.matching_depth[static_cast<int>(Side::Rear)] = kNaN;
+  EXPECT_TRUE(only(s.validate(), "matching_depth.rear"));
+  s = valid;
+  s.restitution.c1 = kInf;
+  EXPECT_TRUE(only(s.validate(), "restitution.c1", "must be finite"));
+}
+
+TEST(ControlsRules, EveryTableAtItsPath) {
+  Vehicle car = testing::mid_size_car();
+  testing::steer_constant(&car, 0.01);
+  testing::brake_all(&car, 0.5);
+  EXPECT_TRUE(none(car.controls.validate()));
+  Controls c = car.controls;
+  c.steer.values.clear();
+  EXPECT_TRUE(only(c.validate(), "steer", "has 1 times and 0 values"));
+  c = car.controls;
+  c.brake[static_cast<int>(Wheel::RR)] = TimeTable{{0.0, 1.0, 0.5}, {0.0, 1.0, 1.0}};
+  EXPECT_TRUE(only(c.validate(), "brake.RR[2]", "times must not decrease"));
+}
+
+TEST(PropertyChangeRules, TimeAndTireValues) {
+  PropertyChange valid;
+  valid.time = 0.5;
+  valid.friction_multiplier[static_cast<int>(Wheel::LF)] = 0.3;
+  valid.rolling_resistance = 0.05;
+  EXPECT_TRUE(none(valid.validate()));
+  PropertyChange c = valid;
+  c.time = kNaN;
+  EXPECT_TRUE(only(c.validate(), "time", "must be finite"));
+  c = valid;
+  c.friction_multiplier[static_cast<int>(Wheel::LF)] = -1.0;
+  EXPECT_TRUE(only(c.validate(), "tires.friction_multiplier.LF", "must be finite and >= 0"));
+  c = valid;
+  c.cornering_stiffness[static_cast<int>(Wheel::RF)] = kNaN;
+  EXPECT_TRUE(only(c.validate(), "tires.cornering_stiffness.RF"));
+  c = valid;
+  c.rolling_resistance = 2.0;
+  EXPECT_TRUE(only(c.validate(), "tires.rolling_resistance", "must be >= 0 and < 1"));
+}
+
+TEST(SteeringRules, OnlyWhenActive) {
+  SteeringSystem off;
+  off.inertia = -1;  // not used while off
+  EXPECT_TRUE(none(off.validate()));
+  SteeringSystem valid;
+  valid.mode = SteeringSystem::Mode::FromContact;
+  EXPECT_TRUE(none(valid.validate()));
+  SteeringSystem s = valid;
+  s.inertia = 0;
+  EXPECT_TRUE(only(s.validate(), "inertia", "must be > 0 kg m^2"));
+  s = valid;
+  s.friction_torque = -1;
+  EXPECT_TRUE(only(s.validate(), "friction_torque", "must be >= 0 N m"));
+  s = valid;
+  s.max_angle = 0;
+  EXPECT_TRUE(only(s.validate(), "max_angle", "must be > 0 deg, got 0 deg"));
+  s = valid;
+  s.pneumatic_trail = kNaN;
+  EXPECT_TRUE(only(s.validate(), "pneumatic_trail", "must be >= 0 m"));
+}
+
+TEST(WeightTransferRules, OnlyWhenEnabled) {
+  WeightTransfer off;
+  off.frequency = 0;
+  EXPECT_TRUE(none(off.validate()));
+  WeightTransfer valid;
+  valid.enabled = true;
+  EXPECT_TRUE(none(valid.validate()));
+  WeightTransfer w = valid;
+  w.frequency = 0;
+  EXPECT_TRUE(only(w.validate(), "frequency", "must be > 0 Hz"));
+  w = valid;
+  w.damping_ratio = -0.1;
+  EXPECT_TRUE(only(w.validate(), "damping_ratio", "must be >= 0, got -0.1"));
+}
+
+TEST(TrailerRules, EachFieldAtTheTrailerBlocksPath) {
+  const Trailer valid = *testing::tractor_semitrailer().trailer;
+  EXPECT_TRUE(none(valid.validate()));
+  const auto broken = [&valid](auto edit) {
+    Trailer t = valid;
+    edit(t);
+    return t.validate();
+  };
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.mass = 0; }), "mass", "must be > 0 kg"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.yaw_inertia = -1; }), "yaw_inertia"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.length = 0; }), "geometry.length"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.width = 0; }), "geometry.width"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.track = 0; }), "geometry.track"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.axle_x = 0.5; }), "geometry.axle_x",
+                   "must be finite and < 0 m (behind the trailer CG), got 0.5 m"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.hitch_x = -1; }), "hitch.trailer_x",
+                   "must be finite and > 0 m"));
+  EXPECT_TRUE(
+      only(broken([](Trailer& t) { t.tractor_hitch_x = kNaN; }), "hitch.x", "must be finite"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.stop_start = 0; }), "articulation.stops[0]",
+                   "must be > 0 deg"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.stop_end = 60 * kDegToRad; }), "articulation.stops[1]",
+                   "must be > the start (70 deg), got 60 deg"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.stop_moment = 0; }), "articulation.stop_moment"));
+  EXPECT_TRUE(
+      only(broken([](Trailer& t) { t.articulation_friction = -1; }), "articulation.friction"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.jackknife_angle = kInf; }), "articulation.jackknife"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.friction_multiplier[1] = -1; }),
+                   "tires.friction_multiplier.RT"));
+  EXPECT_TRUE(only(broken([](Trailer& t) { t.cornering_stiffness[0] = kNaN; }),
+                   "tires.cornering_stiffness.LT"));
+  EXPECT_TRUE(only(broken([](Trailer& t) {
+                     t.brake[0] = TimeTable{{0.0}, {}};
+                   }),
+                   "controls.brake.LT"));
+  EXPECT_TRUE(only(broken([](Trailer& t) {
+                     t.structure = Structure{};
+                     t.structure->kv[0] = -1;
+                   }),
+                   "structure.kv.front"));
+}
+
+TEST(VehicleRules, ItsOwnRulesAndItsPartsAtTheirPaths) {
+  const Vehicle valid = testing::crash_car();
+  EXPECT_TRUE(none(valid.validate()));
+  const auto broken = [&valid](auto edit) {
+    Vehicle v = valid;
+    edit(v);
+    return v.validate();
+  };
+  EXPECT_TRUE(only(broken([](Vehicle& v) { v.mass = 0; }), "mass", "must be > 0 kg, got 0 kg"));
+  EXPECT_TRUE(only(broken([](Vehicle& v) { v.yaw_inertia = kNaN; }), "yaw_inertia"));
+  EXPECT_TRUE(only(broken([](Vehicle& v) { v.geometry.cg_to_front_axle = 3.0; }),
+                   "geometry.cg_to_front_axle", "< wheelbase (2.7 m)"));
+  EXPECT_TRUE(only(broken([](Vehicle& v) { v.tires.friction_multiplier[2] = kNaN; }),
+                   "tires.friction_multiplier.LR"));
+  EXPECT_TRUE(only(broken([](Vehicle& v) {
+                     v.controls.steer = TimeTable{{0.0, kNaN}, {0, 0}};
+                   }),
+                   "controls.steer[1][0]"));
+  EXPECT_TRUE(only(broken([](Vehicle& v) { v.structure->kv[3] = kNaN; }), "structure.kv.right"));
+  EXPECT_TRUE(only(broken([](Vehicle& v) {
+                     v.steering.mode = SteeringSystem::Mode::Free;
+                     v.steering.inertia = 0;
+                   }),
+                   "steering.inertia"));
+  EXPECT_TRUE(only(broken([](Vehicle& v) {
+                     v.weight_transfer.enabled = true;
+                     v.weight_transfer.damping_ratio = -1;
+                   }),
+                   "weight_transfer.damping_ratio"));
+
+  // Property changes: each one's rules at its index, and their order.
+  PropertyChange early;
+  early.time = 0.3;
+  PropertyChange late;
+  late.time = 0.5;
+  EXPECT_TRUE(none(broken([&](Vehicle& v) { v.changes = {early, late}; })));
+  EXPECT_TRUE(only(broken([&](Vehicle& v) {
+                     v.changes = {late, early};
+                   }),
+                   "changes[1].time",
+                   "changes must be sorted by time: t = 0.3 s comes after t = 0.5 s"));
+  PropertyChange bad = late;
+  bad.rolling_resistance = -1;
+  EXPECT_TRUE(only(broken([&](Vehicle& v) {
+                     v.changes = {early, bad};
+                   }),
+                   "changes[1].tires.rolling_resistance"));
+}
+
+TEST(VehicleRules, ATrailerAndItsHitchLoad) {
+  const Vehicle valid = testing::tractor_semitrailer();
+  EXPECT_TRUE(none(valid.validate()));
+  Vehicle v = valid;
+  v.trailer->mass = 0;
+  EXPECT_TRUE(has(v.validate(), "trailer.mass"));
+  // Far behind the rear axle the trailer's load on the hitch lifts the tractor's front axle.
+  v = valid;
+  v.trailer->tractor_hitch_x = -8.0;
+  EXPECT_TRUE(only(v.validate(), "trailer.hitch.x",
+                   "the hitch at x = -8 m lifts an axle of the vehicle off the road (the front "
+                   "axle would carry"));
+  v = valid;
+  v.fixed = true;
+  EXPECT_TRUE(has(v.validate(), "trailer"));
+}
+
+TEST(VehicleRules, AFixedObjectNeedsItsOutlineOnly) {
+  const Vehicle wall = testing::fixed_barrier("wall", 1.0, 6.0);
+  EXPECT_TRUE(none(wall.validate()));  // no mass, inertia, wheelbase or tracks
+  Vehicle v = wall;
+  v.geometry.width = 0;
+  EXPECT_TRUE(only(v.validate(), "geometry.width"));
+  v = wall;
+  v.structure = Structure{};
+  v.structure->kv.fill(-5.0);
+  EXPECT_TRUE(has(v.validate(), "structure.kv.rear"));
+}
+
+TEST(SurfaceRules, FrictionDecrementAndZones) {
+  Surface valid;
+  valid.zones = {testing::half_plane_zone(0.4, {0, 0}, {1, 0}, true),
+                 testing::half_plane_zone(0.5, {0, 0}, {0, 1}, true)};
+  EXPECT_TRUE(none(valid.validate()));
+  EXPECT_TRUE(none(valid.zones[0].validate()));
+  Surface s = valid;
+  s.friction = kNaN;
+  EXPECT_TRUE(only(s.validate(), "friction", "must be finite and >= 0, got nan"));
+  s = valid;
+  s.speed_decrement = -0.001;
+  // The case format's name of the field.
+  EXPECT_TRUE(only(s.validate(), "friction_decrement", "must be finite and >= 0 s/m"));
+  s = valid;
+  s.zones[1].friction = -0.2;
+  EXPECT_TRUE(only(s.validate(), "zones[1].friction", "got -0.2"));
+}
+
+TEST(ConstraintRules, ItsPartsAndWindow) {
+  ImpulsiveConstraint valid;
+  valid.vehicle = 0;
+  valid.other = 1;
+  valid.duration = 0.1;
+  valid.stiffness = 5e6;
+  valid.max_impulse = 15000;
+  EXPECT_TRUE(none(valid.validate()));
+  const auto broken = [&valid](auto edit) {
+    ImpulsiveConstraint c = valid;
+    edit(c);
+    return c.validate();
+  };
+  EXPECT_TRUE(only(broken([](ImpulsiveConstraint& c) { c.duration = 0; }), "duration",
+                   "must be finite and > 0 s"));
+  EXPECT_TRUE(only(broken([](ImpulsiveConstraint& c) { c.start = kNaN; }), "start",
+                   "must be finite and >= 0 s"));
+  EXPECT_TRUE(only(broken([](ImpulsiveConstraint& c) { c.stiffness = 0; }), "linear",
+                   "needs stiffness or damping (or both) > 0"));
+  EXPECT_TRUE(only(broken([](ImpulsiveConstraint& c) { c.max_angular_impulse = 100; }), "angular",
+                   "needs stiffness or damping (or both) > 0"));
+  EXPECT_TRUE(only(broken([](ImpulsiveConstraint& c) { c.max_impulse = 0; }), "",
+                   "needs a linear or an angular part"));
+  EXPECT_TRUE(only(broken([](ImpulsiveConstraint& c) { c.damping = -1; }), "linear.damping",
+                   "must be >= 0 N s/m"));
+  EXPECT_TRUE(has(broken([](ImpulsiveConstraint& c) {
+                    c.max_angular_impulse = 100;
+                    c.angular_stiffness = -1;
+                  }),
+                  "angular.stiffness"));
+  EXPECT_TRUE(has(broken([](ImpulsiveConstraint& c) {
+                    c.max_angular_impulse = 100;
+                    c.angular_damping = -1;
+                  }),
+                  "angular.damping"));
+}
+
+TEST(SimulationSettingsRules, StepsTimesAndThresholds) {
+  const SimulationSettings valid;
+  EXPECT_TRUE(none(valid.validate()));
+  const auto broken = [&valid](auto edit) {
+    SimulationSettings s = valid;
+    edit(s);
+    return s.validate();
+  };
+  using S = SimulationSettings;
+  EXPECT_TRUE(only(broken([](S& s) { s.max_time = -1; }), "max_time",
+                   "must be finite and > 0 s, got -1 s"));
+  EXPECT_TRUE(only(broken([](S& s) { s.dt_trajectory = 0; }), "dt.trajectory"));
+  EXPECT_TRUE(only(broken([](S& s) { s.dt_collision = kNaN; }), "dt.collision"));
+  EXPECT_TRUE(only(broken([](S& s) { s.dt_separation = 1.0; }), "dt.separation",
+                   "must be >= 1e-05 s and <= 0.1 s, got 1 s"));
+  EXPECT_TRUE(
+      only(broken([](S& s) { s.max_time = 4000; }), "max_time", "must be >= 0 s and <= 3600 s"));
+  EXPECT_TRUE(only(broken([](S& s) {
+                     s.max_time = 500;
+                     s.dt_collision = 1e-4;
+                   }),
+                   "max_time", "a run of 500 s at the smallest time step"));
+  EXPECT_TRUE(only(broken([](S& s) { s.rest_speed = 0; }), "rest.speed", "m/s"));
+  EXPECT_TRUE(only(broken([](S& s) { s.rest_yaw_rate = -kDegToRad; }), "rest.yaw_rate",
+                   "must be finite and > 0 deg/s, got -1 deg/s"));
+  EXPECT_TRUE(only(broken([](S& s) { s.separation_window = -0.1; }), "separation_window"));
+  EXPECT_TRUE(only(broken([](S& s) { s.inter_vehicle_friction = -0.5; }), "inter_vehicle_friction",
+                   "must be >= 0, got -0.5"));
+  EXPECT_TRUE(only(broken([](S& s) { s.inter_vehicle_friction_speed = 0; }),
+                   "inter_vehicle_friction_speed"));
+  EXPECT_TRUE(only(broken([](S& s) { s.vector_spacing = 0.7 * kDegToRad; }), "vector_spacing",
+                   "whole number of vectors, got 0.7 deg"));
+}
+
+TEST(EvidenceRules, EveryItemRefersToAVehicleItHas) {
+  const std::vector<Vehicle> vehicles = {testing::crash_car("V1"),
+                                         testing::fixed_barrier("wall", 1.0, 6.0)};
+  Evidence valid;
+  valid.rest = {RestEvidence{}};
+  valid.marks = {MarkEvidence{0, static_cast<int>(Wheel::RR), {Vec2(0, 0)}, 0.2}};
+  valid.crush = {CrushEvidence{}};
+  EdrEvidence edr;
+  edr.vehicle = 0;
+  valid.edr = {edr};
+  EXPECT_TRUE(none(valid.validate(vehicles)));
+
+  Evidence e = valid;
+  e.rest[0].vehicle = 2;
+  EXPECT_TRUE(only(e.validate(vehicles), "rest[0].vehicle", "refers to vehicle 2"));
+  e = valid;
+  e.positions = {RestEvidence{}};
+  e.positions[0].trailer = true;
+  EXPECT_TRUE(only(e.validate(vehicles), "positions[0].trailer", "V1 has no trailer"));
+  e = valid;
+  e.marks[0].wheel = 7;
+  EXPECT_TRUE(only(e.validate(vehicles), "marks[0].wheel", "got 7"));
+  e = valid;
+  e.marks[0].wheel = kTrailerWheelLT;
+  EXPECT_TRUE(only(e.validate(vehicles), "marks[0].wheel", "wheel 'LT' is a trailer's"));
+  e = valid;
+  e.crush[0].vehicle = -1;
+  EXPECT_TRUE(only(e.validate(vehicles), "crush[0].vehicle"));
+  e = valid;
+  e.departure = {DepartureEvidence{}};
+  e.departure[0].vehicle = 5;
+  EXPECT_TRUE(only(e.validate(vehicles), "departure[0].vehicle"));
+  e = valid;
+  e.delta_v = {ScalarEvidence{3, 5.0, 1.0}};
+  EXPECT_TRUE(only(e.validate(vehicles), "delta_v[0].vehicle"));
+  e = valid;
+  e.speed = {ScalarEvidence{-2, 5.0, 1.0}};
+  EXPECT_TRUE(only(e.validate(vehicles), "speed[0].vehicle"));
+  e = valid;
+  e.edr.push_back(edr);
+  EXPECT_TRUE(only(e.validate(vehicles), "edr[1].vehicle", "already has an edr item"));
+  e = valid;
+  e.edr[0].vehicle = 1;
+  EXPECT_TRUE(only(e.validate(vehicles), "edr[0].vehicle", "is a fixed object"));
+}
+
+TEST(ScenarioRules, EveryPartAtItsCaseFormatPath) {
+  const Scenario valid = testing::two_body(testing::crash_car("V1"), testing::start_at(0, 0, 0, 10),
+                                           testing::crash_car("V2"), testing::start_at(6, 0, 0, 0));
+  EXPECT_TRUE(none(valid.validate()));
+  const auto broken = [&valid](auto edit) {
+    Scenario s = valid;
+    edit(s);
+    return s.validate();
+  };
+  EXPECT_TRUE(
+      only(broken([](Scenario& s) { s.simulation.dt_collision = 0; }), "simulation.dt.collision"));
+  EXPECT_TRUE(only(broken([](Scenario& s) { s.start.pop_back(); }), "start",
+                   "one entry per vehicle is required: 2 vehicles, 1 start states"));
+  EXPECT_TRUE(only(broken([](Scenario& s) { s.vehicles[1].geometry.wheelbase = 0; }),
+                   "vehicles[1].geometry.wheelbase"));
+  PropertyChange change;
+  change.time = kNaN;
+  EXPECT_TRUE(only(broken([&](Scenario& s) { s.vehicles[0].changes = {change}; }),
+                   "vehicles[0].changes[0].time"));
+  EXPECT_TRUE(only(broken([](Scenario& s) { s.surface.friction = -1; }), "surface.friction"));
+  EXPECT_TRUE(only(broken([](Scenario& s) {
+                     s.surface.zones = {testing::half_plane_zone(-0.1, {0, 0}, {1, 0}, true)};
+                   }),
+                   "surface.zones[0].friction"));
+  RestEvidence rest;
+  rest.vehicle = 4;
+  EXPECT_TRUE(
+      only(broken([&](Scenario& s) { s.evidence.rest = {rest}; }), "evidence.rest[0].vehicle"));
+  EXPECT_TRUE(has(broken([](Scenario& s) {
+                    s.vehicles.resize(21, testing::crash_car("V"));
+                    s.start.resize(21);
+                  }),
+                  "vehicles"));
+
+  ImpulsiveConstraint c;
+  c.vehicle = 0;
+  c.other = 1;
+  c.duration = 0.1;
+  c.stiffness = 5e6;
+  c.max_impulse = 15000;
+  EXPECT_TRUE(none(broken([&c](Scenario& s) { s.constraints = {c}; })));
+  ImpulsiveConstraint same = c;
+  same.other = 0;
+  EXPECT_TRUE(only(broken([&](Scenario& s) {
+                     s.constraints = {c, same};
+                   }),
+                   "constraints[1].between", "needs two different vehicles"));
+  ImpulsiveConstraint long_window = c;
+  long_window.duration = kInf;
+  EXPECT_TRUE(
+      only(broken([&](Scenario& s) { s.constraints = {long_window}; }), "constraints[0].duration"));
+  EXPECT_TRUE(only(broken([&](Scenario& s) {
+                     s.vehicles[0] = testing::fixed_barrier("wall", 1.0, 6.0);
+                     s.start[0] = StartState{};
+                     s.constraints = {c};
+                   }),
+                   "constraints[0].between", "the first body cannot be fixed"));
+}
+
+// simulate() runs every rule first and refuses the scenario, naming each problem's field.
+TEST(ScenarioRules, SimulateRefusesAScenarioWithProblems) {
+  Scenario s = testing::single_vehicle(testing::mid_size_car(), 10.0);
+  s.vehicles[0].geometry.cg_to_front_axle = 2.7;
+  s.surface.speed_decrement = kNaN;
+  const SimulationResult result = simulate(s);
+  EXPECT_EQ(result.status, RunStatus::InvalidInput);
+  EXPECT_EQ(result.steps, 0);
+  EXPECT_TRUE(result.vehicles.empty());
+  EXPECT_EQ(result.message,
+            "vehicles[0].geometry.cg_to_front_axle: must be > 0 m and < wheelbase (2.7 m), got "
+            "2.7 m; surface.friction_decrement: must be finite and >= 0 s/m, got nan");
+}
+
+// The fitter's options have the same error shape.
+TEST(FitOptionsRules, SameShapeAsTheModels) {
+  FitOptions valid;
+  EXPECT_TRUE(none(valid.validate()));
+  FitOptions o = valid;
+  o.optimizer = "simplex";
+  EXPECT_TRUE(only(o.validate(), "fit.optimizer", "unknown optimizer 'simplex'"));
+  o = valid;
+  o.starts = -1;
+  EXPECT_TRUE(only(o.validate(), "fit.starts", "must be >= 0"));
+  o = valid;
+  o.threads = 0;
+  EXPECT_TRUE(only(o.validate(), "threads"));
+  o = valid;
+  o.seeds = {{1.0}};
+  EXPECT_TRUE(only(o.validate(), "seeds", "one name per seed"));
+}
+
+}  // namespace
+}  // namespace smacfit
