@@ -1567,9 +1567,9 @@ class CaseParser {
         steps.finish();
       }
     }
+    // >= 0: SimulationSettings::validate (validate_simulation), whose message is the same.
     if (const auto friction =
             optional_quantity(map, "inter_vehicle_friction", Dimension::Dimensionless)) {
-      require_non_negative(*friction, Dimension::Dimensionless);
       settings.inter_vehicle_friction = friction->value;
     }
     if (const auto band =
