@@ -479,4 +479,50 @@ TEST_F(ExtensionsCliTest, BadExtensionInputExitsTwoWithTheLocation) {
   }
 }
 
+// The model's own rules (Scenario::validate, core/rules.cpp) that the reader does not check
+// field by field reach `check` and `simulate` located like the reader's: exit 2, the problem at
+// file:line:col of the field its path names. (cg_to_front_axle against the wheelbase is also
+// the reader's, with the value as written; it is here to show both meet at the same place.)
+TEST_F(ExtensionsCliTest, TheModelsRulesAreLocatedInTheFile) {
+  struct RuleCase {
+    const char* label;
+    const char* bundled_name;
+    const char* from;
+    const char* to;
+    const char* token;  // where the problem is located
+    const char* field;
+    const char* message;
+  };
+  const RuleCase cases[] = {
+      // A 17600 lb tractor cannot carry the trailer's 89 kN 2.8 m behind its rear axle.
+      {"a hitch that lifts the front axle", "tractor-trailer-side-impact.yaml", "hitch: {x: -2.7,",
+       "hitch: {x: -5.8,", "-5.8,", "vehicles[0].trailer.hitch.x",
+       "the hitch at x = -5.8 m lifts an axle of the vehicle off the road (the front axle"},
+      {"a constraint whose first body is fixed", "barrier-35mph.yaml", "simulation:\n",
+       "constraints:\n  - {between: [wall, car], point: [-0.5, 0], duration: 0.1,\n"
+       "     linear: {stiffness: 1e6, max_impulse: 1000}}\nsimulation:\n",
+       "[wall, car]", "constraints[0].between",
+       "the first body cannot be fixed (wall is a fixed object); name the moving vehicle first"},
+      {"the CG behind the rear axle", "barrier-35mph.yaml", "cg_to_front_axle: 1.2",
+       "cg_to_front_axle: 2.8", "2.8,", "vehicles[0].geometry.cg_to_front_axle",
+       "must be > 0 m and < wheelbase (2.7 m), got 2.8"},
+  };
+  for (const RuleCase& bad : cases) {
+    SCOPED_TRACE(bad.label);
+    const std::string text = replaced(read_file(bundled(bad.bundled_name)), bad.from, bad.to);
+    const fs::path case_path = write_case("bad.yaml", text);
+    const std::string expected =
+        case_path.string() + location_of(text, bad.token) + " " + bad.field + ": " + bad.message;
+    const CommandResult check = smacfit("check " + case_path.string());
+    EXPECT_EQ(check.exit_status, 2);
+    EXPECT_NE(check.err.find(expected), std::string::npos) << expected << "\n" << check.err;
+    const fs::path json_path = dir_ / "out.json";
+    const CommandResult r =
+        smacfit("simulate " + case_path.string() + " --json " + json_path.string());
+    EXPECT_EQ(r.exit_status, 2) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << expected << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(json_path));
+  }
+}
+
 }  // namespace
