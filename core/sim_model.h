@@ -196,7 +196,7 @@ struct SimData {
   Phase phase = Phase::Trajectory;
 };
 
-// The model of a scenario (which must pass validate_for_engine) under these options.
+// The model of a scenario (which must pass Scenario::validate) under these options.
 SimModel make_model(const Scenario& scenario, const EngineOptions& options = {});
 
 // The data of a run of the model at t = 0.
