@@ -11,15 +11,16 @@
 # but the browser test, through the sanitized program (reading, checking, simulating with the
 # extensions, fitting, CRASH3, every writer), less its four long fits (the thread-count
 # determinism fit, the articulated fit and the worked intersection and EDR examples: minutes
-# under the sanitizers); the writer, text-check and fitter-failure suite and the units suite in
-# process; and the case reader in process through the fuzz targets. The Python module is not
+# under the sanitizers); the writer, text-check and fitter-failure suite, the units suite and the
+# rules of the model's inputs (rules_test) in process; and the case reader in process through the
+# fuzz targets. The Python module is not
 # built here (an uninstrumented interpreter cannot load a sanitized module).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-asan"
 fuzz_seconds="${SMACFIT_FUZZ_SECONDS:-30}"
 
-in_process=(robustness_test units_test)
+in_process=(robustness_test units_test rules_test)
 command_line=(cli_test crash_cli_test fit_cli_test extensions_cli_test robustness_cli_test
               batch_cli_test report_test)
 long_fits="JsonIsIdenticalForOneAndTwoThreads|FitOnAnArticulatedCaseRecoversTheSpeeds|IntersectionWorkedExampleRecoversItsTruth|EdrWorkedExampleRecoversItsTruth"
