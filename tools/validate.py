@@ -169,7 +169,7 @@ def main():
         "",
         "## Nuisance parameters at the best fit",
         "",
-        "| test | fitted value ± sd | simulations |",
+        "| test | fitted value ± sd | evaluations |",
         "|---|---|---|",
         *nuisance_rows,
         "",
