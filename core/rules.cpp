@@ -9,7 +9,6 @@
 // The conditions are written as !(value > 0) and the like, so that a NaN fails them.
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -24,13 +23,6 @@
 namespace smacfit {
 
 namespace {
-
-// A number as the messages print it: 6 significant digits, like the case reader's.
-std::string number_text(double value) {
-  std::ostringstream text;
-  text << std::setprecision(6) << value;
-  return text.str();
-}
 
 // An SI value as the user reads it, with its unit ("2.7 m", "25 deg"); nan and inf bare.
 std::string value_text(double value_si, Dimension dimension) {

@@ -3,6 +3,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <system_error>
 
 namespace smacfit {
@@ -207,6 +209,12 @@ std::size_t parse_leading_number(std::string_view text, double* value) {
 }
 
 }  // namespace
+
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << std::setprecision(6) << value;
+  return text.str();
+}
 
 std::string dimension_name(Dimension dimension) {
   switch (dimension) {

@@ -39,6 +39,9 @@ enum class Dimension {
 // Human-readable name of the dimension with its SI unit, e.g. "length (m)".
 std::string dimension_name(Dimension dimension);
 
+// A number as the messages and summaries print it: 6 significant digits ("2.8", "1.2e+06").
+std::string number_text(double value);
+
 // The same with its indefinite article, e.g. "a length (m)", "an impulse (N s)".
 std::string dimension_with_article(Dimension dimension);
 

@@ -11,16 +11,15 @@
 #include <cstdint>
 #include <fstream>
 #include <functional>
-#include <iomanip>
 #include <iterator>
 #include <map>
 #include <set>
-#include <sstream>
 #include <system_error>
 #include <utility>
 
 #include "core/limits.h"
 #include "core/structure.h"
+#include "core/units.h"
 #include "fit/fitter.h"
 #include "tools/case_text_checks.h"
 
@@ -62,12 +61,6 @@ std::string join_path(const std::string& parent, std::string_view key) {
 
 std::string index_path(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
-}
-
-std::string number_text(double value) {
-  std::ostringstream text;
-  text << std::setprecision(6) << value;
-  return text.str();
 }
 
 // An SI value as the user reads it: angles in deg, with the unit named.

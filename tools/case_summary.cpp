@@ -5,17 +5,14 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/units.h"
 #include "fit/parameters.h"
 
 namespace smacfit {
 
 namespace {
 
-std::string number(double value) {
-  std::ostringstream text;
-  text << std::setprecision(6) << value;
-  return text.str();
-}
+std::string number(double value) { return number_text(value); }
 
 std::string length(double meters) { return number(meters) + " m"; }
 std::string degrees(double radians) { return number(radians * kRadToDeg) + " deg"; }
