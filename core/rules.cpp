@@ -507,6 +507,19 @@ std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) co
   return rules.take();
 }
 
+std::vector<Problem> StartState::validate() const {
+  Rules rules;
+  rules.finite("x", x, Dimension::Length);
+  rules.finite("y", y, Dimension::Length);
+  rules.finite("heading", heading, Dimension::Angle);
+  rules.finite("speed", speed, Dimension::Speed);
+  rules.finite("sideslip", sideslip, Dimension::Angle);
+  rules.finite("yaw_rate", yaw_rate, Dimension::AngularRate);
+  rules.finite("articulation", articulation, Dimension::Angle);
+  rules.finite("articulation_rate", articulation_rate, Dimension::AngularRate);
+  return rules.take();
+}
+
 std::vector<Problem> Scenario::validate() const {
   Rules rules;
   rules.part("simulation", simulation.validate());
@@ -521,6 +534,11 @@ std::vector<Problem> Scenario::validate() const {
   }
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     rules.part_at("vehicles", i, vehicles[i].validate());
+  }
+  // The start states, at the case format's "start.<vehicle id>".
+  for (std::size_t i = 0; i < start.size() && i < vehicles.size(); ++i) {
+    std::vector<Problem> problems = start[i].validate();
+    if (!problems.empty()) rules.part("start." + vehicles[i].id, std::move(problems));
   }
   const int vehicle_count = static_cast<int>(vehicles.size());
   for (std::size_t k = 0; k < constraints.size(); ++k) {

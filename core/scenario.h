@@ -302,6 +302,9 @@ struct StartState {
   // Articulated vehicles: vehicle heading minus trailer heading, and its rate.
   double articulation = 0;       // rad
   double articulation_rate = 0;  // rad/s
+
+  // Every value finite (the case reader's limits bound them further).
+  std::vector<Problem> validate() const;
 };
 
 // An impulsive constraint between interlocked structures (SMAC-87's generalised SNAG; design

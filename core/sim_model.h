@@ -199,6 +199,26 @@ struct SimData {
 // The model of a scenario (which must pass Scenario::validate) under these options.
 SimModel make_model(const Scenario& scenario, const EngineOptions& options = {});
 
+// The parts of a model that a change of its own scenario makes stale. A caller that runs one
+// model many times with different inputs (the fitter) changes SimModel::scenario in place, field
+// by field (never replacing a vehicle, a trailer or a vector, which the model points into), and
+// refreshes the parts the change touches. The driver inputs (controls) and the road (surface) are
+// read from the scenario as the run goes: a change of them needs no refresh.
+struct ModelRefresh {
+  bool start_states = false;  // scenario.start: the bodies' start states, the runaway limit
+  // A trailer's own inputs (its brake tables, its structure): the trailers' bodies, which are
+  // described as vehicles from them (trailer_body).
+  bool trailer_bodies = false;
+  // The vehicles' and trailers' structures and the inter-vehicle friction: the trailers' bodies,
+  // the collision settings, the peripheries and their notes, the pairs.
+  bool collisions = false;
+};
+
+// Re-derives those parts as make_model does: the model then runs as the model made from its
+// changed scenario, bit for bit (tests/fit/model_reuse_test.cpp). The scenario must still pass
+// Scenario::validate.
+void refresh_model(SimModel* m, const ModelRefresh& parts);
+
 // The data of a run of the model at t = 0.
 SimData make_data(const SimModel& m);
 

@@ -102,6 +102,31 @@ void prepare_trailers(SimModel* m) {
   }
 }
 
+// The bodies' start states (the vehicles' from scenario.start, each trailer's from its vehicle's)
+// and the runaway limit on the kinetic energy (check_numerics).
+void prepare_start_states(SimModel* m) {
+  const Scenario& s = m->scenario;
+  const std::size_t n = m->bodies.size();
+  m->initial_states.resize(n);
+  m->energy_limit = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int owner = m->owner[i];
+    VehicleState& state = m->initial_states[i];
+    state = i < static_cast<std::size_t>(m->vehicle_count)
+                ? initial_state(s.start[i])
+                : trailer_initial_state(m->initial_states[owner], *s.vehicles[owner].trailer,
+                                        s.start[owner]);
+    m->energy_limit += kinetic_energy(*m->bodies[i], state);
+    if (m->bodies[i]->fixed) {
+      state.velocity.setZero();
+      state.yaw_rate = 0.0;
+    }
+  }
+  m->energy_limit = kRunawayEnergyFactor * m->energy_limit + kRunawayEnergyMargin;
+}
+
+// The collision part of the model: the inter-vehicle friction, the undeformed peripheries (and
+// their notes), the pairs that can collide and the broad phase's radii.
 void prepare_collisions(SimModel* m) {
   const int n = static_cast<int>(m->bodies.size());
   const SimulationSettings& sim = m->scenario.simulation;
@@ -171,21 +196,7 @@ SimModel make_model(const Scenario& scenario, const EngineOptions& options) {
     m.any_steering = m.any_steering || vehicle.steering.active();
     m.any_weight_transfer = m.any_weight_transfer || vehicle.weight_transfer.enabled;
   }
-  m.initial_states.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int owner = m.owner[i];
-    VehicleState& state = m.initial_states[i];
-    state = i < static_cast<std::size_t>(m.vehicle_count)
-                ? initial_state(s.start[i])
-                : trailer_initial_state(m.initial_states[owner], *s.vehicles[owner].trailer,
-                                        s.start[owner]);
-    m.energy_limit += kinetic_energy(*m.bodies[i], state);
-    if (m.bodies[i]->fixed) {
-      state.velocity.setZero();
-      state.yaw_rate = 0.0;
-    }
-  }
-  m.energy_limit = kRunawayEnergyFactor * m.energy_limit + kRunawayEnergyMargin;
+  prepare_start_states(&m);
   prepare_trailers(&m);
   if (n > 1) prepare_collisions(&m);
   for (const ImpulsiveConstraint& spec : s.constraints) {
@@ -196,6 +207,27 @@ SimModel make_model(const Scenario& scenario, const EngineOptions& options) {
     m.constraints.push_back(state);
   }
   return m;
+}
+
+void refresh_model(SimModel* m, const ModelRefresh& parts) {
+  if (parts.trailer_bodies || parts.collisions) {
+    // Described again, in place, so that the bodies keep pointing at them. The trailers' bodies
+    // follow the vehicles in the order of the vehicles (make_model).
+    for (int i = 0; i < m->vehicle_count; ++i) {
+      if (m->trailer_body[i] < 0) continue;
+      m->trailer_bodies[m->trailer_body[i] - m->vehicle_count] =
+          trailer_body(m->scenario.vehicles[i]);
+    }
+  }
+  if (parts.start_states) prepare_start_states(m);
+  if (parts.collisions && m->bodies.size() > 1) {
+    m->peripheries.clear();
+    m->pairs.clear();
+    m->pair_index.clear();
+    m->bounding_radius.clear();
+    m->warnings.clear();
+    prepare_collisions(m);
+  }
 }
 
 SimData make_data(const SimModel& m) {
@@ -1403,13 +1435,15 @@ SimulationResult simulate(const Scenario& scenario, StepObserver* observer,
                           const EngineOptions& options) {
   // The rules of the model (core/rules.cpp); the engine relies on them from here on.
   const std::vector<Problem> problems = scenario.validate();
-  if (!problems.empty()) {
-    SimulationResult result;
-    result.status = RunStatus::InvalidInput;
-    result.message = join_problems(problems);
-    return result;
-  }
+  if (!problems.empty()) return invalid_input(problems);
   return simulate(make_model(scenario, options), observer);
+}
+
+SimulationResult invalid_input(const std::vector<Problem>& problems) {
+  SimulationResult result;
+  result.status = RunStatus::InvalidInput;
+  result.message = join_problems(problems);
+  return result;
 }
 
 SimulationResult simulate(const SimModel& m, StepObserver* observer) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/collision.h"
+#include "core/problem.h"
 #include "core/scenario.h"
 
 namespace smacfit {
@@ -208,5 +209,8 @@ VehicleState initial_state(const StartState& start);
 // "field: message; field: message" in the message.
 SimulationResult simulate(const Scenario& scenario, StepObserver* observer = nullptr,
                           const EngineOptions& options = {});
+
+// The result of a scenario that is not run: InvalidInput, with its problems as the message.
+SimulationResult invalid_input(const std::vector<Problem>& problems);
 
 }  // namespace smacfit

@@ -77,10 +77,10 @@ class Progress {
 };
 
 // The unknowns' box mapped to the unit cube for the derivative-free searches.
-struct Box {
+struct UnknownBox {
   std::vector<double> lower;
   std::vector<double> upper;
-  explicit Box(const ParameterSet& p) {
+  explicit UnknownBox(const ParameterSet& p) {
     for (const Unknown& u : p.unknowns) {
       lower.push_back(u.lower);
       upper.push_back(u.upper);
@@ -185,12 +185,12 @@ std::vector<std::vector<double>> quasi_random_points(int count, int dimension, s
 struct Subspace {
   std::vector<int> free;
   std::vector<double> base;
-  std::vector<double> full(const Box& box, const std::vector<double>& z) const {
+  std::vector<double> full(const UnknownBox& box, const std::vector<double>& z) const {
     std::vector<double> unit = box.to_unit(base);
     for (std::size_t k = 0; k < free.size(); ++k) unit[free[k]] = z[k];
     return box.from_unit(unit);
   }
-  std::vector<double> reduced(const Box& box, const std::vector<double>& x) const {
+  std::vector<double> reduced(const UnknownBox& box, const std::vector<double>& x) const {
     const std::vector<double> unit = box.to_unit(x);
     std::vector<double> z(free.size());
     for (std::size_t k = 0; k < free.size(); ++k) z[k] = std::clamp(unit[free[k]], 0.0, 1.0);
@@ -207,7 +207,7 @@ Subspace whole_space(const std::vector<double>& x) {
 
 struct NloptContext {
   CostMemory* memory;
-  const Box* box;
+  const UnknownBox* box;
   const Subspace* space;
 };
 
@@ -218,7 +218,7 @@ double nlopt_objective(const std::vector<double>& z, std::vector<double>& /*grad
 }
 
 // One NLopt search in the unit cube from `x0` (SI), moving the unknowns of `space` only.
-LocalMinimum nlopt_search(CostMemory* memory, const Box& box, const Subspace& space,
+LocalMinimum nlopt_search(CostMemory* memory, const UnknownBox& box, const Subspace& space,
                           nlopt::algorithm algorithm, const std::vector<double>& x0,
                           int max_evaluations, double x_tolerance, std::uint64_t seed) {
   const unsigned n = static_cast<unsigned>(space.free.size());
@@ -253,7 +253,7 @@ LocalMinimum nlopt_search(CostMemory* memory, const Box& box, const Subspace& sp
   return result;
 }
 
-LocalMinimum nlopt_search(CostMemory* memory, const Box& box, nlopt::algorithm algorithm,
+LocalMinimum nlopt_search(CostMemory* memory, const UnknownBox& box, nlopt::algorithm algorithm,
                           const std::vector<double>& x0, int max_evaluations, double x_tolerance,
                           std::uint64_t seed) {
   return nlopt_search(memory, box, whole_space(x0), algorithm, x0, max_evaluations, x_tolerance,
@@ -586,7 +586,7 @@ void widen_by_profile(CostMemory* memory, const LocalMinimum& best, int iteratio
 // range. Compared are the unknowns the global stage searches (`compared`, the indices of
 // Subspace::free): two minima that differ only in their nuisance parameters are one solution,
 // refined and not.
-bool distinct(const std::vector<double>& a, const std::vector<double>& b, const Box& box,
+bool distinct(const std::vector<double>& a, const std::vector<double>& b, const UnknownBox& box,
               const std::vector<int>& compared, double fraction) {
   for (int i : compared) {
     if (std::abs(a[i] - b[i]) > fraction * (box.upper[i] - box.lower[i])) return true;
@@ -595,7 +595,7 @@ bool distinct(const std::vector<double>& a, const std::vector<double>& b, const 
 }
 
 // Keeps the best of each group of minima that are not distinct, sorted by cost.
-std::vector<LocalMinimum> distinct_minima(std::vector<LocalMinimum> all, const Box& box,
+std::vector<LocalMinimum> distinct_minima(std::vector<LocalMinimum> all, const UnknownBox& box,
                                           const std::vector<int>& compared, double fraction) {
   std::stable_sort(all.begin(), all.end(),
                    [](const LocalMinimum& a, const LocalMinimum& b) { return a.cost < b.cost; });
@@ -694,7 +694,7 @@ FitSummary fit(const ResidualModel& model, const FitOptions& options) {
   }
   const ParameterSet& set = model.parameters();
   const int n = set.size();
-  const Box box(set);
+  const UnknownBox box(set);
   CostMemory memory(model);
   // Evaluations run outside the memory (the full results at the end), counted with its requests.
   long full_evaluations = 0;
@@ -975,7 +975,7 @@ std::vector<MonteCarloSample> monte_carlo_samples(const ResidualModel& model,
       u.prior->mean = u.prior->log_normal ? u.prior->mean * std::exp(draw) : u.prior->mean + draw;
     }
     const ResidualModel sample_model(sample, sample_parameters, model.options());
-    const Box box(model.parameters());
+    const UnknownBox box(model.parameters());
     CostMemory memory(sample_model);
     LocalMinimum refit = nlopt_search(&memory, box, nlopt::LN_SBPLX, best_values,
                                       options.refine_evaluations_per_unknown * n, 1e-5,

@@ -366,6 +366,90 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
 Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
                           const std::vector<double>& values) {
   Scenario scenario = base;
+  apply_parameters(base, parameters, values, &scenario);
+  return scenario;
+}
+
+namespace {
+
+// Resets the fields of `target` that unknown `u` changes to their values in `base`.
+void reset_from_base(const Scenario& base, const Unknown& u, Scenario* target) {
+  switch (u.kind) {
+    case UnknownKind::BrakeScale:
+    case UnknownKind::BrakeTime: {
+      const Vehicle& from = base.vehicles[u.vehicle];
+      Vehicle& to = target->vehicles[u.vehicle];
+      to.controls.brake = from.controls.brake;
+      if (from.trailer) to.trailer->brake = from.trailer->brake;
+      break;
+    }
+    case UnknownKind::SteerScale:
+    case UnknownKind::SteerTime:
+      target->vehicles[u.vehicle].controls.steer = base.vehicles[u.vehicle].controls.steer;
+      break;
+    case UnknownKind::StiffnessScale:
+      if (base.vehicles[u.vehicle].structure) {
+        *target->vehicles[u.vehicle].structure = *base.vehicles[u.vehicle].structure;
+      }
+      break;
+    case UnknownKind::RestitutionScale:
+      for (std::size_t v = 0; v < base.vehicles.size(); ++v) {
+        const Vehicle& from = base.vehicles[v];
+        Vehicle& to = target->vehicles[v];
+        if (from.structure) *to.structure = *from.structure;
+        if (from.trailer && from.trailer->structure) {
+          *to.trailer->structure = *from.trailer->structure;
+        }
+      }
+      break;
+    default:
+      break;  // set outright by apply_parameters
+  }
+}
+
+}  // namespace
+
+ModelRefresh model_parts(const ParameterSet& parameters) {
+  ModelRefresh parts;
+  for (const Unknown& u : parameters.unknowns) {
+    switch (u.kind) {
+      case UnknownKind::Speed:
+      case UnknownKind::Heading:
+      case UnknownKind::X:
+      case UnknownKind::Y:
+      case UnknownKind::Sideslip:
+      case UnknownKind::YawRate:
+      case UnknownKind::Articulation:
+      case UnknownKind::ArticulationRate:
+        parts.start_states = true;
+        break;
+      case UnknownKind::BrakeTime:
+        parts.trailer_bodies = true;  // a trailer's brake tables move with its vehicle's
+        break;
+      case UnknownKind::InterVehicleFriction:
+      case UnknownKind::StiffnessScale:
+      case UnknownKind::RestitutionScale:
+        parts.collisions = true;
+        break;
+      case UnknownKind::BrakeScale:
+      case UnknownKind::SteerScale:
+      case UnknownKind::SteerTime:
+      case UnknownKind::SurfaceFriction:
+      case UnknownKind::EdrTimeZero:
+      case UnknownKind::EdrScale:
+      case UnknownKind::BrakingDeceleration:
+        break;  // read by the run from the scenario, or compared with the record only
+    }
+  }
+  return parts;
+}
+
+void apply_parameters(const Scenario& base, const ParameterSet& parameters,
+                      const std::vector<double>& values, Scenario* target) {
+  // Every field first back to the base, then the unknowns in their order: two unknowns of one
+  // field (a brake table's scale and its time) compose as on a fresh copy.
+  for (const Unknown& u : parameters.unknowns) reset_from_base(base, u, target);
+  Scenario& scenario = *target;
   for (int i = 0; i < parameters.size(); ++i) {
     const Unknown& u = parameters.unknowns[i];
     const double x = values[i];
@@ -436,7 +520,6 @@ Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
         break;
     }
   }
-  return scenario;
 }
 
 }  // namespace smacfit

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/scenario.h"
+#include "core/sim_model.h"
 #include "fit/fit_spec.h"
 
 namespace smacfit {
@@ -98,5 +99,14 @@ ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
 // A copy of `base` with the unknowns set to `values` (SI). Never modifies `base`.
 Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
                           const std::vector<double>& values);
+
+// The same in place: `target` equals `base` except in the fields unknowns of `parameters` set
+// (by an earlier call); each such field is reset from `base` and set again, in place, so that a
+// model (core/sim_model.h) whose scenario `target` is keeps pointing into it.
+void apply_parameters(const Scenario& base, const ParameterSet& parameters,
+                      const std::vector<double>& values, Scenario* target);
+
+// The parts of a model that the unknowns of `parameters` change (refresh_model).
+ModelRefresh model_parts(const ParameterSet& parameters);
 
 }  // namespace smacfit

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 #include "core/crash3.h"
 #include "core/structure.h"
@@ -254,8 +256,49 @@ double ResidualBlock::cost() const {
   return sum;
 }
 
+// Models no evaluation is using. A model leaves the pool for one evaluation and comes back
+// after it, so each is used by one thread at a time; which model an evaluation gets does not
+// change its result (refresh_model re-derives everything the unknowns change).
+class ResidualModel::ModelPool {
+ public:
+  std::unique_ptr<SimModel> take() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (idle_.empty()) return nullptr;
+    std::unique_ptr<SimModel> model = std::move(idle_.back());
+    idle_.pop_back();
+    return model;
+  }
+  void give_back(std::unique_ptr<SimModel> model) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    idle_.push_back(std::move(model));
+  }
+
+  // A model lent to one evaluation, given back when the evaluation ends, whichever way.
+  class Lease {
+   public:
+    Lease(ModelPool* pool, std::unique_ptr<SimModel> model)
+        : pool_(pool), model_(std::move(model)) {}
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    ~Lease() { pool_->give_back(std::move(model_)); }
+    const SimModel& model() const { return *model_; }
+
+   private:
+    ModelPool* pool_;
+    std::unique_ptr<SimModel> model_;
+  };
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<SimModel>> idle_;
+};
+
 ResidualModel::ResidualModel(Scenario base, ParameterSet parameters, ResidualOptions options)
-    : base_(std::move(base)), parameters_(std::move(parameters)), options_(options) {
+    : base_(std::move(base)),
+      parameters_(std::move(parameters)),
+      options_(options),
+      models_(std::make_shared<ModelPool>()),
+      model_parts_(model_parts(parameters_)) {
   // The stiffness matched to the evidence once, as the case reader does (a scenario built in
   // code arrives unmatched): every evaluation, Monte Carlo draws included, then runs one model.
   resolve_matching_depths(&base_);
@@ -310,7 +353,27 @@ Evaluation ResidualModel::evaluate(const std::vector<double>& values) const {
 Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
                                         const std::vector<double>& values) const {
   Evaluation out;
-  const Scenario scenario = apply_parameters(base_, parameters_, values);
+  // A model of the base with the unknowns set: a kept one refreshed, or the first one built.
+  // One whose scenario breaks the rules is not run (as simulate(scenario)) and not kept.
+  std::unique_ptr<SimModel> model = models_->take();
+  std::vector<Problem> problems;
+  if (model) {
+    apply_parameters(base_, parameters_, values, &model->scenario);
+    problems = model->scenario.validate();
+    if (problems.empty()) refresh_model(model.get(), model_parts_);
+  } else {
+    Scenario scenario = apply_parameters(base_, parameters_, values);
+    problems = scenario.validate();
+    if (problems.empty()) model = std::make_unique<SimModel>(make_model(scenario));
+  }
+  if (!problems.empty()) {
+    out.simulation = invalid_input(problems);
+    out.ok = false;
+    out.failure = out.simulation.message;
+    return out;
+  }
+  const ModelPool::Lease lease(models_.get(), std::move(model));
+  const Scenario& scenario = lease.model().scenario;
   const Evidence& evidence = evidence_source.evidence;
 
   std::vector<std::array<bool, PathRecorder::kMarkWheels>> wheels_needed(scenario.vehicles.size());
@@ -321,7 +384,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
   PathRecorder recorder(scenario.vehicles.size(), wheels_needed);
   EdrRecorder edr_recorder(evidence.edr, edr_time_zeros(evidence, parameters_, values));
   TeeObserver observers(&recorder, &edr_recorder);
-  out.simulation = simulate(scenario, &observers);
+  out.simulation = simulate(lease.model(), &observers);
   edr_recorder.finish();
   if (out.simulation.status != RunStatus::Completed) {
     out.ok = false;

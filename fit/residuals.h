@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -72,8 +73,8 @@ class ResidualModel {
   // Residuals that count in the degrees of freedom (measurements and priors).
   int measurement_count() const { return measurement_count_; }
   const ResidualOptions& options() const { return options_; }
-  // Runs the simulation for the unknowns `values` (SI) on a copy of the base scenario and
-  // compares it with the evidence.
+  // Runs the simulation for the unknowns `values` (SI) on the base scenario with the unknowns
+  // set and compares it with the evidence. Thread-safe.
   Evaluation evaluate(const std::vector<double>& values) const;
   // The same for a scenario whose evidence differs from the base (Monte Carlo).
   Evaluation evaluate_with(const Scenario& evidence_source,
@@ -90,6 +91,13 @@ class ResidualModel {
   // its sd per earth axis (N s); sd 0: none (fit/fit.md, "Departure evidence").
   std::array<int, 2> exchange_departures_{-1, -1};
   double exchange_impulse_sd_ = 0;
+  // The engine's models of the base scenario (core/sim_model.h), one per evaluation in progress,
+  // kept between evaluations: an evaluation sets the unknowns in a model's own scenario and
+  // refreshes the parts they change (model_parts_) instead of building the model anew. Shared
+  // by copies of this object, which have the same base and unknowns.
+  class ModelPool;
+  std::shared_ptr<ModelPool> models_;
+  ModelRefresh model_parts_;
 };
 
 // Sigma of the contact penalty (m): a trial in which the vehicles miss each other gets the

@@ -36,6 +36,7 @@ smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp LABELS phys
 smacfit_test(fit_test fit/fit_test.cpp LABELS fit)
 smacfit_test(nuisance_test fit/nuisance_test.cpp LABELS fit)
 smacfit_test(edr_test fit/edr_test.cpp LABELS fit)
+smacfit_test(model_reuse_test fit/model_reuse_test.cpp LABELS fit)
 # The calibration study of the error bars: 40 synthetic fits, the longest test. Registered by
 # name, not discovered: the properties of discovered tests cannot hold a list, so the second
 # label (long, which `ctest -LE long` leaves out) would be lost.

@@ -510,6 +510,9 @@ TEST(ScenarioRules, EveryPartAtItsCaseFormatPath) {
   EXPECT_TRUE(only(broken([&](Scenario& s) { s.vehicles[0].changes = {change}; }),
                    "vehicles[0].changes[0].time"));
   EXPECT_TRUE(only(broken([](Scenario& s) { s.surface.friction = -1; }), "surface.friction"));
+  EXPECT_TRUE(only(broken([](Scenario& s) { s.start[1].speed = kNaN; }), "start.V2.speed",
+                   "must be finite, got nan"));
+  EXPECT_TRUE(only(broken([](Scenario& s) { s.start[0].yaw_rate = kInf; }), "start.V1.yaw_rate"));
   EXPECT_TRUE(only(broken([](Scenario& s) {
                      s.surface.zones = {testing::half_plane_zone(-0.1, {0, 0}, {1, 0}, true)};
                    }),
