@@ -17,6 +17,7 @@ add_library(smacfit_core
   broad_phase.cpp
   crash3.cpp
   trajectory_analysis.cpp
+  warning.cpp
 )
 add_library(smacfit::core ALIAS smacfit_core)
 target_include_directories(smacfit_core PUBLIC ${PROJECT_SOURCE_DIR})

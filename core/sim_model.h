@@ -18,6 +18,7 @@
 #include "core/scenario.h"
 #include "core/simulate.h"
 #include "core/tire_set.h"
+#include "core/warning.h"
 
 namespace smacfit {
 
@@ -143,7 +144,7 @@ struct SimModel {
   std::vector<int> pair_index;
   // The radial vectors of the spare collision workspaces (SimData::spare_workspaces).
   int spare_vectors = 0;
-  std::vector<std::string> warnings;  // found while building the model (the peripheries)
+  Warnings warnings;  // found while building the model (the peripheries)
 };
 
 // What a run changes: the state of the bodies and of their joints, contacts and crush, the
@@ -186,7 +187,7 @@ struct SimData {
   // a pair beyond them, or with other vector counts, reserves its own at its first contact.
   std::vector<CollisionWorkspace> spare_workspaces;
   std::vector<ContactInterval> contacts;
-  std::vector<std::string> warnings;
+  Warnings warnings;
   CollisionEnergy energy;
   double last_contact_end = -std::numeric_limits<double>::infinity();  // s
   bool contact_this_step = false;

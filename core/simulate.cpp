@@ -109,7 +109,7 @@ void prepare_collisions(SimModel* m) {
   m->collision_settings.friction_full_speed = sim.inter_vehicle_friction_speed;
   m->peripheries.reserve(n);
   for (int i = 0; i < n; ++i) {
-    m->peripheries.push_back(prepare_periphery(*m->bodies[i], sim.vector_spacing, &m->warnings));
+    m->peripheries.push_back(prepare_periphery(*m->bodies[i], i, sim.vector_spacing, &m->warnings));
   }
   m->pair_index.assign(static_cast<std::size_t>(n) * n, -1);
   for (int i = 0; i < n; ++i) {
@@ -1060,12 +1060,13 @@ void track_articulation(const SimModel& m, SimData& d, double t) {
     if (!outcome.jackknifed && std::abs(gamma) > hitch.spec->jackknife_angle) {
       outcome.jackknifed = true;
       outcome.jackknife_time = t;
-      std::ostringstream note;
-      note << m.scenario.vehicles[hitch.tractor].id << ": jackknife at t = " << t
-           << " s (articulation " << gamma * kRadToDeg << " deg beyond the limit of "
-           << hitch.spec->jackknife_angle * kRadToDeg
-           << " deg); tractor-trailer contact is not modelled";
-      d.warnings.push_back(note.str());
+      Warning jackknife;
+      jackknife.kind = WarningKind::Jackknife;
+      jackknife.body = hitch.tractor;
+      jackknife.time = t;
+      jackknife.articulation = gamma;
+      jackknife.articulation_limit = hitch.spec->jackknife_angle;
+      d.warnings.add(jackknife);
     }
   }
 }
@@ -1297,7 +1298,10 @@ SimulationResult run(const SimModel& m, SimData& d) {
   // A contact still open at the end: separation is the end state.
   if (was_in_contact) {
     record_separation(d, t);
-    d.warnings.push_back("the vehicles were still in contact at the end of the run");
+    Warning contact_at_end;
+    contact_at_end.kind = WarningKind::ContactAtEnd;
+    contact_at_end.time = t;
+    d.warnings.add(contact_at_end);
   }
   // Final record: the end state with the forces acting on it.
   if (d.observer != nullptr) {

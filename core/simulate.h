@@ -12,6 +12,7 @@
 
 #include "core/collision.h"
 #include "core/scenario.h"
+#include "core/warning.h"
 
 namespace smacfit {
 
@@ -179,7 +180,7 @@ struct SimulationResult {
   std::vector<ConstraintOutcome> constraints;  // one per scenario constraint, same order
   // Final crush state per body (vehicles, then trailers; empty: no pair can collide).
   std::vector<Periphery> peripheries;
-  std::vector<std::string> warnings;  // modelling notes the user should see
+  Warnings warnings;  // modelling notes the user should see (tools/warning_text.h)
 };
 
 // Engine switches that are not part of the case format.

@@ -1,7 +1,5 @@
 #include "core/structure.h"
 
-#include <sstream>
-
 #include "core/crash3.h"
 
 namespace smacfit {
@@ -36,9 +34,9 @@ void resolve_matching_depths(Scenario* scenario) {
   }
 }
 
-// The periphery of a vehicle, and notes on how the stiffness of each side was obtained.
-Periphery prepare_periphery(const Vehicle& vehicle, double vector_spacing,
-                            std::vector<std::string>* notes) {
+// The periphery of a body, and warnings on how the stiffness of each side was obtained.
+Periphery prepare_periphery(const Vehicle& vehicle, int body, double vector_spacing,
+                            Warnings* warnings) {
   std::array<double, 4> depths;
   depths.fill(kDefaultMatchingDepth);
   if (vehicle.structure) {
@@ -50,18 +48,18 @@ Periphery prepare_periphery(const Vehicle& vehicle, double vector_spacing,
   if (!vehicle.structure) return periphery;
   const Structure& structure = *vehicle.structure;
   for (int side = 0; side < 4; ++side) {
-    std::ostringstream note;
-    note << vehicle.id << " " << kSideNames[side] << ": ";
     if (structure.kv[side]) continue;
+    Warning warning;
+    warning.body = body;
+    warning.side = side;
+    warning.stiffness = periphery.kv[side];
     if (structure.crash3[side]) {
-      note << "Kv = " << periphery.kv[side]
-           << " N/m^2 derived from CRASH3 A, B by equal energy at a crush of " << depths[side]
-           << " m";
+      warning.kind = WarningKind::StiffnessFromCrash3;
+      warning.crush_depth = depths[side];
     } else {
-      note << "no stiffness given; uses the mean Kv of the given sides, " << periphery.kv[side]
-           << " N/m^2";
+      warning.kind = WarningKind::StiffnessFromMean;
     }
-    notes->push_back(note.str());
+    warnings->add(warning);
   }
   return periphery;
 }

@@ -3,11 +3,10 @@
 #pragma once
 
 #include <array>
-#include <string>
-#include <vector>
 
 #include "core/collision.h"
 #include "core/scenario.h"
+#include "core/warning.h"
 
 namespace smacfit {
 
@@ -25,8 +24,9 @@ std::array<double, 4> matching_depths(const Scenario& scenario, int vehicle);
 // perturbs the evidence, not the stiffness it was matched with.
 void resolve_matching_depths(Scenario* scenario);
 
-// The periphery of a vehicle, with a note per side on how its stiffness was obtained.
-Periphery prepare_periphery(const Vehicle& vehicle, double vector_spacing,
-                            std::vector<std::string>* notes);
+// The periphery of body `body`, with a warning per side whose stiffness was not given as Kv: how
+// it was obtained (WarningKind::StiffnessFromCrash3, StiffnessFromMean).
+Periphery prepare_periphery(const Vehicle& vehicle, int body, double vector_spacing,
+                            Warnings* warnings);
 
 }  // namespace smacfit

@@ -7,6 +7,7 @@ add_library(smacfit_io
   case_rules.cpp
   cli_support.cpp
   results_json.cpp
+  warning_text.cpp
   case_summary.cpp
   trace_csv.cpp
   output_files.cpp

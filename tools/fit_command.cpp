@@ -22,6 +22,7 @@
 #include "tools/report_command.h"
 #include "tools/report_data.h"
 #include "tools/results_json.h"
+#include "tools/warning_text.h"
 
 namespace smacfit {
 
@@ -215,7 +216,8 @@ std::string markdown_report(const CaseFile& case_file, const ParameterSet& param
   }
   out << "\n## Assumptions and notes\n\n";
   for (const std::string& note : summary.notes) out << "- " << note << "\n";
-  for (const std::string& w : summary.best.simulation.warnings) out << "- " << w << "\n";
+  for (const std::string& w : warning_texts(summary.best.simulation.warnings, fitted))
+    out << "- " << w << "\n";
   for (const std::string& note : crash3.result.notes) out << "- CRASH3: " << note << "\n";
 
   out << "\n## Run record\n\n";

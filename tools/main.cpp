@@ -22,6 +22,7 @@
 #include "tools/report_data.h"
 #include "tools/results_json.h"
 #include "tools/trace_csv.h"
+#include "tools/warning_text.h"
 
 namespace smacfit {
 namespace {
@@ -130,7 +131,8 @@ std::string simulation_summary(const CaseFile& case_file, const SimulationResult
   }
   const std::string extensions = describe_extension_results(scenario, result);
   if (!extensions.empty()) out << "\nSMAC-87 options:\n" << extensions;
-  for (const std::string& w : result.warnings) out << "Note: " << w << '\n';
+  for (const std::string& w : warning_texts(result.warnings, scenario))
+    out << "Note: " << w << '\n';
   for (const VehicleOutcome& v : result.vehicles) {
     if (!v.at_rest) {
       out << "\nWarning: " << v.id

@@ -1,5 +1,7 @@
 #include "tools/results_json.h"
 
+#include "tools/warning_text.h"
+
 namespace smacfit {
 
 #ifndef SMACFIT_VERSION
@@ -184,7 +186,7 @@ nlohmann::json simulation_result_json(const CaseFile& case_file, const Simulatio
       {"contacts", contacts},
       {"energy", energy},
       {"vehicles", vehicles},
-      {"warnings", result.warnings},
+      {"warnings", warning_texts(result.warnings, scenario)},
       {"run",
        {{"version", program_version()},
         {"input_sha256", case_file.sha256},

@@ -475,17 +475,17 @@ TEST(StiffnessMatching, IsFixedWhenTheCaseIsReadAndNotMovedByTheEvidence) {
   EXPECT_DOUBLE_EQ(*v2.matching_depth[right], average_crush(scenario.evidence.crush[1].depths));
   EXPECT_DOUBLE_EQ(*v1.matching_depth[rear], kDefaultMatchingDepth);
 
-  std::vector<std::string> notes;
+  Warnings warnings;
   const double spacing = scenario.simulation.vector_spacing;
-  const Periphery as_read = prepare_periphery(scenario.vehicles[1], spacing, &notes);
+  const Periphery as_read = prepare_periphery(scenario.vehicles[1], 1, spacing, &warnings);
   for (double& depth : scenario.evidence.crush[1].depths) depth *= 1.5;
-  const Periphery after_draw = prepare_periphery(scenario.vehicles[1], spacing, &notes);
+  const Periphery after_draw = prepare_periphery(scenario.vehicles[1], 1, spacing, &warnings);
   EXPECT_EQ(after_draw.kv[right], as_read.kv[right]);
 
   // Matching to the changed evidence would have moved it: the coupling this removes.
   scenario.vehicles[1].structure->matching_depth = {};
   resolve_matching_depths(&scenario);
-  const Periphery rematched = prepare_periphery(scenario.vehicles[1], spacing, &notes);
+  const Periphery rematched = prepare_periphery(scenario.vehicles[1], 1, spacing, &warnings);
   EXPECT_GT(std::abs(rematched.kv[right] / as_read.kv[right] - 1.0), 0.01);
 }
 

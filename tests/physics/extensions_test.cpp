@@ -232,10 +232,7 @@ TEST(Articulated, StopsHoldAJackknifeAndItIsFlagged) {
   EXPECT_TRUE(trailer.jackknifed);
   EXPECT_GT(trailer.max_articulation, truck.trailer->stop_start);
   EXPECT_LT(trailer.max_articulation, truck.trailer->stop_end);
-  bool warned = false;
-  for (const std::string& warning : result.warnings)
-    warned = warned || warning.find("jackknife") != std::string::npos;
-  EXPECT_TRUE(warned);
+  EXPECT_EQ(result.warnings.count(WarningKind::Jackknife), 1);
   EXPECT_TRUE(result.vehicles[0].at_rest);
   EXPECT_TRUE(trailer.body.at_rest);
 }
