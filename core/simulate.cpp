@@ -225,7 +225,7 @@ void refresh_model(SimModel* m, const ModelRefresh& parts) {
     m->pairs.clear();
     m->pair_index.clear();
     m->bounding_radius.clear();
-    m->warnings.clear();
+    m->warnings = Warnings{};
     prepare_collisions(m);
   }
 }
