@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/crash3.h"
+#include "core/planar.h"
 
 namespace smacfit {
 
@@ -20,16 +21,6 @@ double wrap_bearing(double bearing) {
   double wrapped = std::abs(bearing) < 2.0 * kPi ? bearing : std::fmod(bearing, 2.0 * kPi);
   if (wrapped < 0) wrapped += 2.0 * kPi;
   return wrapped;
-}
-
-// z component of a x b (SAE, Z down: > 0 when b is clockwise from a).
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-Vec2 rotate(double cos_angle, double sin_angle, const Vec2& v) {
-  return {cos_angle * v.x() - sin_angle * v.y(), sin_angle * v.x() + cos_angle * v.y()};
-}
-Vec2 rotate_back(double cos_angle, double sin_angle, const Vec2& v) {
-  return {cos_angle * v.x() + sin_angle * v.y(), -sin_angle * v.x() + cos_angle * v.y()};
 }
 
 // Undeformed radius of the rectangle along the direction of `rel` (vehicle axes), and the side
@@ -123,7 +114,7 @@ BearingSample sample_at(const Periphery& p, const Vec2& direction) {
   s.k0 = static_cast<int>(approximate_bearing(direction.y(), direction.x()) / p.spacing) % n;
   for (int correction = 0; correction < 3; ++correction) {
     const Vec2& d0 = p.direction[s.k0];
-    const double sine = d0.x() * direction.y() - d0.y() * direction.x();
+    const double sine = cross(d0, direction);
     const double cosine = d0.dot(direction);
     if (sine < 0.0 || cosine <= 0.0) {
       s.k0 = (s.k0 + n - 1) % n;
@@ -196,12 +187,12 @@ double restitution_fraction(const Restitution& restitution, double max_crush) {
 }
 
 double Periphery::undeformed_radius(double bearing_rad) const {
-  return rectangle_radius(*this, {std::cos(bearing_rad), std::sin(bearing_rad)}, nullptr);
+  return rectangle_radius(*this, Rotation(bearing_rad).forward(), nullptr);
 }
 
 Side Periphery::side_at(double bearing_rad) const {
   Side side = Side::Front;
-  rectangle_radius(*this, {std::cos(bearing_rad), std::sin(bearing_rad)}, &side);
+  rectangle_radius(*this, Rotation(bearing_rad).forward(), &side);
   return side;
 }
 
@@ -214,7 +205,7 @@ double Periphery::free_radius(double bearing_rad) const {
 }
 
 double contact_pressure(const Periphery& periphery, double bearing, double s) {
-  const Vec2 rel = s * Vec2(std::cos(bearing), std::sin(bearing));
+  const Vec2 rel = s * Rotation(bearing).forward();
   PointState state = point_state(periphery, rel);
   state.radius = s;
   return pressure_at(periphery, state);
@@ -264,7 +255,7 @@ Periphery make_periphery(const Vehicle& vehicle, double spacing,
   p.vector_side.resize(count);
   p.stiffness.resize(count);
   for (int k = 0; k < count; ++k) {
-    p.direction[k] = {std::cos(p.bearing(k)), std::sin(p.bearing(k))};
+    p.direction[k] = Rotation(p.bearing(k)).forward();
     p.undeformed[k] = rectangle_radius(p, p.direction[k], &p.vector_side[k]);
     const double kv = p.rigid ? kRigidKv : p.kv[static_cast<int>(p.vector_side[k])];
     p.stiffness[k] = kv * face_distance(p, p.vector_side[k]) / p.undeformed[k];
@@ -277,7 +268,7 @@ Periphery make_periphery(const Vehicle& vehicle, double spacing,
 Vec2 BodyPose::point_velocity(const Vec2& p) const {
   // v + omega x rho with omega along +z (down): (-r rho_y, r rho_x) in the SAE plane.
   const Vec2 rho = p - position;
-  return velocity + yaw_rate * Vec2(-rho.y(), rho.x());
+  return velocity + yaw_rate * perp(rho);
 }
 
 void SweepBuffers::reserve(int vectors) {
@@ -306,19 +297,16 @@ namespace {
 void candidate_range(const Periphery& s, const BodyPose& ps, const Periphery& o, const BodyPose& po,
                      int* first, int* span) {
   const int n = s.count();
-  const double cos_s = std::cos(ps.heading);
-  const double sin_s = std::sin(ps.heading);
-  const double cos_o = std::cos(po.heading);
-  const double sin_o = std::sin(po.heading);
+  const Rotation sweeper_axes(ps.heading);
   // The sweeper's rectangle in its own axes, clipped by the other's four sides
   // (Sutherland-Hodgman); the other's axes are (cos, sin) of the relative heading.
   std::array<Vec2, 12> polygon = {
       Vec2(s.cg_to_front, -s.half_width), Vec2(s.cg_to_front, s.half_width),
       Vec2(-s.cg_to_rear, s.half_width), Vec2(-s.cg_to_rear, -s.half_width)};
   int count = 4;
-  const Vec2 o_centre = rotate_back(cos_s, sin_s, po.position - ps.position);
-  const Vec2 o_forward = rotate_back(cos_s, sin_s, Vec2(cos_o, sin_o));
-  const Vec2 o_right(-o_forward.y(), o_forward.x());
+  const Vec2 o_centre = sweeper_axes.apply_inverse(po.position - ps.position);
+  const Vec2 o_forward = sweeper_axes.apply_inverse(Rotation(po.heading).forward());
+  const Vec2 o_right = perp(o_forward);
   // Half-planes a . p <= limit that bound the other's rectangle.
   const std::array<std::pair<Vec2, double>, 4> sides = {
       std::pair<Vec2, double>{o_forward, o_forward.dot(o_centre) + o.cg_to_front},
@@ -375,10 +363,8 @@ void candidate_range(const Periphery& s, const BodyPose& ps, const Periphery& o,
 int sweep(const CollisionSettings& settings, const BodyPose& ps, const Periphery& s,
           const BodyPose& po, const Periphery& o, SweepBuffers* buffers, ContactPoint* out) {
   const int n = s.count();
-  const double cos_s = std::cos(ps.heading);
-  const double sin_s = std::sin(ps.heading);
-  const double cos_o = std::cos(po.heading);
-  const double sin_o = std::sin(po.heading);
+  const Rotation sweeper_axes(ps.heading);
+  const Rotation other_axes(po.heading);
   candidate_range(s, ps, o, po, &buffers->first, &buffers->span);
   const int first = buffers->first;
   const int span = buffers->span;
@@ -394,9 +380,9 @@ int sweep(const CollisionSettings& settings, const BodyPose& ps, const Periphery
   for (int step = 0; step < span; ++step) {
     const int k = index(first + step);
     ray_length[k] = -1.0;
-    const Vec2 e = rotate(cos_s, sin_s, s.direction[k]);
+    const Vec2 e = sweeper_axes.apply(s.direction[k]);
     const double r_free = s.free_length[k];
-    const Vec2 tip_rel = rotate_back(cos_o, sin_o, ps.position + r_free * e - po.position);
+    const Vec2 tip_rel = other_axes.apply_inverse(ps.position + r_free * e - po.position);
     // Cheap test first: a tip outside o's undeformed rectangle is outside its free outline.
     const double tip_radius = tip_rel.norm();
     if (tip_rel.x() > o.cg_to_front || tip_rel.x() < -o.cg_to_rear ||
@@ -413,7 +399,7 @@ int sweep(const CollisionSettings& settings, const BodyPose& ps, const Periphery
       continue;
     }
     auto mismatch = [&](double r) {
-      const Vec2 rel = rotate_back(cos_o, sin_o, ps.position + r * e - po.position);
+      const Vec2 rel = other_axes.apply_inverse(ps.position + r * e - po.position);
       return ray_pressure(s, k, r) - pressure_at(o, point_state(o, rel));
     };
 
@@ -528,11 +514,10 @@ int sweep(const CollisionSettings& settings, const BodyPose& ps, const Periphery
     const double pressure = ray_pressure(s, k, ray_length[k]);
     if (width <= 0.0 || pressure <= 0.0) continue;
 
-    const Vec2 ray = rotate(cos_s, sin_s, s.direction[k]);
+    const Vec2 ray = sweeper_axes.apply(s.direction[k]);
     // Local interface tangent from the neighbours; a lone point takes the normal of its ray.
     const Vec2 tangent = next - previous;
-    Vec2 normal =
-        tangent.norm() > 0.0 ? Vec2(Vec2(-tangent.y(), tangent.x()).normalized()) : Vec2(-ray);
+    Vec2 normal = tangent.norm() > 0.0 ? perp(tangent).normalized() : Vec2(-ray);
     if (normal.dot(ray) > 0.0) normal = -normal;  // push s back toward its own CG
 
     const double normal_force = pressure * width;
@@ -600,17 +585,15 @@ PairForce collide(const CollisionSettings& settings, const BodyPose& pose_a, Per
 
 double outline_gap(const Periphery& a, const Vec2& position_a, double heading_a, const Periphery& b,
                    const Vec2& position_b, double heading_b) {
-  const Vec2 axes[4] = {{std::cos(heading_a), std::sin(heading_a)},
-                        {-std::sin(heading_a), std::cos(heading_a)},
-                        {std::cos(heading_b), std::sin(heading_b)},
-                        {-std::sin(heading_b), std::cos(heading_b)}};
-  auto extent = [](const Periphery& p, const Vec2& position, double heading, const Vec2& axis,
-                   double* lo, double* hi) {
-    const Vec2 forward{std::cos(heading), std::sin(heading)};
-    const Vec2 right{-forward.y(), forward.x()};
+  const Rotation rotation_a(heading_a);
+  const Rotation rotation_b(heading_b);
+  const Vec2 axes[4] = {rotation_a.forward(), rotation_a.right(), rotation_b.forward(),
+                        rotation_b.right()};
+  auto extent = [](const Periphery& p, const Vec2& position, const Rotation& rotation,
+                   const Vec2& axis, double* lo, double* hi) {
     const double centre = position.dot(axis);
-    const double f = forward.dot(axis);
-    const double r = right.dot(axis);
+    const double f = rotation.forward().dot(axis);
+    const double r = rotation.right().dot(axis);
     const double along_lo = std::min(p.cg_to_front * f, -p.cg_to_rear * f);
     const double along_hi = std::max(p.cg_to_front * f, -p.cg_to_rear * f);
     *lo = centre + along_lo - p.half_width * std::abs(r);
@@ -619,8 +602,8 @@ double outline_gap(const Periphery& a, const Vec2& position_a, double heading_a,
   double gap = -std::numeric_limits<double>::infinity();
   for (const Vec2& axis : axes) {
     double a_lo = 0, a_hi = 0, b_lo = 0, b_hi = 0;
-    extent(a, position_a, heading_a, axis, &a_lo, &a_hi);
-    extent(b, position_b, heading_b, axis, &b_lo, &b_hi);
+    extent(a, position_a, rotation_a, axis, &a_lo, &a_hi);
+    extent(b, position_b, rotation_b, axis, &b_lo, &b_hi);
     gap = std::max(gap, std::max(b_lo - a_hi, a_lo - b_hi));
   }
   return gap;
@@ -629,11 +612,10 @@ double outline_gap(const Periphery& a, const Vec2& position_a, double heading_a,
 std::vector<Vec2> outline_points(const Periphery& periphery, const BodyPose& pose) {
   std::vector<Vec2> points;
   points.reserve(periphery.count());
-  const double c = std::cos(pose.heading);
-  const double s = std::sin(pose.heading);
+  const Rotation rotation(pose.heading);
   for (int k = 0; k < periphery.count(); ++k) {
     const Vec2 body = periphery.free_length[k] * periphery.direction[k];
-    points.push_back(pose.position + rotate(c, s, body));
+    points.push_back(pose.position + rotation.apply(body));
   }
   return points;
 }

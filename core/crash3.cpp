@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/planar.h"
+
 namespace smacfit {
 
 namespace {
@@ -87,26 +89,12 @@ double side_normal_pdof(Side side) {
   return 0.0;
 }
 
-Vec2 force_direction(double pdof) { return {-std::cos(pdof), -std::sin(pdof)}; }
+Vec2 force_direction(double pdof) { return -Rotation(pdof).forward(); }
 
 Vec2 delta_v_components(double delta_v, double pdof) { return delta_v * force_direction(pdof); }
 
 double pdof_from_delta_v(const Vec2& delta_v_vehicle) {
   return std::atan2(-delta_v_vehicle.y(), -delta_v_vehicle.x());
-}
-
-Vec2 vehicle_to_earth(const Vec2& vehicle_vector, double heading) {
-  const double c = std::cos(heading);
-  const double s = std::sin(heading);
-  return {c * vehicle_vector.x() - s * vehicle_vector.y(),
-          s * vehicle_vector.x() + c * vehicle_vector.y()};
-}
-
-Vec2 earth_to_vehicle(const Vec2& earth_vector, double heading) {
-  const double c = std::cos(heading);
-  const double s = std::sin(heading);
-  return {c * earth_vector.x() + s * earth_vector.y(),
-          -s * earth_vector.x() + c * earth_vector.y()};
 }
 
 // ---- Stiffness helpers ------------------------------------------------------------------
@@ -442,10 +430,10 @@ MomentumSolution momentum_solution(const MomentumVehicle& first, const MomentumV
     const MomentumVehicle& in = *inputs[i];
     MomentumVehicleResult& v = out.vehicles[i];
     v.impact_speed = speeds[i];
-    v.impact_velocity = v.impact_speed * Vec2(std::cos(in.course), std::sin(in.course));
+    v.impact_velocity = v.impact_speed * Rotation(in.course).forward();
     v.delta_v_earth = in.separation_velocity - v.impact_velocity;  // dV = V_sep - V_impact
     v.delta_v = v.delta_v_earth.norm();
-    v.delta_v_vehicle = earth_to_vehicle(v.delta_v_earth, in.heading);
+    v.delta_v_vehicle = Rotation(in.heading).apply_inverse(v.delta_v_earth);
     // The force comes from the direction opposite to dV (CRASH sense, B10).
     v.pdof = pdof_from_delta_v(v.delta_v_vehicle);
     v.kinetic_energy_impact = 0.5 * in.mass * v.impact_velocity.squaredNorm() +
@@ -523,8 +511,7 @@ SpinOutEstimate estimate_spin_out(const SpinOutInput& input) {
     out.yaw_rate = out.path_length > 0 ? out.speed * out.rotation / out.path_length : 0.0;
   }
   out.time_to_rest = out.speed > 0 ? 2.0 * out.path_length / out.speed : 0.0;
-  out.velocity =
-      out.speed * Vec2(std::cos(out.departure_direction), std::sin(out.departure_direction));
+  out.velocity = out.speed * Rotation(out.departure_direction).forward();
   return out;
 }
 
@@ -640,8 +627,7 @@ std::optional<std::vector<SeparationVelocity>> separation_from_departure(const S
     if (departure.vehicle < 0 || departure.vehicle >= static_cast<int>(found.size())) continue;
     if (!departure.speed) continue;
     SeparationVelocity state;
-    state.velocity =
-        *departure.speed * Vec2(std::cos(departure.direction), std::sin(departure.direction));
+    state.velocity = *departure.speed * Rotation(departure.direction).forward();
     state.yaw_rate = departure.yaw_rate;
     found[static_cast<std::size_t>(departure.vehicle)] = state;
   }
@@ -885,7 +871,7 @@ Crash3Result analyze_crash3(const Scenario& scenario,
     for (int v = 0; v < vehicle_count; ++v) {
       const auto k = static_cast<std::size_t>(v);
       Crash3VehicleResult& vr = result.vehicles[k];
-      const Vec2 delta_v_earth = vehicle_to_earth(*vr.delta_v_damage_vehicle, heading(v));
+      const Vec2 delta_v_earth = Rotation(heading(v)).apply(*vr.delta_v_damage_vehicle);
       vr.impact_velocity = (*separation)[k].velocity - delta_v_earth;
       vr.impact_speed = vr.impact_velocity->norm();
       const double mass = scenario.vehicles[k].mass;

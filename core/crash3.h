@@ -45,11 +45,6 @@ Vec2 delta_v_components(double delta_v, double pdof);
 // PDOF (rad) of a velocity change given in vehicle axes: atan2(-dVy, -dVx) (D7, B10).
 double pdof_from_delta_v(const Vec2& delta_v_vehicle);
 
-// A vector given in the axes of a vehicle with this heading (rad), expressed in earth axes, and
-// back. Earth = dx (cos psi, sin psi) + dy (-sin psi, cos psi) in the SAE frame.
-Vec2 vehicle_to_earth(const Vec2& vehicle_vector, double heading);
-Vec2 earth_to_vehicle(const Vec2& earth_vector, double heading);
-
 // ---- Stiffness helpers (D1, B6, G6) -----------------------------------------------------
 
 // A, B, G of a surface from one full-width rigid-barrier test (Campbell, design note D1):

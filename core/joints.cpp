@@ -1,13 +1,9 @@
 #include "core/joints.h"
 
-#include <cmath>
-
 namespace smacfit {
 
 Vec2 body_point(const JointBody& body, const Vec2& local) {
-  const double c = std::cos(*body.heading);
-  const double s = std::sin(*body.heading);
-  return *body.position + Vec2{c * local.x() - s * local.y(), s * local.x() + c * local.y()};
+  return *body.position + Rotation(*body.heading).apply(local);
 }
 
 Vec2 point_velocity(const JointBody& body, const Vec2& p) {

@@ -8,14 +8,15 @@
 // the impulse acts on the two bodies equal and opposite at one earth point (or as equal and
 // opposite couples), so the pair's linear and angular momentum are unchanged by it exactly.
 //
-// Frame: SAE plane (see scenario.h). For a yaw rate r (clockwise +, Z down) the velocity of a
-// material point at arm q from the CG is v + r perp(q) with perp(q) = (-q_y, q_x), and the
-// moment of a force F at arm q is cross(q, F) = q_x F_y - q_y F_x.
+// Frame: SAE plane (core/planar.h). For a yaw rate r (clockwise +, Z down) the velocity of a
+// material point at arm q from the CG is v + r perp(q), and the moment of a force F at arm q is
+// cross(q, F).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "core/planar.h"
 #include "core/scenario.h"
 
 namespace smacfit {
@@ -30,9 +31,6 @@ struct JointBody {
   double inverse_inertia = 0;  // 1/(kg m^2)
   bool movable() const { return inverse_mass > 0; }
 };
-
-inline Vec2 perp(const Vec2& q) { return {-q.y(), q.x()}; }
-inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Earth position of a point given in body axes.
 Vec2 body_point(const JointBody& body, const Vec2& local);

@@ -14,18 +14,16 @@
 // each in the file.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/planar.h"
 #include "core/problem.h"
 
 namespace smacfit {
-
-using Vec2 = Eigen::Vector2d;
 
 inline constexpr double kGravity = 9.80665;  // m/s^2, standard gravity
 inline constexpr double kPi = 3.14159265358979323846;

@@ -9,6 +9,7 @@
 #include "core/crash3.h"
 #include "core/crush_summary.h"
 #include "core/joints.h"
+#include "core/planar.h"
 #include "core/sim_model.h"
 #include "core/structure.h"
 #include "core/terrain.h"
@@ -19,11 +20,11 @@
 namespace smacfit {
 
 double VehicleState::forward_velocity() const {
-  return velocity.x() * std::cos(heading) + velocity.y() * std::sin(heading);
+  return Rotation(heading).apply_inverse(velocity).x();
 }
 
 double VehicleState::lateral_velocity() const {
-  return -velocity.x() * std::sin(heading) + velocity.y() * std::cos(heading);
+  return Rotation(heading).apply_inverse(velocity).y();
 }
 
 VehicleState initial_state(const StartState& start) {
@@ -31,7 +32,7 @@ VehicleState initial_state(const StartState& start) {
   state.position = {start.x, start.y};
   state.heading = start.heading;
   const double course = start.heading + start.sideslip;  // earth direction of the CG velocity
-  state.velocity = {start.speed * std::cos(course), start.speed * std::sin(course)};
+  state.velocity = start.speed * Rotation(course).forward();
   state.yaw_rate = start.yaw_rate;
   return state;
 }
@@ -52,13 +53,6 @@ constexpr double kTimeTolerance = 1e-9;
 // structures disengage), s.
 constexpr double kContactBridge = 0.01;
 
-// Rotation from vehicle axes to earth axes (SAE: heading clockwise from +X seen from above),
-// given the cosine and sine of the heading.
-Vec2 to_earth(double cos_heading, double sin_heading, const Vec2& body) {
-  return {cos_heading * body.x() - sin_heading * body.y(),
-          sin_heading * body.x() + cos_heading * body.y()};
-}
-
 double kinetic_energy(const Vehicle& vehicle, const VehicleState& state) {
   if (vehicle.fixed) return 0.0;
   return 0.5 * vehicle.mass * state.velocity.squaredNorm() +
@@ -73,11 +67,9 @@ VehicleState trailer_initial_state(const VehicleState& tractor, const Trailer& t
   state.heading = tractor.heading - start.articulation;
   state.yaw_rate = tractor.yaw_rate - start.articulation_rate;
   const Vec2 hitch =
-      tractor.position + to_earth(std::cos(tractor.heading), std::sin(tractor.heading),
-                                  {trailer.tractor_hitch_x, 0.0});
+      tractor.position + Rotation(tractor.heading).apply({trailer.tractor_hitch_x, 0.0});
   const Vec2 hitch_velocity = tractor.velocity + tractor.yaw_rate * perp(hitch - tractor.position);
-  state.position =
-      hitch - to_earth(std::cos(state.heading), std::sin(state.heading), {trailer.hitch_x, 0.0});
+  state.position = hitch - Rotation(state.heading).apply({trailer.hitch_x, 0.0});
   state.velocity = hitch_velocity + state.yaw_rate * perp(state.position - hitch);
   return state;
 }
@@ -347,11 +339,11 @@ void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double 
   const Vehicle& vehicle = *m.bodies[i];
   const VehicleState& state = d.states[i];
   const TireSet& tires = d.tires[i];
-  const double cos_heading = std::cos(state.heading);
-  const double sin_heading = std::sin(state.heading);
+  const Rotation vehicle_axes(state.heading);
   // CG velocity in vehicle axes (u forward, v right).
-  const double u = state.velocity.x() * cos_heading + state.velocity.y() * sin_heading;
-  const double v = -state.velocity.x() * sin_heading + state.velocity.y() * cos_heading;
+  const Vec2 cg_velocity = vehicle_axes.apply_inverse(state.velocity);
+  const double u = cg_velocity.x();
+  const double v = cg_velocity.y();
   const double r = state.yaw_rate;
   const bool is_vehicle = i < static_cast<std::size_t>(m.vehicle_count);
   double front_steer = vehicle.controls.steer.empty() ? 0.0 : vehicle.controls.steer.at(t);
@@ -359,8 +351,7 @@ void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double 
   // Weight transfer of the pitch mode: dW from the rear axle to the front, shared equally.
   const double half_transfer =
       m.any_weight_transfer && is_vehicle ? 0.5 * d.pitch[i].transfer : 0.0;
-  const double cos_front_steer = std::cos(front_steer);
-  const double sin_front_steer = std::sin(front_steer);
+  const Rotation front_wheel_axes(front_steer);  // wheel axes -> vehicle axes
 
   Vec2 body_force{0, 0};
   double moment = 0;
@@ -375,11 +366,10 @@ void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double 
       wheel_v += r * offset.x();
     }
     const double steer = is_front(w) ? front_steer : 0.0;
-    const double cs = is_front(w) ? cos_front_steer : 1.0;
-    const double sn = is_front(w) ? sin_front_steer : 0.0;
+    const Rotation wheel_axes = is_front(w) ? front_wheel_axes : Rotation();
 
     WheelState& wheel = d.wheels[i][w];
-    wheel.position = state.position + to_earth(cos_heading, sin_heading, offset);
+    wheel.position = state.position + vehicle_axes.apply(offset);
     wheel.steer = steer;
     wheel.load = tires.load[w] + (is_front(w) ? half_transfer : -half_transfer);
     const double tire_speed = std::sqrt(wheel_u * wheel_u + wheel_v * wheel_v);
@@ -394,8 +384,9 @@ void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double 
     const TimeTable& brake = vehicle.controls.brake[w];
     input.brake_fraction = brake.empty() ? 0.0 : std::clamp(brake.at(t), 0.0, 1.0);
     input.rolling_resistance = tires.rolling_resistance;
-    input.longitudinal_velocity = wheel_u * cs + wheel_v * sn;
-    input.lateral_velocity = -wheel_u * sn + wheel_v * cs;
+    const Vec2 wheel_velocity = wheel_axes.apply_inverse({wheel_u, wheel_v});
+    input.longitudinal_velocity = wheel_velocity.x();
+    input.lateral_velocity = wheel_velocity.y();
     input.stopping_gain = tires.stopping_mass[w] / dt;
     const TireForce tire = tire_force(input);
     wheel.slip_angle = tire.slip_angle;
@@ -404,12 +395,11 @@ void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double 
 
     // Wheel-plane force resolved into vehicle axes, and its moment about the CG
     // (M = x Fy - y Fx, clockwise positive).
-    const double fx = tire.longitudinal * cs - tire.lateral * sn;
-    const double fy = tire.longitudinal * sn + tire.lateral * cs;
-    body_force += Vec2{fx, fy};
-    moment += offset.x() * fy - offset.y() * fx;
+    const Vec2 wheel_force = wheel_axes.apply({tire.longitudinal, tire.lateral});
+    body_force += wheel_force;
+    moment += cross(offset, wheel_force);
   }
-  d.force[i] += to_earth(cos_heading, sin_heading, body_force);
+  d.force[i] += vehicle_axes.apply(body_force);
   d.moment[i] += moment;
 }
 
@@ -566,12 +556,8 @@ void record_impulses(const SimModel& m, SimData& d, double dt) {
   for (std::size_t i = 0; i < d.states.size(); ++i) {
     if (m.bodies[i]->fixed || d.collision_force[i].isZero(0.0)) continue;
     d.outcomes[i].impulse += d.collision_force[i] * dt;
-    const double c = std::cos(d.states[i].heading);
-    const double s = std::sin(d.states[i].heading);
     d.outcomes[i].impulse_body +=
-        Vec2(c * d.collision_force[i].x() + s * d.collision_force[i].y(),
-             -s * d.collision_force[i].x() + c * d.collision_force[i].y()) *
-        dt;
+        Rotation(d.states[i].heading).apply_inverse(d.collision_force[i]) * dt;
   }
 }
 
@@ -700,10 +686,7 @@ void update_constraint_windows(const SimModel& m, SimData& d, double t) {
       c.point_a = c.spec->point;
       if (c.b >= 0) {
         const VehicleState& sb = d.states[c.b];
-        const Vec2 rel = earth - sb.position;
-        const double cb = std::cos(sb.heading);
-        const double sn = std::sin(sb.heading);
-        c.point_b = {cb * rel.x() + sn * rel.y(), -sn * rel.x() + cb * rel.y()};
+        c.point_b = Rotation(sb.heading).apply_inverse(earth - sb.position);
         c.heading_offset = d.states[c.a].heading - sb.heading;
         wake(m, d, m.owner[c.b]);
       } else {
@@ -972,10 +955,7 @@ void record_joint_impulse(const SimModel& m, SimData& d, int body, const Vec2& i
                           bool acted) {
   if (!acted) return;
   d.outcomes[body].impulse += impulse;
-  const double c = std::cos(d.previous_states[body].heading);
-  const double s = std::sin(d.previous_states[body].heading);
-  d.outcomes[body].impulse_body +=
-      Vec2(c * impulse.x() + s * impulse.y(), -s * impulse.x() + c * impulse.y());
+  d.outcomes[body].impulse_body += Rotation(d.previous_states[body].heading).apply_inverse(impulse);
   d.touched[body] = true;
   if (m.any_weight_transfer && body < m.vehicle_count) d.pitch[body].joint_impulse += impulse;
 }
@@ -999,8 +979,9 @@ void update_steering(const SimModel& m, SimData& d, double dt) {
     for (const int w : {static_cast<int>(Wheel::LF), static_cast<int>(Wheel::RF)}) {
       const Vec2& offset = d.tires[i].offset[w];
       const double steer = d.wheels[i][w].steer;
-      const double rolling_velocity = (u - state.yaw_rate * offset.y()) * std::cos(steer) +
-                                      (v + state.yaw_rate * offset.x()) * std::sin(steer);
+      const Vec2 wheel_velocity{u - state.yaw_rate * offset.y(),
+                                v + state.yaw_rate * offset.x()};  // vehicle axes
+      const double rolling_velocity = Rotation(steer).apply_inverse(wheel_velocity).x();
       const double rolling = rolling_velocity < 0.0 ? -1.0 : 1.0;
       aligning -= system.pneumatic_trail * rolling * d.wheels[i][w].lateral_force;
     }
@@ -1030,7 +1011,7 @@ void update_pitch(const SimModel& m, SimData& d, double dt) {
     // The collision force and an impulsive constraint's impulse of the step, as a force.
     const Vec2 force = d.collision_force[i] + pitch.joint_impulse / dt;
     pitch.joint_impulse.setZero();
-    const double longitudinal = force.x() * std::cos(heading) + force.y() * std::sin(heading);
+    const double longitudinal = Rotation(heading).apply_inverse(force).x();
     const double omega = 2.0 * kPi * model.frequency;
     const double drive = -longitudinal * model.arm;
     pitch.q_rate +=

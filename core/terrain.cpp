@@ -1,12 +1,10 @@
 #include "core/terrain.h"
 
+#include "core/planar.h"
+
 namespace smacfit {
 
 namespace {
-
-// z component of a x b in the road plane; > 0 when b is clockwise from a seen from above
-// (SAE frame, Z down).
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 bool polygon_contains(const std::vector<Vec2>& polygon, const Vec2& point) {
   bool inside = false;

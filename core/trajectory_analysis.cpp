@@ -11,6 +11,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/planar.h"
+
 namespace smacfit {
 
 namespace {
@@ -261,7 +263,7 @@ class Shooter {
 
 SeparationVelocity TrajectoryAnalysis::separation() const {
   SeparationVelocity out;
-  out.velocity = best.speed * Vec2(std::cos(best.direction), std::sin(best.direction));
+  out.velocity = best.speed * Rotation(best.direction).forward();
   if (heading_known) out.yaw_rate = best.yaw_rate;
   return out;
 }
@@ -319,8 +321,7 @@ TrajectoryAnalysis analyze_trajectory(const Scenario& scenario, int vehicle, int
     out.seed.speed = rollout_speed(out.seed_drag_factor, out.seed.path_length);
     out.seed.yaw_rate = 0;
     out.seed.time_to_rest = out.seed.speed > 0 ? 2.0 * out.seed.path_length / out.seed.speed : 0;
-    out.seed.velocity = out.seed.speed * Vec2(std::cos(out.seed.departure_direction),
-                                              std::sin(out.seed.departure_direction));
+    out.seed.velocity = out.seed.speed * Rotation(out.seed.departure_direction).forward();
   }
 
   // ---- Shooting (D8 step 2). Residual scales: the tolerances at the seed's path length.
@@ -423,7 +424,7 @@ std::vector<VehicleSeparation> estimate_separations(const Scenario& scenario,
     } else if (item != nullptr && item->speed) {
       entry.source = SeparationSource::Departure;
       SeparationVelocity state;
-      state.velocity = *item->speed * Vec2(std::cos(item->direction), std::sin(item->direction));
+      state.velocity = *item->speed * Rotation(item->direction).forward();
       state.yaw_rate = item->yaw_rate;
       entry.separation = state;
       if (rest >= 0) {

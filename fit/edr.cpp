@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/planar.h"
+
 namespace smacfit {
 
 namespace {
@@ -138,13 +140,10 @@ void EdrRecorder::record(const StepRecord& step) {
   const auto& states = *step.states;
   for (Track& track : tracks_) {
     const VehicleState& state = states[static_cast<std::size_t>(track.vehicle)];
-    const double c = std::cos(state.heading);
-    const double s = std::sin(state.heading);
     // The module in earth axes, and its velocity v_cg + omega x r (planar: omega x r is
-    // yaw_rate * (-r_y, r_x) in the right-handed X, Y of the SAE frame).
-    const Vec2 arm(c * track.module.x() - s * track.module.y(),
-                   s * track.module.x() + c * track.module.y());
-    const Vec2 velocity = state.velocity + state.yaw_rate * Vec2(-arm.y(), arm.x());
+    // yaw_rate * perp(r) in the right-handed X, Y of the SAE frame).
+    const Vec2 arm = Rotation(state.heading).apply(track.module);
+    const Vec2 velocity = state.velocity + state.yaw_rate * perp(arm);
     if (!track.started) {
       track.started = true;
       track.initial_speed = state.forward_velocity();
@@ -173,11 +172,9 @@ void EdrRecorder::record(const StepRecord& step) {
       // The velocity change of the step, rotated into the vehicle axes at the step's mean
       // heading: what a body-fixed accelerometer integrates.
       const double mean_heading = 0.5 * (state.heading + track.previous_heading);
-      const double cm = std::cos(mean_heading);
-      const double sm = std::sin(mean_heading);
       const Vec2 change = velocity - track.previous_velocity;
       const Vec2 before = track.delta_v;
-      track.delta_v += Vec2(cm * change.x() + sm * change.y(), -sm * change.x() + cm * change.y());
+      track.delta_v += Rotation(mean_heading).apply_inverse(change);
       const double span = step.time - track.previous_time;
       for (int channel = 0; channel < 2; ++channel) {
         const std::vector<double>& times = track.times[channel];

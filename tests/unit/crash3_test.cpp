@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/planar.h"
+
 namespace smacfit {
 namespace {
 
@@ -846,7 +848,7 @@ TEST(Crash3Analysis, CollinearFallsBackToDamageWithSeparation) {
   EXPECT_TRUE(r.momentum->singular);
   EXPECT_EQ(r.method, Crash3Method::Damage);
   ASSERT_TRUE(r.vehicles[0].impact_speed.has_value());
-  const Vec2 dv_earth = vehicle_to_earth(*r.vehicles[0].delta_v_damage_vehicle, kPi);
+  const Vec2 dv_earth = Rotation(kPi).apply(*r.vehicles[0].delta_v_damage_vehicle);
   EXPECT_NEAR((*r.vehicles[0].impact_velocity - (separation[0].velocity - dv_earth)).norm(), 0.0,
               1e-12);
 }
