@@ -265,12 +265,6 @@ Periphery make_periphery(const Vehicle& vehicle, double spacing,
   return p;
 }
 
-Vec2 BodyPose::point_velocity(const Vec2& p) const {
-  // v + omega x rho with omega along +z (down): (-r rho_y, r rho_x) in the SAE plane.
-  const Vec2 rho = p - position;
-  return velocity + yaw_rate * perp(rho);
-}
-
 void SweepBuffers::reserve(int vectors) {
   ray_length.assign(vectors, -1.0);
   tip_depth.assign(vectors, 0.0);
@@ -294,8 +288,8 @@ namespace {
 // them when the polygon contains the CG), widened by one vector spacing on each side so that the
 // first vector out of contact at each edge is visited too. span = 0 when the rectangles do not
 // intersect.
-void candidate_range(const Periphery& s, const BodyPose& ps, const Periphery& o, const BodyPose& po,
-                     int* first, int* span) {
+void candidate_range(const Periphery& s, const VehicleState& ps, const Periphery& o,
+                     const VehicleState& po, int* first, int* span) {
   const int n = s.count();
   const Rotation sweeper_axes(ps.heading);
   // The sweeper's rectangle in its own axes, clipped by the other's four sides
@@ -360,8 +354,8 @@ void candidate_range(const Periphery& s, const BodyPose& ps, const Periphery& o,
 // One sweep: the interface points along the rays of periphery `s` into periphery `o`, with
 // the force each point exerts ON `s` (normal pressure x width plus Coulomb friction). Writes
 // the points to `out` and returns how many. Does not change either periphery.
-int sweep(const CollisionSettings& settings, const BodyPose& ps, const Periphery& s,
-          const BodyPose& po, const Periphery& o, SweepBuffers* buffers, ContactPoint* out) {
+int sweep(const CollisionSettings& settings, const VehicleState& ps, const Periphery& s,
+          const VehicleState& po, const Periphery& o, SweepBuffers* buffers, ContactPoint* out) {
   const int n = s.count();
   const Rotation sweeper_axes(ps.heading);
   const Rotation other_axes(po.heading);
@@ -554,17 +548,17 @@ void apply_crush(const SweepBuffers& buffers, Periphery* p) {
 // points where each was found, equal and opposite on the two vehicles. Each periphery crushes
 // along its own vectors. Results therefore do not depend on which vehicle is listed first, and
 // a narrow object (a pole) is seen by its own vectors even when it falls between the car's.
-PairForce collide(const CollisionSettings& settings, const BodyPose& pose_a, Periphery* a,
-                  const BodyPose& pose_b, Periphery* b, CollisionWorkspace* workspace) {
+PairForce collide(const CollisionSettings& settings, const VehicleState& state_a, Periphery* a,
+                  const VehicleState& state_b, Periphery* b, CollisionWorkspace* workspace) {
   PairForce result;
-  const double distance = (pose_b.position - pose_a.position).norm();
+  const double distance = (state_b.position - state_a.position).norm();
   const double radius_a = std::hypot(std::max(a->cg_to_front, a->cg_to_rear), a->half_width);
   const double radius_b = std::hypot(std::max(b->cg_to_front, b->cg_to_rear), b->half_width);
   if (distance >= radius_a + radius_b) return result;  // circumscribed circles apart
 
   ContactPoint* points = workspace->points.data();
-  const int from_a = sweep(settings, pose_a, *a, pose_b, *b, &workspace->a, points);
-  const int from_b = sweep(settings, pose_b, *b, pose_a, *a, &workspace->b, points + from_a);
+  const int from_a = sweep(settings, state_a, *a, state_b, *b, &workspace->a, points);
+  const int from_b = sweep(settings, state_b, *b, state_a, *a, &workspace->b, points + from_a);
   // Half of each estimate, as forces on a: a's sweep found forces on a, b's sweep on b.
   for (int i = 0; i < from_a + from_b; ++i) {
     ContactPoint& point = points[i];
@@ -573,8 +567,8 @@ PairForce collide(const CollisionSettings& settings, const BodyPose& pose_a, Per
     point.friction_force *= share;
     const Vec2 total = point.normal_force + point.friction_force;
     result.force_on_a += total;
-    result.moment_on_a += cross(point.position - pose_a.position, total);
-    result.moment_on_b += cross(point.position - pose_b.position, -total);
+    result.moment_on_a += cross(point.position - state_a.position, total);
+    result.moment_on_b += cross(point.position - state_b.position, -total);
   }
   result.point_count = from_a + from_b;
   result.contact = result.point_count > 0;
@@ -609,13 +603,13 @@ double outline_gap(const Periphery& a, const Vec2& position_a, double heading_a,
   return gap;
 }
 
-std::vector<Vec2> outline_points(const Periphery& periphery, const BodyPose& pose) {
+std::vector<Vec2> outline_points(const Periphery& periphery, const VehicleState& state) {
   std::vector<Vec2> points;
   points.reserve(periphery.count());
-  const Rotation rotation(pose.heading);
+  const Rotation rotation(state.heading);
   for (int k = 0; k < periphery.count(); ++k) {
     const Vec2 body = periphery.free_length[k] * periphery.direction[k];
-    points.push_back(pose.position + rotation.apply(body));
+    points.push_back(state.position + rotation.apply(body));
   }
   return points;
 }

@@ -5,12 +5,14 @@
 // (design note B1-B5; core/collision.md).
 //
 // The periphery state (deepest crush of every vector) is the collision model's "state" in the
-// model/state split; everything else here is a pure function of it and the vehicle states.
+// model/state split; everything else here is a pure function of it and the vehicle states
+// (VehicleState, planar.h).
 #pragma once
 
 #include <array>
 #include <vector>
 
+#include "core/planar.h"
 #include "core/scenario.h"
 
 namespace smacfit {
@@ -72,16 +74,6 @@ Periphery make_periphery(const Vehicle& vehicle, double spacing,
 // zero beyond the free surface.
 double contact_pressure(const Periphery& periphery, double bearing, double s);
 
-// Pose of a vehicle for the collision computation.
-struct BodyPose {
-  Vec2 position{0, 0};  // m, CG
-  double heading = 0;   // rad
-  Vec2 velocity{0, 0};  // m/s
-  double yaw_rate = 0;  // rad/s
-  // Earth velocity of the material point at earth position p.
-  Vec2 point_velocity(const Vec2& p) const;
-};
-
 // One interface point of a contact.
 struct ContactPoint {
   Vec2 position{0, 0};        // m, earth
@@ -121,20 +113,21 @@ struct CollisionWorkspace {
   void reserve(int vectors_a, int vectors_b);
 };
 
-// Computes the interface between the peripheries of a and b for their current poses (found
+// Computes the interface between the peripheries of a and b for their current states (found
 // along the vectors of both, the force being the mean of the two estimates), the forces
 // (pressure normal to the local interface plus Coulomb friction), and shortens the vectors of
 // both peripheries plastically.
-PairForce collide(const CollisionSettings& settings, const BodyPose& pose_a, Periphery* a,
-                  const BodyPose& pose_b, Periphery* b, CollisionWorkspace* workspace);
+PairForce collide(const CollisionSettings& settings, const VehicleState& state_a, Periphery* a,
+                  const VehicleState& state_b, Periphery* b, CollisionWorkspace* workspace);
 
 // Lower bound on the distance (m) between the undeformed outline rectangles of two peripheries
 // at the given CG positions and headings (separating-axis test); <= 0 when they overlap.
 double outline_gap(const Periphery& a, const Vec2& position_a, double heading_a, const Periphery& b,
                    const Vec2& position_b, double heading_b);
 
-// Outline of a periphery (free surface of every vector) in earth axes for a pose.
-std::vector<Vec2> outline_points(const Periphery& periphery, const BodyPose& pose);
+// Outline of a periphery (free surface of every vector) in earth axes for a body's position and
+// heading (in its own axes for the default state).
+std::vector<Vec2> outline_points(const Periphery& periphery, const VehicleState& state);
 
 // Residual crush depth (m) of the periphery, measured perpendicular to the undeformed side at a
 // position along it (for front/rear, `along` is y, + right; for left/right, x, + forward), to

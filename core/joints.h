@@ -21,12 +21,11 @@
 
 namespace smacfit {
 
-// A body as a joint sees it; inverse mass and inertia 0 for ground or a fixed object.
+// A body as a joint sees it: its state (none for ground) and its inverse mass and inertia, 0 for
+// ground, a fixed object or a body at rest. A joint changes the velocity and yaw rate of the
+// state, never its position or heading.
 struct JointBody {
-  Vec2* position = nullptr;  // m, CG (never moved by a joint)
-  const double* heading = nullptr;
-  Vec2* velocity = nullptr;  // m/s
-  double* yaw_rate = nullptr;
+  VehicleState* state = nullptr;
   double inverse_mass = 0;     // 1/kg
   double inverse_inertia = 0;  // 1/(kg m^2)
   bool movable() const { return inverse_mass > 0; }

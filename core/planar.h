@@ -1,6 +1,6 @@
 // Planar rigid-body kinematics, written once for the whole engine: the frame, the rotation
-// between vehicle and earth axes (like Box2D's b2Rot), the velocity of a material point and the
-// moment of a force.
+// between vehicle and earth axes (like Box2D's b2Rot), the velocity of a material point, the
+// moment of a force, and the state of a body.
 //
 // Frame: SAE, as in SMAC and CRASH3. Earth X and Y lie in the road plane and Z points down, so
 // seen from above Y is 90 deg clockwise from X. Vehicle (body) axes: x forward, y to the right,
@@ -56,5 +56,21 @@ inline Vec2 perp(const Vec2& q) { return {-q.y(), q.x()}; }
 
 // z component of a x b (> 0 when b is clockwise from a): the moment of a force b at arm a.
 inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// The planar state of a rigid body (a vehicle, a trailer, a fixed object): the one state the
+// engine integrates, the collision model and the joints read, and the results report.
+struct VehicleState {
+  Vec2 position{0, 0};  // m, earth X, Y of the CG
+  double heading = 0;   // rad, cumulative (never wrapped)
+  Vec2 velocity{0, 0};  // m/s, earth-frame CG velocity
+  double yaw_rate = 0;  // rad/s, + clockwise seen from above
+
+  // Velocity in vehicle axes: u forward, v to the right (m/s).
+  double forward_velocity() const { return Rotation(heading).apply_inverse(velocity).x(); }
+  double lateral_velocity() const { return Rotation(heading).apply_inverse(velocity).y(); }
+  double speed() const { return velocity.norm(); }
+  // Earth velocity (m/s) of the material point at earth position p: v + r perp(p - CG).
+  Vec2 point_velocity(const Vec2& p) const { return velocity + yaw_rate * perp(p - position); }
+};
 
 }  // namespace smacfit

@@ -19,14 +19,6 @@
 
 namespace smacfit {
 
-double VehicleState::forward_velocity() const {
-  return Rotation(heading).apply_inverse(velocity).x();
-}
-
-double VehicleState::lateral_velocity() const {
-  return Rotation(heading).apply_inverse(velocity).y();
-}
-
 VehicleState initial_state(const StartState& start) {
   VehicleState state;
   state.position = {start.x, start.y};
@@ -68,7 +60,7 @@ VehicleState trailer_initial_state(const VehicleState& tractor, const Trailer& t
   state.yaw_rate = tractor.yaw_rate - start.articulation_rate;
   const Vec2 hitch =
       tractor.position + Rotation(tractor.heading).apply({trailer.tractor_hitch_x, 0.0});
-  const Vec2 hitch_velocity = tractor.velocity + tractor.yaw_rate * perp(hitch - tractor.position);
+  const Vec2 hitch_velocity = tractor.point_velocity(hitch);
   state.position = hitch - Rotation(state.heading).apply({trailer.hitch_x, 0.0});
   state.velocity = hitch_velocity + state.yaw_rate * perp(state.position - hitch);
   return state;
@@ -290,11 +282,7 @@ bool all_at_rest(const SimData& d) {
 JointBody joint_body(const SimModel& m, SimData& d, int body) {
   JointBody joint;
   if (body < 0) return joint;  // ground
-  VehicleState& state = d.states[body];
-  joint.position = &state.position;
-  joint.heading = &state.heading;
-  joint.velocity = &state.velocity;
-  joint.yaw_rate = &state.yaw_rate;
+  joint.state = &d.states[body];
   const Vehicle& vehicle = *m.bodies[body];
   if (!vehicle.fixed && !d.at_rest[body]) {
     joint.inverse_mass = 1.0 / vehicle.mass;
@@ -499,10 +487,8 @@ bool collision_forces(const SimModel& m, SimData& d, double t, std::string* fail
       *failure = out.str();
       return false;
     }
-    const BodyPose pose_a{sa.position, sa.heading, sa.velocity, sa.yaw_rate};
-    const BodyPose pose_b{sb.position, sb.heading, sb.velocity, sb.yaw_rate};
     if (!pair.has_workspace) take_workspace(m, d, &pair);
-    pair.force = collide(m.collision_settings, pose_a, &a, pose_b, &b, &pair.workspace);
+    pair.force = collide(m.collision_settings, sa, &a, sb, &b, &pair.workspace);
     pair.in_contact = pair.force.contact;
     if (pair.in_contact) {
       d.contact_this_step = true;
@@ -574,10 +560,10 @@ void account_collision_work(SimData& d, double dt) {
     const VehicleState& a1 = d.states[pair.a];
     const VehicleState& b0 = d.previous_states[pair.b];
     const VehicleState& b1 = d.states[pair.b];
-    const BodyPose mean_a{a0.position, a0.heading, 0.5 * (a0.velocity + a1.velocity),
-                          0.5 * (a0.yaw_rate + a1.yaw_rate)};
-    const BodyPose mean_b{b0.position, b0.heading, 0.5 * (b0.velocity + b1.velocity),
-                          0.5 * (b0.yaw_rate + b1.yaw_rate)};
+    const VehicleState mean_a{a0.position, a0.heading, 0.5 * (a0.velocity + a1.velocity),
+                              0.5 * (a0.yaw_rate + a1.yaw_rate)};
+    const VehicleState mean_b{b0.position, b0.heading, 0.5 * (b0.velocity + b1.velocity),
+                              0.5 * (b0.yaw_rate + b1.yaw_rate)};
     for (int i = 0; i < pair.force.point_count; ++i) {
       const ContactPoint& point = pair.workspace.points[i];
       const Vec2 relative =
@@ -830,8 +816,7 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
     // (account_collision_work).
     const auto start_velocity = [&](int body, const Vec2& p) -> Vec2 {
       if (body < 0) return Vec2::Zero();
-      const VehicleState& s0 = d.previous_states[body];
-      return s0.velocity + s0.yaw_rate * perp(p - s0.position);
+      return d.previous_states[body].point_velocity(p);
     };
     c.step_rate_before = start_velocity(c.a, c.step_point) - start_velocity(c.b, c.step_point);
     c.step_angular_rate_before =
@@ -845,7 +830,7 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
       const double friction = hitch.spec->articulation_friction;
       if (friction > 0 && (a.movable() || b.movable())) {
         // Coulomb: the angular impulse that stops the relative rotation, within +-NF dt.
-        const double relative_rate = *a.yaw_rate - *b.yaw_rate;
+        const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
         const double impulse = -relative_rate / (a.inverse_inertia + b.inverse_inertia);
         const double limit = friction * dt;
         const double total = std::clamp(hitch.step_friction + impulse, -limit, limit);
@@ -853,7 +838,7 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
         hitch.step_friction = total;
       }
       if (hitch.step_stop_excess != 0.0 && (a.movable() || b.movable())) {
-        const double relative_rate = *a.yaw_rate - *b.yaw_rate;
+        const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
         const double impulse =
             -(relative_rate + hitch.step_stop_bias_rate * hitch.step_stop_excess +
               hitch.step_stop_gamma * hitch.step_stop) /
@@ -888,7 +873,7 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
         c.step_impulse += impulse;
       }
       if (c.angular_active) {
-        const double rate = *a.yaw_rate - (c.b >= 0 ? *b.yaw_rate : 0.0);
+        const double rate = a.state->yaw_rate - (c.b >= 0 ? b.state->yaw_rate : 0.0);
         const double impulse =
             -(rate + c.step_angular_bias + c.step_angular_gamma * c.step_angular) /
             c.step_angular_mass;
@@ -933,7 +918,7 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
     }
     // Work of the step's impulses, from the relative velocities at the start and at the end.
     const Vec2 rate_after = point_velocity(a, c.step_point) - point_velocity(b, c.step_point);
-    const double angular_rate_after = *a.yaw_rate - (c.b >= 0 ? *b.yaw_rate : 0.0);
+    const double angular_rate_after = a.state->yaw_rate - (c.b >= 0 ? b.state->yaw_rate : 0.0);
     const double work = c.step_impulse.dot(0.5 * (c.step_rate_before + rate_after)) +
                         c.step_angular * 0.5 * (c.step_angular_rate_before + angular_rate_after);
     outcome.work += work;

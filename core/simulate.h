@@ -2,7 +2,8 @@
 //
 // `simulate` is a pure function of the Scenario: no globals, no I/O; the same input gives the
 // same result bit for bit. Per vehicle the state is the CG position (X, Y), the cumulative
-// heading psi, the earth-frame CG velocity and the yaw rate r (SAE frame, see scenario.h).
+// heading psi, the earth-frame CG velocity and the yaw rate r (VehicleState, SAE frame; see
+// planar.h).
 #pragma once
 
 #include <array>
@@ -11,21 +12,10 @@
 #include <vector>
 
 #include "core/collision.h"
+#include "core/planar.h"
 #include "core/scenario.h"
 
 namespace smacfit {
-
-struct VehicleState {
-  Vec2 position{0, 0};  // m, earth X, Y of the CG
-  double heading = 0;   // rad, cumulative (never wrapped)
-  Vec2 velocity{0, 0};  // m/s, earth-frame CG velocity
-  double yaw_rate = 0;  // rad/s, + clockwise seen from above
-
-  // Velocity in vehicle axes: u forward, v to the right (m/s).
-  double forward_velocity() const;
-  double lateral_velocity() const;
-  double speed() const { return velocity.norm(); }
-};
 
 // What one tire did during a step (for traces and tests).
 struct WheelState {

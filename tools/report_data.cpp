@@ -221,16 +221,15 @@ const TrailerOutcome* trailer_outcome(const SimulationResult& result, std::size_
 }
 
 std::vector<Vec2> vehicle_axes_points(const Periphery& periphery) {
-  return outline_points(periphery, BodyPose{});
+  return outline_points(periphery, VehicleState{});
 }
 
 nlohmann::json outline_state_json(const Periphery& periphery, double time, const VehicleState& s) {
-  const BodyPose pose{s.position, s.heading, s.velocity, s.yaw_rate};
   return {{"time", round_to(time, 1e-6)},
           {"x", s.position.x()},
           {"y", s.position.y()},
           {"heading", degrees(s.heading)},
-          {"points", points_json(outline_points(periphery, pose))}};
+          {"points", points_json(outline_points(periphery, s))}};
 }
 
 // The times (s) at which an articulated vehicle and its trailer are drawn besides start and

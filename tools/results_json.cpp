@@ -131,14 +131,13 @@ nlohmann::json points_json(const std::vector<Vec2>& points) {
 void add_outline(const Periphery& periphery, const VehicleOutcome& outcome, nlohmann::json* body) {
   Periphery undeformed = periphery;
   undeformed.free_length = undeformed.undeformed;
-  (*body)["undeformed_vehicle_axes"] = points_json(outline_points(undeformed, BodyPose{}));
+  (*body)["undeformed_vehicle_axes"] = points_json(outline_points(undeformed, VehicleState{}));
   auto at = [&](const VehicleState& s, double time) {
-    const BodyPose pose{s.position, s.heading, s.velocity, s.yaw_rate};
     return nlohmann::json{{"time", time},
                           {"x", s.position.x()},
                           {"y", s.position.y()},
                           {"heading", s.heading * kRadToDeg},
-                          {"points", points_json(outline_points(periphery, pose))}};
+                          {"points", points_json(outline_points(periphery, s))}};
   };
   if (outcome.primary_separation.valid) {
     (*body)["separation"] = at(outcome.primary_separation.state, outcome.primary_separation.time);

@@ -556,7 +556,7 @@ TEST(Contact, NoForceWhenOutlinesDoNotOverlap) {
   const CollisionSettings settings;
   // Side by side (1.81 m between CG lines, 1 cm gap), opposite directions, and nose to the
   // corner of a car turned by 90 deg, 1 cm short of it.
-  const std::vector<std::pair<BodyPose, BodyPose>> poses = {
+  const std::vector<std::pair<VehicleState, VehicleState>> poses = {
       {{{0, 0}, 0.0, {10, 0}, 0.0}, {{0.5, 1.81}, kPi, {-10, 0}, 0.0}},
       {{{0, 0}, 0.0, {10, 0}, 0.5}, {{2.1 + 0.9 + 0.01, 2.0}, 0.5 * kPi, {0, 5}, 0.0}}};
   for (const auto& [pose_a, pose_b] : poses) {
