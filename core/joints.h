@@ -8,31 +8,28 @@
 // the impulse acts on the two bodies equal and opposite at one earth point (or as equal and
 // opposite couples), so the pair's linear and angular momentum are unchanged by it exactly.
 //
-// Frame: SAE plane (see scenario.h). For a yaw rate r (clockwise +, Z down) the velocity of a
-// material point at arm q from the CG is v + r perp(q) with perp(q) = (-q_y, q_x), and the
-// moment of a force F at arm q is cross(q, F) = q_x F_y - q_y F_x.
+// Frame: SAE plane (core/planar.h). For a yaw rate r (clockwise +, Z down) the velocity of a
+// material point at arm q from the CG is v + r perp(q), and the moment of a force F at arm q is
+// cross(q, F).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "core/planar.h"
 #include "core/scenario.h"
 
 namespace smacfit {
 
-// A body as a joint sees it; inverse mass and inertia 0 for ground or a fixed object.
+// A body as a joint sees it: its state (none for ground) and its inverse mass and inertia, 0 for
+// ground, a fixed object or a body at rest. A joint changes the velocity and yaw rate of the
+// state, never its position or heading.
 struct JointBody {
-  Vec2* position = nullptr;  // m, CG (never moved by a joint)
-  const double* heading = nullptr;
-  Vec2* velocity = nullptr;  // m/s
-  double* yaw_rate = nullptr;
+  VehicleState* state = nullptr;
   double inverse_mass = 0;     // 1/kg
   double inverse_inertia = 0;  // 1/(kg m^2)
   bool movable() const { return inverse_mass > 0; }
 };
-
-inline Vec2 perp(const Vec2& q) { return {-q.y(), q.x()}; }
-inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Earth position of a point given in body axes.
 Vec2 body_point(const JointBody& body, const Vec2& local);
