@@ -773,17 +773,20 @@ TEST(NumericalTrouble, DivergenceIsReportedNeverReturned) {
   EXPECT_TRUE(tiny.vehicles.empty());
   std::printf("[ message  ] %s\n", tiny.message.c_str());
 
+  // A start state that is not finite never reaches a step: the rules refuse it as input
+  // (StartState::validate), naming the field.
   Scenario nan_start = locked_skid(20.0, 0.7);
   nan_start.start[0].speed = std::numeric_limits<double>::quiet_NaN();
   const SimulationResult nan = simulate(nan_start);
-  EXPECT_EQ(nan.status, RunStatus::NumericalFailure);
-  EXPECT_NE(nan.message.find("finite"), std::string::npos) << nan.message;
+  EXPECT_EQ(nan.status, RunStatus::InvalidInput);
+  EXPECT_NE(nan.message.find(".speed: must be finite"), std::string::npos) << nan.message;
   EXPECT_TRUE(nan.vehicles.empty());
 
   Scenario nan_yaw = spin_out();
   nan_yaw.start[0].yaw_rate = std::numeric_limits<double>::infinity();
   const SimulationResult inf = simulate(nan_yaw);
-  EXPECT_EQ(inf.status, RunStatus::NumericalFailure);
+  EXPECT_EQ(inf.status, RunStatus::InvalidInput);
+  EXPECT_NE(inf.message.find(".yaw_rate: must be finite"), std::string::npos) << inf.message;
   EXPECT_TRUE(inf.vehicles.empty());
 }
 
