@@ -278,6 +278,9 @@ class SimulationCost : public ceres::CostFunction {
   void set_steps(std::vector<double> steps) { steps_ = std::move(steps); }
   // Threads for the Jacobian's columns.
   void set_threads(int threads) { threads_ = threads; }
+  // An unknown the solver holds constant (a profile's, through a SubsetManifold): its column is
+  // not differenced (the manifold takes no column of it) and left 0.
+  void set_held(int held) { held_ = held; }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
@@ -294,6 +297,10 @@ class SimulationCost : public ceres::CostFunction {
     // depend on the schedule.
     std::vector<char> column_ok(n, 1);
     parallel_for(n, threads_, [&](int i) {
+      if (i == held_) {
+        for (int r = 0; r < m; ++r) jacobians[0][r * n + i] = 0.0;
+        return;
+      }
       const Unknown& u = set.unknowns[i];
       const double step = steps_.empty() ? kJacobianStep * u.scale : steps_[i];
       std::vector<double> plus = x;
@@ -322,6 +329,7 @@ class SimulationCost : public ceres::CostFunction {
   Differences differences_ = Differences::Central;
   std::vector<double> steps_;
   int threads_ = 1;
+  int held_ = -1;
 };
 
 // Covariance of the unknowns (SI) from Ceres at the parameter block y (scaled unknowns);
@@ -510,6 +518,7 @@ double profile_cost(CostMemory* memory, std::vector<double> x0, int held, double
   LeastSquaresProblem least_squares(memory, x0, 1);
   least_squares.problem.SetManifold(least_squares.y.data(),
                                     new ceres::SubsetManifold(set.size(), {held}));
+  least_squares.cost->set_held(held);
   least_squares.solve(iterations);
   std::vector<double> x = least_squares.values(set);
   x[held] = value;
