@@ -25,9 +25,13 @@ namespace smacfit {
 // A pair of bodies that can collide: `a` is the lighter one (or the moving one against a
 // fixed object). The interface is searched from both (collide()), so the order only fixes the
 // sign conventions of the pair's bookkeeping, never the result.
-struct PairState {
+struct Pair {
   int a = 0;
   int b = 1;
+};
+
+// What a run changes of a pair.
+struct PairState {
   CollisionWorkspace workspace;  // reserved before the pair's first collide() (take_workspace)
   bool has_workspace = false;
   PairForce force;
@@ -57,7 +61,7 @@ struct PitchState {
 };
 
 // The hitch of an articulated vehicle: body `tractor` and body `trailer` share a point.
-struct HitchState {
+struct Hitch {
   int tractor = 0;
   int trailer = 0;
   Vec2 tractor_point{0, 0};  // m, hitch in the tractor's axes
@@ -66,7 +70,10 @@ struct HitchState {
   double stop_rate = 0;         // N m/rad, of the articulation stops
   double spring_stiffness = 0;  // N/m, EngineOptions::Hitch::Spring only
   double spring_damping = 0;    // N s/m
-  // Per step (solve_joints).
+};
+
+// What a run changes of a hitch: its joint data per step (solve_joints).
+struct HitchState {
   Vec2 step_point{0, 0};  // m, where the hitch impulse acts
   Vec2 step_bias{0, 0};   // m/s, drift correction
   Eigen::Matrix2d step_mass_inverse = Eigen::Matrix2d::Zero();
@@ -78,11 +85,15 @@ struct HitchState {
   double step_stop_bias_rate = 0;  // 1/s
 };
 
-// An impulsive constraint during the run.
-struct ConstraintState {
+// An impulsive constraint between body `a` and body `b`.
+struct Constraint {
   const ImpulsiveConstraint* spec = nullptr;
   int a = 0;
   int b = -1;  // -1: a point fixed in space
+};
+
+// What a run changes of an impulsive constraint.
+struct ConstraintState {
   bool open = false;
   bool done = false;
   double close_time = 0;      // s
@@ -109,8 +120,9 @@ struct ConstraintState {
 // The engine's split of a run (as MuJoCo's mjModel / mjData, and named m and d as there): the
 // model is everything derived from the Scenario and the options before the first step, constant
 // during the run; the data is everything the run changes, reset per run. The parts of the state
-// that start from derived data (tires, peripheries, pairs, hitches, constraints, body states) are
-// held by the model as their values at t = 0, and make_data copies them.
+// that start from derived data (tires, peripheries, body states) are held by the model as their
+// values at t = 0, and make_data copies them. The pairs, hitches and constraints are the model's;
+// the data holds the run state of each, entry k of its list for entry k of the model's.
 struct SimModel {
   SimModel() = default;
   // The bodies and specs point into the model's own scenario and trailer bodies, which a move
@@ -133,11 +145,11 @@ struct SimModel {
   // Which extensions the scenario uses: the plain model skips their per-step work.
   bool any_steering = false;
   bool any_weight_transfer = false;
-  std::vector<HitchState> hitches;           // before the first step
-  std::vector<ConstraintState> constraints;  // closed, one per scenario constraint
+  std::vector<Hitch> hitches;
+  std::vector<Constraint> constraints;  // one per scenario constraint
   CollisionSettings collision_settings;
   std::vector<Periphery> peripheries;  // undeformed, per body (empty: no pair can collide)
-  std::vector<PairState> pairs;        // the pairs that can collide, before any contact
+  std::vector<Pair> pairs;             // the pairs that can collide
   // The broad phase (find_near_pairs). Per body the radius of the circle about the CG that holds
   // its undeformed outline; the pair of each two bodies (-1: they cannot collide), row-major.
   std::vector<double> bounding_radius;

@@ -70,7 +70,7 @@ void prepare_trailers(SimModel* m) {
   for (int i = 0; i < m->vehicle_count; ++i) {
     if (m->trailer_body[i] < 0) continue;
     const Trailer& trailer = *m->scenario.vehicles[i].trailer;
-    HitchState hitch;
+    Hitch hitch;
     hitch.tractor = i;
     hitch.trailer = m->trailer_body[i];
     hitch.tractor_point = {trailer.tractor_hitch_x, 0.0};
@@ -129,11 +129,8 @@ void prepare_collisions(SimModel* m) {
       // No contact between a vehicle and its own trailer (as EDSMAC4; a jackknife is flagged).
       if (m->owner[i] == m->owner[j]) continue;
       m->pair_index[static_cast<std::size_t>(i) * n + j] = static_cast<int>(m->pairs.size());
-      PairState pair;
       const bool i_first = vj.fixed || (!vi.fixed && vi.mass <= vj.mass);
-      pair.a = i_first ? i : j;
-      pair.b = i_first ? j : i;
-      m->pairs.push_back(std::move(pair));
+      m->pairs.push_back(i_first ? Pair{i, j} : Pair{j, i});
     }
   }
   for (const Periphery& p : m->peripheries) {
@@ -184,11 +181,7 @@ SimModel make_model(const Scenario& scenario, const EngineOptions& options) {
   prepare_trailers(&m);
   if (n > 1) prepare_collisions(&m);
   for (const ImpulsiveConstraint& spec : s.constraints) {
-    ConstraintState state;
-    state.spec = &spec;
-    state.a = spec.vehicle;
-    state.b = spec.other;
-    m.constraints.push_back(state);
+    m.constraints.push_back({&spec, spec.vehicle, spec.other});
   }
   return m;
 }
@@ -232,14 +225,14 @@ SimData make_data(const SimModel& m) {
   for (std::size_t i = 0; i < n; ++i) d.outcomes[i].id = m.bodies[i]->id;
   d.steering.resize(m.vehicle_count);
   d.pitch.resize(m.vehicle_count);
-  d.hitches = m.hitches;
-  for (const HitchState& hitch : m.hitches) {
+  d.hitches.resize(m.hitches.size());
+  for (const Hitch& hitch : m.hitches) {
     TrailerOutcome outcome;
     outcome.vehicle = hitch.tractor;
     d.trailer_outcomes.push_back(outcome);
   }
-  d.constraints = m.constraints;
-  for (const ConstraintState& c : m.constraints) {
+  d.constraints.resize(m.constraints.size());
+  for (const Constraint& c : m.constraints) {
     ConstraintOutcome outcome;
     outcome.name = c.spec->name;
     d.constraint_outcomes.push_back(outcome);
@@ -247,7 +240,7 @@ SimData make_data(const SimModel& m) {
   d.warnings = m.warnings;
   if (n > 1) {
     d.peripheries = m.peripheries;
-    d.pairs = m.pairs;
+    d.pairs.resize(m.pairs.size());
     d.spare_workspaces.resize(std::min(m.pairs.size(), n));
     for (CollisionWorkspace& workspace : d.spare_workspaces) {
       workspace.reserve(m.spare_vectors, m.spare_vectors);
@@ -272,7 +265,7 @@ void compute_tire_forces(const SimModel& m, SimData& d, double t, double dt);
 void tire_forces(const SimModel& m, SimData& d, std::size_t i, double t, double dt);
 void record_impulses(const SimModel& m, SimData& d, double dt);
 bool collision_forces(const SimModel& m, SimData& d, double t, std::string* failure);
-void account_collision_work(SimData& d, double dt);
+void account_collision_work(const SimModel& m, SimData& d, double dt);
 void update_steering_modes(const SimModel& m, SimData& d, double t);
 void update_constraint_windows(const SimModel& m, SimData& d, double t);
 void hitch_springs(const SimModel& m, SimData& d);
@@ -299,9 +292,9 @@ double choose_step(const SimModel& m, const SimData& d, double t);
 void find_near_pairs(const SimModel& m, SimData& d);
 // What the narrow checks find for a pair that is not in contact at time t: no force, and its
 // open contact interval, if any, ends.
-void no_contact(SimData& d, PairState* pair, double t);
+void no_contact(SimData& d, PairState* state, double t);
 // Gives the pair its collision workspace, as reserved for it (a spare one when they fit).
-void take_workspace(const SimModel& m, SimData& d, PairState* pair);
+void take_workspace(const SimModel& m, SimData& d, const Pair& pair, PairState* state);
 void notify(const SimModel& m, const SimData& d, double t, double dt);
 SimulationResult run(const SimModel& m, SimData& d);
 void finish(const SimModel& m, SimData& d, SimulationResult* result);
@@ -344,10 +337,12 @@ double next_change_time(const SimModel& m, const SimData& d, double t) {
     }
   }
   // Impulsive constraint windows open and close on a step boundary.
-  for (const ConstraintState& c : d.constraints) {
-    if (c.done) continue;
-    if (c.open) {
-      next = std::min(next, std::max(t, c.close_time));
+  for (std::size_t k = 0; k < m.constraints.size(); ++k) {
+    const Constraint& c = m.constraints[k];
+    const ConstraintState& state = d.constraints[k];
+    if (state.done) continue;
+    if (state.open) {
+      next = std::min(next, std::max(t, state.close_time));
     } else if (c.spec->start) {
       next = std::min(next, std::max(t, *c.spec->start));
     }
@@ -433,7 +428,7 @@ void find_near_pairs(const SimModel& m, SimData& d) {
   std::swap(d.previous_near_pairs, d.near_pairs);
   d.near_pairs.clear();
   if (!m.options.broad_phase) {
-    for (std::size_t k = 0; k < d.pairs.size(); ++k) d.near_pairs.push_back(static_cast<int>(k));
+    for (std::size_t k = 0; k < m.pairs.size(); ++k) d.near_pairs.push_back(static_cast<int>(k));
     return;
   }
   const double horizon = 1.5 * m.scenario.simulation.dt_trajectory;
@@ -450,24 +445,24 @@ void find_near_pairs(const SimModel& m, SimData& d) {
   std::sort(d.near_pairs.begin(), d.near_pairs.end());
 }
 
-void take_workspace(const SimModel& m, SimData& d, PairState* pair) {
-  const int vectors_a = d.peripheries[pair->a].count();
-  const int vectors_b = d.peripheries[pair->b].count();
+void take_workspace(const SimModel& m, SimData& d, const Pair& pair, PairState* state) {
+  const int vectors_a = d.peripheries[pair.a].count();
+  const int vectors_b = d.peripheries[pair.b].count();
   // A spare one is as the pair's own would be when just reserved: no state of an earlier run.
   if (!d.spare_workspaces.empty() && vectors_a == m.spare_vectors && vectors_b == m.spare_vectors) {
-    pair->workspace = std::move(d.spare_workspaces.back());
+    state->workspace = std::move(d.spare_workspaces.back());
     d.spare_workspaces.pop_back();
   } else {
-    pair->workspace.reserve(vectors_a, vectors_b);
+    state->workspace.reserve(vectors_a, vectors_b);
   }
-  pair->has_workspace = true;
+  state->has_workspace = true;
 }
 
-void no_contact(SimData& d, PairState* pair, double t) {
-  pair->in_contact = false;
-  pair->force = PairForce{};
-  if (pair->interval >= 0 && d.contacts[pair->interval].end < 0) {
-    d.contacts[pair->interval].end = t;  // the outlines have separated
+void no_contact(SimData& d, PairState* state, double t) {
+  state->in_contact = false;
+  state->force = PairForce{};
+  if (state->interval >= 0 && d.contacts[state->interval].end < 0) {
+    d.contacts[state->interval].end = t;  // the outlines have separated
   }
 }
 
@@ -488,10 +483,11 @@ bool collision_forces(const SimModel& m, SimData& d, double t, std::string* fail
     if (near == d.near_pairs.end() || *near != k) no_contact(d, &d.pairs[k], t);
   }
   for (const int k : d.near_pairs) {
-    PairState& pair = d.pairs[k];
-    pair.in_contact = false;
-    pair.force = PairForce{};
-    pair.gap_valid = false;
+    const Pair& pair = m.pairs[k];
+    PairState& state = d.pairs[k];
+    state.in_contact = false;
+    state.force = PairForce{};
+    state.gap_valid = false;
     Periphery& a = d.peripheries[pair.a];
     Periphery& b = d.peripheries[pair.b];
     const VehicleState& sa = d.states[pair.a];
@@ -502,11 +498,11 @@ bool collision_forces(const SimModel& m, SimData& d, double t, std::string* fail
     const bool static_contact = (d.at_rest[pair.a] || m.bodies[pair.a]->fixed) &&
                                 (d.at_rest[pair.b] || m.bodies[pair.b]->fixed);
     if (!static_contact) {
-      pair.gap = outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading);
-      pair.gap_valid = true;
+      state.gap = outline_gap(a, sa.position, sa.heading, b, sb.position, sb.heading);
+      state.gap_valid = true;
     }
-    if (static_contact || pair.gap > 0.0) {
-      no_contact(d, &pair, t);
+    if (static_contact || state.gap > 0.0) {
+      no_contact(d, &state, t);
       continue;
     }
     const Vehicle& va = *m.bodies[pair.a];
@@ -519,28 +515,28 @@ bool collision_forces(const SimModel& m, SimData& d, double t, std::string* fail
       *failure = out.str();
       return false;
     }
-    if (!pair.has_workspace) take_workspace(m, d, &pair);
-    pair.force = collide(m.collision_settings, sa, &a, sb, &b, &pair.workspace);
-    pair.in_contact = pair.force.contact;
-    if (pair.in_contact) {
+    if (!state.has_workspace) take_workspace(m, d, pair, &state);
+    state.force = collide(m.collision_settings, sa, &a, sb, &b, &state.workspace);
+    state.in_contact = state.force.contact;
+    if (state.in_contact) {
       d.contact_this_step = true;
-      pair.touched = true;
-      d.collision_force[pair.a] += pair.force.force_on_a;
-      d.collision_moment[pair.a] += pair.force.moment_on_a;
-      d.collision_force[pair.b] -= pair.force.force_on_a;
-      d.collision_moment[pair.b] += pair.force.moment_on_b;
+      state.touched = true;
+      d.collision_force[pair.a] += state.force.force_on_a;
+      d.collision_moment[pair.a] += state.force.moment_on_a;
+      d.collision_force[pair.b] -= state.force.force_on_a;
+      d.collision_moment[pair.b] += state.force.moment_on_b;
       // Contact bookkeeping: continue the open interval, bridge a short gap, or start anew.
       const bool bridge =
-          pair.interval >= 0 && (d.contacts[pair.interval].end < 0 ||
-                                 t - d.contacts[pair.interval].end <= kContactBridge);
+          state.interval >= 0 && (d.contacts[state.interval].end < 0 ||
+                                  t - d.contacts[state.interval].end <= kContactBridge);
       if (bridge) {
-        d.contacts[pair.interval].end = -1.0;
+        d.contacts[state.interval].end = -1.0;
       } else {
         d.contacts.push_back({pair.a, pair.b, t, -1.0});
-        pair.interval = static_cast<int>(d.contacts.size()) - 1;
+        state.interval = static_cast<int>(d.contacts.size()) - 1;
       }
-    } else if (pair.interval >= 0 && d.contacts[pair.interval].end < 0) {
-      d.contacts[pair.interval].end = t;
+    } else if (state.interval >= 0 && d.contacts[state.interval].end < 0) {
+      d.contacts[state.interval].end = t;
     }
   }
   if (d.contact_this_step) {
@@ -584,10 +580,11 @@ void record_impulses(const SimModel& m, SimData& d, double dt) {
 // (held over the step) is exactly F . v_mid dt, where v_mid is the point's velocity from the
 // mean of the start and end CG velocity and yaw rate; so this bookkeeping balances the
 // kinetic energy lost to round-off.
-void account_collision_work(SimData& d, double dt) {
+void account_collision_work(const SimModel& m, SimData& d, double dt) {
   for (const int k : d.near_pairs) {
-    const PairState& pair = d.pairs[k];
-    if (!pair.in_contact) continue;
+    const Pair& pair = m.pairs[k];
+    const PairState& state = d.pairs[k];
+    if (!state.in_contact) continue;
     const VehicleState& a0 = d.previous_states[pair.a];
     const VehicleState& a1 = d.states[pair.a];
     const VehicleState& b0 = d.previous_states[pair.b];
@@ -596,8 +593,8 @@ void account_collision_work(SimData& d, double dt) {
                               0.5 * (a0.yaw_rate + a1.yaw_rate)};
     const VehicleState mean_b{b0.position, b0.heading, 0.5 * (b0.velocity + b1.velocity),
                               0.5 * (b0.yaw_rate + b1.yaw_rate)};
-    for (int i = 0; i < pair.force.point_count; ++i) {
-      const ContactPoint& point = pair.workspace.points[i];
+    for (int i = 0; i < state.force.point_count; ++i) {
+      const ContactPoint& point = state.workspace.points[i];
       const Vec2 relative =
           mean_a.point_velocity(point.position) - mean_b.point_velocity(point.position);
       const double normal_work = point.normal_force.dot(relative) * dt;
@@ -672,44 +669,45 @@ void update_steering_modes(const SimModel& m, SimData& d, double t) {
 // that coincide at that instant, and closes it at the end of the window.
 void update_constraint_windows(const SimModel& m, SimData& d, double t) {
   d.any_constraint_open = false;
-  for (std::size_t k = 0; k < d.constraints.size(); ++k) {
-    ConstraintState& c = d.constraints[k];
+  for (std::size_t k = 0; k < m.constraints.size(); ++k) {
+    const Constraint& c = m.constraints[k];
+    ConstraintState& state = d.constraints[k];
     ConstraintOutcome& outcome = d.constraint_outcomes[k];
-    if (c.done) continue;
-    if (c.open && t >= c.close_time - kTimeTolerance) {
-      c.open = false;
-      c.done = true;
+    if (state.done) continue;
+    if (state.open && t >= state.close_time - kTimeTolerance) {
+      state.open = false;
+      state.done = true;
       outcome.closed_at = t;
       continue;
     }
-    if (!c.open) {
+    if (!state.open) {
       bool due = false;
       if (c.spec->start) {
         due = t >= *c.spec->start - kTimeTolerance;
       } else {
         for (const int near : d.near_pairs) {
-          const PairState& pair = d.pairs[near];
+          const Pair& pair = m.pairs[near];
           const bool has_a = pair.a == c.a || pair.b == c.a;
           const bool has_b = c.b < 0 || pair.a == c.b || pair.b == c.b;
-          due = due || (pair.in_contact && has_a && has_b);
+          due = due || (d.pairs[near].in_contact && has_a && has_b);
         }
       }
       if (!due) continue;
-      c.open = true;
-      c.close_time = t + c.spec->duration;
-      c.linear_active = c.spec->max_impulse > 0;
-      c.angular_active = c.spec->max_angular_impulse > 0;
+      state.open = true;
+      state.close_time = t + c.spec->duration;
+      state.linear_active = c.spec->max_impulse > 0;
+      state.angular_active = c.spec->max_angular_impulse > 0;
       const JointBody a = joint_body(m, d, c.a);
       const Vec2 earth = body_point(a, c.spec->point);
-      c.point_a = c.spec->point;
+      state.point_a = c.spec->point;
       if (c.b >= 0) {
         const VehicleState& sb = d.states[c.b];
-        c.point_b = Rotation(sb.heading).apply_inverse(earth - sb.position);
-        c.heading_offset = d.states[c.a].heading - sb.heading;
+        state.point_b = Rotation(sb.heading).apply_inverse(earth - sb.position);
+        state.heading_offset = d.states[c.a].heading - sb.heading;
         wake(m, d, m.owner[c.b]);
       } else {
-        c.point_b = earth;
-        c.heading_offset = d.states[c.a].heading;
+        state.point_b = earth;
+        state.heading_offset = d.states[c.a].heading;
       }
       wake(m, d, m.owner[c.a]);
       outcome.opened = true;
@@ -722,7 +720,7 @@ void update_constraint_windows(const SimModel& m, SimData& d, double t) {
 // The seed's spring coupling of the hitch (EngineOptions::Hitch::Spring): F = -k d - c d' on
 // the tractor at the midpoint of the two hitch points, the negative on the trailer.
 void hitch_springs(const SimModel& m, SimData& d) {
-  for (const HitchState& hitch : d.hitches) {
+  for (const Hitch& hitch : m.hitches) {
     const JointBody a = joint_body(m, d, hitch.tractor);
     const JointBody b = joint_body(m, d, hitch.trailer);
     const Vec2 pa = body_point(a, hitch.tractor_point);
@@ -744,7 +742,7 @@ void hitch_springs(const SimModel& m, SimData& d) {
 // core/engine.md).
 void integrate(const SimModel& m, SimData& d, double dt) {
   // Without joints each body moves on at once (one pass, as the plain model always did).
-  const bool joints = !d.hitches.empty() || d.any_constraint_open;
+  const bool joints = !m.hitches.empty() || d.any_constraint_open;
   for (std::size_t i = 0; i < d.states.size(); ++i) {
     d.previous_states[i] = d.states[i];
     const Vehicle& vehicle = *m.bodies[i];
@@ -781,67 +779,71 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
   constexpr double kHitchDriftCorrection = 0.5;  // of the hitch gap closed per step
   constexpr int kJointIterations = 12;
   int active = 0;
-  for (const HitchState& hitch : d.hitches) {
+  for (const Hitch& hitch : m.hitches) {
     active += m.options.hitch == EngineOptions::Hitch::Constraint ? 1 : 0;
     active += hitch.spec->articulation_friction > 0 ? 1 : 0;
     const double gamma = d.states[hitch.tractor].heading - d.states[hitch.trailer].heading;
     active += std::abs(gamma) > hitch.spec->stop_start ? 1 : 0;
   }
-  for (const ConstraintState& c : d.constraints) {
-    if (!c.open) continue;
-    active += (c.linear_active ? 1 : 0) + (c.angular_active ? 1 : 0);
+  for (const ConstraintState& state : d.constraints) {
+    if (!state.open) continue;
+    active += (state.linear_active ? 1 : 0) + (state.angular_active ? 1 : 0);
   }
   if (active == 0) return;
   const int iterations = active > 1 ? kJointIterations : 1;
 
   // Per-step joint data at the start-of-step positions (the positions do not move here).
-  for (HitchState& hitch : d.hitches) {
+  for (std::size_t k = 0; k < m.hitches.size(); ++k) {
+    const Hitch& hitch = m.hitches[k];
+    HitchState& state = d.hitches[k];
     const JointBody a = joint_body(m, d, hitch.tractor);
     const JointBody b = joint_body(m, d, hitch.trailer);
     const Vec2 pa = body_point(a, hitch.tractor_point);
     const Vec2 pb = body_point(b, hitch.trailer_point);
-    hitch.step_point = 0.5 * (pa + pb);
-    hitch.step_bias = (kHitchDriftCorrection / dt) * (pa - pb);
+    state.step_point = 0.5 * (pa + pb);
+    state.step_bias = (kHitchDriftCorrection / dt) * (pa - pb);
     const bool movable = a.movable() || b.movable();  // both at rest: nothing to solve
-    hitch.step_mass_inverse =
-        movable ? Eigen::Matrix2d(point_mass_matrix(a, b, hitch.step_point).inverse())
+    state.step_mass_inverse =
+        movable ? Eigen::Matrix2d(point_mass_matrix(a, b, state.step_point).inverse())
                 : Eigen::Matrix2d::Zero();
-    hitch.step_friction = 0.0;
-    hitch.step_impulse.setZero();
+    state.step_friction = 0.0;
+    state.step_impulse.setZero();
     // Articulation stops (m-smac cards 22/23): beyond stop_start a moment rising linearly to
     // stop_moment at stop_end, and at the same rate beyond, pushes the articulation back. Solved
     // as an implicit one-sided torsional spring, stable for any trailer inertia.
     const double gamma = d.states[hitch.tractor].heading - d.states[hitch.trailer].heading;
     const double excess = std::abs(gamma) - hitch.spec->stop_start;
-    hitch.step_stop = 0.0;
-    hitch.step_stop_excess = excess > 0.0 ? std::copysign(excess, gamma) : 0.0;
+    state.step_stop = 0.0;
+    state.step_stop_excess = excess > 0.0 ? std::copysign(excess, gamma) : 0.0;
     const Softness stop = spring_damper_softness(hitch.stop_rate, 0.0, dt);
-    hitch.step_stop_gamma = stop.gamma;
-    hitch.step_stop_bias_rate = stop.bias_rate;
+    state.step_stop_gamma = stop.gamma;
+    state.step_stop_bias_rate = stop.bias_rate;
   }
-  for (ConstraintState& c : d.constraints) {
-    if (!c.open) continue;
+  for (std::size_t k = 0; k < m.constraints.size(); ++k) {
+    const Constraint& c = m.constraints[k];
+    ConstraintState& state = d.constraints[k];
+    if (!state.open) continue;
     const JointBody a = joint_body(m, d, c.a);
     const JointBody b = joint_body(m, d, c.b);
-    const Vec2 pa = body_point(a, c.point_a);
-    const Vec2 pb = c.b >= 0 ? body_point(b, c.point_b) : c.point_b;
-    c.step_point = 0.5 * (pa + pb);
-    c.step_gap = pa - pb;
+    const Vec2 pa = body_point(a, state.point_a);
+    const Vec2 pb = c.b >= 0 ? body_point(b, state.point_b) : state.point_b;
+    state.step_point = 0.5 * (pa + pb);
+    state.step_gap = pa - pb;
     const Softness linear = spring_damper_softness(c.spec->stiffness, c.spec->damping, dt);
-    c.step_gamma = linear.gamma;
-    c.step_bias = linear.bias_rate * c.step_gap;
-    c.step_mass_inverse =
-        (point_mass_matrix(a, b, c.step_point) + linear.gamma * Eigen::Matrix2d::Identity())
+    state.step_gamma = linear.gamma;
+    state.step_bias = linear.bias_rate * state.step_gap;
+    state.step_mass_inverse =
+        (point_mass_matrix(a, b, state.step_point) + linear.gamma * Eigen::Matrix2d::Identity())
             .inverse();
     const Softness angular =
         spring_damper_softness(c.spec->angular_stiffness, c.spec->angular_damping, dt);
     const double heading_b = c.b >= 0 ? d.states[c.b].heading : 0.0;
-    c.step_angular_gamma = angular.gamma;
-    c.step_angular_bias =
-        angular.bias_rate * (d.states[c.a].heading - heading_b - c.heading_offset);
-    c.step_angular_mass = a.inverse_inertia + b.inverse_inertia + angular.gamma;
-    c.step_impulse.setZero();
-    c.step_angular = 0.0;
+    state.step_angular_gamma = angular.gamma;
+    state.step_angular_bias =
+        angular.bias_rate * (d.states[c.a].heading - heading_b - state.heading_offset);
+    state.step_angular_mass = a.inverse_inertia + b.inverse_inertia + angular.gamma;
+    state.step_impulse.setZero();
+    state.step_angular = 0.0;
     // Relative velocities at the start of the step (before the forces too): the work booked as
     // P . (c_start + c_end) / 2 then closes the energy balance exactly together with the
     // collision work, which is booked with the start and end velocities as well
@@ -850,13 +852,16 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
       if (body < 0) return Vec2::Zero();
       return d.previous_states[body].point_velocity(p);
     };
-    c.step_rate_before = start_velocity(c.a, c.step_point) - start_velocity(c.b, c.step_point);
-    c.step_angular_rate_before =
+    state.step_rate_before =
+        start_velocity(c.a, state.step_point) - start_velocity(c.b, state.step_point);
+    state.step_angular_rate_before =
         d.previous_states[c.a].yaw_rate - (c.b >= 0 ? d.previous_states[c.b].yaw_rate : 0.0);
   }
 
   for (int iteration = 0; iteration < iterations; ++iteration) {
-    for (HitchState& hitch : d.hitches) {
+    for (std::size_t k = 0; k < m.hitches.size(); ++k) {
+      const Hitch& hitch = m.hitches[k];
+      HitchState& state = d.hitches[k];
       const JointBody a = joint_body(m, d, hitch.tractor);
       const JointBody b = joint_body(m, d, hitch.trailer);
       const double friction = hitch.spec->articulation_friction;
@@ -865,21 +870,21 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
         const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
         const double impulse = -relative_rate / (a.inverse_inertia + b.inverse_inertia);
         const double limit = friction * dt;
-        const double total = std::clamp(hitch.step_friction + impulse, -limit, limit);
-        apply_angular_impulse(a, b, total - hitch.step_friction);
-        hitch.step_friction = total;
+        const double total = std::clamp(state.step_friction + impulse, -limit, limit);
+        apply_angular_impulse(a, b, total - state.step_friction);
+        state.step_friction = total;
       }
-      if (hitch.step_stop_excess != 0.0 && (a.movable() || b.movable())) {
+      if (state.step_stop_excess != 0.0 && (a.movable() || b.movable())) {
         const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
         const double impulse =
-            -(relative_rate + hitch.step_stop_bias_rate * hitch.step_stop_excess +
-              hitch.step_stop_gamma * hitch.step_stop) /
-            (a.inverse_inertia + b.inverse_inertia + hitch.step_stop_gamma);
+            -(relative_rate + state.step_stop_bias_rate * state.step_stop_excess +
+              state.step_stop_gamma * state.step_stop) /
+            (a.inverse_inertia + b.inverse_inertia + state.step_stop_gamma);
         // A stop only pushes back: its accumulated impulse opposes the excess.
-        double total = hitch.step_stop + impulse;
-        total = hitch.step_stop_excess > 0.0 ? std::min(total, 0.0) : std::max(total, 0.0);
-        apply_angular_impulse(a, b, total - hitch.step_stop);
-        hitch.step_stop = total;
+        double total = state.step_stop + impulse;
+        total = state.step_stop_excess > 0.0 ? std::min(total, 0.0) : std::max(total, 0.0);
+        apply_angular_impulse(a, b, total - state.step_stop);
+        state.step_stop = total;
       }
       if (m.options.hitch != EngineOptions::Hitch::Constraint || !(a.movable() || b.movable())) {
         continue;
@@ -887,30 +892,32 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
       const Vec2 pa = body_point(a, hitch.tractor_point);
       const Vec2 pb = body_point(b, hitch.trailer_point);
       const Vec2 gap_rate = point_velocity(a, pa) - point_velocity(b, pb);
-      const Vec2 impulse = -hitch.step_mass_inverse * (gap_rate + hitch.step_bias);
-      apply_point_impulse(a, b, hitch.step_point, impulse);
-      hitch.step_impulse += impulse;
+      const Vec2 impulse = -state.step_mass_inverse * (gap_rate + state.step_bias);
+      apply_point_impulse(a, b, state.step_point, impulse);
+      state.step_impulse += impulse;
     }
-    for (ConstraintState& c : d.constraints) {
-      if (!c.open) continue;
+    for (std::size_t k = 0; k < m.constraints.size(); ++k) {
+      const Constraint& c = m.constraints[k];
+      ConstraintState& state = d.constraints[k];
+      if (!state.open) continue;
       const JointBody a = joint_body(m, d, c.a);
       const JointBody b = joint_body(m, d, c.b);
-      if (c.linear_active) {
-        const Vec2 pa = body_point(a, c.point_a);
-        const Vec2 pb = c.b >= 0 ? body_point(b, c.point_b) : c.point_b;
+      if (state.linear_active) {
+        const Vec2 pa = body_point(a, state.point_a);
+        const Vec2 pb = c.b >= 0 ? body_point(b, state.point_b) : state.point_b;
         const Vec2 gap_rate = point_velocity(a, pa) - point_velocity(b, pb);
-        const Vec2 impulse =
-            -c.step_mass_inverse * (gap_rate + c.step_bias + c.step_gamma * c.step_impulse);
-        apply_point_impulse(a, b, c.step_point, impulse);
-        c.step_impulse += impulse;
+        const Vec2 impulse = -state.step_mass_inverse *
+                             (gap_rate + state.step_bias + state.step_gamma * state.step_impulse);
+        apply_point_impulse(a, b, state.step_point, impulse);
+        state.step_impulse += impulse;
       }
-      if (c.angular_active) {
+      if (state.angular_active) {
         const double rate = a.state->yaw_rate - (c.b >= 0 ? b.state->yaw_rate : 0.0);
         const double impulse =
-            -(rate + c.step_angular_bias + c.step_angular_gamma * c.step_angular) /
-            c.step_angular_mass;
+            -(rate + state.step_angular_bias + state.step_angular_gamma * state.step_angular) /
+            state.step_angular_mass;
         apply_angular_impulse(a, b, impulse);
-        c.step_angular += impulse;
+        state.step_angular += impulse;
       }
     }
   }
@@ -918,51 +925,54 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
   // Capacities: a constraint that would exceed its maximum impulse delivers what is left of it
   // (the excess of the step impulse is taken back, exactly, since velocities are linear in the
   // impulses) and then releases.
-  for (std::size_t k = 0; k < d.constraints.size(); ++k) {
-    ConstraintState& c = d.constraints[k];
-    if (!c.open) continue;
+  for (std::size_t k = 0; k < m.constraints.size(); ++k) {
+    const Constraint& c = m.constraints[k];
+    ConstraintState& state = d.constraints[k];
+    if (!state.open) continue;
     ConstraintOutcome& outcome = d.constraint_outcomes[k];
     const JointBody a = joint_body(m, d, c.a);
     const JointBody b = joint_body(m, d, c.b);
-    if (c.linear_active) {
-      const double magnitude = c.step_impulse.norm();
+    if (state.linear_active) {
+      const double magnitude = state.step_impulse.norm();
       const double left = c.spec->max_impulse - outcome.linear_impulse;
       if (magnitude >= left) {
-        const Vec2 excess = c.step_impulse * (1.0 - left / magnitude);
-        apply_point_impulse(a, b, c.step_point, -excess);
-        c.step_impulse -= excess;
-        c.linear_active = false;
+        const Vec2 excess = state.step_impulse * (1.0 - left / magnitude);
+        apply_point_impulse(a, b, state.step_point, -excess);
+        state.step_impulse -= excess;
+        state.linear_active = false;
         outcome.released = true;
       }
-      outcome.linear_impulse += c.step_impulse.norm();
+      outcome.linear_impulse += state.step_impulse.norm();
     }
-    if (c.angular_active) {
-      const double magnitude = std::abs(c.step_angular);
+    if (state.angular_active) {
+      const double magnitude = std::abs(state.step_angular);
       const double left = c.spec->max_angular_impulse - outcome.angular_impulse;
       if (magnitude >= left) {
-        const double excess = c.step_angular * (1.0 - left / magnitude);
+        const double excess = state.step_angular * (1.0 - left / magnitude);
         apply_angular_impulse(a, b, -excess);
-        c.step_angular -= excess;
-        c.angular_active = false;
+        state.step_angular -= excess;
+        state.angular_active = false;
         outcome.released = true;
       }
-      outcome.angular_impulse += std::abs(c.step_angular);
+      outcome.angular_impulse += std::abs(state.step_angular);
     }
     // Work of the step's impulses, from the relative velocities at the start and at the end.
-    const Vec2 rate_after = point_velocity(a, c.step_point) - point_velocity(b, c.step_point);
+    const Vec2 rate_after =
+        point_velocity(a, state.step_point) - point_velocity(b, state.step_point);
     const double angular_rate_after = a.state->yaw_rate - (c.b >= 0 ? b.state->yaw_rate : 0.0);
-    const double work = c.step_impulse.dot(0.5 * (c.step_rate_before + rate_after)) +
-                        c.step_angular * 0.5 * (c.step_angular_rate_before + angular_rate_after);
+    const double work =
+        state.step_impulse.dot(0.5 * (state.step_rate_before + rate_after)) +
+        state.step_angular * 0.5 * (state.step_angular_rate_before + angular_rate_after);
     outcome.work += work;
     d.energy.constraint -= work;
     // The constraint's impulse is part of the collision between the two vehicles: it counts in
     // their delta-V and PDOF.
-    const bool acted = !c.step_impulse.isZero(0.0) || c.step_angular != 0.0;
-    record_joint_impulse(m, d, c.a, c.step_impulse, acted);
-    if (c.b >= 0) record_joint_impulse(m, d, c.b, -c.step_impulse, acted);
-    if (!c.linear_active && !c.angular_active) {
-      c.open = false;
-      c.done = true;
+    const bool acted = !state.step_impulse.isZero(0.0) || state.step_angular != 0.0;
+    record_joint_impulse(m, d, c.a, state.step_impulse, acted);
+    if (c.b >= 0) record_joint_impulse(m, d, c.b, -state.step_impulse, acted);
+    if (!state.linear_active && !state.angular_active) {
+      state.open = false;
+      state.done = true;
       outcome.closed_at = d.previous_time + dt;
     }
   }
@@ -1045,8 +1055,8 @@ void update_pitch(const SimModel& m, SimData& d, double dt) {
 }
 
 void track_articulation(const SimModel& m, SimData& d, double t) {
-  for (std::size_t k = 0; k < d.hitches.size(); ++k) {
-    const HitchState& hitch = d.hitches[k];
+  for (std::size_t k = 0; k < m.hitches.size(); ++k) {
+    const Hitch& hitch = m.hitches[k];
     TrailerOutcome& outcome = d.trailer_outcomes[k];
     const double gamma = d.states[hitch.tractor].heading - d.states[hitch.trailer].heading;
     outcome.max_articulation = std::max(outcome.max_articulation, std::abs(gamma));
@@ -1071,8 +1081,10 @@ void track_articulation(const SimModel& m, SimData& d, double t) {
 
 // An open impulsive constraint keeps its vehicles awake.
 bool constraint_holds(const SimModel& m, const SimData& d, int body) {
-  for (const ConstraintState& c : d.constraints) {
-    if (c.open && (m.owner[c.a] == m.owner[body] || (c.b >= 0 && m.owner[c.b] == m.owner[body]))) {
+  for (std::size_t k = 0; k < m.constraints.size(); ++k) {
+    const Constraint& c = m.constraints[k];
+    if (d.constraints[k].open &&
+        (m.owner[c.a] == m.owner[body] || (c.b >= 0 && m.owner[c.b] == m.owner[body]))) {
       return true;
     }
   }
@@ -1088,7 +1100,7 @@ bool constraint_holds(const SimModel& m, const SimData& d, int body) {
 // being held awake by the static contact force.
 void update_rest(const SimModel& m, SimData& d, double t) {
   const std::size_t n = d.states.size();
-  if (!d.contact_this_step && d.hitches.empty() && d.constraints.empty()) {
+  if (!d.contact_this_step && m.hitches.empty() && m.constraints.empty()) {
     // The plain model without contact: every body is its own group.
     for (std::size_t i = 0; i < n; ++i) {
       if (!d.at_rest[i] && (m.bodies[i]->fixed || below_rest_thresholds(m, d.states[i]))) {
@@ -1102,8 +1114,8 @@ void update_rest(const SimModel& m, SimData& d, double t) {
   while (merged) {
     merged = false;
     for (const int k : d.near_pairs) {
-      const PairState& pair = d.pairs[k];
-      if (!pair.in_contact) continue;
+      const Pair& pair = m.pairs[k];
+      if (!d.pairs[k].in_contact) continue;
       const int low = std::min(d.rest_group[pair.a], d.rest_group[pair.b]);
       const int high = std::max(d.rest_group[pair.a], d.rest_group[pair.b]);
       if (low == high) continue;
@@ -1138,7 +1150,7 @@ void update_rest(const SimModel& m, SimData& d, double t) {
     }
     if (!any_moving || !rest) continue;
     bool held = false;
-    for (std::size_t i = 0; i < n && !d.constraints.empty(); ++i) {
+    for (std::size_t i = 0; i < n && !m.constraints.empty(); ++i) {
       held = held || (d.rest_group[i] == static_cast<int>(g) &&
                       constraint_holds(m, d, static_cast<int>(i)));
     }
@@ -1170,9 +1182,10 @@ double choose_step(const SimModel& m, const SimData& d, double t) {
   if (d.any_constraint_open) return sim.dt_collision;
   // The pairs the broad phase left out are neither in contact nor approaching (find_near_pairs).
   for (const int k : d.near_pairs) {
-    const PairState& pair = d.pairs[k];
-    if (pair.in_contact) return sim.dt_collision;
-    if (pair.touched) continue;
+    const Pair& pair = m.pairs[k];
+    const PairState& state = d.pairs[k];
+    if (state.in_contact) return sim.dt_collision;
+    if (state.touched) continue;
     const VehicleState& sa = d.states[pair.a];
     const VehicleState& sb = d.states[pair.b];
     // Approach: the outlines could meet within the next trajectory step (closing speed bounded
@@ -1181,9 +1194,10 @@ double choose_step(const SimModel& m, const SimData& d, double t) {
                            std::abs(sa.yaw_rate) * m.bounding_radius[pair.a] +
                            std::abs(sb.yaw_rate) * m.bounding_radius[pair.b];
     // The gap as collision_forces found it at the same states, unless it did not need it.
-    const double gap = pair.gap_valid ? pair.gap
-                                      : outline_gap(d.peripheries[pair.a], sa.position, sa.heading,
-                                                    d.peripheries[pair.b], sb.position, sb.heading);
+    const double gap = state.gap_valid
+                           ? state.gap
+                           : outline_gap(d.peripheries[pair.a], sa.position, sa.heading,
+                                         d.peripheries[pair.b], sb.position, sb.heading);
     if (gap < closing * sim.dt_trajectory * 1.5) return sim.dt_collision;
   }
   if (t < d.last_contact_end + sim.separation_window - kTimeTolerance) return sim.dt_separation;
@@ -1227,12 +1241,12 @@ SimulationResult run(const SimModel& m, SimData& d) {
     apply_due_changes(m, d, t);
     if (t >= sim.max_time - kTimeTolerance) break;
     // Contact first: a contact found now (a side-slap, say) gets the collision step at once.
-    if (!d.pairs.empty() && !collision_forces(m, d, t, &result.message)) {
+    if (!m.pairs.empty() && !collision_forces(m, d, t, &result.message)) {
       result.status = RunStatus::InvalidInput;
       result.end_time = t;
       return result;
     }
-    if (!d.constraints.empty()) update_constraint_windows(m, d, t);
+    if (!m.constraints.empty()) update_constraint_windows(m, d, t);
     if (m.any_steering) update_steering_modes(m, d, t);
     // The primary collision is over once no contact has begun for separation_window after
     // the last one ended; a later contact is a secondary collision (e.g. in the run-out).
@@ -1259,7 +1273,7 @@ SimulationResult run(const SimModel& m, SimData& d) {
       truncated = true;
     }
     compute_tire_forces(m, d, t, dt);
-    if (!d.hitches.empty() && m.options.hitch == EngineOptions::Hitch::Spring) hitch_springs(m, d);
+    if (!m.hitches.empty() && m.options.hitch == EngineOptions::Hitch::Spring) hitch_springs(m, d);
     record_impulses(m, d, dt);
     was_in_contact = d.contact_this_step;
     // Separation is the window after the end of a contact, whatever the step.
@@ -1272,7 +1286,7 @@ SimulationResult run(const SimModel& m, SimData& d) {
     notify(m, d, t, last_dt);
     d.previous_time = t;
     integrate(m, d, dt);
-    if (d.contact_this_step) account_collision_work(d, dt);
+    if (d.contact_this_step) account_collision_work(m, d, dt);
     ++result.steps;
     last_dt = dt;
 
@@ -1284,7 +1298,7 @@ SimulationResult run(const SimModel& m, SimData& d) {
       ++segment_steps;
       t = segment_start + static_cast<double>(segment_steps) * nominal_dt;
     }
-    if (!d.hitches.empty()) track_articulation(m, d, t);
+    if (!m.hitches.empty()) track_articulation(m, d, t);
     if (!check_numerics(m, d, t, &result.message)) {
       result.status = RunStatus::NumericalFailure;
       result.end_time = t;
@@ -1348,11 +1362,11 @@ void finish(const SimModel& m, SimData& d, SimulationResult* result) {
                                     ? d.steering[i].angle
                                     : (table.empty() ? 0.0 : table.at(result->end_time));
   }
-  for (std::size_t k = 0; k < d.hitches.size(); ++k) {
+  for (std::size_t k = 0; k < m.hitches.size(); ++k) {
+    const Hitch& hitch = m.hitches[k];
     TrailerOutcome& trailer = d.trailer_outcomes[k];
-    trailer.body = d.outcomes[d.hitches[k].trailer];
-    trailer.articulation =
-        d.states[d.hitches[k].tractor].heading - d.states[d.hitches[k].trailer].heading;
+    trailer.body = d.outcomes[hitch.trailer];
+    trailer.articulation = d.states[hitch.tractor].heading - d.states[hitch.trailer].heading;
   }
   for (std::size_t k = 0; k < d.constraints.size(); ++k) {
     if (d.constraints[k].open) d.constraint_outcomes[k].closed_at = result->end_time;
