@@ -12,7 +12,13 @@ add_library(smacfit_core
   trailer.cpp
   structure.cpp
   crush_summary.cpp
+  sim_model.cpp
   simulate.cpp
+  wheels.cpp
+  contact.cpp
+  joint_step.cpp
+  steering.cpp
+  rest.cpp
   collision.cpp
   broad_phase.cpp
   crash3.cpp

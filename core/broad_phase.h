@@ -29,10 +29,10 @@ struct Box {
 // rectangle's corners), moving at `velocity` and `yaw_rate`: its CG +- sqrt(2) (R + m), with
 // m = (|v| + |r| R) horizon the most its outline can move towards another's in `horizon`.
 //
-// What it guarantees: the engine's pair checks (simulate.cpp) judge contact and approach by
-// outline_gap, the largest separation of the two rectangles along the axes of either. Along any
-// unit axis a rectangle reaches at most R from its CG, so along each of a's two axes n the
-// separation is at least |d . n| - R_a - R_b (d the CG-to-CG vector), and one of the two axes
+// What it guarantees: the engine's pair checks (contact.cpp, simulate.cpp) judge contact and
+// approach by outline_gap, the largest separation of the two rectangles along the axes of either.
+// Along any unit axis a rectangle reaches at most R from its CG, so along each of a's two axes n
+// the separation is at least |d . n| - R_a - R_b (d the CG-to-CG vector), and one of the two axes
 // makes |d . n| >= |d| / sqrt(2). The closing speed the step choice bounds the approach with is
 // at most (|v_a| + |r_a| R_a) + (|v_b| + |r_b| R_b) (triangle inequality). So two boxes apart
 // (CGs more than sqrt(2) (R_a + m_a + R_b + m_b) apart along earth X or Y) have outline_gap >

@@ -3,8 +3,8 @@
 // A run of simulate() is split as MuJoCo splits it into mjModel and mjData (and named m and d as
 // there): a SimModel, everything derived from the Scenario and the EngineOptions before the first
 // step and constant during the run, and a SimData, everything the run changes, made afresh from
-// the model per run. Each step is a pipeline of functions of (const SimModel&, SimData&) in
-// simulate.cpp; the SimulationResult is built from the SimData at the end.
+// the model per run. Each step is a pipeline of functions of (const SimModel&, SimData&) (step.h),
+// run by simulate.cpp; the SimulationResult is built from the SimData at the end.
 #pragma once
 
 #include <array>

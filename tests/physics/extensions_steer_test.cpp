@@ -1,8 +1,8 @@
-// Physics tests of three SMAC-87 extensions inside the engine (core/simulate.cpp): the steer
-// degree of freedom (SteeringSystem), impulsive constraints between interlocked structures
-// (ImpulsiveConstraint, SMAC-87 SNAG) and the dynamic weight transfer of the pitch mode
-// (WeightTransfer). Each test checks measured quantities against an analytic expectation or a
-// conservation law derived in its comment; measured values are printed ("[ measured ]") so the
+// Physics tests of three SMAC-87 extensions inside the engine (core/steering.cpp,
+// core/joint_step.cpp): the steer degree of freedom (SteeringSystem), impulsive constraints between
+// interlocked structures (ImpulsiveConstraint, SMAC-87 SNAG) and the dynamic weight transfer of the
+// pitch mode (WeightTransfer). Each test checks measured quantities against an analytic expectation
+// or a conservation law derived in its comment; measured values are printed ("[ measured ]") so the
 // log documents them. SAE frame: X up the page, Y to the right, headings and yaw rates positive
 // clockwise seen from above; vehicle x forward, y right (left = -y).
 //

@@ -45,7 +45,7 @@ TEST(Warnings, AJackknifeIsOneWarningOfItsKindOnTheTractorAtItsTime) {
   EXPECT_EQ(jackknife->articulation_limit, 45.0 * kDegToRad);
   EXPECT_GT(std::abs(jackknife->articulation), jackknife->articulation_limit);
 
-  // The text the engine wrote before warnings were kinds (core/simulate.cpp, track_articulation).
+  // The text the engine wrote before warnings were kinds (core/joint_step.cpp, track_articulation).
   std::ostringstream old_text;
   old_text << scenario.vehicles[0].id << ": jackknife at t = " << jackknife->time
            << " s (articulation " << jackknife->articulation * kRadToDeg
