@@ -184,7 +184,10 @@ TEST(ModelReuse, AnInvalidPointIsRefusedAndLeavesNoStaleModel) {
   EXPECT_FALSE(refused.ok);
   EXPECT_EQ(refused.simulation.status, RunStatus::InvalidInput);
   EXPECT_EQ(refused.failure, simulate(apply_parameters(kept.base(), set, invalid)).message);
-  expect_same_as_fresh_model(kept, nominal, "after");
+  // Another point after the refused one: the kept model is not the one the NaN went into.
+  std::vector<double> other = nominal;
+  for (int i = 0; i < set.size(); ++i) other[i] = set.unknowns[i].upper;
+  expect_same_as_fresh_model(kept, other, "after");
 }
 
 }  // namespace
