@@ -463,13 +463,6 @@ TEST(SimModel, EachRunOfAModelIsTheRunOfItsScenario) {
 
 // ---- No allocation in the step loop of a crowd -------------------------------------------------
 
-// An observer that only counts (it must not allocate itself).
-class CountingObserver : public StepObserver {
- public:
-  void record(const StepRecord&) override { ++count; }
-  long count = 0;
-};
-
 // Sixteen cars in four lanes, two of which end in a rear-end collision: the run to just after
 // the collisions began and the run to rest (more trajectory steps, and more collision steps)
 // allocate the same, so the broad phase and the collision workspaces take nothing from the
@@ -490,14 +483,12 @@ TEST(Allocation, CrowdStepLoopDoesNotAllocate) {
   auto allocations_for = [&](double max_time, long* steps, bool* contact) {
     Scenario s = scenario;
     s.simulation.max_time = max_time;
-    CountingObserver observer;
-    const long before = testing::g_allocations.load();
-    const SimulationResult result = simulate(s, &observer);
-    const long after = testing::g_allocations.load();
-    EXPECT_EQ(result.status, RunStatus::Completed) << result.message;
-    *steps = result.steps;
-    *contact = result.contact;
-    return after - before;
+    testing::CountingObserver observer;
+    const testing::CountedRun run = testing::run_counting_allocations(s, &observer);
+    EXPECT_EQ(run.result.status, RunStatus::Completed) << run.result.message;
+    *steps = run.result.steps;
+    *contact = run.result.contact;
+    return run.allocations;
   };
   long short_steps = 0;
   long long_steps = 0;

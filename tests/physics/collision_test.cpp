@@ -934,16 +934,15 @@ TEST(Allocation, CollisionStepDoesNotAllocate) {
     scenario.vehicles[1].mass = 1200.0;
     scenario.vehicles[1].yaw_inertia = 1900.0;
     scenario.simulation.max_time = 1.0;
-    const long before = testing::g_allocations.load();
-    const SimulationResult result = simulate(scenario);
-    const long after = testing::g_allocations.load();
+    const testing::CountedRun run = testing::run_counting_allocations(scenario);
+    const SimulationResult& result = run.result;
     EXPECT_EQ(result.status, RunStatus::Completed) << result.message;
     // The offset frontal may end with a brief side-slap; every contact counts below.
     EXPECT_GE(result.contacts.size(), 1u);
     double duration = 0;
     for (const ContactInterval& c : result.contacts) duration += c.end - c.start;
     *contact_steps = std::lround(duration / scenario.simulation.dt_collision);
-    return after - before;
+    return run.allocations;
   };
   long soft_steps = 0;
   long stiff_steps = 0;

@@ -881,13 +881,6 @@ TEST(NumericalTrouble, InvalidSurfaceAndTireInputsAreRejected) {
 
 // ---- 11. No allocation in the step loop --------------------------------------------------------
 
-// An observer that only counts (it must not allocate itself).
-class CountingObserver : public StepObserver {
- public:
-  void record(const StepRecord&) override { ++count; }
-  long count = 0;
-};
-
 // The same vehicles for 1 s and for 10 s (10x the steps), with every feature of the step in
 // use: steer and brake tables, a friction zone, the speed decrement, a property change, an
 // observer. Allocations must not depend on the number of steps.
@@ -910,14 +903,12 @@ TEST(Allocation, StepLoopDoesNotAllocate) {
   auto allocations_for = [&](double max_time, long* steps) {
     Scenario s = scenario;
     s.simulation.max_time = max_time;
-    CountingObserver observer;
-    const long before = testing::g_allocations.load();
-    const SimulationResult result = simulate(s, &observer);
-    const long after = testing::g_allocations.load();
-    EXPECT_EQ(result.status, RunStatus::Completed) << result.message;
-    EXPECT_FALSE(result.vehicles.empty() || result.vehicles[0].at_rest);
-    *steps = result.steps;
-    return after - before;
+    testing::CountingObserver observer;
+    const testing::CountedRun run = testing::run_counting_allocations(s, &observer);
+    EXPECT_EQ(run.result.status, RunStatus::Completed) << run.result.message;
+    EXPECT_FALSE(run.result.vehicles.empty() || run.result.vehicles[0].at_rest);
+    *steps = run.result.steps;
+    return run.allocations;
   };
   long short_steps = 0;
   long long_steps = 0;

@@ -7,8 +7,31 @@
 #include <cstdlib>
 #include <new>
 
+#include "core/simulate.h"
+
 namespace smacfit::testing {
 inline std::atomic<long> g_allocations{0};
+
+// An observer that only counts the steps (it must not allocate itself).
+class CountingObserver : public StepObserver {
+ public:
+  void record(const StepRecord&) override { ++count; }
+  long count = 0;
+};
+
+// A run of `scenario` and the heap allocations it made, from the engine's set-up to its result.
+struct CountedRun {
+  long allocations = 0;
+  SimulationResult result;
+};
+inline CountedRun run_counting_allocations(const Scenario& scenario,
+                                           StepObserver* observer = nullptr) {
+  CountedRun run;
+  const long before = g_allocations.load();
+  run.result = simulate(scenario, observer);
+  run.allocations = g_allocations.load() - before;
+  return run;
+}
 }  // namespace smacfit::testing
 
 // Out of line (noinline) so that GCC's -Wmismatched-new-delete does not pair an inlined free()
