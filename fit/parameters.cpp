@@ -402,8 +402,20 @@ void reset_from_base(const Scenario& base, const Unknown& u, Scenario* target) {
         }
       }
       break;
-    default:
-      break;  // set outright by apply_parameters
+    case UnknownKind::Speed:
+    case UnknownKind::Heading:
+    case UnknownKind::X:
+    case UnknownKind::Y:
+    case UnknownKind::Sideslip:
+    case UnknownKind::YawRate:
+    case UnknownKind::Articulation:
+    case UnknownKind::ArticulationRate:
+    case UnknownKind::SurfaceFriction:
+    case UnknownKind::InterVehicleFriction:
+    case UnknownKind::EdrTimeZero:
+    case UnknownKind::EdrScale:
+    case UnknownKind::BrakingDeceleration:
+      break;  // set outright by apply_parameters, or not in the scenario at all
   }
 }
 
