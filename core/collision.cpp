@@ -45,6 +45,12 @@ double rectangle_radius(const Periphery& p, const Vec2& direction, Side* side) {
   return radius;
 }
 
+// Index k of a vector reduced to [0, n), for k in [0, 2n): a bearing in [0, 2 pi] divided by
+// the spacing is at most n, because the rules make the spacing divide 2 pi (core/rules.cpp).
+// The same as k % n there, without the integer division, which is on the critical path of
+// every interface point (speed; fit_bench BM_EvaluateRicsac1).
+int wrap_vector(int k, int n) { return k >= n ? k - n : k; }
+
 // Interpolation of per-vector crush quantities at an arbitrary bearing.
 struct BearingSample {
   int k0 = 0;
@@ -56,8 +62,8 @@ BearingSample sample_at(const Periphery& p, double bearing) {
   const double position = wrap_bearing(bearing) / p.spacing;
   const double floor_position = std::floor(position);
   BearingSample s;
-  s.k0 = static_cast<int>(floor_position) % p.count();
-  s.k1 = (s.k0 + 1) % p.count();
+  s.k0 = wrap_vector(static_cast<int>(floor_position), p.count());
+  s.k1 = wrap_vector(s.k0 + 1, p.count());
   s.weight = position - floor_position;
   return s;
 }
@@ -107,17 +113,21 @@ double approximate_bearing(double y, double x) {
 
 // The two vectors either side of a unit direction and the interpolation weight of the second:
 // the angle from the first vector, from the cross and dot products (exact; the angle is below
-// one spacing, so atan of the ratio is a short series).
-BearingSample sample_at(const Periphery& p, const Vec2& direction) {
+// one spacing, so atan of the ratio is a short series). The first guess of the vector is taken
+// from `point`, the direction before it was normalised (the same bearing to within its last
+// bit), so that it need not wait for the square root and the division (speed, 8 % of a RICSAC 1
+// evaluation; fit_bench BM_EvaluateRicsac1). The corrections settle the vector from the
+// normalised direction itself.
+BearingSample sample_at(const Periphery& p, const Vec2& direction, const Vec2& point) {
   const int n = p.count();
   BearingSample s;
-  s.k0 = static_cast<int>(approximate_bearing(direction.y(), direction.x()) / p.spacing) % n;
+  s.k0 = wrap_vector(static_cast<int>(approximate_bearing(point.y(), point.x()) / p.spacing), n);
   for (int correction = 0; correction < 3; ++correction) {
     const Vec2& d0 = p.direction[s.k0];
     const double sine = cross(d0, direction);
     const double cosine = d0.dot(direction);
     if (sine < 0.0 || cosine <= 0.0) {
-      s.k0 = (s.k0 + n - 1) % n;
+      s.k0 = s.k0 == 0 ? n - 1 : s.k0 - 1;
       continue;
     }
     // The angle from vector k0 (below one spacing, <= 5 deg) from its sine: the arcsine series,
@@ -125,10 +135,10 @@ BearingSample sample_at(const Periphery& p, const Vec2& direction) {
     const double s2 = sine * sine;
     const double angle = sine * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0))));
     if (angle >= p.spacing) {
-      s.k0 = (s.k0 + 1) % n;
+      s.k0 = wrap_vector(s.k0 + 1, n);
       continue;
     }
-    s.k1 = (s.k0 + 1) % n;
+    s.k1 = wrap_vector(s.k0 + 1, n);
     s.weight = angle / p.spacing;
     return s;
   }
@@ -142,7 +152,7 @@ PointState point_state(const Periphery& p, const Vec2& rel) {
   st.undeformed = rectangle_radius(p, direction, &st.side);
   // Interpolate the crush (not the radii), so an undeformed outline is exactly the rectangle,
   // corners included.
-  const BearingSample s = sample_at(p, direction);
+  const BearingSample s = sample_at(p, direction, rel);
   double max_crush = p.undeformed[s.k0] - p.deepest[s.k0];
   max_crush += s.weight * (p.undeformed[s.k1] - p.deepest[s.k1] - max_crush);
   double free_crush = p.undeformed[s.k0] - p.free_length[s.k0];
@@ -288,10 +298,10 @@ namespace {
 // them when the polygon contains the CG), widened by one vector spacing on each side so that the
 // first vector out of contact at each edge is visited too. span = 0 when the rectangles do not
 // intersect.
-void candidate_range(const Periphery& s, const VehicleState& ps, const Periphery& o,
-                     const VehicleState& po, int* first, int* span) {
+void candidate_range(const Periphery& s, const VehicleState& ps, const Rotation& sweeper_axes,
+                     const Periphery& o, const VehicleState& po, const Rotation& other_axes,
+                     int* first, int* span) {
   const int n = s.count();
-  const Rotation sweeper_axes(ps.heading);
   // The sweeper's rectangle in its own axes, clipped by the other's four sides
   // (Sutherland-Hodgman); the other's axes are (cos, sin) of the relative heading.
   std::array<Vec2, 12> polygon = {
@@ -299,7 +309,7 @@ void candidate_range(const Periphery& s, const VehicleState& ps, const Periphery
       Vec2(-s.cg_to_rear, s.half_width), Vec2(-s.cg_to_rear, -s.half_width)};
   int count = 4;
   const Vec2 o_centre = sweeper_axes.apply_inverse(po.position - ps.position);
-  const Vec2 o_forward = sweeper_axes.apply_inverse(Rotation(po.heading).forward());
+  const Vec2 o_forward = sweeper_axes.apply_inverse(other_axes.forward());
   const Vec2 o_right = perp(o_forward);
   // Half-planes a . p <= limit that bound the other's rectangle.
   const std::array<std::pair<Vec2, double>, 4> sides = {
@@ -359,7 +369,7 @@ int sweep(const CollisionSettings& settings, const VehicleState& ps, const Perip
   const int n = s.count();
   const Rotation sweeper_axes(ps.heading);
   const Rotation other_axes(po.heading);
-  candidate_range(s, ps, o, po, &buffers->first, &buffers->span);
+  candidate_range(s, ps, sweeper_axes, o, po, other_axes, &buffers->first, &buffers->span);
   const int first = buffers->first;
   const int span = buffers->span;
   auto index = [n](int k) { return ((k % n) + n) % n; };
