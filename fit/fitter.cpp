@@ -276,7 +276,7 @@ class SimulationCost : public ceres::CostFunction {
   void set_differences(Differences differences) { differences_ = differences; }
   // Finite-difference steps (SI, one per unknown) in place of kJacobianStep x scale.
   void set_steps(std::vector<double> steps) { steps_ = std::move(steps); }
-  // Threads for the Jacobian's columns.
+  // Threads for the simulations of the Jacobian's differences.
   void set_threads(int threads) { threads_ = threads; }
   // An unknown the solver holds constant (a profile's, through a SubsetManifold): its column is
   // not differenced (the manifold takes no column of it) and left 0.
@@ -293,14 +293,17 @@ class SimulationCost : public ceres::CostFunction {
     if (!centre->ok) return false;
     std::copy(centre->residuals.begin(), centre->residuals.end(), residuals);
     if (jacobians == nullptr || jacobians[0] == nullptr) return true;
-    // The columns in parallel: each writes only its own column, so the Jacobian does not
-    // depend on the schedule.
-    std::vector<char> column_ok(n, 1);
-    parallel_for(n, threads_, [&](int i) {
-      if (i == held_) {
-        for (int r = 0; r < m; ++r) jacobians[0][r * n + i] = 0.0;
-        return;
-      }
+    // The points of the differences: for each column but the held one, the point above x and
+    // the one below (x itself where a bound, or a one-sided difference, cuts that side off).
+    struct Side {
+      int column;
+      std::vector<double> at;
+      std::shared_ptr<const CostMemory::Point> point;
+    };
+    std::vector<Side> sides;
+    std::vector<double> span(n, 0.0);
+    for (int i = 0; i < n; ++i) {
+      if (i == held_) continue;
       const Unknown& u = set.unknowns[i];
       const double step = steps_.empty() ? kJacobianStep * u.scale : steps_[i];
       std::vector<double> plus = x;
@@ -310,17 +313,33 @@ class SimulationCost : public ceres::CostFunction {
       // One-sided differences on request, except where that side is cut off by a bound.
       if (differences_ == Differences::Forward && plus[i] > x[i]) minus[i] = x[i];
       if (differences_ == Differences::Backward && minus[i] < x[i]) plus[i] = x[i];
-      const auto high = plus[i] > x[i] ? memory_->evaluate(plus) : centre;
-      const auto low = minus[i] < x[i] ? memory_->evaluate(minus) : centre;
-      if (!high->ok || !low->ok) {
-        column_ok[i] = 0;
-        return;
-      }
-      const double span = (plus[i] - minus[i]) / u.scale;
-      for (int r = 0; r < m; ++r) {
-        jacobians[0][r * n + i] = (high->residuals[r] - low->residuals[r]) / span;
-      }
+      span[i] = (plus[i] - minus[i]) / u.scale;
+      const bool has_high = plus[i] > x[i];
+      const bool has_low = minus[i] < x[i];
+      sides.push_back({i, std::move(plus), has_high ? nullptr : centre});
+      sides.push_back({i, std::move(minus), has_low ? nullptr : centre});
+    }
+    // Simulated in parallel, each into its own slot: the Jacobian does not depend on the
+    // schedule.
+    parallel_for(static_cast<int>(sides.size()), threads_, [&](int k) {
+      if (!sides[k].point) sides[k].point = memory_->evaluate(sides[k].at);
     });
+    std::vector<char> column_ok(n, 1);
+    for (int r = 0; r < m; ++r) {
+      for (int i = 0; i < n; ++i) jacobians[0][r * n + i] = 0.0;  // the held column stays 0
+    }
+    for (std::size_t k = 0; k < sides.size(); k += 2) {
+      const int i = sides[k].column;
+      const CostMemory::Point& high = *sides[k].point;
+      const CostMemory::Point& low = *sides[k + 1].point;
+      if (!high.ok || !low.ok) {
+        column_ok[i] = 0;
+        continue;
+      }
+      for (int r = 0; r < m; ++r) {
+        jacobians[0][r * n + i] = (high.residuals[r] - low.residuals[r]) / span[i];
+      }
+    }
     return std::all_of(column_ok.begin(), column_ok.end(), [](char ok) { return ok != 0; });
   }
 
@@ -509,13 +528,14 @@ PolishResult ceres_polish(CostMemory* memory, const std::vector<double>& x0, int
 }
 
 // One point of the profile of unknown `held`: the chi-square minimised over every other
-// unknown (Levenberg-Marquardt from `x0`, at most `iterations`) with `held` fixed at `value`.
+// unknown (Levenberg-Marquardt from `x0`, at most `iterations`) with `held` fixed at `value`,
+// the simulations of its differences on up to `threads` threads.
 double profile_cost(CostMemory* memory, std::vector<double> x0, int held, double value,
-                    int iterations) {
+                    int iterations, int threads) {
   x0[held] = value;
   const ParameterSet& set = memory->parameters();
   if (set.size() == 1) return memory->cost(x0);
-  LeastSquaresProblem least_squares(memory, x0, 1);
+  LeastSquaresProblem least_squares(memory, x0, threads);
   least_squares.problem.SetManifold(least_squares.y.data(),
                                     new ceres::SubsetManifold(set.size(), {held}));
   least_squares.cost->set_held(held);
@@ -557,7 +577,7 @@ void widen_by_profile(CostMemory* memory, const LocalMinimum& best, int iteratio
           std::clamp(best.values[i] + direction * reach_sds * sd, u.lower, u.upper);
       const double reach = std::abs(target - best.values[i]);
       if (reach < 0.25 * sd) return;  // against a bound: nothing to measure on this side
-      const double cost = profile_cost(memory, best.values, i, target, iterations);
+      const double cost = profile_cost(memory, best.values, i, target, iterations, threads);
       if (cost < lowest[k]) {
         lowest[k] = cost;
         lowest_at[k] = target;

@@ -539,31 +539,37 @@ TEST(FitBounds, BoundsAreRespectedAndAnUnknownPinnedAtOneIsFlagged) {
   }
 }
 
-// The same fit on 1 and on 2 threads gives bit-identical results: values, cost, sd,
+// The same fit on 1, 2 and 3 threads gives bit-identical results: values, cost, sd,
 // evaluations, every minimum (noisy front-to-side, so that several starts and basins matter).
-TEST(FitThreads, OneAndTwoThreadsGiveIdenticalResults) {
+// The stages, the simulations of a Jacobian's differences and those of the profile points
+// inside a stage run in parallel; none of it may show.
+TEST(FitThreads, OneTwoAndThreeThreadsGiveIdenticalResults) {
   const RoundTrip c = front_to_side();
   Prepared p = prepare(c, with_noise(c.truth.evidence, 7));
   p.options.starts = 4;
   const ResidualModel model(p.base, p.parameters);
   p.options.threads = 1;
   const FitSummary one = fit(model, p.options);
-  p.options.threads = 2;
-  const FitSummary two = fit(model, p.options);
-  EXPECT_EQ(one.status, two.status);
-  EXPECT_EQ(one.values, two.values);
-  EXPECT_EQ(one.cost, two.cost);
-  EXPECT_EQ(one.evaluations, two.evaluations);
-  ASSERT_TRUE(one.sd && two.sd);
-  EXPECT_EQ(*one.sd, *two.sd);
-  EXPECT_EQ(one.at_bound, two.at_bound);
-  ASSERT_EQ(one.minima.size(), two.minima.size());
-  for (std::size_t i = 0; i < one.minima.size(); ++i) {
-    EXPECT_EQ(one.minima[i].values, two.minima[i].values);
-    EXPECT_EQ(one.minima[i].cost, two.minima[i].cost);
-    EXPECT_EQ(one.minima[i].origin, two.minima[i].origin);
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    p.options.threads = threads;
+    const FitSummary more = fit(model, p.options);
+    EXPECT_EQ(one.status, more.status);
+    EXPECT_EQ(one.values, more.values);
+    EXPECT_EQ(one.cost, more.cost);
+    EXPECT_EQ(one.evaluations, more.evaluations);
+    EXPECT_EQ(one.simulations, more.simulations);
+    ASSERT_TRUE(one.sd && more.sd);
+    EXPECT_EQ(*one.sd, *more.sd);
+    EXPECT_EQ(one.at_bound, more.at_bound);
+    ASSERT_EQ(one.minima.size(), more.minima.size());
+    for (std::size_t i = 0; i < one.minima.size(); ++i) {
+      EXPECT_EQ(one.minima[i].values, more.minima[i].values);
+      EXPECT_EQ(one.minima[i].cost, more.minima[i].cost);
+      EXPECT_EQ(one.minima[i].origin, more.minima[i].origin);
+    }
+    EXPECT_EQ(one.alternatives.size(), more.alternatives.size());
   }
-  EXPECT_EQ(one.alternatives.size(), two.alternatives.size());
   report("minima", static_cast<double>(one.minima.size()));
   report("evaluations", static_cast<double>(one.evaluations));
 }
