@@ -324,23 +324,23 @@ class SimulationCost : public ceres::CostFunction {
     parallel_for(static_cast<int>(sides.size()), threads_, [&](int k) {
       if (!sides[k].point) sides[k].point = memory_->evaluate(sides[k].at);
     });
-    std::vector<char> column_ok(n, 1);
     for (int r = 0; r < m; ++r) {
       for (int i = 0; i < n; ++i) jacobians[0][r * n + i] = 0.0;  // the held column stays 0
     }
+    bool all_simulated = true;
     for (std::size_t k = 0; k < sides.size(); k += 2) {
       const int i = sides[k].column;
       const CostMemory::Point& high = *sides[k].point;
       const CostMemory::Point& low = *sides[k + 1].point;
       if (!high.ok || !low.ok) {
-        column_ok[i] = 0;
+        all_simulated = false;
         continue;
       }
       for (int r = 0; r < m; ++r) {
         jacobians[0][r * n + i] = (high.residuals[r] - low.residuals[r]) / span[i];
       }
     }
-    return std::all_of(column_ok.begin(), column_ok.end(), [](char ok) { return ok != 0; });
+    return all_simulated;
   }
 
  private:
