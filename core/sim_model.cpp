@@ -96,11 +96,17 @@ void prepare_start_states(SimModel* m) {
   m->energy_limit = kRunawayEnergyFactor * m->energy_limit + kRunawayEnergyMargin;
 }
 
-// The collision part of the model: the inter-vehicle friction, the undeformed peripheries (and
-// their notes), the pairs that can collide and the broad phase's radii.
+// The collision part of the model, made anew: the inter-vehicle friction, the undeformed
+// peripheries (and their warnings, the only ones of the model), the pairs that can collide and
+// the broad phase's radii.
 void prepare_collisions(SimModel* m) {
   const int n = static_cast<int>(m->bodies.size());
   const SimulationSettings& sim = m->scenario.simulation;
+  m->peripheries.clear();
+  m->pairs.clear();
+  m->pair_index.clear();
+  m->bounding_radius.clear();
+  m->warnings = Warnings{};
   m->collision_settings.inter_vehicle_friction = sim.inter_vehicle_friction;
   m->collision_settings.friction_full_speed = sim.inter_vehicle_friction_speed;
   m->peripheries.reserve(n);
@@ -184,14 +190,7 @@ void refresh_model(SimModel* m, const ModelRefresh& parts) {
     }
   }
   if (parts.start_states) prepare_start_states(m);
-  if (parts.collisions && m->bodies.size() > 1) {
-    m->peripheries.clear();
-    m->pairs.clear();
-    m->pair_index.clear();
-    m->bounding_radius.clear();
-    m->warnings = Warnings{};
-    prepare_collisions(m);
-  }
+  if (parts.collisions && m->bodies.size() > 1) prepare_collisions(m);
 }
 
 SimData make_data(const SimModel& m) {
