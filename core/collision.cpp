@@ -47,8 +47,8 @@ double rectangle_radius(const Periphery& p, const Vec2& direction, Side* side) {
 
 // Index k of a vector reduced to [0, n), for k in [0, 2n): a bearing in [0, 2 pi] divided by
 // the spacing is at most n, because the rules make the spacing divide 2 pi (core/rules.cpp).
-// The same as k % n there, without the integer division, which is on the critical path of
-// every interface point (speed; fit_bench BM_EvaluateRicsac1).
+// The same as k % n there, without an integer division in every interface point (speed, about
+// 1 % of a RICSAC 1 evaluation; fit_bench BM_EvaluateRicsac1).
 int wrap_vector(int k, int n) { return k >= n ? k - n : k; }
 
 // Interpolation of per-vector crush quantities at an arbitrary bearing.
