@@ -98,6 +98,7 @@ struct SweepBuffers {
   std::vector<double> tip_depth;       // how far each ray's free tip reaches into the other (m)
   std::vector<double> previous_root;   // the ray's interface position last step (warm start)
   std::vector<double> previous_shift;  // how far it moved in that step (m)
+  std::vector<double> previous_slope;  // mismatch slope across its last bracket (N/m per m)
   std::vector<Vec2> ray_point;         // earth position of the interface point
   int first = 0;                       // the rays visited this step: first .. first + span - 1
   int span = 0;

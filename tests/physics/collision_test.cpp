@@ -584,6 +584,76 @@ TEST(Contact, NoForceWhenOutlinesDoNotOverlap) {
   EXPECT_EQ(result.vehicles[1].final_state.velocity, initial_state(pass.start[1]).velocity);
 }
 
+// The interface point on every ray in contact is where the two pressures are equal,
+// p_own(s) = p_other(P(s)) (core/collision.md, "The interface"), to the stated tolerance on its
+// position, step after step: two cars of different stiffness (so the interface is not midway)
+// close on each other obliquely at 8 m/s with a yaw rate, and at every step the root each ray
+// found (the warm-started bracket from the step before) is compared with the root bisected to
+// 1e-12 m from the pressures of both peripheries as they were before the step's crush.
+TEST(Interface, EveryPointBalancesThePressuresToItsTolerance) {
+  const Periphery stiff_start = make_periphery(crash_car("V1", 1.4e6), kDegToRad, {});
+  const Periphery soft_start = make_periphery(crash_car("V2", 5.0e5), kDegToRad, {});
+  Periphery a = stiff_start;
+  Periphery b = soft_start;
+  CollisionWorkspace workspace;
+  workspace.reserve(a.count(), b.count());
+  const CollisionSettings settings;
+  // a's front into b's right side 0.5 m ahead of b's CG, b turned by 80 deg (heading +Y side
+  // facing -X), a yawing; the front just touches at t = 0.
+  VehicleState state_a{{-2.1 - 0.9 + 0.002, 0.5}, 0.0, {8.0, 0.5}, 0.3};
+  VehicleState state_b{{0, 0}, 80.0 * kDegToRad, {0.0, 0.0}, 0.0};
+  const double dt = 1e-3;  // s, the collision step
+  int points_checked = 0;
+  int warm_points = 0;
+  double worst_error = 0;
+  for (int step = 0; step < 60; ++step) {
+    const Periphery a_before = a;
+    const Periphery b_before = b;
+    const std::vector<double> previous_root_a = workspace.a.previous_root;
+    collide(settings, state_a, &a, state_b, &b, &workspace);
+    const auto check = [&](const SweepBuffers& rays, const Periphery& own,
+                           const VehicleState& own_state, const Periphery& other,
+                           const VehicleState& other_state) {
+      for (int k = 0; k < own.count(); ++k) {
+        const double s = rays.ray_length[k];
+        if (s < 0.0) continue;
+        const Vec2 e = Rotation(own_state.heading).apply(own.direction[k]);
+        const auto mismatch = [&](double r) {
+          const Vec2 rel = Rotation(other_state.heading)
+                               .apply_inverse(own_state.position + r * e - other_state.position);
+          return contact_pressure(own, own.bearing(k), r) -
+                 contact_pressure(other, std::atan2(rel.y(), rel.x()), rel.norm());
+        };
+        // Bisect h > 0 (inside) to h <= 0 (outside) around the found root.
+        double low = std::max(0.0, s - 1e-4);
+        double high = std::min(own.free_length[k], s + 1e-4);
+        ASSERT_GT(mismatch(low), 0.0) << "ray " << k << " step " << step;
+        ASSERT_LE(mismatch(high), 0.0) << "ray " << k << " step " << step;
+        while (high - low > 1e-12) {
+          const double middle = 0.5 * (low + high);
+          (mismatch(middle) > 0.0 ? low : high) = middle;
+        }
+        worst_error = std::max(worst_error, std::abs(s - 0.5 * (low + high)));
+        ++points_checked;
+      }
+    };
+    check(workspace.a, a_before, state_a, b_before, state_b);
+    check(workspace.b, b_before, state_b, a_before, state_a);
+    for (int k = 0; k < a.count(); ++k) {
+      if (workspace.a.ray_length[k] >= 0.0 && previous_root_a[k] >= 0.0) ++warm_points;
+    }
+    // The vehicles move on kinematically (no forces): the overlap grows every step.
+    state_a.position += dt * state_a.velocity;
+    state_a.heading += dt * state_a.yaw_rate;
+    state_b.position += dt * state_b.velocity;
+  }
+  EXPECT_GT(points_checked, 1000);
+  EXPECT_GT(warm_points, 500);  // most points came from the previous step's bracket
+  EXPECT_LE(worst_error, settings.interface_tolerance);
+  report("interface points checked", points_checked);
+  report("worst interface position error, m", worst_error);
+}
+
 // Offset barrier impact: only the right half of the front (vehicle y > 0) meets a fixed wall. The
 // normal force on the car is along -x at points with y > 0, so its moment about the CG,
 // M = x Fy - y Fx (SAE, clockwise +), is -y Fx > 0: the car must yaw clockwise (r > 0; the
