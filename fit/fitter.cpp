@@ -420,7 +420,13 @@ struct LeastSquaresProblem {
     options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     options.linear_solver_type = ceres::DENSE_QR;
     options.max_num_iterations = iterations;
-    options.function_tolerance = 1e-8;
+    // Ceres' own default: a step that lowers the cost by less than 1e-6 of itself ends the
+    // search (RICSAC 1: a chi-square change of 2e-5, which no error bar sees). At 1e-8 the
+    // solver crept along the cost's fine structure (RICSAC 1: the chi-square changes by up to
+    // 0.3 between speeds 1 mm/s apart), and whether it stopped within its iteration budget
+    // depended on round-off (the intersection worked example: 13 iterations, then more than 30
+    // after a change of about 1e-8 m in the interface points).
+    options.function_tolerance = 1e-6;
     options.parameter_tolerance = 1e-7;
     options.logging_type = ceres::SILENT;
     options.minimizer_progress_to_stdout = false;
