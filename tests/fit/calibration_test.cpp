@@ -156,8 +156,9 @@ CalibrationCase make_case(int k) {
 }
 
 struct Outcome {
-  std::vector<double> error_in_sd;     // per true speed: |fit - truth| / sd
-  std::vector<double> relative_error;  // per true speed with truth > 1 m/s
+  std::vector<double> error_in_sd;            // per true speed: |fit - truth| / sd
+  std::vector<double> error_in_curvature_sd;  // the same over the covariance's sd alone
+  std::vector<double> relative_error;         // per true speed with truth > 1 m/s
   int good = 0;
 };
 
@@ -189,14 +190,17 @@ TEST(FitCalibration, ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare) {
           c.name.c_str(), v + 1, c.speeds[v], s.values[i], sd, error / sd, s.cost,
           s.degrees_of_freedom, s.p_value.value_or(-1.0));
       outcome.error_in_sd.push_back(std::abs(error) / sd);
+      if (s.sd_curvature) {
+        outcome.error_in_curvature_sd.push_back(std::abs(error) / (*s.sd_curvature)[i]);
+      }
       if (c.speeds[v] > 1.0) outcome.relative_error.push_back(std::abs(error) / c.speeds[v]);
     }
   }
-  const auto share_within = [&](double sds) {
-    const auto n = std::count_if(outcome.error_in_sd.begin(), outcome.error_in_sd.end(),
-                                 [&](double e) { return e <= sds; });
-    return static_cast<double>(n) / static_cast<double>(outcome.error_in_sd.size());
+  const auto share_of = [](const std::vector<double>& errors, double sds) {
+    const auto n = std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= sds; });
+    return static_cast<double>(n) / static_cast<double>(errors.size());
   };
+  const auto share_within = [&](double sds) { return share_of(outcome.error_in_sd, sds); };
   std::vector<double> relative = outcome.relative_error;
   std::sort(relative.begin(), relative.end());
   const double median = relative[relative.size() / 2];
@@ -204,6 +208,9 @@ TEST(FitCalibration, ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare) {
   report("speeds within 2 sd", share_within(2.0));
   report("median relative speed error", median);
   report("fits called good", static_cast<double>(outcome.good) / kCases);
+  // What the profile widening adds: the same shares with the covariance's curvature alone.
+  report("speeds within 1 curvature sd", share_of(outcome.error_in_curvature_sd, 1.0));
+  report("speeds within 2 curvature sd", share_of(outcome.error_in_curvature_sd, 2.0));
   // Too narrow and too wide are both wrong: the 1-sd share within 60 .. 85 % (68 % is the
   // target; over 80 fair draws 85 % is 3.3 binomial sd above it), the 2-sd share at least
   // 90 %; and with the truth inside the model the chi-square test must call most fits good.
