@@ -23,26 +23,33 @@ double wrap_bearing(double bearing) {
   return wrapped;
 }
 
-// Undeformed radius of the rectangle along the direction of `rel` (vehicle axes), and the side
-// it lands on: the nearest of the front (x = XF), rear (x = -XR) and side (|y| = YS) lines.
-double rectangle_radius(const Periphery& p, const Vec2& direction, Side* side) {
+// Undeformed radius of the rectangle along `toward` (vehicle axes; any length, given as
+// `length` > 0), and the side it lands on: the nearest of the front (x = XF), rear (x = -XR) and
+// side (|y| = YS) lines. For a unit direction and length 1 this is end / |dx| or YS / |dy|; for
+// a point it needs no normalised direction first (speed: the division by the point's distance
+// is off the chain of the interface search).
+double rectangle_radius(const Periphery& p, const Vec2& toward, double length, Side* side) {
   // The ray leaves through an end (front or rear) when |dx| / end distance exceeds
   // |dy| / half width, i.e. when it reaches the end line first; compared without dividing.
-  const double dx = direction.x();
-  const double ady = std::abs(direction.y());
+  const double dx = toward.x();
+  const double ady = std::abs(toward.y());
   const double end = dx >= 0.0 ? p.cg_to_front : p.cg_to_rear;
   const double adx = std::abs(dx);
   Side best_side;
   double radius;
   if (adx * p.half_width >= ady * end) {
     best_side = dx >= 0.0 ? Side::Front : Side::Rear;
-    radius = adx > 1e-12 ? end / adx : std::numeric_limits<double>::infinity();
+    radius = adx > 1e-12 * length ? end * length / adx : std::numeric_limits<double>::infinity();
   } else {
-    best_side = direction.y() > 0.0 ? Side::Right : Side::Left;
-    radius = p.half_width / ady;
+    best_side = toward.y() > 0.0 ? Side::Right : Side::Left;
+    radius = p.half_width * length / ady;
   }
   if (side != nullptr) *side = best_side;
   return radius;
+}
+
+double rectangle_radius(const Periphery& p, const Vec2& direction, Side* side) {
+  return rectangle_radius(p, direction, 1.0, side);
 }
 
 // Index k of a vector reduced to [0, n), for k in [0, 2n): a bearing in [0, 2 pi] divided by
@@ -77,10 +84,10 @@ BearingSample sample_at(const Periphery& p, double bearing) {
 // c = face distance / rho0 (the cosine between the vector and the side's normal), and its
 // width shrinks from rho0 dpsi to s dpsi as it is pushed in. Per unit of the interface width its
 // pressure is therefore Kv * c * (rho0 - s) * rho0 / s (ours; core/collision.md).
-double pressure_law(double kv, double obliquity, double undeformed, double deepest, double free,
-                    double s) {
+// `kv_face` is Kv * c * rho0, which is Kv times the face distance (N/m).
+double pressure_law(double kv_face, double undeformed, double deepest, double free, double s) {
   if (s >= free) return 0.0;
-  const double scale = kv * obliquity * undeformed / std::max(s, 0.05 * undeformed);
+  const double scale = kv_face / std::max(s, 0.05 * undeformed);
   if (s <= deepest) return scale * (undeformed - s);  // loading, on the virgin line
   // Unloading / reloading between the deepest point and the free surface.
   const double max_crush = undeformed - deepest;
@@ -111,22 +118,19 @@ double approximate_bearing(double y, double x) {
   return angle;
 }
 
-// The two vectors either side of a unit direction and the interpolation weight of the second:
-// the angle from the first vector, from the cross and dot products (exact; the angle is below
-// one spacing, so atan of the ratio is a short series). The first guess of the vector is taken
-// from `point`, the direction before it was normalised (the same bearing to within its last
-// bit), so that it need not wait for the square root and the division (speed, 8 % of a RICSAC 1
-// evaluation; fit_bench BM_EvaluateRicsac1). The corrections settle the vector from the
-// normalised direction itself.
-BearingSample sample_at(const Periphery& p, const Vec2& direction, const Vec2& point) {
+// The two vectors either side of the direction of `toward` (of length `length` > 0) and the
+// interpolation weight of the second: the angle from the first vector, from the cross and dot
+// products (exact; the angle is below one spacing, so atan of the ratio is a short series). The
+// first guess of the vector is a cheap bearing; the corrections settle it.
+BearingSample sample_at(const Periphery& p, const Vec2& toward, double length) {
   const int n = p.count();
+  const double inverse_length = 1.0 / length;
   BearingSample s;
-  s.k0 = wrap_vector(static_cast<int>(approximate_bearing(point.y(), point.x()) / p.spacing), n);
+  s.k0 = wrap_vector(static_cast<int>(approximate_bearing(toward.y(), toward.x()) / p.spacing), n);
   for (int correction = 0; correction < 3; ++correction) {
     const Vec2& d0 = p.direction[s.k0];
-    const double sine = cross(d0, direction);
-    const double cosine = d0.dot(direction);
-    if (sine < 0.0 || cosine <= 0.0) {
+    const double sine = cross(d0, toward) * inverse_length;
+    if (sine < 0.0 || d0.dot(toward) <= 0.0) {
       s.k0 = s.k0 == 0 ? n - 1 : s.k0 - 1;
       continue;
     }
@@ -142,17 +146,22 @@ BearingSample sample_at(const Periphery& p, const Vec2& direction, const Vec2& p
     s.weight = angle / p.spacing;
     return s;
   }
-  return sample_at(p, std::atan2(direction.y(), direction.x()));
+  return sample_at(p, std::atan2(toward.y(), toward.x()));
 }
 
+// The periphery at a point given in its own vehicle axes. Computed from the point itself, not
+// from its normalised direction, so that the divisions by its distance run beside the rest
+// instead of before it (speed: the interface search is most of a collision step).
 PointState point_state(const Periphery& p, const Vec2& rel) {
   PointState st;
   st.radius = rel.norm();
-  const Vec2 direction = st.radius > 0 ? Vec2(rel / st.radius) : Vec2(1.0, 0.0);
-  st.undeformed = rectangle_radius(p, direction, &st.side);
+  const bool at_cg = !(st.radius > 0.0);
+  const Vec2 toward = at_cg ? Vec2(1.0, 0.0) : rel;
+  const double length = at_cg ? 1.0 : st.radius;
+  st.undeformed = rectangle_radius(p, toward, length, &st.side);
   // Interpolate the crush (not the radii), so an undeformed outline is exactly the rectangle,
   // corners included.
-  const BearingSample s = sample_at(p, direction, rel);
+  const BearingSample s = sample_at(p, toward, length);
   double max_crush = p.undeformed[s.k0] - p.deepest[s.k0];
   max_crush += s.weight * (p.undeformed[s.k1] - p.deepest[s.k1] - max_crush);
   double free_crush = p.undeformed[s.k0] - p.free_length[s.k0];
@@ -178,13 +187,14 @@ double face_distance(const Periphery& p, Side side) {
 
 double pressure_at(const Periphery& p, const PointState& st) {
   const double kv = p.rigid ? kRigidKv : p.kv[static_cast<int>(st.side)];
-  const double obliquity = face_distance(p, st.side) / st.undeformed;
-  return pressure_law(kv, obliquity, st.undeformed, st.deepest, st.free, st.radius);
+  return pressure_law(kv * face_distance(p, st.side), st.undeformed, st.deepest, st.free,
+                      st.radius);
 }
 
 // Pressure of the sweep periphery on its own vector k at radius s.
 double ray_pressure(const Periphery& p, int k, double s) {
-  return pressure_law(p.stiffness[k], 1.0, p.undeformed[k], p.deepest[k], p.free_length[k], s);
+  return pressure_law(p.stiffness[k] * p.undeformed[k], p.undeformed[k], p.deepest[k],
+                      p.free_length[k], s);
 }
 
 }  // namespace
