@@ -427,6 +427,13 @@ struct LeastSquaresProblem {
     // depended on round-off (the intersection worked example: 13 iterations, then more than 30
     // after a change of about 1e-8 m in the interface points).
     options.function_tolerance = 1e-6;
+    // No line search along the step. With bounds Ceres would search each step with the
+    // gradient at every trial point, and each of those is a whole Jacobian here (2n + 1
+    // simulations): RICSAC 3's polish spent 906 evaluations on 8 iterations that all ended at
+    // the start. Without it a step that does not pay is one simulation and shrinks the trust
+    // region, as in plain Levenberg-Marquardt; the bounds still hold, as Ceres projects every
+    // step onto them.
+    options.max_num_line_search_step_size_iterations = 0;
     options.parameter_tolerance = 1e-7;
     options.logging_type = ceres::SILENT;
     options.minimizer_progress_to_stdout = false;
