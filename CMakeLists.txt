@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.20)
 project(smacfit VERSION 0.1.0 LANGUAGES CXX)
 
 # smacfit: SMAC-style collision reconstruction. Folders depend one way only:
-#   core (physics, no I/O) <- fit (residuals, optimisers) <- tools (case reader, CLI)
+#   core (physics, no I/O) <- fit (residuals, optimisers) <- tools: case <- report <- cli
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -15,7 +15,7 @@ endif()
 option(SMACFIT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SMACFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SMACFIT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
-option(SMACFIT_BUILD_FUZZERS "Build the libFuzzer targets (clang; tools/sanitize.sh)" OFF)
+option(SMACFIT_BUILD_FUZZERS "Build the libFuzzer targets (clang; tools/scripts/sanitize.sh)" OFF)
 option(SMACFIT_BUILD_PYTHON "Build the Python module (pybind11; tools/python/)" ON)
 
 # Warnings for our own targets only (not for third-party headers).
@@ -41,11 +41,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(GNUInstallDirs)
 # Installing (and cpack, which installs first) builds nothing: `install` would otherwise depend
 # on `all`, every test and benchmark (minutes here). Build smacfit and smacfit_python first
-# (tools/package.sh does).
+# (tools/scripts/package.sh does).
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# libyaml: the case reader builds its document from the parser's events (tools/case_document.h).
+# libyaml: the case reader builds its document from the parser's events (tools/case/case_document.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 find_package(nlohmann_json 3 REQUIRED)
@@ -75,9 +75,10 @@ endif()
 # What a user reads, in the repository's layout (so that the README's links work where it is
 # installed); the licence also as `copyright`, where Debian looks for it. And the bundled cases.
 file(GLOB SMACFIT_MODEL_DOCS RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/core/*.md ${PROJECT_SOURCE_DIR}/tools/*.md)
-foreach(doc README.md LICENSE cases/case-format.md fit/fit.md ${SMACFIT_MODEL_DOCS}
-            tools/python/python.md tests/validation.md tests/robustness.md)
+     ${PROJECT_SOURCE_DIR}/core/*.md ${PROJECT_SOURCE_DIR}/fit/*.md
+     ${PROJECT_SOURCE_DIR}/tools/*.md ${PROJECT_SOURCE_DIR}/tools/*/*.md)
+foreach(doc README.md LICENSE cases/case-format.md ${SMACFIT_MODEL_DOCS}
+            tests/validation.md tests/robustness.md)
   get_filename_component(doc_dir ${doc} DIRECTORY)
   install(FILES ${doc} DESTINATION ${CMAKE_INSTALL_DOCDIR}/${doc_dir})
 endforeach()

@@ -22,6 +22,7 @@ add_library(smacfit_core
   collision.cpp
   broad_phase.cpp
   crash3.cpp
+  crash3_case.cpp
   trajectory_analysis.cpp
   warning.cpp
 )

@@ -23,7 +23,7 @@ namespace limits {
 inline constexpr std::size_t kMaxCaseBytes = 16u << 20;  // 16 MiB
 inline constexpr std::size_t kMaxVehicles = 20;
 
-// The manifest of `smacfit batch` (tools/batch.md): its size, as a case's, and the length of
+// The manifest of `smacfit batch` (tools/cli/batch.md): its size, as a case's, and the length of
 // one of its lines (a path and four options need well under a kilobyte).
 inline constexpr std::size_t kMaxManifestBytes = 16u << 20;      // 16 MiB
 inline constexpr std::size_t kMaxManifestLineBytes = 64u << 10;  // 64 KiB

@@ -3,7 +3,7 @@
 // core/scenario.h validates itself with paths relative to itself ("wheelbase"); the struct that
 // holds it prefixes them ("vehicles[1].geometry.wheelbase"), so that a Scenario's problems name
 // the field as the case format spells its path. The case reader maps that path to the file's
-// line and column (tools/case_rules.h); the engine refuses a scenario that has any.
+// line and column (tools/case/case_rules.h); the engine refuses a scenario that has any.
 #pragma once
 
 #include <string>

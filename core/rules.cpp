@@ -4,7 +4,7 @@
 // the case format spells it ("wheelbase", "dt.collision", "articulation.stops[1]"); a struct
 // that holds another prefixes its part's paths ("geometry.wheelbase"), up to the Scenario
 // ("vehicles[1].geometry.wheelbase"). simulate() refuses a scenario with any problem; the case
-// reader locates each problem in the file by its path (tools/case_rules.cpp).
+// reader locates each problem in the file by its path (tools/case/case_rules.cpp).
 //
 // The conditions are written as !(value > 0) and the like, so that a NaN fails them.
 #include <algorithm>

@@ -171,7 +171,7 @@ struct SimulationResult {
   std::vector<ConstraintOutcome> constraints;  // one per scenario constraint, same order
   // Final crush state per body (vehicles, then trailers; empty: no pair can collide).
   std::vector<Periphery> peripheries;
-  Warnings warnings;  // modelling notes the user should see (tools/warning_text.h)
+  Warnings warnings;  // modelling notes the user should see (tools/report/warning_text.h)
 };
 
 // Engine switches that are not part of the case format.

@@ -1,6 +1,6 @@
 // The engine's modelling notes as counted kinds, as MuJoCo counts its warnings (mjWarningStat):
 // the engine records what it noticed, where and when, with the numbers of it, and writes no
-// text. tools/warning_text.h renders a warning to the text the user reads.
+// text. tools/report/warning_text.h renders a warning to the text the user reads.
 #pragma once
 
 #include <array>

@@ -5,7 +5,7 @@ include(GoogleTest)
 function(smacfit_test name)
   cmake_parse_arguments(PARSE_ARGV 1 TEST "" "" "LABELS")
   add_executable(${name} ${TEST_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE smacfit::io GTest::gtest_main smacfit_warnings)
+  target_link_libraries(${name} PRIVATE smacfit::cli GTest::gtest_main smacfit_warnings)
   target_compile_definitions(${name} PRIVATE
     SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SMACFIT_BINARY="$<TARGET_FILE:smacfit>")
@@ -43,7 +43,7 @@ smacfit_test(ensemble_sampler_test fit/ensemble_sampler_test.cpp LABELS fit)
 # name, not discovered: the properties of discovered tests cannot hold a list, so the second
 # label (long, which `ctest -LE long` leaves out) would be lost.
 add_executable(calibration_test fit/calibration_test.cpp)
-target_link_libraries(calibration_test PRIVATE smacfit::io GTest::gtest_main smacfit_warnings)
+target_link_libraries(calibration_test PRIVATE smacfit::cli GTest::gtest_main smacfit_warnings)
 target_compile_definitions(calibration_test PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME calibration_test.FitCalibration.ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare
          COMMAND calibration_test)
@@ -73,7 +73,7 @@ smacfit_test(evidence_cli_test cli/evidence_cli_test.cpp LABELS cli)
 add_dependencies(evidence_cli_test smacfit)
 smacfit_test(robustness_test unit/robustness_test.cpp LABELS unit)
 # The golden regression tier: every bundled case's simulate, crash and fit results against
-# tests/golden/ (tools/regenerate_golden.sh rewrites them).
+# tests/golden/ (tools/scripts/regenerate_golden.sh rewrites them).
 smacfit_test(golden_test cli/golden_test.cpp LABELS golden)
 add_dependencies(golden_test smacfit)
 smacfit_test(batch_cli_test cli/batch_cli_test.cpp LABELS cli)

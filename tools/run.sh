@@ -4,7 +4,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # The program and the Python module (tools/python/python.md); the tests are tools/test.sh's.
-bash "$root/tools/build.sh" smacfit smacfit_python
+bash "$root/tools/scripts/build.sh" smacfit smacfit_python
 mkdir -p "$root/out"
 status=0
 "$root/build/tools/smacfit" fit "$root/cases/ricsac-01.yaml" --threads 2 \

@@ -2,7 +2,7 @@
 # Set up, build, and run the whole test suite.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$root/tools/build.sh"
+bash "$root/tools/scripts/build.sh"
 ctest --test-dir "$root/build" --output-on-failure -j2
 # The same code under AddressSanitizer and UndefinedBehaviorSanitizer, and a short fuzzing run.
-bash "$root/tools/sanitize.sh"
+bash "$root/tools/scripts/sanitize.sh"

@@ -3,7 +3,7 @@ add_executable(smacfit_bench engine_bench.cpp)
 target_link_libraries(smacfit_bench PRIVATE smacfit::core benchmark::benchmark smacfit_warnings)
 target_include_directories(smacfit_bench PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(crash3_bench crash3_bench.cpp)
-target_link_libraries(crash3_bench PRIVATE smacfit::io benchmark::benchmark smacfit_warnings)
+target_link_libraries(crash3_bench PRIVATE smacfit::cli benchmark::benchmark smacfit_warnings)
 target_include_directories(crash3_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(crash3_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Two-vehicle collision to rest. Run: build/bench/smacfit_collision_bench
@@ -12,7 +12,7 @@ target_link_libraries(smacfit_collision_bench PRIVATE smacfit::core benchmark::b
 target_include_directories(smacfit_collision_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # The automatic fit of RICSAC 1 (2 and 6 unknowns, 2 threads). Run: build/bench/fit_bench
 add_executable(fit_bench fit_bench.cpp)
-target_link_libraries(fit_bench PRIVATE smacfit::io benchmark::benchmark smacfit_warnings)
+target_link_libraries(fit_bench PRIVATE smacfit::cli benchmark::benchmark smacfit_warnings)
 target_include_directories(fit_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fit_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Articulated vehicles: exact hitch vs the seed's spring coupling. Run: build/bench/articulated_bench
@@ -22,13 +22,13 @@ target_include_directories(articulated_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # Cost per simulated second of a long run-out (the engine alone and with the report data) and
 # per vehicle-second as vehicles are added. Run: build/bench/scaling_bench
 add_executable(scaling_bench scaling_bench.cpp)
-target_link_libraries(scaling_bench PRIVATE smacfit::io benchmark::benchmark smacfit_warnings)
+target_link_libraries(scaling_bench PRIVATE smacfit::cli benchmark::benchmark smacfit_warnings)
 target_include_directories(scaling_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(scaling_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The cost of reading a case: time per MiB and heap bytes per byte of text, for cases growing
 # to the 16 MiB limit. Run: build/bench/case_reader_bench
 add_executable(case_reader_bench case_reader_bench.cpp)
-target_link_libraries(case_reader_bench PRIVATE smacfit::io benchmark::benchmark smacfit_warnings)
+target_link_libraries(case_reader_bench PRIVATE smacfit::cli benchmark::benchmark smacfit_warnings)
 target_include_directories(case_reader_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(case_reader_bench PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -11,7 +11,7 @@
 
 #include "tests/support/counting_allocator.h"  // defines this executable's operator new
 #include "tests/support/grown_text.h"
-#include "tools/case_reader.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit {
 namespace {

@@ -7,8 +7,9 @@
 #include "core/crash3.h"
 #include "core/trajectory_analysis.h"
 #include "tests/support/test_scenarios.h"
-#include "tools/case_reader.h"
-#include "tools/crash_command.h"
+#include "tools/case/case_reader.h"
+#include "tools/cli/crash_command.h"
+#include "tools/report/crash_report.h"
 
 namespace smacfit {
 namespace {
@@ -79,7 +80,7 @@ void BM_CrashCommandRicsac1(benchmark::State& state) {
   const std::string path = std::string(SMACFIT_SOURCE_DIR) + "/cases/ricsac-01.yaml";
   for (auto _ : state) {
     const CaseReadResult read = read_case_file(path);
-    const CrashCaseAnalysis analysis = analyze_case_crash3(read.case_file, {});
+    const Crash3CaseAnalysis analysis = analyze_case_crash3(read.case_file.scenario, 0.0);
     const std::string report = crash_report(read.case_file, analysis);
     const std::string json = crash_result_json(read.case_file, analysis).dump(2);
     benchmark::DoNotOptimize(report.size() + json.size());

@@ -14,7 +14,7 @@
 #include "fit/crash3_seed.h"
 #include "fit/fitter.h"
 #include "fit/posterior.h"
-#include "tools/case_reader.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit {
 namespace {

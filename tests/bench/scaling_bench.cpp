@@ -14,9 +14,9 @@
 
 #include "core/simulate.h"
 #include "tests/support/test_scenarios.h"
-#include "tools/case_reader.h"
-#include "tools/report_data.h"
-#include "tools/results_json.h"
+#include "tools/case/case_reader.h"
+#include "tools/report/report_data.h"
+#include "tools/report/results_json.h"
 
 namespace smacfit {
 namespace {

@@ -465,7 +465,7 @@ TEST_F(BatchCliTest, TheTemporaryFilesOfAKilledRunAreSweptAtTheNextStart) {
   const fs::path out = dir_ / "out";
   const std::string command = "batch " + cases_dir().string() + " --out " + out.string();
   ASSERT_EQ(smacfit(command).exit_status, 0);
-  // What a run killed while it wrote leaves (tools/output_files.cpp names them so).
+  // What a run killed while it wrote leaves (tools/cli/output_files.cpp names them so).
   for (const std::string name : {".braking.json.smacfit-Ab12Cd", ".braking.html.smacfit-x9Y8z7",
                                  ".summary.csv.smacfit-QQQQQQ", ".other.json.smacfit-Ab12Cd",
                                  ".braking.json.smacfit-short", "braking.json.smacfit-Ab12Cd"}) {

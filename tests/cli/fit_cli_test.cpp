@@ -336,7 +336,7 @@ TEST_F(FitCliTest, NotConvergedExitsThreeAndStillWritesTheResults) {
 
 // The worked example, as the README runs it: the synthetic intersection case is fitted from its
 // rest positions, tire marks and crush profiles with a point of impact under priors, and the
-// truth it was made from (tools/make_synthetic_intersection.py: 15.6 and 9.4 m/s) lies within
+// truth it was made from (tools/scripts/make_synthetic_intersection.py: 15.6 and 9.4 m/s) lies within
 // 2 sd of each fitted speed; the fit is called good and every default nuisance parameter is in
 // the result with its prior. `check` lists the priors the fit will use.
 TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
@@ -380,7 +380,7 @@ TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
 }
 
 // The EDR worked example, as the README runs it: V1's EDR download and both crush profiles
-// (tools/make_synthetic_edr.py: truth 17.0 and 8.5 m/s, recorder time zero 5 ms after first
+// (tools/scripts/make_synthetic_edr.py: truth 17.0 and 8.5 m/s, recorder time zero 5 ms after first
 // contact) give both impact speeds within 2 sd, a good fit, the result's `edr` array with the
 // fitted time zero and braking deceleration, residual rows with their times, and the report's
 // plots.

@@ -2,7 +2,7 @@
 // print with --json (or, where a command refuses the case, its exit status and message), compared
 // with the results checked into tests/golden/. The comparison is exact: smacfit promises the same
 // output bit for bit for the same input and build, so any moved number is a change of behaviour.
-// Run with SMACFIT_UPDATE_GOLDEN=1 (tools/regenerate_golden.sh) to rewrite the files; a change of
+// Run with SMACFIT_UPDATE_GOLDEN=1 (tools/scripts/regenerate_golden.sh) to rewrite the files; a change of
 // a golden file is a commit of its own that says why (README, "Regression tests").
 //
 // Left out of the comparison: the wall time of a fit. The outlines (every radial vector's free
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "tests/support/cli_harness.h"
-#include "tools/case_reader.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit {
 namespace {
@@ -155,7 +155,7 @@ TEST_P(GoldenTest, ResultIsTheGoldenOne) {
     testing::write_file(path, actual.dump(1) + "\n");
     return;
   }
-  ASSERT_TRUE(fs::exists(path)) << path << " is missing: run tools/regenerate_golden.sh";
+  ASSERT_TRUE(fs::exists(path)) << path << " is missing: run tools/scripts/regenerate_golden.sh";
   const json expected = json::parse(testing::read_file(path));
   std::vector<std::string> found;
   differences(expected, actual, "", &found, 20);
@@ -164,7 +164,7 @@ TEST_P(GoldenTest, ResultIsTheGoldenOne) {
   EXPECT_TRUE(found.empty()) << path.filename().string() << " differs (first 20 differences):\n"
                              << listing
                              << "A meant change of results is a commit of its own that regenerates "
-                                "the golden files (tools/regenerate_golden.sh) and says why.";
+                                "the golden files (tools/scripts/regenerate_golden.sh) and says why.";
 }
 
 std::string run_name(const ::testing::TestParamInfo<GoldenRun>& info) {

@@ -20,8 +20,8 @@
 #include "tests/support/synthetic_edr.h"
 #include "tests/support/synthetic_evidence.h"
 #include "tests/support/test_scenarios.h"
-#include "tools/case_reader.h"
-#include "tools/edr_report.h"
+#include "tools/case/case_reader.h"
+#include "tools/report/edr_report.h"
 
 namespace smacfit {
 namespace {
@@ -568,7 +568,7 @@ TEST(EdrFit, BrakingRecordRecoversSpeedAndDeceleration) {
   EXPECT_LT(std::abs(braking - kBrakingG), 2.0 * sd_braking);
 }
 
-// The bundled synthetic case, made by tools/make_synthetic_edr.py from the engine's trace with
+// The bundled synthetic case, made by tools/scripts/make_synthetic_edr.py from the engine's trace with
 // its own implementation of the recorder: at the truth its notes give, the fitter's pulse
 // agrees with the generator's to the recorder's rounding (1 km/h), and its pre-crash model with
 // the generator's to the pre-crash noise. The result's edr array and the report's plots.

@@ -17,7 +17,7 @@
 
 #include "fit/parameters.h"
 #include "fit/residuals.h"
-#include "tools/case_reader.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit {
 namespace {

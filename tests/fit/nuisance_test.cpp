@@ -19,7 +19,7 @@
 #include "fit/residuals.h"
 #include "tests/support/synthetic_evidence.h"
 #include "tests/support/test_scenarios.h"
-#include "tools/case_reader.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit {
 namespace {

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "tools/case_reader.h"
-#include "tools/case_rules.h"
-#include "tools/case_summary.h"
+#include "tools/case/case_reader.h"
+#include "tools/case/case_rules.h"
+#include "tools/case/case_summary.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

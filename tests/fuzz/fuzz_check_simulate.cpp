@@ -8,12 +8,12 @@
 #include <string>
 
 #include "core/simulate.h"
-#include "tools/case_reader.h"
-#include "tools/case_rules.h"
-#include "tools/html_report.h"
-#include "tools/report_data.h"
-#include "tools/results_json.h"
-#include "tools/scene_svg.h"
+#include "tools/case/case_reader.h"
+#include "tools/case/case_rules.h"
+#include "tools/report/html_report.h"
+#include "tools/report/report_data.h"
+#include "tools/report/results_json.h"
+#include "tools/report/scene_svg.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -44,7 +44,7 @@
 #include "tests/support/counting_allocator.h"  // defines this executable's operator new
 #include "tests/support/physics_test_support.h"
 #include "tests/support/test_scenarios.h"
-#include "tools/case_reader.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit {
 namespace {

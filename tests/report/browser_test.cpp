@@ -9,7 +9,7 @@
 // for content (not a blank page) and kept in the build tree (report-images/) for the README.
 //
 // The tests skip, with a message, only when Chromium cannot be started at all;
-// tools/install-deps.sh installs it, so in CI they run.
+// tools/scripts/install-deps.sh installs it, so in CI they run.
 #include <gtest/gtest.h>
 #include <png.h>
 
@@ -46,7 +46,7 @@ class BrowserTest : public ReportTestDir {
     chromium_ = find_chromium();
     if (chromium_.empty()) {
       GTEST_SKIP() << "chromium cannot be started: no chromium on the PATH (the Debian package "
-                      "`chromium`; tools/install-deps.sh installs it)";
+                      "`chromium`; tools/scripts/install-deps.sh installs it)";
     }
     if (run_browser("--dump-dom about:blank", "probe.html") != 0 ||
         read_file(path("probe.html")).find("<html") == std::string::npos) {

@@ -11,11 +11,11 @@
 #include "core/simulate.h"
 #include "tests/report/report_test_support.h"
 #include "tests/support/test_scenarios.h"
-#include "tools/case_reader.h"
-#include "tools/report_data.h"
-#include "tools/results_json.h"
-#include "tools/scene_svg.h"
-#include "tools/trace_csv.h"
+#include "tools/case/case_reader.h"
+#include "tools/report/report_data.h"
+#include "tools/report/results_json.h"
+#include "tools/report/scene_svg.h"
+#include "tools/report/trace_csv.h"
 
 namespace smacfit::testing {
 namespace {

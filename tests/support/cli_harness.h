@@ -46,7 +46,7 @@ inline int run_command(const std::string& command) {
 }
 
 // The `smacfit` program under test: the build's own, or the one SMACFIT_TEST_BINARY names (the
-// sanitized build runs these suites against its program, tools/sanitize.sh).
+// sanitized build runs these suites against its program, tools/scripts/sanitize.sh).
 inline std::string smacfit_binary() {
   const char* other = std::getenv("SMACFIT_TEST_BINARY");
   return other != nullptr && *other != '\0' ? std::string(other) : std::string(SMACFIT_BINARY);

@@ -1,6 +1,6 @@
 // The case reader against the case-format contract: conversion, defaults, and one test per class
 // of error, each checking the field path and the line:column it points at.
-#include "tools/case_reader.h"
+#include "tools/case/case_reader.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/case_summary.h"
+#include "tools/case/case_summary.h"
 
 namespace smacfit {
 namespace {

@@ -13,11 +13,13 @@
 #include "tests/support/cli_harness.h"
 #include "tests/support/counting_allocator.h"  // defines this executable's operator new
 #include "tests/support/grown_text.h"
-#include "tools/case_reader.h"
-#include "tools/case_text_checks.h"
-#include "tools/cli_support.h"
-#include "tools/finite_guard.h"
-#include "tools/output_files.h"
+#include "tools/case/case_reader.h"
+#include "tools/case/case_text_checks.h"
+#include "tools/case/input_text.h"
+#include "tools/report/text_format.h"
+#include "tools/cli/cli_support.h"
+#include "tools/report/finite_guard.h"
+#include "tools/cli/output_files.h"
 
 namespace smacfit {
 namespace {

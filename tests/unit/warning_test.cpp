@@ -1,5 +1,5 @@
 // The engine's warnings as counted kinds (core/warning.h) and their text at the edge
-// (tools/warning_text.h): what a run records, how repeats are counted, and that the text is the
+// (tools/report/warning_text.h): what a run records, how repeats are counted, and that the text is the
 // one the engine used to write itself.
 #include "core/warning.h"
 
@@ -13,7 +13,7 @@
 #include "core/simulate.h"
 #include "tests/support/physics_test_support.h"
 #include "tests/support/test_scenarios.h"
-#include "tools/warning_text.h"
+#include "tools/report/warning_text.h"
 
 namespace smacfit {
 namespace {

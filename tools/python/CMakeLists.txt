@@ -19,7 +19,7 @@ pybind11_add_module(smacfit_python MODULE NO_EXTRAS module.cpp)
 set_target_properties(smacfit_python PROPERTIES
   OUTPUT_NAME _smacfit
   LIBRARY_OUTPUT_DIRECTORY ${SMACFIT_PYTHON_PACKAGE_DIR})
-target_link_libraries(smacfit_python PRIVATE smacfit::io smacfit_warnings)
+target_link_libraries(smacfit_python PRIVATE smacfit::cli smacfit_warnings)
 target_include_directories(smacfit_python SYSTEM PRIVATE ${Python_INCLUDE_DIRS})
 
 set(SMACFIT_PYTHON_SOURCES __init__.py errors.py dask.py)

@@ -21,17 +21,19 @@
 #include "core/limits.h"
 #include "core/simulate.h"
 #include "fit/fitter.h"
-#include "tools/case_reader.h"
-#include "tools/case_rules.h"
-#include "tools/case_summary.h"
-#include "tools/cli_support.h"
-#include "tools/crash_command.h"
-#include "tools/fit_command.h"
-#include "tools/output_files.h"
-#include "tools/report_command.h"
-#include "tools/report_data.h"
-#include "tools/result_checks.h"
-#include "tools/results_json.h"
+#include "tools/case/case_reader.h"
+#include "tools/case/case_rules.h"
+#include "tools/case/case_summary.h"
+#include "tools/cli/cli_support.h"
+#include "tools/cli/crash_command.h"
+#include "tools/cli/fit_command.h"
+#include "tools/cli/fit_run.h"
+#include "tools/cli/output_files.h"
+#include "tools/cli/report_command.h"
+#include "tools/report/crash_report.h"
+#include "tools/report/report_data.h"
+#include "tools/report/result_checks.h"
+#include "tools/report/results_json.h"
 
 namespace py = pybind11;
 
@@ -87,7 +89,7 @@ py::object to_python(const nlohmann::json& value) {
 }
 
 // `depth` counts the enclosing lists and dicts: a result is nested at most kMaxResultDepth
-// levels (tools/result_checks.h), and a deeper value (or one that holds itself) is refused
+// levels (tools/report/result_checks.h), and a deeper value (or one that holds itself) is refused
 // before the recursion could exhaust the stack.
 nlohmann::json from_python(const py::handle& value, int depth = 0) {
   if (depth > kMaxResultDepth) {
@@ -192,13 +194,13 @@ py::object simulate_case(const Case& loaded, bool history) {
 
 py::object crash_case(const Case& loaded, double restitution) {
   const CaseFile& case_file = loaded.file;
-  CrashCommandOptions options;
-  options.restitution = restitution;
   nlohmann::json result_json;
   {
     py::gil_scoped_release released;
-    const CrashCaseAnalysis analysis = analyze_case_crash3(case_file, options);
-    if (!analysis.problems.empty()) throw InputProblems(diagnostic_lines(analysis.problems));
+    const Crash3CaseAnalysis analysis = analyze_case_crash3(case_file.scenario, restitution);
+    if (!analysis.problems.empty()) {
+      throw InputProblems(diagnostic_lines(case_file.diagnostics(analysis.problems)));
+    }
     result_json = crash_result_json(case_file, analysis);
   }
   const std::string non_finite = first_non_finite(result_json);
@@ -225,7 +227,8 @@ FitRunOptions run_options(int threads, int monte_carlo, std::optional<std::uint6
 py::array_t<double> posterior_samples(const FitRun& run) {
   const PosteriorSummary& posterior = *run.posterior;
   const EnsembleChain& chain = posterior.chain;
-  const py::ssize_t kept = static_cast<py::ssize_t>(chain.steps - posterior.burn_in) * chain.walkers;
+  const py::ssize_t kept =
+      static_cast<py::ssize_t>(chain.steps - posterior.burn_in) * chain.walkers;
   py::array_t<double> samples({kept, static_cast<py::ssize_t>(chain.dimension)});
   auto view = samples.mutable_unchecked<2>();
   py::ssize_t row = 0;

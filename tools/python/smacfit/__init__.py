@@ -40,7 +40,7 @@ def _missing_module_message():
         )
     return (
         f"smacfit: module not built: the compiled module smacfit._smacfit is missing from "
-        f"{package}; run `bash tools/build.sh smacfit_python` or `cmake --build build "
+        f"{package}; run `bash tools/scripts/build.sh smacfit_python` or `cmake --build build "
         f"--target smacfit_python` and import it from build/python (PYTHONPATH=build/python)"
     )
 

@@ -61,7 +61,7 @@ class InstallTest(unittest.TestCase):
     def test_the_documents_and_every_bundled_case_are_installed_and_nothing_to_build_with(self):
         documents = os.path.join(self.prefix, "share", "doc", "smacfit")
         for document in ["README.md", "LICENSE", "copyright", "cases/case-format.md",
-                         "fit/fit.md", "core/engine.md", "tools/batch.md",
+                         "fit/fit.md", "core/engine.md", "tools/cli/batch.md",
                          "tools/python/python.md", "tests/validation.md"]:
             self.assertTrue(os.path.isfile(os.path.join(documents, document)), document)
         bundled = sorted(os.path.basename(p) for p in glob.glob(support.bundled_case("*.yaml")))

@@ -42,7 +42,7 @@ class UnbuiltPackageTest(unittest.TestCase):
             last_line = stderr.strip().splitlines()[-1]
             self.assertIn("ImportError: smacfit: module not built", last_line)
             self.assertIn(f"smacfit._smacfit is missing from {package}", last_line)
-            self.assertIn("bash tools/build.sh smacfit_python", last_line)
+            self.assertIn("bash tools/scripts/build.sh smacfit_python", last_line)
             self.assertIn("cmake --build build --target smacfit_python", last_line)
             self.assertNotIn("circular import", stderr)
 

@@ -1,0 +1,14 @@
+# tools/case: a case file read into the engine's and the fitter's data, with every problem
+# located (file, line, column, field).
+add_library(smacfit_case
+  case_document.cpp
+  case_reader.cpp
+  case_text_checks.cpp
+  case_rules.cpp
+  case_summary.cpp
+  input_text.cpp
+)
+add_library(smacfit::case ALIAS smacfit_case)
+target_link_libraries(smacfit_case
+  PUBLIC smacfit::fit
+  PRIVATE PkgConfig::LIBYAML OpenSSL::Crypto smacfit_warnings)

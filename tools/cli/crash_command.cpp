@@ -1,0 +1,192 @@
+#include "tools/cli/crash_command.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iterator>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "core/limits.h"
+#include "core/units.h"
+#include "tools/case/input_text.h"
+#include "tools/cli/cli_support.h"
+#include "tools/cli/output_files.h"
+#include "tools/report/crash_report.h"
+#include "tools/report/results_json.h"
+#include "tools/report/text_format.h"
+
+namespace smacfit {
+
+// ---- smacfit crash ------------------------------------------------------------------------
+
+int run_crash_command(const std::string& case_path, const CrashCommandOptions& options,
+                      std::ostream& out, std::ostream& err) {
+  const CaseReadResult read = read_case_file(case_path);
+  if (!report_case_problems(read, case_path, err)) return kExitBadInput;
+  if (!(options.restitution >= 0.0 && options.restitution < 1.0)) {
+    err << "smacfit: --restitution: must be >= 0 and < 1, got " << options.restitution
+        << "; nothing was written\n";
+    return kExitBadInput;
+  }
+  const CaseFile& case_file = read.case_file;
+  const Crash3CaseAnalysis analysis = analyze_case_crash3(case_file.scenario, options.restitution);
+  if (!analysis.problems.empty()) {
+    for (const Diagnostic& d : case_file.diagnostics(analysis.problems)) {
+      err << d.to_string() << '\n';
+    }
+    err << "smacfit: " << analysis.problems.size() << " problem"
+        << (analysis.problems.size() == 1 ? "" : "s") << " in " << printable(case_path)
+        << " for the CRASH3 analysis; nothing was written\n";
+    return kExitBadInput;
+  }
+  OutputFiles outputs;
+  if (!options.json_path.empty()) {
+    outputs.add_json(options.json_path, crash_result_json(case_file, analysis), 2);
+  }
+  outputs.set_stdout(crash_report(case_file, analysis));
+  return outputs.commit(out, err);
+}
+
+// ---- smacfit stiffness --------------------------------------------------------------------
+
+namespace {
+
+// A command-line quantity: "<number> <unit>" (core/units.h), or a plain number in SI.
+std::optional<double> cli_quantity(const std::string& option, const std::string& text,
+                                   Dimension dimension, std::ostream& err) {
+  double plain = 0;
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  const auto [next, code] = std::from_chars(begin, end, plain);
+  std::optional<double> value;
+  if (code == std::errc() && next == end && std::isfinite(plain)) {
+    value = plain_to_si(dimension, plain);
+  } else {
+    const QuantityResult parsed = parse_quantity(text, dimension);
+    if (!parsed.value_si) {
+      err << "smacfit: " << option << ": " << parsed.error << '\n';
+      return std::nullopt;
+    }
+    value = parsed.value_si;
+  }
+  // The limits of a case file's quantities (core/limits.h) hold here too.
+  const double limit = quantity_limit(dimension);
+  if (!(std::abs(*value) <= limit)) {
+    err << "smacfit: " << option << ": out of range: " << dimension_with_article(dimension)
+        << " may be at most " << limit << " " << display_unit(dimension) << " in magnitude, got "
+        << text << '\n';
+    return std::nullopt;
+  }
+  return value;
+}
+
+}  // namespace
+
+int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& out,
+                          std::ostream& err) {
+  const auto mass = cli_quantity("--mass", options.mass, Dimension::Mass, err);
+  const auto speed = cli_quantity("--speed", options.speed, Dimension::Speed, err);
+  const auto crush = cli_quantity("--crush", options.crush, Dimension::Length, err);
+  const auto width = cli_quantity("--width", options.width, Dimension::Length, err);
+  const auto b0 = cli_quantity("--no-damage-speed", options.no_damage_speed, Dimension::Speed, err);
+  if (!mass || !speed || !crush || !width || !b0) {
+    err << "smacfit: nothing was written\n";
+    return kExitBadInput;
+  }
+  const BarrierTestStiffness result =
+      stiffness_from_barrier_test(*mass, *speed, *crush, *width, *b0);
+  if (!result.ok()) {
+    err << "smacfit: " << result.error << "; got mass " << fixed(*mass, 2) << " kg, speed "
+        << fixed(*speed, 3) << " m/s, crush " << fixed(*crush, 4) << " m, width "
+        << fixed(*width, 4) << " m, no-damage speed " << fixed(*b0, 3)
+        << " m/s\nsmacfit: nothing was written\n";
+    return kExitBadInput;
+  }
+  const Crash3Stiffness& s = result.stiffness;
+  const double kv = energy_equivalent_kv(s, *crush);
+  // Round trip: the barrier-equivalent speed of the test crush must be the test speed (D1).
+  const double check_speed = barrier_equivalent_speed(s, *mass, *width, *crush);
+  const double inch = unit_factor(Dimension::Length, "in").value_or(1.0);
+  const double pound = unit_factor(Dimension::Force, "lbf").value_or(1.0);
+  const double d0_ip = result.d0 / std::sqrt(pound);         // sqrt(lb)
+  const double d1_ip = result.d1 * inch / std::sqrt(pound);  // sqrt(lb)/in
+  const double b1_ip = in_unit(result.speed_per_crush * inch, Dimension::Speed, "mph");  // mph/in
+
+  OutputFiles outputs;
+  if (!options.json_path.empty()) {
+    const nlohmann::json json = {
+        {"format", "smacfit-result/1"},
+        {"command", "stiffness"},
+        {"inputs",
+         {{"mass", *mass},
+          {"speed", *speed},
+          {"average_crush", *crush},
+          {"width", *width},
+          {"no_damage_speed", *b0}}},
+        {"b0", result.no_damage_speed},
+        {"b1", result.speed_per_crush},
+        {"A", s.A},
+        {"B", s.B},
+        {"G", result.G},
+        {"d0", result.d0},
+        {"d1", result.d1},
+        {"kv_at_test_crush", kv},
+        {"inch_pound",
+         {{"A_lb_per_in", in_unit(s.A, Dimension::ForcePerLength, "lb/in")},
+          {"B_lb_per_in2", in_unit(s.B, Dimension::ForcePerArea, "lb/in^2")},
+          {"G_lb", in_unit(result.G, Dimension::Force, "lbf")},
+          {"d0_sqrt_lb", d0_ip},
+          {"d1_sqrt_lb_per_in", d1_ip},
+          {"b1_mph_per_in", b1_ip},
+          {"kv_lb_per_in2", in_unit(kv, Dimension::ForcePerArea, "lb/in^2")}}},
+        {"check", {{"barrier_equivalent_speed_at_test_crush", check_speed}}},
+        {"run", {{"version", program_version()}}},
+    };
+    outputs.add_json(options.json_path, json, 2);
+  }
+  std::ostringstream text;
+  text << "smacfit stiffness: CRASH3 A, B, G from one full-width barrier test (Campbell: "
+          "V = b0 + b1 C; design note D1)\n\n";
+  text << "Inputs\n";
+  text << "  test mass m            " << fixed(*mass, 2) << " kg ["
+       << fixed(in_unit(*mass, Dimension::Mass, "lb"), 1) << " lb]\n";
+  text << "  test speed V           " << fixed(*speed, 4) << " m/s ["
+       << fixed(in_unit(*speed, Dimension::Speed, "mph"), 3) << " mph]\n";
+  text << "  average crush C        " << fixed(*crush, 4) << " m ["
+       << fixed(in_unit(*crush, Dimension::Length, "in"), 3) << " in]\n";
+  text << "  crush width L          " << fixed(*width, 4) << " m ["
+       << fixed(in_unit(*width, Dimension::Length, "in"), 3) << " in]\n";
+  text << "  no-damage speed b0     " << fixed(*b0, 4) << " m/s ["
+       << fixed(in_unit(*b0, Dimension::Speed, "mph"), 3) << " mph] (chosen by the user)\n\n";
+  text << "Campbell line\n";
+  text << "  b1 = (V - b0) / C      " << fixed(result.speed_per_crush, 4) << " 1/s ["
+       << fixed(b1_ip, 5) << " mph/in]\n\n";
+  text << "Stiffness\n";
+  text << "  A = m b0 b1 / L        " << fixed(s.A, 1) << " N/m ["
+       << fixed(in_unit(s.A, Dimension::ForcePerLength, "lb/in"), 3) << " lb/in]\n";
+  text << "  B = m b1^2 / L         " << fixed(s.B, 1) << " N/m^2 ["
+       << fixed(in_unit(s.B, Dimension::ForcePerArea, "lb/in^2"), 4) << " lb/in^2]\n";
+  text << "  G = m b0^2 / (2L)      " << fixed(result.G, 2) << " N ["
+       << fixed(in_unit(result.G, Dimension::Force, "lbf"), 3) << " lb]\n";
+  text << "  d0 = A / sqrt(B)       " << fixed(result.d0, 4) << " N^0.5 [" << fixed(d0_ip, 4)
+       << " lb^0.5]\n";
+  text << "  d1 = sqrt(B)           " << fixed(result.d1, 4) << " N^0.5/m [" << fixed(d1_ip, 5)
+       << " lb^0.5/in]\n";
+  text << "  Kv at C (equal energy) " << fixed(kv, 1) << " N/m^2 ["
+       << fixed(in_unit(kv, Dimension::ForcePerArea, "lb/in^2"), 3)
+       << " lb/in^2], Kv = (A + B C)^2 / (B C^2)\n\n";
+  text << "Check: barrier-equivalent speed of the test crush (A + B C) sqrt(L / (m B)) = "
+       << fixed(check_speed, 4) << " m/s ["
+       << fixed(in_unit(check_speed, Dimension::Speed, "mph"), 3) << " mph]\n";
+  text << "Inch-pound values use the standard pound-force (g = 9.80665 m/s^2 = 386.09 in/s^2); "
+          "with SMAC's g = 386.4 in/s^2 (m = W/386.4) A, B and G come out 0.08 % lower.\n";
+  outputs.set_stdout(text.str());
+  return outputs.commit(out, err);
+}
+
+}  // namespace smacfit

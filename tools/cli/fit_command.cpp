@@ -1,0 +1,73 @@
+#include "tools/cli/fit_command.h"
+
+#include <unistd.h>
+
+#include <iostream>
+
+#include "tools/case/input_text.h"
+#include "tools/cli/cli_support.h"
+#include "tools/cli/fit_run.h"
+#include "tools/cli/output_files.h"
+#include "tools/cli/report_command.h"
+#include "tools/report/posterior_report.h"
+
+namespace smacfit {
+
+namespace {
+
+void show_progress(const char* stage, int done, int total) {
+  std::cerr << "\rsmacfit fit: " << stage << " " << done << "/" << total << std::flush;
+  if (done == total) std::cerr << "\n";
+}
+
+}  // namespace
+
+int run_fit_command(const FitCommandOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  CaseReadResult read = read_case_file(options.case_path);
+  if (!report_case_problems(read, options.case_path, std::cerr)) return kExitBadInput;
+  const CaseFile& case_file = read.case_file;
+  if (!options.chain_path.empty() && options.posterior == 0 &&
+      case_file.fit.posterior.samples == 0) {
+    std::cerr << "smacfit: --chain: no posterior to write; give --posterior N (or fit.posterior "
+                 "in the case); nothing was run or written\n";
+    return kExitBadInput;
+  }
+
+  FitRunOptions run_options;
+  run_options.monte_carlo = options.monte_carlo;
+  run_options.threads = options.threads;
+  run_options.optimizer = options.optimizer;
+  run_options.posterior = options.posterior;
+  run_options.random_seed = options.random_seed;
+  // Only the files drawn from the result object need its report data; the printed report and
+  // --report do not.
+  run_options.report_data =
+      !options.json_path.empty() || !options.svg_path.empty() || !options.html_path.empty();
+  if (isatty(STDERR_FILENO) != 0) run_options.progress = show_progress;
+  const FitRun run = run_fit(case_file, run_options, started);
+  if (run.exit_status == kExitBadInput || run.exit_status == kExitNumericalFailure) {
+    for (const std::string& e : run.errors) std::cerr << e << '\n';
+    std::cerr << run.errors_closing << '\n';
+    return run.exit_status;
+  }
+  OutputFiles outputs;
+  if (!options.json_path.empty()) outputs.add_json(options.json_path, run.result, 2);
+  add_figure_outputs(run.result, options.svg_path, options.html_path, &outputs);
+  if (!options.report_path.empty()) outputs.add(options.report_path, run.report);
+  if (!options.chain_path.empty()) {
+    if (!run.posterior || !run.posterior->ok) {
+      std::cerr << "smacfit: --chain: the posterior could not be sampled ("
+                << (run.posterior ? run.posterior->message : std::string("the fit stopped"))
+                << "); nothing was written\n";
+      return kExitNotConverged;
+    }
+    outputs.add(options.chain_path, posterior_chain_csv(*run.posterior, run.parameters));
+  }
+  outputs.set_stdout(run.report);
+  const int status = outputs.commit(std::cout, std::cerr);
+  if (status != kExitOk) return status;
+  return run.exit_status;
+}
+
+}  // namespace smacfit

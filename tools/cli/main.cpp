@@ -1,0 +1,318 @@
+// The `smacfit` command line: each command's options bound by its add_* function, the parsed
+// command dispatched to its file (tools/cli/*_command.h). Exit status: 0 success, 2 bad input
+// (case file or command line), 3 fit not converged, 4 numerical failure (NaN or runaway), 1 an
+// unexpected internal error.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "tools/case/input_text.h"
+#include "tools/cli/batch_command.h"
+#include "tools/cli/check_command.h"
+#include "tools/cli/cli_support.h"
+#include "tools/cli/crash_command.h"
+#include "tools/cli/fit_command.h"
+#include "tools/cli/output_files.h"
+#include "tools/cli/report_command.h"
+#include "tools/cli/simulate_command.h"
+#include "tools/report/finite_guard.h"
+#include "tools/report/results_json.h"
+
+namespace smacfit {
+namespace {
+
+// Refuses outputs that would destroy an input or another output (output_path_problems): each
+// problem on stderr, and false, before anything is run or written.
+bool outputs_are_safe(const std::vector<NamedPath>& inputs, std::vector<NamedPath> outputs) {
+  std::erase_if(outputs, [](const NamedPath& output) { return output.path.empty(); });
+  const std::vector<std::string> problems = output_path_problems(inputs, outputs);
+  for (const std::string& problem : problems) std::cerr << "smacfit: " << problem << '\n';
+  if (!problems.empty()) std::cerr << "smacfit: nothing was run or written\n";
+  return problems.empty();
+}
+
+// A first word that is no command and no option: "unknown command 'fitt' (did you mean
+// 'fit'?)" with the commands, instead of CLI11's "A subcommand is required"; false then.
+bool command_is_known(int argc, char** argv, const std::vector<std::string>& commands) {
+  if (argc < 2 || argv[1][0] == '-') return true;
+  const std::string word = argv[1];
+  if (std::find(commands.begin(), commands.end(), word) != commands.end()) return true;
+  std::string closest;
+  std::size_t closest_distance = 3;
+  std::string list;
+  for (const std::string& command : commands) {
+    list += (list.empty() ? "" : ", ") + command;
+    if (const std::size_t distance = edit_distance(word, command); distance < closest_distance) {
+      closest_distance = distance;
+      closest = command;
+    }
+  }
+  std::cerr << "smacfit: unknown command '" << printable(word) << "'"
+            << (closest.empty() ? "" : " (did you mean '" + closest + "'?)")
+            << "; the commands are " << list << " (smacfit --help)\n";
+  return false;
+}
+
+void add_check(CLI::App& app, std::string* case_path) {
+  CLI::App* command = app.add_subcommand(
+      "check", "Validate a case file and print what was read, with units (exit 2 on problems)");
+  command->add_option("CASE", *case_path, "Case file (.yaml or .json)")->required();
+}
+
+void add_simulate(CLI::App& app, SimulateCommandOptions* options) {
+  CLI::App* command = app.add_subcommand(
+      "simulate",
+      "Run the SMAC simulation from the case's start state to rest (or simulation.max_time) and "
+      "print rest position, heading, time to rest and path length per vehicle");
+  command->add_option("CASE", options->case_path, "Case file (.yaml or .json)")->required();
+  command->add_option("--json", options->json_path,
+                      "Write the result object (format smacfit-result/1) to this file");
+  command->add_option("--trace", options->trace_path,
+                      "Write the time history (CSV: t, X, Y, heading, u, v, r per vehicle; "
+                      "steer, slip, forces and friction per wheel; collision force, "
+                      "moment and crush per vehicle; contact flag) to this file");
+  command->add_option("--outline", options->outline_path,
+                      "Write the deformed outlines at separation and at rest (JSON, earth "
+                      "axes) to this file, for diagrams");
+  command->add_option("--svg", options->svg_path,
+                      "Write the scene diagram (SVG, to scale, SAE frame) to this file");
+  command->add_option("--html", options->html_path,
+                      "Write the report (one self-contained HTML page: scene with a time "
+                      "slider, time histories, results) to this file");
+}
+
+void add_fit(CLI::App& app, FitCommandOptions* options) {
+  CLI::App* command = app.add_subcommand(
+      "fit",
+      "Find the unknowns (by default the impact speeds) for which the simulation best matches "
+      "the evidence; print and write the best fit with its uncertainty, the residual of every "
+      "evidence item, the CRASH3 estimate beside it and alternative solutions. Exit 0 when "
+      "converged, 3 when not (results still written)");
+  command->add_option("CASE", options->case_path, "Case file (.yaml or .json)")->required();
+  command->add_option("--json", options->json_path,
+                      "Write the result object (format smacfit-result/1) to this file");
+  command->add_option("--report", options->report_path,
+                      "Write the report (Markdown, as printed) to this file");
+  command->add_option("--svg", options->svg_path,
+                      "Write the scene diagram of the best fit (SVG, to scale, SAE frame, "
+                      "alternatives faintly) to this file");
+  command->add_option("--html", options->html_path,
+                      "Write the report (one self-contained HTML page: scene with a time slider, "
+                      "time histories, unknowns, residuals, CRASH3) to this file");
+  command
+      ->add_option("--monte-carlo", options->monte_carlo,
+                   "Re-fit N times with the evidence perturbed by its sigmas (and "
+                   "fit.uncertain inputs drawn from their ranges); report 5/50/95 % "
+                   "percentiles")
+      ->check(CLI::NonNegativeNumber);
+  command
+      ->add_option("--threads", options->threads,
+                   "Run starts and Monte Carlo samples on N threads (results identical for "
+                   "any N)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--optimizer", options->optimizer,
+                      "Override fit.optimizer: auto, nlopt, ceres or an NLopt algorithm name");
+  command
+      ->add_option("--posterior", options->posterior,
+                   "Sample the posterior of every unknown after the fit (ensemble MCMC), N kept "
+                   "samples; its median and 16-84 % interval become the headline (overrides "
+                   "fit.posterior.samples)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--seed", options->random_seed,
+                      "Replace the case's fit.random_seed (the starts, the Monte Carlo draws and "
+                      "the posterior's walkers follow from it)");
+  command->add_option("--chain", options->chain_path,
+                      "Write the posterior's kept samples to this file (CSV: step, walker, the "
+                      "unknowns in SI, log-density)");
+}
+
+void add_crash(CLI::App& app, std::string* case_path, CrashCommandOptions* options) {
+  CLI::App* command = app.add_subcommand(
+      "crash",
+      "CRASH3 closed-form reconstruction (EDCRASH-style report): crush energy, force, impulse "
+      "centre, delta-V and PDOF from evidence.crush; separation velocities from "
+      "evidence.departure or a trajectory analysis of evidence.rest; impact speeds by linear "
+      "momentum where the impact courses allow it; consistency checks");
+  command->add_option("CASE", *case_path, "Case file (.yaml or .json)")->required();
+  command->add_option("--json", options->json_path,
+                      "Write the result object (format smacfit-result/1) to this file");
+  command->add_option("--restitution", options->restitution,
+                      "Coefficient of restitution e (0 <= e < 1) applied to the damage "
+                      "delta-V as (1 + e) (default 0: classic CRASH3, common velocity)");
+}
+
+void add_stiffness(CLI::App& app, StiffnessCommandOptions* options) {
+  CLI::App* command = app.add_subcommand(
+      "stiffness",
+      "CRASH3 stiffness A, B, G (and d0, d1, Kv at the test crush) of a surface from one "
+      "full-width barrier test; quantities take units (\"3000 lb\", \"30 mph\", \"20 in\") "
+      "or are plain SI numbers");
+  command->add_option("--mass", options->mass, "Test mass")->required();
+  command->add_option("--speed", options->speed, "Barrier impact speed")->required();
+  command
+      ->add_option("--crush", options->crush,
+                   "Average residual crush, e.g. (C1 + 2 C2 + ... + 2 C5 + C6) / 10")
+      ->required();
+  command->add_option("--width", options->width, "Crush (damage) width")->required();
+  command
+      ->add_option("--no-damage-speed", options->no_damage_speed,
+                   "b0, the highest impact speed that leaves no residual crush. "
+                   "Required, no default: 5 mph is customary for fronts in the CRASH "
+                   "literature (not verified against a primary source), but the value "
+                   "must be chosen by the user for the surface tested")
+      ->required();
+  command->add_option("--json", options->json_path,
+                      "Write the result object (format smacfit-result/1) to this file");
+}
+
+void add_batch(CLI::App& app, BatchCommandOptions* options) {
+  CLI::App* command = app.add_subcommand(
+      "batch",
+      "Fit many cases into one output directory: per case its --json result, Markdown report "
+      "and HTML page, and a summary (summary.csv, summary.json, index.html). A case that "
+      "fails is recorded with its error and the batch goes on; a case whose result is there "
+      "with the same input hash is kept. Exit 0 when every case converged (tools/cli/batch.md)");
+  command->add_option("INPUT", options->inputs,
+                      "Directories (their .yaml, .yml and .json files), glob patterns (quoted) "
+                      "or case files");
+  command->add_option("--manifest", options->manifest_path,
+                      "A file listing cases, one a line: PATH [name=NAME] [monte_carlo=N] "
+                      "[optimizer=NAME] [seed=N]");
+  command->add_option("--out", options->output_dir, "Output directory")->required();
+  command
+      ->add_option("--jobs", options->jobs,
+                   "Fit N cases at once (results identical for any N, summary in input order)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--threads", options->threads, "Threads of each case's fit")
+      ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--monte-carlo", options->monte_carlo,
+                   "Monte Carlo samples of every case (a manifest line may set its own)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--optimizer", options->optimizer, "Override every case's fit.optimizer");
+  command->add_option("--timeout", options->timeout_seconds,
+                      "Wall-clock limit of each case's fit (s); a case that reaches it is "
+                      "recorded as not converged, its results written, and the batch goes on");
+  command->add_option("--seed", options->random_seed,
+                      "Replace every case's fit.random_seed (a manifest line's seed= wins)");
+  command->add_flag("--rerun", options->rerun,
+                    "Fit every case again, even one whose result is there");
+}
+
+void add_report(CLI::App& app, ReportCommandOptions* options) {
+  CLI::App* command = app.add_subcommand(
+      "report",
+      "Redraw a saved --json result of simulate or fit as a scene diagram and an HTML report, "
+      "without re-running");
+  command->add_option("RESULT", options->result_path, "Result file (--json of simulate or fit)")
+      ->required();
+  command->add_option("--html", options->html_path, "Write the HTML report to this file");
+  command->add_option("--svg", options->svg_path, "Write the scene diagram to this file");
+}
+
+// Every command's options, bound to the command line by the add_* functions.
+struct CommandLine {
+  std::string case_path;  // check, crash
+  SimulateCommandOptions simulate;
+  FitCommandOptions fit;
+  CrashCommandOptions crash;
+  StiffnessCommandOptions stiffness;
+  BatchCommandOptions batch;
+  ReportCommandOptions report;
+};
+
+// Runs the command that was parsed, after refusing any output that would destroy an input.
+int dispatch(const CLI::App& app, const CommandLine& c) {
+  const auto parsed = [&app](const char* name) { return app.got_subcommand(name); };
+  if (parsed("check")) return run_check_command(c.case_path);
+  if (parsed("crash")) {
+    if (!outputs_are_safe({{"CASE", c.case_path}}, {{"--json", c.crash.json_path}})) {
+      return kExitBadInput;
+    }
+    return run_crash_command(c.case_path, c.crash, std::cout, std::cerr);
+  }
+  if (parsed("stiffness")) return run_stiffness_command(c.stiffness, std::cout, std::cerr);
+  if (parsed("fit")) {
+    const FitCommandOptions& fit = c.fit;
+    if (!outputs_are_safe({{"CASE", fit.case_path}}, {{"--json", fit.json_path},
+                                                      {"--report", fit.report_path},
+                                                      {"--svg", fit.svg_path},
+                                                      {"--html", fit.html_path},
+                                                      {"--chain", fit.chain_path}})) {
+      return kExitBadInput;
+    }
+    return run_fit_command(fit);
+  }
+  if (parsed("batch")) return run_batch_command(c.batch, std::cout, std::cerr);
+  if (parsed("report")) {
+    if (!outputs_are_safe({{"RESULT", c.report.result_path}},
+                          {{"--html", c.report.html_path}, {"--svg", c.report.svg_path}})) {
+      return kExitBadInput;
+    }
+    return run_report_command(c.report, std::cout, std::cerr);
+  }
+  if (parsed("simulate")) {
+    const SimulateCommandOptions& sim = c.simulate;
+    if (!outputs_are_safe({{"CASE", sim.case_path}}, {{"--json", sim.json_path},
+                                                      {"--trace", sim.trace_path},
+                                                      {"--outline", sim.outline_path},
+                                                      {"--svg", sim.svg_path},
+                                                      {"--html", sim.html_path}})) {
+      return kExitBadInput;
+    }
+    return run_simulate_command(sim);
+  }
+  return kExitBadInput;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "smacfit: SMAC-style reconstruction of highway collisions.\n"
+      "Reads a case file (YAML or JSON; see cases/case-format.md): `fit` finds the impact speeds\n"
+      "that best explain the evidence, `simulate` runs the vehicles from their start state to\n"
+      "rest, `crash` gives the CRASH3 estimate."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", program_version());
+  CommandLine c;
+  add_check(app, &c.case_path);
+  add_simulate(app, &c.simulate);
+  add_fit(app, &c.fit);
+  add_crash(app, &c.case_path, &c.crash);
+  add_stiffness(app, &c.stiffness);
+  add_batch(app, &c.batch);
+  add_report(app, &c.report);
+
+  std::vector<std::string> commands;
+  for (const CLI::App* command : app.get_subcommands({})) commands.push_back(command->get_name());
+  if (!command_is_known(argc, argv, commands)) return kExitBadInput;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  return dispatch(app, c);
+}
+
+}  // namespace
+}  // namespace smacfit
+
+int main(int argc, char** argv) {
+  smacfit::install_finite_guard();
+  smacfit::install_output_signal_handlers();
+  try {
+    return smacfit::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "smacfit: internal error: " << e.what() << '\n';
+    return smacfit::kExitInternalError;
+  }
+}

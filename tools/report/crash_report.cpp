@@ -1,0 +1,548 @@
+#include "tools/report/crash_report.h"
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "core/units.h"
+#include "tools/case/input_text.h"
+#include "tools/report/results_json.h"
+#include "tools/report/text_format.h"
+
+namespace smacfit {
+
+namespace {
+
+// ---- Formatting ---------------------------------------------------------------------------
+
+std::string signed_fixed(double value, int decimals) {
+  return (value >= 0 ? "+" : "") + fixed(value, decimals);
+}
+
+double foot_pounds(double joules) {
+  return joules / (unit_factor(Dimension::Length, "ft").value_or(1.0) *
+                   unit_factor(Dimension::Force, "lbf").value_or(1.0));
+}
+
+std::string deg(double radians, int decimals = 1) {
+  return fixed(radians * kRadToDeg, decimals) + " deg";
+}
+
+std::string deg_per_s(double radians_per_second, int decimals = 1) {
+  return fixed(radians_per_second * kRadToDeg, decimals) + " deg/s";
+}
+
+// "8.95 m/s (32.2 km/h, 20.0 mph)"
+std::string speed_text(double meters_per_second) {
+  return fixed(meters_per_second, 2) + " m/s (" +
+         fixed(in_unit(meters_per_second, Dimension::Speed, "km/h"), 1) + " km/h, " +
+         fixed(in_unit(meters_per_second, Dimension::Speed, "mph"), 1) + " mph)";
+}
+
+std::string length_text(double meters, int decimals = 3) {
+  return fixed(meters, decimals) + " m [" + fixed(in_unit(meters, Dimension::Length, "in"), 1) +
+         " in]";
+}
+
+std::string energy_text(double joules) {
+  return fixed(joules / 1000.0, 2) + " kJ [" + fixed(foot_pounds(joules), 0) + " ft-lb]";
+}
+
+std::string force_text(double newtons) {
+  return fixed(newtons / 1000.0, 2) + " kN [" +
+         fixed(in_unit(newtons, Dimension::Force, "lbf"), 0) + " lb]";
+}
+
+std::string stiffness_text(const Crash3Stiffness& s) {
+  return "A " + fixed(s.A, 0) + " N/m [" +
+         fixed(in_unit(s.A, Dimension::ForcePerLength, "lb/in"), 2) + " lb/in], B " +
+         fixed(s.B, 0) + " N/m^2 [" + fixed(in_unit(s.B, Dimension::ForcePerArea, "lb/in^2"), 3) +
+         " lb/in^2], G " + fixed(s.G(), 1) + " N [" +
+         fixed(in_unit(s.G(), Dimension::Force, "lbf"), 1) + " lb]";
+}
+
+nlohmann::json optional_number(const std::optional<double>& value, double scale = 1.0) {
+  return value ? nlohmann::json(*value * scale) : nlohmann::json(nullptr);
+}
+
+nlohmann::json xy_json(const Vec2& v) { return {{"x", v.x()}, {"y", v.y()}}; }
+
+std::string crush_label(int index) { return "evidence.crush[" + std::to_string(index) + "]"; }
+
+// ---- Restitution convention name ----------------------------------------------------------
+
+std::string_view convention_name(RestitutionConvention convention) {
+  switch (convention) {
+    case RestitutionConvention::EnergyAtMaximumEngagement:
+      return "energy_at_maximum_engagement";
+    case RestitutionConvention::DissipatedEnergy:
+      return "dissipated_energy";
+  }
+  return "";
+}
+
+}  // namespace
+
+// ---- JSON ---------------------------------------------------------------------------------
+
+namespace {
+
+nlohmann::json trajectory_json(const TrajectoryAnalysis& t) {
+  return {
+      {"rest_evidence", t.rest_evidence},
+      {"heading_known", t.heading_known},
+      {"converged", t.converged},
+      {"message", t.message},
+      {"iterations", t.iterations},
+      {"simulations", t.simulations},
+      {"starts", t.starts},
+      {"seed",
+       {{"rotating", t.seed.rotating},
+        {"speed", t.seed.speed},
+        {"direction", t.seed.departure_direction * kRadToDeg},
+        {"yaw_rate", t.seed.yaw_rate * kRadToDeg},
+        {"path_length", t.seed.path_length},
+        {"drag_factor", t.seed.drag_factor},
+        {"upstream_angle", t.seed.upstream_angle * kRadToDeg}}},
+      {"result",
+       {{"speed", t.best.speed},
+        {"direction", t.best.direction * kRadToDeg},
+        {"yaw_rate", t.best.yaw_rate * kRadToDeg},
+        {"rest",
+         {{"x", t.best.rest_position.x()},
+          {"y", t.best.rest_position.y()},
+          {"heading", t.best.rest_heading * kRadToDeg},
+          {"time", t.best.rest_time}}},
+        {"path_length", t.best.path_length}}},
+      {"miss",
+       {{"position", t.position_miss},
+        {"position_tolerance", t.position_tolerance},
+        {"heading", t.heading_known ? nlohmann::json(t.heading_miss * kRadToDeg) : nullptr},
+        {"heading_tolerance", t.heading_tolerance * kRadToDeg}}},
+      {"notes", t.notes},
+  };
+}
+
+nlohmann::json damage_json(const DamageAnalysis& d, int case_index, const Scenario& scenario,
+                           const CrushEvidence& crush) {
+  nlohmann::json zones = nlohmann::json::array();
+  for (const CrushZone& z : d.zones) {
+    zones.push_back({{"width", z.width},
+                     {"depth_start", z.depth_start},
+                     {"depth_end", z.depth_end},
+                     {"A", z.stiffness.A},
+                     {"B", z.stiffness.B},
+                     {"G", z.G},
+                     {"energy", z.energy},
+                     {"normal_force", z.normal_force}});
+  }
+  return {
+      {"evidence", crush_label(case_index)},
+      {"vehicle", scenario.vehicles[static_cast<std::size_t>(d.vehicle)].id},
+      {"side", kSideNames[static_cast<std::size_t>(d.side)]},
+      {"width", crush.width},
+      {"offset", crush.offset},
+      {"depths", crush.depths},
+      {"c1_end", kCrushEndNames[static_cast<std::size_t>(crush.c1())]},
+      {"average_crush", d.average_crush},
+      {"pdof", d.pdof * kRadToDeg},
+      {"pdof_source", pdof_source_name(d.pdof_source)},
+      {"side_normal", d.side_normal * kRadToDeg},
+      {"alpha", d.alpha * kRadToDeg},
+      {"energy_factor", d.energy_factor},
+      {"energy_factor_capped", d.energy_factor_capped},
+      {"force_factor", d.force_factor},
+      {"zone_energy", d.zone_energy},
+      {"crush_energy", d.crush_energy},
+      {"normal_force", d.normal_force},
+      {"crush_force", d.crush_force},
+      {"impulse_centre", xy_json(d.impulse_centre)},
+      {"centre_along_width", d.centre_along_width},
+      {"centre_depth", d.centre_depth},
+      {"moment_arm", d.moment_arm},
+      {"signed_moment_arm", d.signed_moment_arm},
+      {"radius_of_gyration_squared", d.radius_of_gyration_sq},
+      {"gamma", d.gamma},
+      {"effective_mass", d.effective_mass},
+      {"zones", zones},
+  };
+}
+
+// How the impact speed of a vehicle was obtained, or null.
+nlohmann::json impact_speed_method(const Crash3Result& r, const Crash3VehicleResult& v) {
+  if (!v.impact_speed) return nullptr;
+  if (r.method == Crash3Method::Momentum) return "momentum";
+  return "separation_minus_damage_delta_v";
+}
+
+}  // namespace
+
+nlohmann::json crash_result_json(const CaseFile& case_file, const Crash3CaseAnalysis& a) {
+  const Crash3Result& r = a.crash3;
+  const Scenario& scenario = a.scenario;
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (std::size_t v = 0; v < r.vehicles.size(); ++v) {
+    const Crash3VehicleResult& vr = r.vehicles[v];
+    const VehicleSeparation& sep = a.separations[v];
+    nlohmann::json separation = {{"source", separation_source_name(sep.source)}};
+    if (sep.separation) {
+      const Vec2& velocity = sep.separation->velocity;
+      separation["speed"] = velocity.norm();
+      separation["direction"] = std::atan2(velocity.y(), velocity.x()) * kRadToDeg;
+      separation["velocity"] = xy_json(velocity);
+      separation["yaw_rate"] = optional_number(sep.separation->yaw_rate, kRadToDeg);
+    } else {
+      separation["reason"] = sep.reason;
+    }
+    separation["departure_evidence"] =
+        sep.departure_evidence >= 0 ? nlohmann::json(sep.departure_evidence) : nullptr;
+    separation["trajectory"] = sep.trajectory ? trajectory_json(*sep.trajectory) : nullptr;
+    nlohmann::json damage_items = nlohmann::json::array();
+    for (int item : vr.damage_items) {
+      damage_items.push_back(crush_label(a.case_crush[static_cast<std::size_t>(item)]));
+    }
+    const StartState& start = scenario.start[v];
+    vehicles.push_back({
+        {"id", vr.id},
+        {"crush_energy", vr.crush_energy},
+        {"delta_v", optional_number(vr.delta_v)},
+        {"pdof", optional_number(vr.pdof, kRadToDeg)},
+        {"impact_speed", optional_number(vr.impact_speed)},
+        {"impact_speed_method", impact_speed_method(r, vr)},
+        {"impact_velocity", vr.impact_velocity ? xy_json(*vr.impact_velocity) : nullptr},
+        {"impact_heading", start.heading * kRadToDeg},
+        {"impact_course", (start.heading + start.sideslip) * kRadToDeg},
+        {"crush_items", damage_items},
+        {"crush_force", optional_number(vr.crush_force)},
+        {"gamma", vr.gamma},
+        {"pdof_source",
+         vr.pdof_source ? nlohmann::json(pdof_source_name(*vr.pdof_source)) : nullptr},
+        {"delta_v_damage", optional_number(vr.delta_v_damage)},
+        {"pdof_damage", optional_number(vr.pdof_damage, kRadToDeg)},
+        {"delta_v_damage_components",
+         vr.delta_v_damage_vehicle ? xy_json(*vr.delta_v_damage_vehicle) : nullptr},
+        {"yaw_rate_change_damage", optional_number(vr.yaw_rate_change_damage, kRadToDeg)},
+        {"delta_v_momentum", optional_number(vr.delta_v_momentum)},
+        {"pdof_momentum", optional_number(vr.pdof_momentum, kRadToDeg)},
+        {"separation", separation},
+    });
+  }
+  nlohmann::json damage = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.damage.size(); ++k) {
+    damage.push_back(
+        damage_json(r.damage[k], a.case_crush[k], scenario, scenario.evidence.crush[k]));
+  }
+  nlohmann::json damage_solution = nullptr;
+  if (r.damage_delta_v) {
+    const DamageDeltaV& d = *r.damage_delta_v;
+    damage_solution = {{"barrier", d.barrier},
+                       {"total_energy", d.total_energy},
+                       {"reduced_mass", d.reduced_mass},
+                       {"impulse_common", d.impulse_common},
+                       {"restitution_factor", d.restitution_factor},
+                       {"impulse", d.impulse}};
+  }
+  nlohmann::json momentum = nullptr;
+  if (r.momentum) {
+    momentum = {{"singular", r.momentum->singular},
+                {"course_difference", r.momentum->course_difference * kRadToDeg},
+                {"message", r.momentum->message},
+                {"total_momentum", xy_json(r.momentum->total_momentum)},
+                {"kinetic_energy_loss", r.momentum->singular
+                                            ? nlohmann::json(nullptr)
+                                            : nlohmann::json(r.momentum->kinetic_energy_loss)}};
+  }
+  const auto check_json = [](const ConsistencyCheck& c) {
+    const bool angle = c.name == "pdof" || c.name == "pdof_relation";
+    const double scale = angle ? kRadToDeg : 1.0;
+    return nlohmann::json{{"name", c.name},
+                          {"vehicle", c.vehicle},
+                          {"value", c.value * scale},
+                          {"reference", c.reference * scale},
+                          {"deviation", c.deviation * scale},
+                          {"limit", c.limit * scale},
+                          {"passed", c.passed},
+                          {"message", c.message}};
+  };
+  nlohmann::json checks = nlohmann::json::array();
+  for (const ConsistencyCheck& c : r.checks) checks.push_back(check_json(c));
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const ConsistencyCheck& c : r.warnings) warnings.push_back(c.message);
+  std::vector<std::string> notes = a.notes;
+  for (const std::string& note : r.notes) notes.push_back(note);
+  for (const VehicleSeparation& s : a.separations) {
+    for (const std::string& note : s.notes) notes.push_back(note);
+  }
+  return {
+      {"format", "smacfit-result/1"},
+      {"command", "crash"},
+      {"method", crash3_method_name(r.method)},
+      {"barrier", r.barrier},
+      {"fixed_objects", a.fixed_objects},
+      {"restitution",
+       {{"coefficient", a.options.restitution.coefficient},
+        {"convention", convention_name(a.options.restitution.convention)}}},
+      {"collinear_tolerance", a.options.collinear_tolerance * kRadToDeg},
+      {"vehicles", vehicles},
+      {"damage", damage},
+      {"damage_solution", damage_solution},
+      {"momentum", momentum},
+      {"total_crush_energy", r.total_crush_energy},
+      {"kinetic_energy_loss", optional_number(r.kinetic_energy_loss)},
+      {"checks", checks},
+      {"warnings", warnings},
+      {"notes", notes},
+      {"run", {{"version", program_version()}, {"input_sha256", case_file.sha256}}},
+  };
+}
+
+// ---- Text report --------------------------------------------------------------------------
+
+namespace {
+
+void report_inputs(std::ostringstream& out, const Crash3CaseAnalysis& a) {
+  const Scenario& s = a.scenario;
+  out << "INPUTS\n";
+  for (std::size_t v = 0; v < s.vehicles.size(); ++v) {
+    const Vehicle& car = s.vehicles[v];
+    const StartState& start = s.start[v];
+    const Geometry& g = car.geometry;
+    out << "  Vehicle " << car.id << (car.description.empty() ? "" : ": " + car.description)
+        << "\n";
+    out << "    mass " << fixed(car.mass, 1) << " kg ["
+        << fixed(in_unit(car.mass, Dimension::Mass, "lb"), 0) << " lb], yaw inertia "
+        << fixed(car.yaw_inertia, 1) << " kg m^2, k^2 = Iz/m "
+        << fixed(car.yaw_inertia / car.mass, 3) << " m^2\n";
+    out << "    length " << fixed(g.length, 3) << " m, width " << fixed(g.width, 3)
+        << " m, CG to front " << fixed(g.cg_to_front, 3) << " m, CG to rear "
+        << fixed(g.cg_to_rear(), 3) << " m, wheelbase " << fixed(g.wheelbase, 3)
+        << " m, CG to front axle " << fixed(g.cg_to_front_axle, 3) << " m\n";
+    out << "    at impact (start): X " << fixed(start.x, 2) << " m, Y " << fixed(start.y, 2)
+        << " m, heading " << deg(start.heading) << ", course (heading + sideslip) "
+        << deg(start.heading + start.sideslip) << ", yaw rate " << deg_per_s(start.yaw_rate)
+        << "\n";
+    if (car.structure) {
+      for (std::size_t side = 0; side < kSideNames.size(); ++side) {
+        const auto& stiffness = car.structure->crash3[side];
+        if (stiffness) {
+          out << "    stiffness " << kSideNames[side] << ": " << stiffness_text(*stiffness) << "\n";
+        }
+      }
+    }
+  }
+  out << "  Crush profiles\n";
+  for (std::size_t k = 0; k < s.evidence.crush.size(); ++k) {
+    const CrushEvidence& c = s.evidence.crush[k];
+    const DamageAnalysis& d = a.crash3.damage[k];
+    out << "    " << crush_label(a.case_crush[k]) << ": "
+        << s.vehicles[static_cast<std::size_t>(c.vehicle)].id << " "
+        << kSideNames[static_cast<std::size_t>(c.side)] << ", width L " << length_text(c.width)
+        << ", offset D " << signed_fixed(c.offset, 3) << " m ["
+        << signed_fixed(in_unit(c.offset, Dimension::Length, "in"), 1) << " in]\n";
+    out << "      C1..C" << c.depths.size() << " (m, C1 at the "
+        << kCrushEndNames[static_cast<std::size_t>(c.c1())] << " end):";
+    for (double depth : c.depths) out << " " << fixed(depth, 3);
+    out << "   [in:";
+    for (double depth : c.depths) out << " " << fixed(in_unit(depth, Dimension::Length, "in"), 1);
+    out << "]   average " << fixed(d.average_crush, 3) << " m\n";
+    out << "      stiffness: "
+        << (c.zone_stiffness.empty()
+                ? "the vehicle's " + std::string(kSideNames[static_cast<std::size_t>(c.side)]) +
+                      " values"
+                : "per zone (this item)")
+        << "\n";
+    out << "      PDOF " << deg(d.pdof) << " (" << pdof_source_name(d.pdof_source)
+        << "), side normal " << deg(d.side_normal, 0) << ", alpha = PDOF - normal " << deg(d.alpha)
+        << "\n";
+  }
+}
+
+void report_damage(std::ostringstream& out, const Crash3CaseAnalysis& a) {
+  const Scenario& s = a.scenario;
+  out << "\nDAMAGE ANALYSIS (design note D2-D4)\n";
+  for (std::size_t k = 0; k < a.crash3.damage.size(); ++k) {
+    const DamageAnalysis& d = a.crash3.damage[k];
+    out << "  " << crush_label(a.case_crush[k]) << ": "
+        << s.vehicles[static_cast<std::size_t>(d.vehicle)].id << " "
+        << kSideNames[static_cast<std::size_t>(d.side)] << "\n";
+    out << "    zone  width(m)  C_i(m)  C_i+1(m)    A(N/m)  B(N/m^2)     G(N)  energy(J)  "
+           "force(N)\n";
+    for (std::size_t z = 0; z < d.zones.size(); ++z) {
+      const CrushZone& zone = d.zones[z];
+      out << "    " << std::setw(4) << z + 1 << std::setw(10) << fixed(zone.width, 3)
+          << std::setw(8) << fixed(zone.depth_start, 3) << std::setw(10) << fixed(zone.depth_end, 3)
+          << std::setw(10) << fixed(zone.stiffness.A, 0) << std::setw(10)
+          << fixed(zone.stiffness.B, 0) << std::setw(9) << fixed(zone.G, 0) << std::setw(11)
+          << fixed(zone.energy, 0) << std::setw(10) << fixed(zone.normal_force, 0) << "\n";
+    }
+    out << "    crush energy   " << energy_text(d.crush_energy) << " = zones "
+        << fixed(d.zone_energy / 1000.0, 2) << " kJ x (1 + tan^2 alpha) "
+        << fixed(d.energy_factor, 3) << (d.energy_factor_capped ? " (capped)" : "") << "\n";
+    out << "    crush force    " << force_text(d.crush_force) << " = normal "
+        << fixed(d.normal_force / 1000.0, 2) << " kN x 1/cos(alpha) " << fixed(d.force_factor, 3)
+        << "\n";
+    out << "    impulse centre x " << signed_fixed(d.impulse_centre.x(), 3) << " m, y "
+        << signed_fixed(d.impulse_centre.y(), 3) << " m (vehicle axes, from the CG); "
+        << fixed(d.centre_along_width, 3) << " m from C1 along the width, "
+        << fixed(d.centre_depth, 3) << " m deep\n";
+    out << "    moment arm h   " << fixed(d.moment_arm, 3) << " m (signed "
+        << signed_fixed(d.signed_moment_arm, 3) << ", + yaws clockwise); gamma = k^2/(k^2 + h^2) "
+        << fixed(d.gamma, 3) << ", effective mass " << fixed(d.effective_mass, 0) << " kg\n";
+  }
+  const Crash3Result& r = a.crash3;
+  if (!r.damage_delta_v) {
+    out << "  no damage solution (see the notes)\n";
+    return;
+  }
+  const DamageDeltaV& dv = *r.damage_delta_v;
+  out << "\nDAMAGE SOLUTION (" << (dv.barrier ? "barrier" : "two vehicles")
+      << ", common velocity at maximum engagement; restitution factor "
+      << fixed(dv.restitution_factor, 3) << ")\n";
+  out << "  total crush energy " << energy_text(dv.total_energy) << ", reduced effective mass "
+      << fixed(dv.reduced_mass, 1) << " kg, impulse " << fixed(dv.impulse, 0) << " N s\n";
+  out << "  vehicle   crush energy(kJ)   delta-V                        dVx(m/s)  dVy(m/s)    "
+         "PDOF(deg)  yaw change(deg/s)\n";
+  for (std::size_t v = 0; v < r.vehicles.size(); ++v) {
+    const Crash3VehicleResult& vr = r.vehicles[v];
+    if (!vr.delta_v_damage) continue;
+    out << "  " << std::left << std::setw(10) << vr.id << std::right << std::setw(16)
+        << fixed(vr.crush_energy / 1000.0, 2) << "   " << std::left << std::setw(30)
+        << speed_text(*vr.delta_v_damage) << std::right << std::setw(9)
+        << fixed(vr.delta_v_damage_vehicle->x(), 2) << std::setw(10)
+        << fixed(vr.delta_v_damage_vehicle->y(), 2) << std::setw(13)
+        << fixed(*vr.pdof_damage * kRadToDeg, 1) << std::setw(19)
+        << fixed(vr.yaw_rate_change_damage.value_or(0.0) * kRadToDeg, 1) << "\n";
+  }
+}
+
+void report_separation(std::ostringstream& out, const Crash3CaseAnalysis& a) {
+  out << "\nSEPARATION VELOCITIES (earth frame)\n";
+  for (const VehicleSeparation& sep : a.separations) {
+    const std::string& id = a.scenario.vehicles[static_cast<std::size_t>(sep.vehicle)].id;
+    out << "  " << id << ": ";
+    if (sep.source == SeparationSource::Departure) {
+      const Vec2& vel = sep.separation->velocity;
+      out << "from evidence.departure[" << sep.departure_evidence << "]: speed "
+          << speed_text(vel.norm()) << ", direction " << deg(std::atan2(vel.y(), vel.x()))
+          << ", yaw rate "
+          << (sep.separation->yaw_rate ? deg_per_s(*sep.separation->yaw_rate)
+                                       : std::string("not given"))
+          << "\n";
+    } else if (sep.trajectory) {
+      const TrajectoryAnalysis& t = *sep.trajectory;
+      out << "trajectory analysis of evidence.rest[" << t.rest_evidence << "] (rest X "
+          << fixed(t.rest_position.x(), 2) << " m, Y " << fixed(t.rest_position.y(), 2) << " m"
+          << (t.heading_known ? ", heading " + deg(t.rest_heading) : std::string(", no heading"))
+          << "; rotation " << deg(t.rotation) << ")\n";
+      out << "      seed (" << (t.seed.rotating ? "rotating skid, mu " : "straight rollout, f ")
+          << fixed(t.seed.drag_factor, 3) << ", path " << fixed(t.seed.path_length, 2)
+          << " m, upstream angle " << deg(t.seed.upstream_angle) << "): " << fixed(t.seed.speed, 2)
+          << " m/s at " << deg(t.seed.departure_direction) << ", " << deg_per_s(t.seed.yaw_rate)
+          << "\n";
+      out << "      shot:  " << speed_text(t.best.speed) << " at " << deg(t.best.direction) << ", "
+          << deg_per_s(t.best.yaw_rate) << "; " << t.iterations << " iterations, " << t.simulations
+          << " runs, " << t.starts << " start" << (t.starts == 1 ? "" : "s") << "\n";
+      out << "      miss:  position " << fixed(t.position_miss, 3) << " m (tolerance "
+          << fixed(t.position_tolerance, 3) << " m = max(10 % of the path "
+          << fixed(t.best.path_length, 2) << " m, 0.10 m))";
+      if (t.heading_known) {
+        out << ", heading " << deg(t.heading_miss, 2) << " (tolerance " << deg(t.heading_tolerance)
+            << ")";
+      }
+      out << "\n      " << (t.converged ? "converged" : "NOT CONVERGED: " + t.message) << "\n";
+    } else {
+      out << "none: " << sep.reason << "\n";
+    }
+  }
+}
+
+void report_impact(std::ostringstream& out, const Crash3CaseAnalysis& a) {
+  const Crash3Result& r = a.crash3;
+  out << "\nIMPACT SPEEDS\n";
+  if (r.method == Crash3Method::Momentum) {
+    const MomentumSolution& m = *r.momentum;
+    out << "  linear momentum (D7): impact courses " << fixed(m.course_difference * kRadToDeg, 1)
+        << " deg apart; separation momentum P = (" << fixed(m.total_momentum.x(), 0) << ", "
+        << fixed(m.total_momentum.y(), 0) << ") N s\n";
+  } else if (r.barrier) {
+    out << "  not by linear momentum: barrier impact (the fixed object takes any momentum)\n";
+  } else if (r.momentum && r.momentum->singular) {
+    out << "  not by linear momentum (10 deg rule): " << r.momentum->message << "\n";
+  } else {
+    out << "  not by linear momentum: the separation velocities are not all known (see "
+           "SEPARATION)\n";
+  }
+  bool any = false;
+  for (const Crash3VehicleResult& vr : r.vehicles) {
+    if (!vr.impact_speed) continue;
+    any = true;
+    const Vec2& v = *vr.impact_velocity;
+    out << "  " << std::left << std::setw(8) << vr.id << std::right << " impact speed "
+        << speed_text(*vr.impact_speed) << " along " << deg(std::atan2(v.y(), v.x()))
+        << (r.method == Crash3Method::Momentum ? " (momentum)"
+                                               : " (separation velocity - damage delta-V)")
+        << "\n";
+    if (vr.delta_v_momentum) {
+      out << "           momentum delta-V " << speed_text(*vr.delta_v_momentum) << ", PDOF "
+          << deg(*vr.pdof_momentum) << "\n";
+    }
+  }
+  if (!any) out << "  impact speeds unknown: the damage gives delta-V only\n";
+  if (r.kinetic_energy_loss) {
+    out << "  kinetic-energy loss " << energy_text(*r.kinetic_energy_loss) << " vs crush energy "
+        << energy_text(r.total_crush_energy) << "\n";
+  }
+}
+
+void report_summary(std::ostringstream& out, const Crash3CaseAnalysis& a) {
+  const Crash3Result& r = a.crash3;
+  out << "\nRESULT (method: " << crash3_method_name(r.method) << ")\n";
+  out << "  vehicle   crush energy(kJ)  delta-V(m/s)  PDOF(deg)  impact speed\n";
+  for (const Crash3VehicleResult& vr : r.vehicles) {
+    out << "  " << std::left << std::setw(10) << vr.id << std::right << std::setw(16)
+        << fixed(vr.crush_energy / 1000.0, 2) << std::setw(14)
+        << (vr.delta_v ? fixed(*vr.delta_v, 2) : std::string("-")) << std::setw(11)
+        << (vr.pdof ? fixed(*vr.pdof * kRadToDeg, 1) : std::string("-")) << "  "
+        << (vr.impact_speed ? speed_text(*vr.impact_speed) : std::string("unknown")) << "\n";
+  }
+}
+
+void report_checks_and_notes(std::ostringstream& out, const Crash3CaseAnalysis& a) {
+  const Crash3Result& r = a.crash3;
+  out << "\nCONSISTENCY CHECKS (EDCRASH ranges: delta-V +-10 %, PDOF +-10 deg, energy +-50 %, "
+         "force +-100 %)\n";
+  if (r.checks.empty()) out << "  none could be made\n";
+  for (const ConsistencyCheck& c : r.checks) {
+    out << "  " << (c.passed ? "ok       " : "WARNING  ") << c.message << "\n";
+  }
+  out << "\nNOTES AND ASSUMPTIONS\n";
+  for (const std::string& note : a.notes) out << "  - " << note << "\n";
+  for (const std::string& note : r.notes) out << "  - " << note << "\n";
+  for (const VehicleSeparation& sep : a.separations) {
+    for (const std::string& note : sep.notes) out << "  - " << note << "\n";
+    if (sep.trajectory) {
+      for (const std::string& note : sep.trajectory->notes) out << "  - " << note << "\n";
+    }
+  }
+}
+
+}  // namespace
+
+std::string crash_report(const CaseFile& case_file, const Crash3CaseAnalysis& a) {
+  std::ostringstream out;
+  out << "smacfit crash: " << a.scenario.name << " (" << printable(case_file.path) << ")\n";
+  out << "CRASH3 closed-form reconstruction: damage (crush energy), linear momentum, "
+         "trajectory analysis\n";
+  out << "SI units, inch-pound in brackets; angles in deg; SAE frame (headings clockwise from "
+         "+X, vehicle x forward, y right); PDOF = direction the force comes from\n\n";
+  report_inputs(out, a);
+  report_damage(out, a);
+  report_separation(out, a);
+  report_impact(out, a);
+  report_summary(out, a);
+  report_checks_and_notes(out, a);
+  return out.str();
+}
+
+}  // namespace smacfit

@@ -1,0 +1,22 @@
+// The HTML report: one self-contained page (no network access when opened) with the scene
+// diagram and a time slider that moves the vehicles along the simulated motion, the time
+// histories, and for a fit the unknowns with their uncertainty (histograms after a Monte Carlo
+// run), the residual table coloured by normalised residual and CRASH3 beside the fit; the run
+// record. The page embeds the result object itself (the same JSON as `--json`) and renders
+// everything from it, so `smacfit report RESULT.json --html` gives the same page.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace smacfit {
+
+// The page for a result object carrying the report data of tools/report/report_data.h. Its
+// stylesheet and script live in tools/report/ and are embedded at build time.
+std::string html_report(const nlohmann::json& result);
+
+// The JSON text embedded in the page: `result` with every '<' written as \u003c, so that it
+// can sit inside a <script> element; parses back to `result`.
+std::string embedded_json(const nlohmann::json& result);
+
+}  // namespace smacfit

@@ -1,0 +1,154 @@
+#include "tools/report/posterior_report.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/units.h"
+#include "tools/report/text_format.h"
+
+namespace smacfit {
+
+namespace {
+
+// Where the sd and the posterior's 68 % half-width ((q84 - q16) / 2) differ by more than this
+// fraction, the report says so (fit/fit.md, "Posterior sampling").
+constexpr double kDisagreementFraction = 0.25;
+
+double shown(const Unknown& u, double si) { return si_to_display(u.dimension, si); }
+
+std::string unit_suffix(Dimension dimension) {
+  const std::string unit(display_unit(dimension));
+  return unit.empty() ? "" : " " + unit;
+}
+
+nlohmann::json quantiles_json(const CoordinateSummary& s, const Unknown* u) {
+  const auto value = [u](double si) { return u ? shown(*u, si) : si; };
+  return {{"mean", value(s.mean)}, {"median", value(s.median)}, {"p05", value(s.q05)},
+          {"p16", value(s.q16)},   {"p84", value(s.q84)},       {"p95", value(s.q95)}};
+}
+
+std::string status_words(const PosteriorSummary& posterior) {
+  std::ostringstream text;
+  text << posterior.walkers * (posterior.steps - posterior.burn_in) << " samples of "
+       << posterior.walkers << " walkers";
+  if (posterior.converged) {
+    text << ", converged";
+  } else {
+    text << ", **not converged** (" << posterior.message << ")";
+  }
+  return text.str();
+}
+
+}  // namespace
+
+nlohmann::json posterior_json(const ParameterSet& parameters, const Scenario& scenario,
+                              const PosteriorSummary& posterior) {
+  nlohmann::json unknowns = nlohmann::json::array();
+  for (int i = 0; i < parameters.size() && i < static_cast<int>(posterior.unknowns.size()); ++i) {
+    const Unknown& u = parameters.unknowns[i];
+    nlohmann::json entry = quantiles_json(posterior.unknowns[i], &u);
+    entry["name"] = u.name;
+    entry["unit"] = std::string(display_unit(u.dimension));
+    entry["tau"] = posterior.diagnostics.tau[i];
+    entry["ess"] = posterior.diagnostics.ess[i];
+    entry["split_rhat"] = posterior.diagnostics.split_rhat[i];
+    unknowns.push_back(entry);
+  }
+  nlohmann::json delta_v = nlohmann::json::array();
+  for (std::size_t v = 0; v < posterior.delta_v.size() && v < scenario.vehicles.size(); ++v) {
+    nlohmann::json entry = quantiles_json(posterior.delta_v[v], nullptr);
+    entry["vehicle"] = scenario.vehicles[v].id;
+    delta_v.push_back(entry);
+  }
+  nlohmann::json basins = nlohmann::json::array();
+  for (const PosteriorBasin& basin : posterior.basins) {
+    basins.push_back({{"origin", basin.origin}, {"cost", basin.cost}, {"share", basin.share}});
+  }
+  return {{"samples", posterior.walkers * (posterior.steps - posterior.burn_in)},
+          {"walkers", posterior.walkers},
+          {"steps", posterior.steps},
+          {"burn_in", posterior.burn_in},
+          {"acceptance", posterior.acceptance},
+          {"evaluations", posterior.evaluations},
+          {"converged", posterior.converged},
+          {"message", posterior.message},
+          {"unknowns", unknowns},
+          {"delta_v", delta_v},
+          {"basins", basins}};
+}
+
+std::string posterior_markdown(const ParameterSet& parameters, const Scenario& scenario,
+                               const PosteriorSummary& posterior) {
+  std::ostringstream out;
+  out << "\n## Posterior\n\nAn ensemble MCMC (affine-invariant stretch and differential-"
+         "evolution moves) over every unknown, whose log-density is -1/2 x the chi-square above "
+         "(priors included) inside the unknowns' ranges: "
+      << status_words(posterior) << "; " << posterior.burn_in << " burn-in steps of "
+      << posterior.steps << " discarded, acceptance " << fixed(posterior.acceptance, 2) << ", "
+      << posterior.evaluations << " simulations (fit/fit.md, \"Posterior sampling\").\n\n"
+      << markdown_table_head({"unknown", "median", "16-84 %", "5-95 %", "mean", "ESS",
+                              "split-R-hat", "autocorrelation (steps)"});
+  for (int i = 0; i < parameters.size() && i < static_cast<int>(posterior.unknowns.size()); ++i) {
+    const Unknown& u = parameters.unknowns[i];
+    const CoordinateSummary& s = posterior.unknowns[i];
+    const std::string unit = unit_suffix(u.dimension);
+    out << "| " << u.name << " | " << fixed(shown(u, s.median), 3) << unit << " | "
+        << fixed(shown(u, s.q16), 3) << " .. " << fixed(shown(u, s.q84), 3) << " | "
+        << fixed(shown(u, s.q05), 3) << " .. " << fixed(shown(u, s.q95), 3) << " | "
+        << fixed(shown(u, s.mean), 3) << " | " << fixed(posterior.diagnostics.ess[i], 0) << " | "
+        << fixed(posterior.diagnostics.split_rhat[i], 4) << " | "
+        << fixed(posterior.diagnostics.tau[i], 1) << " |\n";
+  }
+  out << "\n" << markdown_table_head({"vehicle", "delta-V median", "16-84 %", "5-95 %"});
+  for (std::size_t v = 0; v < posterior.delta_v.size() && v < scenario.vehicles.size(); ++v) {
+    const CoordinateSummary& s = posterior.delta_v[v];
+    out << "| " << scenario.vehicles[v].id << " | " << fixed(s.median, 2) << " m/s | "
+        << fixed(s.q16, 2) << " .. " << fixed(s.q84, 2) << " | " << fixed(s.q05, 2) << " .. "
+        << fixed(s.q95, 2) << " |\n";
+  }
+  if (posterior.basins.size() > 1) {
+    out << "\nShare of the posterior nearest each minimum of the search:";
+    for (const PosteriorBasin& basin : posterior.basins) {
+      out << " " << basin.origin << " (chi-square " << fixed(basin.cost, 2) << ") "
+          << fixed(100.0 * basin.share, 1) << " %;";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string posterior_headline(const ParameterSet& parameters, const FitSummary& fit,
+                               const PosteriorSummary& posterior) {
+  std::string speeds;
+  std::string differing;
+  for (int i = 0; i < parameters.size() && i < static_cast<int>(posterior.unknowns.size()); ++i) {
+    const Unknown& u = parameters.unknowns[i];
+    const CoordinateSummary& s = posterior.unknowns[i];
+    if (u.kind == UnknownKind::Speed) {
+      speeds += (speeds.empty() ? "" : ", ") + u.name + " " + fixed(s.median, 2) + " m/s (" +
+                fixed(s.q16, 2) + " .. " + fixed(s.q84, 2) + ")";
+    }
+    const double half_width = 0.5 * (s.q84 - s.q16);
+    if (fit.sd && half_width > 0 &&
+        std::abs((*fit.sd)[i] / half_width - 1.0) > kDisagreementFraction) {
+      differing += (differing.empty() ? "" : ", ") + u.name + " (sd " +
+                   fixed(shown(u, (*fit.sd)[i]), 3) + ", posterior " +
+                   fixed(shown(u, half_width), 3) + unit_suffix(u.dimension) + ")";
+    }
+  }
+  std::string text;
+  if (!speeds.empty()) {
+    text += "**Impact speeds:** " + speeds + " (posterior median and 16-84 % interval; " +
+            status_words(posterior) + ").\n\n";
+  }
+  if (!differing.empty()) {
+    text += "**The sd and the posterior differ** by more than 25 % for " + differing +
+            ". The posterior is the headline: it follows the chi-square wherever it goes, while "
+            "the sd is the curvature at the best fit widened by one profile point per side; on a "
+            "cost that is skewed, flat or only piecewise smooth the two part (fit/fit.md, "
+            "\"Posterior sampling\").\n\n";
+  }
+  return text;
+}
+
+}  // namespace smacfit

@@ -1,0 +1,32 @@
+// The scene diagram: a to-scale plan view of a run in SVG, drawn from a result object that
+// carries the report data of tools/report/report_data.h (`scene`, `history`, `outlines`), so that a
+// saved `--json` result redraws exactly.
+//
+// Orientation: SVG's own axes, x to the right and y down the page, are the SAE earth axes X and
+// Y seen from above (Y 90 deg clockwise from X, Z into the page), so a heading, clockwise from
+// +X, is an SVG rotation. One SVG user unit is one unit of the drawing: a metre, or a foot when
+// the case is written in feet (`scene.length_unit`).
+//
+// The SVG is written here directly rather than with a library: it is a few element types
+// (polygon, polyline, line, rect, text) whose coordinates we compute anyway, and the output
+// stays byte-for-byte deterministic and free of dependencies.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace smacfit {
+
+struct SceneSvgOptions {
+  // A standalone file (XML declaration) or an element for inlining into an HTML page.
+  bool standalone = true;
+  // Adds an empty group `smacfit-moving` on top of the scene, which the HTML report fills with
+  // the vehicles at the time of its slider.
+  bool moving_layer = false;
+};
+
+// The diagram of `result`; draws whatever report data the result holds (a failed fit has only
+// its scene: road and evidence).
+std::string scene_svg(const nlohmann::json& result, const SceneSvgOptions& options = {});
+
+}  // namespace smacfit
