@@ -10,6 +10,7 @@ add_library(smacfit_core
   joints.cpp
   tire_set.cpp
   trailer.cpp
+  stiffness.cpp
   structure.cpp
   crush_summary.cpp
   sim_model.cpp

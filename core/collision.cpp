@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/crash3.h"
 #include "core/planar.h"
+#include "core/stiffness.h"
 
 namespace smacfit {
 

@@ -1,6 +1,8 @@
 // CRASH3 / EDCRASH-style closed-form reconstruction: crush energy, crush force, impulse centre,
 // effective mass and damage delta-V; the linear-momentum solution; the spin-out seed of the
-// impact-to-rest analysis; the EDCRASH consistency checks; and the stiffness helpers.
+// impact-to-rest analysis; the EDCRASH consistency checks. The stiffness conversions it shares
+// with the engine (A, B from a barrier test, energy-equivalent Kv, average crush) are in
+// core/stiffness.h.
 //
 // Sources: design note core/physics-notes.md, section D (D1-D8) and G6, which restates
 // the CRASH3 algorithm (McHenry/Calspan) as documented in the EDCRASH calculation-method manual;
@@ -44,44 +46,6 @@ Vec2 delta_v_components(double delta_v, double pdof);
 
 // PDOF (rad) of a velocity change given in vehicle axes: atan2(-dVy, -dVx) (D7, B10).
 double pdof_from_delta_v(const Vec2& delta_v_vehicle);
-
-// ---- Stiffness helpers (D1, B6, G6) -----------------------------------------------------
-
-// A, B, G of a surface from one full-width rigid-barrier test (Campbell, design note D1):
-// V = b0 + b1 C, b1 = (V - b0) / C_avg, A = m b0 b1 / L, B = m b1^2 / L, G = m b0^2 / (2L).
-struct BarrierTestStiffness {
-  double no_damage_speed = 0;  // b0, m/s
-  double speed_per_crush = 0;  // b1, 1/s (m/s per m of residual crush)
-  Crash3Stiffness stiffness;   // A (N/m), B (N/m^2)
-  double G = 0;                // N, = m b0^2 / (2L) = A^2 / (2B)
-  double d0 = 0;               // sqrt(N), NHTSA/WinSMASH intercept A / sqrt(B)
-  double d1 = 0;               // sqrt(N)/m, NHTSA/WinSMASH slope sqrt(B)
-  std::string error;           // empty when the inputs were valid
-  bool ok() const { return error.empty(); }
-};
-// mass kg, test speed m/s, average residual crush m (see average_crush), crush width m, no-damage
-// speed b0 m/s (the design note marks the customary 5 mph as unverified: the caller chooses it).
-BarrierTestStiffness stiffness_from_barrier_test(double mass, double speed, double average_crush,
-                                                 double width, double no_damage_speed);
-
-// A = d0 d1, B = d1^2 from the WinSMASH form sqrt(2E/L) = d0 + d1 C (D1).
-Crash3Stiffness stiffness_from_d0_d1(double d0, double d1);
-
-// Energy per unit width (J/m = N) absorbed at a uniform residual crush C (m):
-// E/L = A C + B C^2 / 2 + G = (A + B C)^2 / (2B) (D1).
-double energy_per_width(const Crash3Stiffness& stiffness, double crush);
-
-// Barrier-equivalent speed (m/s) of a uniform full-width crush C (m) of width L (m) on a vehicle
-// of mass m (kg): (1/2) m V^2 = L E/L, V = (A + B C) sqrt(L / (m B)) (D1).
-double barrier_equivalent_speed(const Crash3Stiffness& stiffness, double mass, double width,
-                                double crush);
-
-// Energy-equivalent SMAC stiffness (N/m^2) at crush C (m): Kv = (A + B C)^2 / (B C^2) (B6).
-double energy_equivalent_kv(const Crash3Stiffness& stiffness, double crush);
-
-// Average crush (m) of n >= 2 equally spaced stations with linear crush between them (trapezoid
-// rule): (C1/2 + C2 + ... + C(n-1) + Cn/2) / (n - 1); for six points (C1 + 2C2 + ... + C6)/10.
-double average_crush(const std::vector<double>& depths);
 
 // ---- Damage analysis of one crush profile (D2, D3, D4) ----------------------------------
 

@@ -1,6 +1,6 @@
 #include "core/structure.h"
 
-#include "core/crash3.h"
+#include "core/stiffness.h"
 
 namespace smacfit {
 

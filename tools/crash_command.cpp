@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/limits.h"
+#include "core/stiffness.h"
 #include "core/units.h"
 #include "tools/cli_support.h"
 #include "tools/output_files.h"

@@ -13,6 +13,7 @@
 
 #include "core/crash3.h"
 #include "core/simulate.h"
+#include "core/stiffness.h"
 #include "core/structure.h"
 #include "fit/fitter.h"
 #include "fit/parameters.h"

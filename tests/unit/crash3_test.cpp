@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/planar.h"
+#include "core/stiffness.h"
 
 namespace smacfit {
 namespace {
