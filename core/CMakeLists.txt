@@ -23,6 +23,7 @@ add_library(smacfit_core
   collision.cpp
   broad_phase.cpp
   crash3.cpp
+  crash3_damage.cpp
   trajectory_analysis.cpp
   warning.cpp
 )

@@ -1,69 +1,31 @@
-// CRASH3 / EDCRASH-style closed-form reconstruction. Section numbers (D1...D8, B6, G6) refer to
-// the design note core/physics-notes.md; tags [P] [D] [I] are the note's provenance tags.
+// CRASH3 / EDCRASH-style closed-form reconstruction: angles and PDOF, damage delta-V, the
+// momentum solution, the spin-out seed, the consistency checks and the whole-case analysis (the
+// damage analysis of one crush profile is in crash3_damage.cpp). Section numbers (D1...D8, B6,
+// G6) refer to the design note core/physics-notes.md; tags [P] [D] [I] are the note's
+// provenance tags.
 #include "core/crash3.h"
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 
+#include "core/crash3_text.h"
 #include "core/planar.h"
-#include "core/stiffness.h"
 
 namespace smacfit {
 
 namespace {
 
-// EDCRASH caps the energy magnification factor 1 + tan^2(alpha) at 2.0 (D2, [P]).
-constexpr double kMaxEnergyFactor = 2.0;
-
-// Formats a number with a fixed count of decimals, for messages.
-std::string fixed(double value, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
-}
-
-std::string degrees(double radians, int decimals = 1) {
-  return fixed(radians * kRadToDeg, decimals) + " deg";
-}
+using crash3_text::crush_label;
+using crash3_text::degrees;
+using crash3_text::fixed;
 
 std::string signed_percent(double fraction) {
   return (fraction >= 0 ? "+" : "") + fixed(100.0 * fraction, 1) + " %";
 }
 
-std::string crush_label(int evidence_index) {
-  return "evidence.crush[" + std::to_string(evidence_index) + "]";
-}
-
 std::string vehicle_name(const Scenario& scenario, int vehicle) {
   const auto& id = scenario.vehicles[static_cast<std::size_t>(vehicle)].id;
   return id.empty() ? "vehicle " + std::to_string(vehicle) : id;
-}
-
-// (a x b)_z in the SAE frame (z down): positive for a clockwise yaw moment seen from above.
-double cross_z(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-// A point of the damaged surface in vehicle axes (case format, "crush"): `along` is the distance
-// from the C1 end of the profile along the damage width, `depth` the distance behind the
-// undeformed surface. C1 lies where the item's c1_end says, by default at the vehicle's left end
-// of a front or rear profile and the rear end of a side profile; a side offset D is measured
-// from the wheelbase midpoint.
-Vec2 surface_point(const CrushEvidence& crush, const Geometry& geometry, double along,
-                   double depth) {
-  const double position =
-      crush_position_along(crush.side, crush.c1(), crush.width, crush.offset, geometry, along);
-  switch (crush.side) {
-    case Side::Front:
-      return {geometry.cg_to_front - depth, position};
-    case Side::Rear:
-      return {-geometry.cg_to_rear() + depth, position};
-    case Side::Left:
-      return {position, -0.5 * geometry.width + depth};
-    case Side::Right:
-      return {position, 0.5 * geometry.width - depth};
-  }
-  return {0, 0};
 }
 
 }  // namespace
@@ -96,184 +58,6 @@ Vec2 delta_v_components(double delta_v, double pdof) { return delta_v * force_di
 
 double pdof_from_delta_v(const Vec2& delta_v_vehicle) {
   return std::atan2(-delta_v_vehicle.y(), -delta_v_vehicle.x());
-}
-
-// ---- Damage analysis --------------------------------------------------------------------
-
-std::string_view pdof_source_name(PdofSource source) {
-  switch (source) {
-    case PdofSource::Given:
-      return "given";
-    case PdofSource::FromPartner:
-      return "estimated from the partner (Newton's third law)";
-    case PdofSource::SideNormal:
-      return "estimated normal to the damaged side";
-  }
-  return "";
-}
-
-DamageAnalysis analyze_damage(const CrushEvidence& crush, const Vehicle& vehicle,
-                              int evidence_index, const DamageOptions& options) {
-  DamageAnalysis result;
-  result.evidence_index = evidence_index;
-  result.vehicle = crush.vehicle;
-  result.side = crush.side;
-  const std::string label = crush_label(evidence_index);
-  const std::string side_name{kSideNames[static_cast<std::size_t>(crush.side)]};
-  auto fail = [&result, &label](const std::string& message) {
-    result.errors.push_back(label + ": " + message);
-  };
-
-  // ---- Input checks.
-  const std::size_t station_count = crush.depths.size();
-  if (station_count < 2) fail("need at least 2 crush depths, got " + std::to_string(station_count));
-  if (!(crush.width > 0)) fail("damage width must be > 0 m, got " + fixed(crush.width, 3));
-  for (std::size_t i = 0; i < station_count; ++i) {
-    if (!(crush.depths[i] >= 0)) {
-      fail("depth C" + std::to_string(i + 1) + " must be >= 0 m, got " + fixed(crush.depths[i], 3));
-    }
-  }
-  if (!(vehicle.mass > 0)) fail("vehicle " + vehicle.id + " mass must be > 0 kg");
-  if (!(vehicle.yaw_inertia > 0)) fail("vehicle " + vehicle.id + " yaw inertia must be > 0 kg m^2");
-
-  // Stiffness per zone: evidence.crush[i].stiffness overrides the vehicle's side values.
-  const std::size_t zone_count = station_count >= 2 ? station_count - 1 : 0;
-  std::vector<Crash3Stiffness> zone_stiffness;
-  if (!crush.zone_stiffness.empty()) {
-    if (crush.zone_stiffness.size() != zone_count) {
-      fail("stiffness needs " + std::to_string(zone_count) + " zones (one per pair of stations), " +
-           "got " + std::to_string(crush.zone_stiffness.size()));
-    } else {
-      zone_stiffness = crush.zone_stiffness;
-    }
-  } else {
-    const std::optional<Crash3Stiffness> side_stiffness =
-        vehicle.structure ? vehicle.structure->crash3[static_cast<std::size_t>(crush.side)]
-                          : std::nullopt;
-    if (!side_stiffness) {
-      fail("vehicle " + vehicle.id + " has no CRASH3 stiffness (A, B) for the " + side_name +
-           " and the crush item gives none");
-    } else {
-      zone_stiffness.assign(zone_count, *side_stiffness);
-    }
-  }
-  for (std::size_t j = 0; j < zone_stiffness.size(); ++j) {
-    if (!(zone_stiffness[j].A >= 0) || !(zone_stiffness[j].B > 0)) {
-      fail("zone " + std::to_string(j + 1) + " needs A >= 0 N/m and B > 0 N/m^2, got A = " +
-           fixed(zone_stiffness[j].A, 1) + ", B = " + fixed(zone_stiffness[j].B, 1));
-    }
-  }
-
-  // ---- PDOF and its angle to the side's inward normal (D2).
-  result.side_normal = side_normal_pdof(crush.side);
-  if (crush.pdof) {
-    result.pdof = *crush.pdof;
-    result.pdof_source = PdofSource::Given;
-  } else if (options.pdof_from_partner &&
-             std::abs(wrap_angle(*options.pdof_from_partner - result.side_normal)) < 0.5 * kPi) {
-    result.pdof = wrap_angle(*options.pdof_from_partner);
-    result.pdof_source = PdofSource::FromPartner;
-    result.notes.push_back(label + ": no PDOF given; estimated " + degrees(result.pdof) +
-                           " from the partner's PDOF and the headings (Newton's third law)");
-  } else {
-    // [I] Without a PDOF (and no usable partner estimate) the force is taken normal to the
-    // damaged side: alpha = 0, the minimal assumption (no energy magnification).
-    result.pdof = result.side_normal;
-    result.pdof_source = PdofSource::SideNormal;
-    result.notes.push_back(label + ": no PDOF given; estimated normal to the " + side_name + " (" +
-                           degrees(result.pdof, 0) + ")");
-  }
-  result.alpha = wrap_angle(result.pdof - result.side_normal);
-  if (std::abs(result.alpha) >= 0.5 * kPi) {
-    fail("PDOF " + degrees(result.pdof) + " is " + degrees(std::abs(result.alpha)) +
-         " from the inward normal of the " + side_name + " (" + degrees(result.side_normal, 0) +
-         "); a force can crush this side only within 90 deg of it");
-  }
-  if (!result.ok()) return result;
-
-  // Energy magnification 1 + tan^2(alpha), capped at 2.0 (D2 [P] EDCRASH): the oblique force
-  // travels a longer path than the normal crush. Force factor 1/cos(alpha) (D3, EDCRASH "peak
-  // force"), not capped (the note's formula).
-  const double tan_alpha = std::tan(result.alpha);
-  result.energy_factor = 1.0 + tan_alpha * tan_alpha;
-  if (result.energy_factor > kMaxEnergyFactor) {
-    result.energy_factor = kMaxEnergyFactor;
-    result.energy_factor_capped = true;
-    result.notes.push_back(label + ": PDOF is " + degrees(std::abs(result.alpha)) +
-                           " from the side normal; energy factor 1 + tan^2 capped at 2");
-  }
-  result.force_factor = 1.0 / std::cos(result.alpha);
-
-  // ---- Zones: linear crush between equally spaced stations (D2).
-  const double zone_width = crush.width / static_cast<double>(zone_count);  // m, w = L/(n-1)
-  double force_moment = 0;  // N m, sum of zone force * centroid position along the width
-  double depth_moment = 0;  // m^3
-  for (std::size_t j = 0; j < zone_count; ++j) {
-    CrushZone zone;
-    zone.width = zone_width;
-    zone.depth_start = crush.depths[j];
-    zone.depth_end = crush.depths[j + 1];
-    zone.stiffness = zone_stiffness[j];
-    const double A = zone.stiffness.A;
-    const double B = zone.stiffness.B;
-    const double c0 = zone.depth_start;
-    const double c1 = zone.depth_end;
-    zone.G = A * A / (2.0 * B);  // N, per zone (D2)
-    // E_zone = w [A (Ci + Ci+1)/2 + B (Ci^2 + Ci Ci+1 + Ci+1^2)/6 + G]: the integral across the
-    // zone of the energy per width A C + B C^2/2 + G with C linear in the position (D2, [D]),
-    // J.
-    zone.energy =
-        zone_width * (A * (c0 + c1) / 2.0 + B * (c0 * c0 + c0 * c1 + c1 * c1) / 6.0 + zone.G);
-    // Force normal to the surface: integral of A + B C across the zone, w (A + B Cavg) (D3), N.
-    zone.normal_force = zone_width * (A + B * (c0 + c1) / 2.0);
-    // Centroid of the trapezoidal force-per-width distribution f0 -> f1 over the zone,
-    // w (f0 + 2 f1) / (3 (f0 + f1)) from its start [D]; the midpoint if the zone carries no force.
-    const double f0 = A + B * c0;  // N/m
-    const double f1 = A + B * c1;  // N/m
-    const double zone_start = zone_width * static_cast<double>(j);
-    zone.force_centroid =
-        zone_start +
-        (f0 + f1 > 0 ? zone_width * (f0 + 2.0 * f1) / (3.0 * (f0 + f1)) : 0.5 * zone_width);
-    zone.crushed_area = zone_width * (c0 + c1) / 2.0;                      // m^2
-    zone.depth_moment = zone_width * (c0 * c0 + c0 * c1 + c1 * c1) / 6.0;  // m^3, int C^2/2 ds
-
-    result.zone_energy += zone.energy;
-    result.normal_force += zone.normal_force;
-    result.crushed_area += zone.crushed_area;
-    force_moment += zone.normal_force * zone.force_centroid;
-    depth_moment += zone.depth_moment;
-    result.zones.push_back(zone);
-  }
-  result.crush_energy = result.energy_factor * result.zone_energy;  // J (D2)
-  result.crush_force = result.force_factor * result.normal_force;   // N (D3)
-  result.average_crush = average_crush(crush.depths);
-
-  // ---- Impulse centre (D3, [I]): along the width, the force-weighted centroid of the zones
-  // (where the zone forces balance in moment, EDCRASH's default); in depth, the centroid of the
-  // crushed area, int(C^2/2) / int(C), i.e. the depth coordinate of the damage-area centroid
-  // (EDCRASH: for homogeneous stiffness the impulse centre is the damage-area centroid).
-  result.centre_along_width =
-      result.normal_force > 0 ? force_moment / result.normal_force : 0.5 * crush.width;
-  result.centre_depth = result.crushed_area > 0 ? depth_moment / result.crushed_area : 0.0;
-  result.impulse_centre =
-      surface_point(crush, vehicle.geometry, result.centre_along_width, result.centre_depth);
-  if ((crush.side == Side::Left || crush.side == Side::Right) &&
-      !(vehicle.geometry.wheelbase > 0)) {
-    result.notes.push_back(label + ": wheelbase of " + vehicle.id +
-                           " unknown; side offset measured from the CG");
-  }
-
-  // ---- Moment arm and mass reduction factor (D3, D4).
-  result.force_unit = force_direction(result.pdof);
-  // h = (r_c x u)_z: perpendicular distance from the CG to the line of action through the
-  // impulse centre, signed + for a clockwise yaw moment (D3, [D]), m.
-  result.signed_moment_arm = cross_z(result.impulse_centre, result.force_unit);
-  result.moment_arm = std::abs(result.signed_moment_arm);
-  result.radius_of_gyration_sq = vehicle.yaw_inertia / vehicle.mass;  // m^2, k^2 = Iz / m
-  const double h2 = result.moment_arm * result.moment_arm;
-  result.gamma = result.radius_of_gyration_sq / (result.radius_of_gyration_sq + h2);  // D4
-  result.effective_mass = result.gamma * vehicle.mass;  // kg, M = gamma m
-  return result;
 }
 
 // ---- Damage delta-V ---------------------------------------------------------------------
@@ -601,40 +385,43 @@ int principal_item(const std::vector<DamageAnalysis>& damage, const std::vector<
   return best;
 }
 
-}  // namespace
+// Heading (rad) of a vehicle at impact: CRASH3 takes the separation heading equal to it.
+double impact_heading(const Scenario& scenario, int vehicle) {
+  return scenario.start[static_cast<std::size_t>(vehicle)].heading;
+}
 
-Crash3Result analyze_crash3(const Scenario& scenario,
-                            const std::optional<std::vector<SeparationVelocity>>& separation,
-                            const Crash3Options& options) {
-  Crash3Result result;
+// Newton's third law in the earth frame maps a PDOF of vehicle `from` to vehicle `to`:
+// PDOF_to = PDOF_from + psi_from - psi_to + 180 deg (D3).
+double pdof_mapped_to_partner(const Scenario& scenario, int from, int to, double pdof) {
+  return wrap_angle(pdof + impact_heading(scenario, from) - impact_heading(scenario, to) + kPi);
+}
+
+// What the whole-case analysis cannot do without: one or two vehicles, a start state per
+// vehicle and, when separation states are given, one per vehicle. False (reported) otherwise.
+bool check_case_shape(const Scenario& scenario,
+                      const std::optional<std::vector<SeparationVelocity>>& separation,
+                      Crash3Result& result) {
   const int vehicle_count = static_cast<int>(scenario.vehicles.size());
   if (vehicle_count < 1 || vehicle_count > 2) {
     result.errors.push_back("vehicles: CRASH3 analyses one or two vehicles, got " +
                             std::to_string(vehicle_count));
-    return result;
+    return false;
   }
   if (scenario.start.size() != scenario.vehicles.size()) {
     result.errors.push_back("start: need one start state per vehicle");
-    return result;
+    return false;
   }
   if (separation && separation->size() != scenario.vehicles.size()) {
     result.errors.push_back("separation: need one separation state per vehicle, got " +
                             std::to_string(separation->size()));
-    return result;
+    return false;
   }
-  result.barrier = vehicle_count == 1;
-  const auto heading = [&scenario](int vehicle) {
-    return scenario.start[static_cast<std::size_t>(vehicle)].heading;
-  };
+  return true;
+}
 
-  for (int v = 0; v < vehicle_count; ++v) {
-    Crash3VehicleResult vehicle_result;
-    vehicle_result.vehicle = v;
-    vehicle_result.id = scenario.vehicles[static_cast<std::size_t>(v)].id;
-    result.vehicles.push_back(vehicle_result);
-  }
-
-  // ---- Damage, pass 1: items with a given PDOF or none at all for the vehicle's partner.
+// The vehicle of each crush item; -1 (reported) for an index that names no vehicle.
+std::vector<int> crush_item_vehicles(const Scenario& scenario, Crash3Result& result) {
+  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
   const auto& crush_items = scenario.evidence.crush;
   std::vector<int> item_vehicle(crush_items.size(), -1);
   for (std::size_t i = 0; i < crush_items.size(); ++i) {
@@ -646,8 +433,16 @@ Crash3Result analyze_crash3(const Scenario& scenario,
     }
     item_vehicle[i] = v;
   }
-  // A given PDOF of the partner's principal (first with a given PDOF) item, mapped through
-  // Newton's third law: PDOF_j = PDOF_i + psi_i - psi_j + 180 deg (D3).
+  return item_vehicle;
+}
+
+// The damage analysis of every crush item (D2-D4), in the evidence's order. An item without a
+// PDOF takes the partner's principal given PDOF (its first item with one), mapped through
+// Newton's third law (D3), when that PDOF can crush the item's side.
+void analyze_every_crush_item(const Scenario& scenario, Crash3Result& result) {
+  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
+  const auto& crush_items = scenario.evidence.crush;
+  const std::vector<int> item_vehicle = crush_item_vehicles(scenario, result);
   std::vector<std::optional<double>> given_pdof(static_cast<std::size_t>(vehicle_count));
   for (std::size_t i = 0; i < crush_items.size(); ++i) {
     const int v = item_vehicle[i];
@@ -660,7 +455,7 @@ Crash3Result analyze_crash3(const Scenario& scenario,
     const int other = 1 - v;
     const auto& other_pdof = given_pdof[static_cast<std::size_t>(other)];
     if (!other_pdof) return std::nullopt;
-    return wrap_angle(*other_pdof + heading(other) - heading(v) + kPi);
+    return pdof_mapped_to_partner(scenario, other, v, *other_pdof);
   };
 
   for (std::size_t i = 0; i < crush_items.size(); ++i) {
@@ -689,64 +484,75 @@ Crash3Result analyze_crash3(const Scenario& scenario,
     }
     result.damage.push_back(analysis);
   }
+}
 
-  // ---- Per-vehicle damage summary: energies summed over the vehicle's items (all absorbed in
-  // the one event CRASH3 models); PDOF, gamma, moment arm and force from the principal item
-  // (largest energy) [I].
+// One vehicle's damage summary: energies summed over its items (all absorbed in the one event
+// CRASH3 models); PDOF, gamma, moment arm and force from the principal item (largest energy)
+// [I]. Fills `partner` for the delta-V; false when the vehicle's damage gives no solution.
+bool summarise_vehicle_damage(const Scenario& scenario, int v, Crash3Result& result,
+                              CollisionPartner& partner) {
+  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
+  Crash3VehicleResult& vr = result.vehicles[static_cast<std::size_t>(v)];
+  const Vehicle& vehicle = scenario.vehicles[static_cast<std::size_t>(v)];
+  bool vehicle_ok = true;
+  for (int item : vr.damage_items) {
+    const DamageAnalysis& analysis = result.damage[static_cast<std::size_t>(item)];
+    if (!analysis.ok()) vehicle_ok = false;
+    vr.crush_energy += analysis.crush_energy;
+  }
+  vr.principal_damage = principal_item(result.damage, vr.damage_items);
+  partner.mass = vehicle.mass;
+  partner.yaw_inertia = vehicle.yaw_inertia;
+  partner.crush_energy = vr.crush_energy;
+  if (vr.principal_damage >= 0) {
+    const DamageAnalysis& principal = result.damage[static_cast<std::size_t>(vr.principal_damage)];
+    partner.gamma = principal.gamma;
+    partner.pdof = principal.pdof;
+    partner.signed_moment_arm = principal.signed_moment_arm;
+    vr.crush_force = principal.crush_force;
+    vr.gamma = principal.gamma;
+    vr.pdof_source = principal.pdof_source;
+    if (vr.damage_items.size() > 1) {
+      result.notes.push_back(vr.id + ": " + std::to_string(vr.damage_items.size()) +
+                             " crush items: energies summed; PDOF and gamma of " +
+                             crush_label(vr.principal_damage) + " (largest energy)");
+    }
+  } else if (vr.damage_items.empty()) {
+    if (vehicle_count == 1) {
+      vehicle_ok = false;
+      result.notes.push_back(vr.id + ": no crush evidence; no damage solution");
+    } else {
+      // [I] An undamaged partner (or one without measured crush) absorbs no energy; it is
+      // taken as a central impact (gamma = 1) with the PDOF mapped from the other vehicle.
+      const int other = 1 - v;
+      const int other_item = principal_item(
+          result.damage, result.vehicles[static_cast<std::size_t>(other)].damage_items);
+      if (other_item >= 0) {
+        const double other_pdof = result.damage[static_cast<std::size_t>(other_item)].pdof;
+        partner.pdof = pdof_mapped_to_partner(scenario, other, v, other_pdof);
+        vr.pdof_source = PdofSource::FromPartner;
+        result.notes.push_back(vr.id + ": no crush evidence: crush energy 0, gamma 1, PDOF " +
+                               degrees(partner.pdof) + " from the partner");
+      } else {
+        vehicle_ok = false;
+      }
+    }
+  } else {
+    vehicle_ok = false;
+  }
+  return vehicle_ok;
+}
+
+// The collision partners of the damage delta-V, one per vehicle, and the total crush energy;
+// nullopt when some vehicle's damage gives no solution or no energy was absorbed at all.
+std::optional<std::vector<CollisionPartner>> damage_partners(const Scenario& scenario,
+                                                             Crash3Result& result) {
+  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
   bool damage_usable = true;
   std::vector<CollisionPartner> partners;
   for (int v = 0; v < vehicle_count; ++v) {
-    Crash3VehicleResult& vr = result.vehicles[static_cast<std::size_t>(v)];
-    const Vehicle& vehicle = scenario.vehicles[static_cast<std::size_t>(v)];
-    bool vehicle_ok = true;
-    for (int item : vr.damage_items) {
-      const DamageAnalysis& analysis = result.damage[static_cast<std::size_t>(item)];
-      if (!analysis.ok()) vehicle_ok = false;
-      vr.crush_energy += analysis.crush_energy;
-    }
-    vr.principal_damage = principal_item(result.damage, vr.damage_items);
     CollisionPartner partner;
-    partner.mass = vehicle.mass;
-    partner.yaw_inertia = vehicle.yaw_inertia;
-    partner.crush_energy = vr.crush_energy;
-    if (vr.principal_damage >= 0) {
-      const DamageAnalysis& principal =
-          result.damage[static_cast<std::size_t>(vr.principal_damage)];
-      partner.gamma = principal.gamma;
-      partner.pdof = principal.pdof;
-      partner.signed_moment_arm = principal.signed_moment_arm;
-      vr.crush_force = principal.crush_force;
-      vr.gamma = principal.gamma;
-      vr.pdof_source = principal.pdof_source;
-      if (vr.damage_items.size() > 1) {
-        result.notes.push_back(vr.id + ": " + std::to_string(vr.damage_items.size()) +
-                               " crush items: energies summed; PDOF and gamma of " +
-                               crush_label(vr.principal_damage) + " (largest energy)");
-      }
-    } else if (vr.damage_items.empty()) {
-      if (vehicle_count == 1) {
-        vehicle_ok = false;
-        result.notes.push_back(vr.id + ": no crush evidence; no damage solution");
-      } else {
-        // [I] An undamaged partner (or one without measured crush) absorbs no energy; it is
-        // taken as a central impact (gamma = 1) with the PDOF mapped from the other vehicle.
-        const int other = 1 - v;
-        const int other_item = principal_item(
-            result.damage, result.vehicles[static_cast<std::size_t>(other)].damage_items);
-        if (other_item >= 0) {
-          const double other_pdof = result.damage[static_cast<std::size_t>(other_item)].pdof;
-          partner.pdof = wrap_angle(other_pdof + heading(other) - heading(v) + kPi);
-          vr.pdof_source = PdofSource::FromPartner;
-          result.notes.push_back(vr.id + ": no crush evidence: crush energy 0, gamma 1, PDOF " +
-                                 degrees(partner.pdof) + " from the partner");
-        } else {
-          vehicle_ok = false;
-        }
-      }
-    } else {
-      vehicle_ok = false;
-    }
-    if (!vehicle_ok) damage_usable = false;
+    if (!summarise_vehicle_damage(scenario, v, result, partner)) damage_usable = false;
     partners.push_back(partner);
   }
   for (const auto& vr : result.vehicles) result.total_crush_energy += vr.crush_energy;
@@ -754,87 +560,103 @@ Crash3Result analyze_crash3(const Scenario& scenario,
     damage_usable = false;
     result.notes.push_back("no crush energy: no damage solution");
   }
+  if (!damage_usable) return std::nullopt;
+  return partners;
+}
 
-  if (damage_usable) {
-    result.damage_delta_v =
-        result.barrier ? barrier_delta_v(partners[0], options.restitution)
-                       : two_vehicle_delta_v(partners[0], partners[1], options.restitution);
-    for (int v = 0; v < vehicle_count; ++v) {
-      Crash3VehicleResult& vr = result.vehicles[static_cast<std::size_t>(v)];
-      const PartnerDeltaV& dv = result.damage_delta_v->vehicles[static_cast<std::size_t>(v)];
-      vr.delta_v_damage = dv.delta_v;
-      vr.pdof_damage = partners[static_cast<std::size_t>(v)].pdof;
-      vr.delta_v_damage_vehicle = dv.delta_v_vehicle;
-      vr.yaw_rate_change_damage = dv.yaw_rate_change;
-      vr.delta_v = vr.delta_v_damage;
-      vr.pdof = vr.pdof_damage;
-    }
-    result.method = Crash3Method::Damage;
+// The damage solution (D4, D5): two vehicles, or one against a barrier; it is the headline
+// delta-V and PDOF until a momentum solution replaces it.
+void apply_damage_solution(const std::vector<CollisionPartner>& partners,
+                           const RestitutionOptions& restitution, Crash3Result& result) {
+  result.damage_delta_v = result.barrier
+                              ? barrier_delta_v(partners[0], restitution)
+                              : two_vehicle_delta_v(partners[0], partners[1], restitution);
+  for (std::size_t v = 0; v < result.vehicles.size(); ++v) {
+    Crash3VehicleResult& vr = result.vehicles[v];
+    const PartnerDeltaV& dv = result.damage_delta_v->vehicles[v];
+    vr.delta_v_damage = dv.delta_v;
+    vr.pdof_damage = partners[v].pdof;
+    vr.delta_v_damage_vehicle = dv.delta_v_vehicle;
+    vr.yaw_rate_change_damage = dv.yaw_rate_change;
+    vr.delta_v = vr.delta_v_damage;
+    vr.pdof = vr.pdof_damage;
   }
+  result.method = Crash3Method::Damage;
+}
 
-  // ---- Momentum (two vehicles with separation states) (D7).
-  if (separation && vehicle_count == 2) {
-    std::array<MomentumVehicle, 2> inputs{};
-    for (std::size_t k = 0; k < 2; ++k) {
-      MomentumVehicle& input = inputs[k];
-      const StartState& start = scenario.start[k];
-      input.mass = scenario.vehicles[k].mass;
-      input.yaw_inertia = scenario.vehicles[k].yaw_inertia;
-      input.heading = start.heading;
-      input.course = start.heading + start.sideslip;  // impact course angle theta
-      input.separation_velocity = (*separation)[k].velocity;
-      input.impact_yaw_rate = start.yaw_rate;
-      input.separation_yaw_rate = (*separation)[k].yaw_rate.value_or(0.0);
-    }
-    result.momentum = momentum_solution(inputs[0], inputs[1], options.collinear_tolerance);
-    if (result.momentum->singular) {
-      result.notes.push_back("momentum: " + result.momentum->message);
-    } else {
-      for (int v = 0; v < 2; ++v) {
-        Crash3VehicleResult& vr = result.vehicles[static_cast<std::size_t>(v)];
-        const MomentumVehicleResult& mv = result.momentum->vehicles[static_cast<std::size_t>(v)];
-        vr.delta_v_momentum = mv.delta_v;
-        vr.pdof_momentum = mv.pdof;
-        vr.delta_v = mv.delta_v;
-        vr.pdof = mv.pdof;
-        vr.impact_speed = mv.impact_speed;
-        vr.impact_velocity = mv.impact_velocity;
-        if (mv.impact_speed < 0) {
-          result.notes.push_back(vr.id + ": momentum gives a negative impact speed (" +
-                                 fixed(mv.impact_speed, 2) +
-                                 " m/s): check the course angles and separation velocities");
-        }
-      }
-      result.kinetic_energy_loss = result.momentum->kinetic_energy_loss;
-      result.method = Crash3Method::Momentum;
+// The linear-momentum solution of two vehicles from their impact course angles (start heading
+// + sideslip) and separation velocities (D7); the headline result unless it is singular.
+void apply_momentum_solution(const Scenario& scenario,
+                             const std::vector<SeparationVelocity>& separation,
+                             double collinear_tolerance, Crash3Result& result) {
+  std::array<MomentumVehicle, 2> inputs{};
+  for (std::size_t k = 0; k < 2; ++k) {
+    MomentumVehicle& input = inputs[k];
+    const StartState& start = scenario.start[k];
+    input.mass = scenario.vehicles[k].mass;
+    input.yaw_inertia = scenario.vehicles[k].yaw_inertia;
+    input.heading = start.heading;
+    input.course = start.heading + start.sideslip;  // impact course angle theta
+    input.separation_velocity = separation[k].velocity;
+    input.impact_yaw_rate = start.yaw_rate;
+    input.separation_yaw_rate = separation[k].yaw_rate.value_or(0.0);
+  }
+  result.momentum = momentum_solution(inputs[0], inputs[1], collinear_tolerance);
+  if (result.momentum->singular) {
+    result.notes.push_back("momentum: " + result.momentum->message);
+    return;
+  }
+  for (std::size_t v = 0; v < 2; ++v) {
+    Crash3VehicleResult& vr = result.vehicles[v];
+    const MomentumVehicleResult& mv = result.momentum->vehicles[v];
+    vr.delta_v_momentum = mv.delta_v;
+    vr.pdof_momentum = mv.pdof;
+    vr.delta_v = mv.delta_v;
+    vr.pdof = mv.pdof;
+    vr.impact_speed = mv.impact_speed;
+    vr.impact_velocity = mv.impact_velocity;
+    if (mv.impact_speed < 0) {
+      result.notes.push_back(vr.id + ": momentum gives a negative impact speed (" +
+                             fixed(mv.impact_speed, 2) +
+                             " m/s): check the course angles and separation velocities");
     }
   }
+  result.kinetic_energy_loss = result.momentum->kinetic_energy_loss;
+  result.method = Crash3Method::Momentum;
+}
 
-  // ---- Damage + trajectory: where momentum is unavailable (barrier, collinear), the impact
-  // velocity is the separation velocity minus the damage delta-V (earth): V_i = V_s - dV.
-  if (separation && result.method == Crash3Method::Damage) {
-    double loss = 0;
-    for (int v = 0; v < vehicle_count; ++v) {
-      const auto k = static_cast<std::size_t>(v);
-      Crash3VehicleResult& vr = result.vehicles[k];
-      const Vec2 delta_v_earth = Rotation(heading(v)).apply(*vr.delta_v_damage_vehicle);
-      vr.impact_velocity = (*separation)[k].velocity - delta_v_earth;
-      vr.impact_speed = vr.impact_velocity->norm();
-      const double mass = scenario.vehicles[k].mass;
-      const double inertia = scenario.vehicles[k].yaw_inertia;
-      const double yaw_before = scenario.start[k].yaw_rate;
-      const double yaw_after = (*separation)[k].yaw_rate.value_or(0.0);
-      loss += 0.5 * mass *
-                  (vr.impact_velocity->squaredNorm() - (*separation)[k].velocity.squaredNorm()) +
-              0.5 * inertia * (yaw_before * yaw_before - yaw_after * yaw_after);
-    }
-    result.kinetic_energy_loss = loss;
-    result.notes.push_back(
-        "impact speeds from the separation velocities minus the damage delta-V (earth frame)");
+// Damage + trajectory: where momentum is unavailable (barrier, collinear), the impact velocity
+// is the separation velocity minus the damage delta-V (earth): V_i = V_s - dV; the kinetic-energy
+// loss follows, translational plus rotational.
+void impact_from_separation_and_damage(const Scenario& scenario,
+                                       const std::vector<SeparationVelocity>& separation,
+                                       Crash3Result& result) {
+  double loss = 0;
+  for (std::size_t k = 0; k < result.vehicles.size(); ++k) {
+    Crash3VehicleResult& vr = result.vehicles[k];
+    const Vec2 delta_v_earth =
+        Rotation(impact_heading(scenario, static_cast<int>(k))).apply(*vr.delta_v_damage_vehicle);
+    vr.impact_velocity = separation[k].velocity - delta_v_earth;
+    vr.impact_speed = vr.impact_velocity->norm();
+    const double mass = scenario.vehicles[k].mass;
+    const double inertia = scenario.vehicles[k].yaw_inertia;
+    const double yaw_before = scenario.start[k].yaw_rate;
+    const double yaw_after = separation[k].yaw_rate.value_or(0.0);
+    loss +=
+        0.5 * mass * (vr.impact_velocity->squaredNorm() - separation[k].velocity.squaredNorm()) +
+        0.5 * inertia * (yaw_before * yaw_before - yaw_after * yaw_after);
   }
+  result.kinetic_energy_loss = loss;
+  result.notes.push_back(
+      "impact speeds from the separation velocities minus the damage delta-V (earth frame)");
+}
 
-  // ---- Consistency checks (EDCRASH ranges, D3, D7).
-  const ConsistencyLimits& limits = options.limits;
+// The EDCRASH consistency checks that the results allow (D3, D7): damage against momentum
+// delta-V and PDOF, crush energy against kinetic-energy loss, the two crush forces, and the
+// earth-frame PDOF relation of two independently known PDOFs. The failed ones are the warnings.
+void run_consistency_checks(const Scenario& scenario, const ConsistencyLimits& limits,
+                            Crash3Result& result) {
+  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
   if (result.damage_delta_v && result.momentum && !result.momentum->singular) {
     for (int v = 0; v < vehicle_count; ++v) {
       const Crash3VehicleResult& vr = result.vehicles[static_cast<std::size_t>(v)];
@@ -859,15 +681,44 @@ Crash3Result analyze_crash3(const Scenario& scenario,
     const bool independent_pdofs = first.pdof_source != PdofSource::FromPartner &&
                                    second.pdof_source != PdofSource::FromPartner;
     if (independent_pdofs) {
-      result.checks.push_back(check_pdof_relation(
-          result.damage[static_cast<std::size_t>(first.principal_damage)].pdof, heading(0),
-          result.damage[static_cast<std::size_t>(second.principal_damage)].pdof, heading(1),
-          limits.pdof_relation));
+      result.checks.push_back(
+          check_pdof_relation(result.damage[static_cast<std::size_t>(first.principal_damage)].pdof,
+                              impact_heading(scenario, 0),
+                              result.damage[static_cast<std::size_t>(second.principal_damage)].pdof,
+                              impact_heading(scenario, 1), limits.pdof_relation));
     }
   }
   for (const auto& check : result.checks) {
     if (!check.passed) result.warnings.push_back(check);
   }
+}
+
+}  // namespace
+
+Crash3Result analyze_crash3(const Scenario& scenario,
+                            const std::optional<std::vector<SeparationVelocity>>& separation,
+                            const Crash3Options& options) {
+  Crash3Result result;
+  if (!check_case_shape(scenario, separation, result)) return result;
+  const int vehicle_count = static_cast<int>(scenario.vehicles.size());
+  result.barrier = vehicle_count == 1;
+  for (int v = 0; v < vehicle_count; ++v) {
+    Crash3VehicleResult vehicle_result;
+    vehicle_result.vehicle = v;
+    vehicle_result.id = scenario.vehicles[static_cast<std::size_t>(v)].id;
+    result.vehicles.push_back(vehicle_result);
+  }
+  analyze_every_crush_item(scenario, result);
+  if (const auto partners = damage_partners(scenario, result)) {
+    apply_damage_solution(*partners, options.restitution, result);
+  }
+  if (separation && vehicle_count == 2) {
+    apply_momentum_solution(scenario, *separation, options.collinear_tolerance, result);
+  }
+  if (separation && result.method == Crash3Method::Damage) {
+    impact_from_separation_and_damage(scenario, *separation, result);
+  }
+  run_consistency_checks(scenario, options.limits, result);
   return result;
 }
 
