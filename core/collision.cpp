@@ -372,154 +372,206 @@ void candidate_range(const Periphery& s, const VehicleState& ps, const Rotation&
   *span = std::min(n, static_cast<int>(std::ceil((high - low) / s.spacing)) + 3);
 }
 
-// One sweep: the interface points along the rays of periphery `s` into periphery `o`, with
-// the force each point exerts ON `s` (normal pressure x width plus Coulomb friction). Writes
-// the points to `out` and returns how many. Does not change either periphery.
-int sweep(const CollisionSettings& settings, const VehicleState& ps, const Periphery& s,
-          const VehicleState& po, const Periphery& o, SweepBuffers* buffers, ContactPoint* out) {
-  const int n = s.count();
-  const Rotation sweeper_axes(ps.heading);
-  const Rotation other_axes(po.heading);
-  candidate_range(s, ps, sweeper_axes, o, po, other_axes, &buffers->first, &buffers->span);
-  const int first = buffers->first;
-  const int span = buffers->span;
-  auto index = [n](int k) { return ((k % n) + n) % n; };
-  std::vector<double>& ray_length = buffers->ray_length;
-  std::vector<double>& tip_depth = buffers->tip_depth;
-  std::vector<double>& previous_root = buffers->previous_root;
-  std::vector<double>& previous_shift = buffers->previous_shift;
-  std::vector<double>& previous_slope = buffers->previous_slope;
-  std::vector<Vec2>& ray_point = buffers->ray_point;
+// The two bodies of one sweep: the rays of the sweeper `s` into the other periphery `o`.
+struct SweepPair {
+  const CollisionSettings& settings;
+  const VehicleState& ps;
+  const Periphery& s;
+  const VehicleState& po;
+  const Periphery& o;
+  Rotation sweeper_axes;
+  Rotation other_axes;
+};
 
-  // 1. Interface point on every ray that reaches into o: solve
-  //    h(r) = p_s(r) - p_o(P(r)) = 0, P(r) = C_s + r e_k (Kv1 d1 = Kv2 d2).
-  for (int step = 0; step < span; ++step) {
-    const int k = index(first + step);
-    ray_length[k] = -1.0;
-    const Vec2 e = sweeper_axes.apply(s.direction[k]);
-    const double r_free = s.free_length[k];
-    const Vec2 tip_rel = other_axes.apply_inverse(ps.position + r_free * e - po.position);
-    // Cheap test first: a tip outside o's undeformed rectangle is outside its free outline.
-    const double tip_radius = tip_rel.norm();
-    if (tip_rel.x() > o.cg_to_front || tip_rel.x() < -o.cg_to_rear ||
-        std::abs(tip_rel.y()) > o.half_width) {
-      const Vec2 unit = tip_radius > 0 ? Vec2(tip_rel / tip_radius) : Vec2(1.0, 0.0);
-      tip_depth[k] = rectangle_radius(o, unit, nullptr) - tip_radius;  // < 0: outside
-      previous_root[k] = -1.0;
-      continue;
-    }
-    const PointState tip = point_state(o, tip_rel);
-    tip_depth[k] = tip.free - tip.radius;  // how far s's free surface reaches into o (m)
-    if (tip_depth[k] <= 0.0) {
-      previous_root[k] = -1.0;
-      continue;
-    }
-    auto mismatch = [&](double r) {
-      const Vec2 rel = other_axes.apply_inverse(ps.position + r * e - po.position);
-      return ray_pressure(s, k, r) - pressure_at(o, point_state(o, rel));
-    };
+// Index k of a ray reduced to [0, n) for any k.
+int ray_index(int k, int n) { return ((k % n) + n) % n; }
 
-    // Bracket: h <= 0 at the free tip (only o pushes) and > 0 further in. Try a narrow
-    // bracket around the previous step's root first (the interface moves little per step).
-    double r_high = r_free;
-    double h_high = 0.0;
-    double r_low = 0.0;
-    double h_low = 0.0;
-    bool bracketed = false;
-    if (previous_root[k] >= 0.0) {
-      // Extrapolate the root's motion over the last step. The predicted root is one end of the
-      // bracket; the other is sought on the side its sign points to: first 1.25 Newton steps
-      // from the prediction, with the slope the ray's mismatch had across its last bracket (the
-      // slope changes little from step to step, so the bracket is barely wider than the
-      // prediction's error and the false position from it nearly exact: 18 % fewer pressure
-      // evaluations on RICSAC 1 than starting at the next attempt, at the same tolerance);
-      // then within half the root's last motion (at least 0.2 mm), then within four times as
-      // much.
-      const double predicted = std::clamp(previous_root[k] + previous_shift[k], 0.0, r_free);
-      const double h_predicted = mismatch(predicted);
-      const double slope = previous_slope[k];
-      const double newton_width = slope < 0.0 ? std::max(0.1 * settings.interface_tolerance,
-                                                         1.25 * std::abs(h_predicted / slope))
-                                              : -1.0;
-      const double width = std::max(2e-4, 0.5 * std::abs(previous_shift[k]));
-      const std::array<double, 3> reaches = {newton_width, width, 4.0 * width};
-      for (int attempt = newton_width > 0.0 ? 0 : 1; attempt < 3 && !bracketed; ++attempt) {
-        const double reach = reaches[attempt];
-        if (h_predicted > 0.0) {
-          r_low = predicted;
-          h_low = h_predicted;
-          r_high = std::min(r_free, predicted + reach);
-          h_high = mismatch(r_high);
-        } else {
-          r_high = predicted;
-          h_high = h_predicted;
-          r_low = std::max(0.0, predicted - reach);
-          h_low = mismatch(r_low);
-        }
-        bracketed = h_low > 0.0 && h_high <= 0.0 && r_low < r_high;
-      }
-    }
-    if (!bracketed) {
-      r_high = r_free;
-      h_high = mismatch(r_high);
-      double reach = 2.0 * tip_depth[k] + 0.01;
-      r_low = std::max(0.0, r_free - reach);
-      h_low = mismatch(r_low);
-      while (h_low <= 0.0 && r_low > 0.0) {
-        reach *= 2.0;
-        r_low = std::max(0.0, r_free - reach);
-        h_low = mismatch(r_low);
-      }
-    }
-    double root = r_low;
-    // The mismatch's slope across the bracket, before the Illinois steps scale its ends: the
-    // next step's first bracket (above).
-    previous_slope[k] = r_high > r_low ? (h_high - h_low) / (r_high - r_low) : 0.0;
-    if (h_low > 0.0) {
-      // Illinois (modified false position): superlinear and always bracketed.
-      // Stops when the bracket, or the change of the estimate, is below the tolerance.
-      int retained_side = 0;
-      double last_estimate = std::numeric_limits<double>::infinity();
-      for (int iteration = 0; iteration < 60; ++iteration) {
-        root = r_high - h_high * (r_high - r_low) / (h_high - h_low);
-        if (r_high - r_low < settings.interface_tolerance ||
-            std::abs(root - last_estimate) < 0.1 * settings.interface_tolerance) {
-          break;
-        }
-        last_estimate = root;
-        const double h_root = mismatch(root);
-        if (h_root == 0.0) break;
-        if ((h_root > 0.0) == (h_low > 0.0)) {
-          r_low = root;
-          h_low = h_root;
-          if (retained_side == -1) h_high *= 0.5;
-          retained_side = -1;
-        } else {
-          r_high = root;
-          h_high = h_root;
-          if (retained_side == 1) h_low *= 0.5;
-          retained_side = 1;
-        }
-      }
-    }
-    ray_length[k] = root;
-    previous_shift[k] = previous_root[k] >= 0.0 ? root - previous_root[k] : 0.0;
-    previous_root[k] = root;
-    ray_point[k] = ps.position + root * e;
+// The pressure mismatch along ray k (earth direction e) at radius r from the sweeper's CG:
+// h(r) = p_s(r) - p_o(P(r)), P(r) = C_s + r e_k. The interface is its root (Kv1 d1 = Kv2 d2).
+struct RayMismatch {
+  const SweepPair& pair;
+  int k;
+  Vec2 e;
+  double operator()(double r) const {
+    const Vec2 rel = pair.other_axes.apply_inverse(pair.ps.position + r * e - pair.po.position);
+    return ray_pressure(pair.s, k, r) - pressure_at(pair.o, point_state(pair.o, rel));
   }
+};
 
-  // 2. Forces at the interface points: pressure x width along the normal of the local
-  //    interface, plus Coulomb friction against the relative sliding velocity.
-  //    Each point carries half of the interface segments to its neighbours; at the edge of a
-  //    contact region, the contact extends beyond the last ray to where the overlap ends,
-  //    located by linear interpolation of the tip depth between the last ray in contact and
-  //    the first one out of contact (ours; without it a contact is short by up to one vector
-  //    spacing at each edge).
+// A bracket of the root: h_low > 0 at r_low, h_high <= 0 at r_high when it brackets.
+struct RootBracket {
+  double r_low = 0.0;
+  double h_low = 0.0;
+  double r_high = 0.0;
+  double h_high = 0.0;
+};
+
+// Warm start: a narrow bracket around the previous step's root (the interface moves little per
+// step). True when it brackets the root.
+bool bracket_near_previous_root(const RayMismatch& mismatch, double r_free, double tolerance,
+                                const SweepBuffers& buffers, int k, RootBracket* bracket) {
+  // Extrapolate the root's motion over the last step. The predicted root is one end of the
+  // bracket; the other is sought on the side its sign points to: first 1.25 Newton steps
+  // from the prediction, with the slope the ray's mismatch had across its last bracket (the
+  // slope changes little from step to step, so the bracket is barely wider than the
+  // prediction's error and the false position from it nearly exact: 18 % fewer pressure
+  // evaluations on RICSAC 1 than starting at the next attempt, at the same tolerance);
+  // then within half the root's last motion (at least 0.2 mm), then within four times as
+  // much.
+  const double predicted =
+      std::clamp(buffers.previous_root[k] + buffers.previous_shift[k], 0.0, r_free);
+  const double h_predicted = mismatch(predicted);
+  const double slope = buffers.previous_slope[k];
+  const double newton_width =
+      slope < 0.0 ? std::max(0.1 * tolerance, 1.25 * std::abs(h_predicted / slope)) : -1.0;
+  const double width = std::max(2e-4, 0.5 * std::abs(buffers.previous_shift[k]));
+  const std::array<double, 3> reaches = {newton_width, width, 4.0 * width};
+  bool bracketed = false;
+  for (int attempt = newton_width > 0.0 ? 0 : 1; attempt < 3 && !bracketed; ++attempt) {
+    const double reach = reaches[attempt];
+    if (h_predicted > 0.0) {
+      bracket->r_low = predicted;
+      bracket->h_low = h_predicted;
+      bracket->r_high = std::min(r_free, predicted + reach);
+      bracket->h_high = mismatch(bracket->r_high);
+    } else {
+      bracket->r_high = predicted;
+      bracket->h_high = h_predicted;
+      bracket->r_low = std::max(0.0, predicted - reach);
+      bracket->h_low = mismatch(bracket->r_low);
+    }
+    bracketed = bracket->h_low > 0.0 && bracket->h_high <= 0.0 && bracket->r_low < bracket->r_high;
+  }
+  return bracketed;
+}
+
+// Cold start: h <= 0 at the free tip (only o pushes); inward from it by twice the tip's depth
+// (plus 1 cm), doubling the reach until h > 0 or the CG is reached.
+RootBracket bracket_from_free_tip(const RayMismatch& mismatch, double r_free, double tip_depth) {
+  RootBracket bracket;
+  bracket.r_high = r_free;
+  bracket.h_high = mismatch(bracket.r_high);
+  double reach = 2.0 * tip_depth + 0.01;
+  bracket.r_low = std::max(0.0, r_free - reach);
+  bracket.h_low = mismatch(bracket.r_low);
+  while (bracket.h_low <= 0.0 && bracket.r_low > 0.0) {
+    reach *= 2.0;
+    bracket.r_low = std::max(0.0, r_free - reach);
+    bracket.h_low = mismatch(bracket.r_low);
+  }
+  return bracket;
+}
+
+// Illinois (modified false position): superlinear and always bracketed. Stops when the
+// bracket, or the change of the estimate, is below the tolerance.
+double illinois_root(const RayMismatch& mismatch, double tolerance, RootBracket b) {
+  double root = b.r_low;
+  int retained_side = 0;
+  double last_estimate = std::numeric_limits<double>::infinity();
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    root = b.r_high - b.h_high * (b.r_high - b.r_low) / (b.h_high - b.h_low);
+    if (b.r_high - b.r_low < tolerance || std::abs(root - last_estimate) < 0.1 * tolerance) {
+      break;
+    }
+    last_estimate = root;
+    const double h_root = mismatch(root);
+    if (h_root == 0.0) break;
+    if ((h_root > 0.0) == (b.h_low > 0.0)) {
+      b.r_low = root;
+      b.h_low = h_root;
+      if (retained_side == -1) b.h_high *= 0.5;
+      retained_side = -1;
+    } else {
+      b.r_high = root;
+      b.h_high = h_root;
+      if (retained_side == 1) b.h_low *= 0.5;
+      retained_side = 1;
+    }
+  }
+  return root;
+}
+
+// The interface point on ray k when the ray reaches into o: the root of the pressure mismatch
+// between the CG and the free tip. Sets the ray's length (< 0: no contact), tip depth and
+// warm-start data.
+void find_ray_interface(const SweepPair& pair, int k, SweepBuffers* buffers) {
+  const Periphery& s = pair.s;
+  const Periphery& o = pair.o;
+  buffers->ray_length[k] = -1.0;
+  const Vec2 e = pair.sweeper_axes.apply(s.direction[k]);
+  const double r_free = s.free_length[k];
+  const Vec2 tip_rel =
+      pair.other_axes.apply_inverse(pair.ps.position + r_free * e - pair.po.position);
+  // Cheap test first: a tip outside o's undeformed rectangle is outside its free outline.
+  const double tip_radius = tip_rel.norm();
+  if (tip_rel.x() > o.cg_to_front || tip_rel.x() < -o.cg_to_rear ||
+      std::abs(tip_rel.y()) > o.half_width) {
+    const Vec2 unit = tip_radius > 0 ? Vec2(tip_rel / tip_radius) : Vec2(1.0, 0.0);
+    buffers->tip_depth[k] = rectangle_radius(o, unit, nullptr) - tip_radius;  // < 0: outside
+    buffers->previous_root[k] = -1.0;
+    return;
+  }
+  const PointState tip = point_state(o, tip_rel);
+  buffers->tip_depth[k] = tip.free - tip.radius;  // how far s's free surface reaches into o (m)
+  if (buffers->tip_depth[k] <= 0.0) {
+    buffers->previous_root[k] = -1.0;
+    return;
+  }
+  const RayMismatch mismatch{pair, k, e};
+  const double tolerance = pair.settings.interface_tolerance;
+  RootBracket bracket;
+  bracket.r_high = r_free;
+  const bool bracketed =
+      buffers->previous_root[k] >= 0.0 &&
+      bracket_near_previous_root(mismatch, r_free, tolerance, *buffers, k, &bracket);
+  if (!bracketed) bracket = bracket_from_free_tip(mismatch, r_free, buffers->tip_depth[k]);
+  // The mismatch's slope across the bracket, before the Illinois steps scale its ends: the
+  // next step's first bracket (bracket_near_previous_root).
+  buffers->previous_slope[k] = bracket.r_high > bracket.r_low ? (bracket.h_high - bracket.h_low) /
+                                                                    (bracket.r_high - bracket.r_low)
+                                                              : 0.0;
+  const double root =
+      bracket.h_low > 0.0 ? illinois_root(mismatch, tolerance, bracket) : bracket.r_low;
+  buffers->ray_length[k] = root;
+  buffers->previous_shift[k] =
+      buffers->previous_root[k] >= 0.0 ? root - buffers->previous_root[k] : 0.0;
+  buffers->previous_root[k] = root;
+  buffers->ray_point[k] = pair.ps.position + root * e;
+}
+
+// Coulomb friction on s at an interface point against the relative sliding velocity (the part
+// of the relative velocity along the interface), ramped up to full over the null band.
+Vec2 interface_friction(const CollisionSettings& settings, const Vec2& relative, const Vec2& normal,
+                        double normal_force) {
+  const Vec2 sliding = relative - relative.dot(normal) * normal;
+  const double sliding_speed = sliding.norm();
+  Vec2 friction{0, 0};
+  if (sliding_speed > 0.0) {
+    const double coefficient = settings.inter_vehicle_friction *
+                               std::min(1.0, sliding_speed / settings.friction_full_speed);
+    friction = -(coefficient * normal_force / sliding_speed) * sliding;
+  }
+  return friction;
+}
+
+// Forces at the interface points: pressure x width along the normal of the local interface,
+// plus Coulomb friction against the relative sliding velocity. Each point carries half of the
+// interface segments to its neighbours; at the edge of a contact region, the contact extends
+// beyond the last ray to where the overlap ends, located by linear interpolation of the tip
+// depth between the last ray in contact and the first one out of contact (ours; without it a
+// contact is short by up to one vector spacing at each edge). Returns how many points.
+int interface_forces(const SweepPair& pair, const SweepBuffers& buffers, ContactPoint* out) {
+  const Periphery& s = pair.s;
+  const int n = s.count();
+  const int first = buffers.first;
+  const int span = buffers.span;
+  const std::vector<double>& ray_length = buffers.ray_length;
+  const std::vector<double>& tip_depth = buffers.tip_depth;
   const bool wraps = span == n;
   auto neighbour = [&](int step, int offset) {
     const int other = step + offset;
     if (!wraps && (other < 0 || other >= span)) return -1;
-    return index(first + other);
+    return ray_index(first + other, n);
   };
   auto edge_extension = [&](int k, int outside) {
     if (outside < 0) return 0.0;
@@ -528,44 +580,51 @@ int sweep(const CollisionSettings& settings, const VehicleState& ps, const Perip
   };
   int count = 0;
   for (int step = 0; step < span; ++step) {
-    const int k = index(first + step);
+    const int k = ray_index(first + step, n);
     if (ray_length[k] < 0.0) continue;
     const int previous_k = neighbour(step, -1);
     const int next_k = neighbour(step, +1);
     const bool has_previous = previous_k >= 0 && ray_length[previous_k] >= 0.0;
     const bool has_next = next_k >= 0 && ray_length[next_k] >= 0.0;
-    const Vec2& here = ray_point[k];
-    const Vec2& previous = has_previous ? ray_point[previous_k] : here;
-    const Vec2& next = has_next ? ray_point[next_k] : here;
+    const Vec2& here = buffers.ray_point[k];
+    const Vec2& previous = has_previous ? buffers.ray_point[previous_k] : here;
+    const Vec2& next = has_next ? buffers.ray_point[next_k] : here;
     const double width =
         (has_previous ? 0.5 * (here - previous).norm() : edge_extension(k, previous_k)) +
         (has_next ? 0.5 * (next - here).norm() : edge_extension(k, next_k));
     const double pressure = ray_pressure(s, k, ray_length[k]);
     if (width <= 0.0 || pressure <= 0.0) continue;
 
-    const Vec2 ray = sweeper_axes.apply(s.direction[k]);
+    const Vec2 ray = pair.sweeper_axes.apply(s.direction[k]);
     // Local interface tangent from the neighbours; a lone point takes the normal of its ray.
     const Vec2 tangent = next - previous;
     Vec2 normal = tangent.norm() > 0.0 ? perp(tangent).normalized() : Vec2(-ray);
     if (normal.dot(ray) > 0.0) normal = -normal;  // push s back toward its own CG
 
     const double normal_force = pressure * width;
-    const Vec2 relative = ps.point_velocity(here) - po.point_velocity(here);
-    const Vec2 sliding = relative - relative.dot(normal) * normal;
-    const double sliding_speed = sliding.norm();
-    Vec2 friction{0, 0};
-    if (sliding_speed > 0.0) {
-      const double coefficient = settings.inter_vehicle_friction *
-                                 std::min(1.0, sliding_speed / settings.friction_full_speed);
-      friction = -(coefficient * normal_force / sliding_speed) * sliding;
-    }
+    const Vec2 relative = pair.ps.point_velocity(here) - pair.po.point_velocity(here);
     ContactPoint& point = out[count++];
     point.position = here;
     point.normal_force = normal_force * normal;
-    point.friction_force = friction;
+    point.friction_force = interface_friction(pair.settings, relative, normal, normal_force);
     point.pressure = pressure;
   }
   return count;
+}
+
+// One sweep: the interface points along the rays of periphery `s` into periphery `o`, with
+// the force each point exerts ON `s` (normal pressure x width plus Coulomb friction). Writes
+// the points to `out` and returns how many. Does not change either periphery.
+int sweep(const CollisionSettings& settings, const VehicleState& ps, const Periphery& s,
+          const VehicleState& po, const Periphery& o, SweepBuffers* buffers, ContactPoint* out) {
+  const SweepPair pair{settings, ps, s, po, o, Rotation(ps.heading), Rotation(po.heading)};
+  candidate_range(s, ps, pair.sweeper_axes, o, po, pair.other_axes, &buffers->first,
+                  &buffers->span);
+  const int n = s.count();
+  for (int step = 0; step < buffers->span; ++step) {
+    find_ray_interface(pair, ray_index(buffers->first + step, n), buffers);
+  }
+  return interface_forces(pair, *buffers, out);
 }
 
 void apply_crush(const SweepBuffers& buffers, Periphery* p) {

@@ -110,13 +110,15 @@ void hitch_springs(const SimModel& m, SimData& d) {
   }
 }
 
-// The joints of the step as sequential impulses (joints.h): each hitch an exact point
-// constraint (its drift corrected by a fraction kHitchDriftCorrection of the gap per step) and a
-// Coulomb articulation friction; each open impulsive constraint a soft point and/or angular
-// constraint. One pass is exact for a single joint; several joints are iterated.
-void solve_joints(const SimModel& m, SimData& d, double dt) {
-  constexpr double kHitchDriftCorrection = 0.5;  // of the hitch gap closed per step
-  constexpr int kJointIterations = 12;
+namespace {
+
+constexpr double kHitchDriftCorrection = 0.5;  // of the hitch gap closed per step
+constexpr int kJointIterations = 12;
+
+// How many joint rows act this step: each hitch's point constraint (Hitch::Constraint), its
+// articulation friction and an engaged articulation stop; each open constraint's linear and
+// angular rows. One row is solved exactly in one pass; several are iterated.
+int count_active_joints(const SimModel& m, const SimData& d) {
   int active = 0;
   for (const Hitch& hitch : m.hitches) {
     active += m.options.hitch == EngineOptions::Hitch::Constraint ? 1 : 0;
@@ -128,10 +130,12 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
     if (!state.open) continue;
     active += (state.linear_active ? 1 : 0) + (state.angular_active ? 1 : 0);
   }
-  if (active == 0) return;
-  const int iterations = active > 1 ? kJointIterations : 1;
+  return active;
+}
 
-  // Per-step joint data at the start-of-step positions (the positions do not move here).
+// Per-step hitch data at the start-of-step positions (the positions do not move here): the
+// point, the drift bias, the inverse point mass matrix and the articulation stop's spring.
+void prepare_hitches(const SimModel& m, SimData& d, double dt) {
   for (std::size_t k = 0; k < m.hitches.size(); ++k) {
     const Hitch& hitch = m.hitches[k];
     HitchState& state = d.hitches[k];
@@ -158,6 +162,11 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
     state.step_stop_gamma = stop.gamma;
     state.step_stop_bias_rate = stop.bias_rate;
   }
+}
+
+// Per-step data of the open constraints at the start-of-step positions: the soft point and
+// angular rows (spring-damper softness), and the relative velocities at the start of the step.
+void prepare_constraints(const SimModel& m, SimData& d, double dt) {
   for (std::size_t k = 0; k < m.constraints.size(); ++k) {
     const Constraint& c = m.constraints[k];
     ConstraintState& state = d.constraints[k];
@@ -196,74 +205,122 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
     state.step_angular_rate_before =
         d.previous_states[c.a].yaw_rate - (c.b >= 0 ? d.previous_states[c.b].yaw_rate : 0.0);
   }
+}
 
-  for (int iteration = 0; iteration < iterations; ++iteration) {
-    for (std::size_t k = 0; k < m.hitches.size(); ++k) {
-      const Hitch& hitch = m.hitches[k];
-      HitchState& state = d.hitches[k];
-      const JointBody a = joint_body(m, d, hitch.tractor);
-      const JointBody b = joint_body(m, d, hitch.trailer);
-      const double friction = hitch.spec->articulation_friction;
-      if (friction > 0 && (a.movable() || b.movable())) {
-        // Coulomb: the angular impulse that stops the relative rotation, within +-NF dt.
-        const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
-        const double impulse = -relative_rate / (a.inverse_inertia + b.inverse_inertia);
-        const double limit = friction * dt;
-        const double total = std::clamp(state.step_friction + impulse, -limit, limit);
-        apply_angular_impulse(a, b, total - state.step_friction);
-        state.step_friction = total;
-      }
-      if (state.step_stop_excess != 0.0 && (a.movable() || b.movable())) {
-        const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
-        const double impulse =
-            -(relative_rate + state.step_stop_bias_rate * state.step_stop_excess +
-              state.step_stop_gamma * state.step_stop) /
-            (a.inverse_inertia + b.inverse_inertia + state.step_stop_gamma);
-        // A stop only pushes back: its accumulated impulse opposes the excess.
-        double total = state.step_stop + impulse;
-        total = state.step_stop_excess > 0.0 ? std::min(total, 0.0) : std::max(total, 0.0);
-        apply_angular_impulse(a, b, total - state.step_stop);
-        state.step_stop = total;
-      }
-      if (m.options.hitch != EngineOptions::Hitch::Constraint || !(a.movable() || b.movable())) {
-        continue;
-      }
-      const Vec2 pa = body_point(a, hitch.tractor_point);
-      const Vec2 pb = body_point(b, hitch.trailer_point);
+// Coulomb articulation friction: the angular impulse that stops the relative rotation, its
+// accumulated total within +-N F dt.
+void articulation_friction_impulse(const JointBody& a, const JointBody& b, double friction,
+                                   double dt, HitchState& state) {
+  const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
+  const double impulse = -relative_rate / (a.inverse_inertia + b.inverse_inertia);
+  const double limit = friction * dt;
+  const double total = std::clamp(state.step_friction + impulse, -limit, limit);
+  apply_angular_impulse(a, b, total - state.step_friction);
+  state.step_friction = total;
+}
+
+// The articulation stop's impulse, a soft one-sided angular row.
+void articulation_stop_impulse(const JointBody& a, const JointBody& b, HitchState& state) {
+  const double relative_rate = a.state->yaw_rate - b.state->yaw_rate;
+  const double impulse = -(relative_rate + state.step_stop_bias_rate * state.step_stop_excess +
+                           state.step_stop_gamma * state.step_stop) /
+                         (a.inverse_inertia + b.inverse_inertia + state.step_stop_gamma);
+  // A stop only pushes back: its accumulated impulse opposes the excess.
+  double total = state.step_stop + impulse;
+  total = state.step_stop_excess > 0.0 ? std::min(total, 0.0) : std::max(total, 0.0);
+  apply_angular_impulse(a, b, total - state.step_stop);
+  state.step_stop = total;
+}
+
+// One pass over the hitches: friction, stop and (Hitch::Constraint) the exact point
+// constraint, whose bias closes a fraction of the gap per step.
+void hitch_impulse_pass(const SimModel& m, SimData& d, double dt) {
+  for (std::size_t k = 0; k < m.hitches.size(); ++k) {
+    const Hitch& hitch = m.hitches[k];
+    HitchState& state = d.hitches[k];
+    const JointBody a = joint_body(m, d, hitch.tractor);
+    const JointBody b = joint_body(m, d, hitch.trailer);
+    const double friction = hitch.spec->articulation_friction;
+    if (friction > 0 && (a.movable() || b.movable())) {
+      articulation_friction_impulse(a, b, friction, dt, state);
+    }
+    if (state.step_stop_excess != 0.0 && (a.movable() || b.movable())) {
+      articulation_stop_impulse(a, b, state);
+    }
+    if (m.options.hitch != EngineOptions::Hitch::Constraint || !(a.movable() || b.movable())) {
+      continue;
+    }
+    const Vec2 pa = body_point(a, hitch.tractor_point);
+    const Vec2 pb = body_point(b, hitch.trailer_point);
+    const Vec2 gap_rate = point_velocity(a, pa) - point_velocity(b, pb);
+    const Vec2 impulse = -state.step_mass_inverse * (gap_rate + state.step_bias);
+    apply_point_impulse(a, b, state.step_point, impulse);
+    state.step_impulse += impulse;
+  }
+}
+
+// One pass over the open constraints: the soft point row and the soft angular row.
+void constraint_impulse_pass(const SimModel& m, SimData& d) {
+  for (std::size_t k = 0; k < m.constraints.size(); ++k) {
+    const Constraint& c = m.constraints[k];
+    ConstraintState& state = d.constraints[k];
+    if (!state.open) continue;
+    const JointBody a = joint_body(m, d, c.a);
+    const JointBody b = joint_body(m, d, c.b);
+    if (state.linear_active) {
+      const Vec2 pa = body_point(a, state.point_a);
+      const Vec2 pb = c.b >= 0 ? body_point(b, state.point_b) : state.point_b;
       const Vec2 gap_rate = point_velocity(a, pa) - point_velocity(b, pb);
-      const Vec2 impulse = -state.step_mass_inverse * (gap_rate + state.step_bias);
+      const Vec2 impulse = -state.step_mass_inverse *
+                           (gap_rate + state.step_bias + state.step_gamma * state.step_impulse);
       apply_point_impulse(a, b, state.step_point, impulse);
       state.step_impulse += impulse;
     }
-    for (std::size_t k = 0; k < m.constraints.size(); ++k) {
-      const Constraint& c = m.constraints[k];
-      ConstraintState& state = d.constraints[k];
-      if (!state.open) continue;
-      const JointBody a = joint_body(m, d, c.a);
-      const JointBody b = joint_body(m, d, c.b);
-      if (state.linear_active) {
-        const Vec2 pa = body_point(a, state.point_a);
-        const Vec2 pb = c.b >= 0 ? body_point(b, state.point_b) : state.point_b;
-        const Vec2 gap_rate = point_velocity(a, pa) - point_velocity(b, pb);
-        const Vec2 impulse = -state.step_mass_inverse *
-                             (gap_rate + state.step_bias + state.step_gamma * state.step_impulse);
-        apply_point_impulse(a, b, state.step_point, impulse);
-        state.step_impulse += impulse;
-      }
-      if (state.angular_active) {
-        const double rate = a.state->yaw_rate - (c.b >= 0 ? b.state->yaw_rate : 0.0);
-        const double impulse =
-            -(rate + state.step_angular_bias + state.step_angular_gamma * state.step_angular) /
-            state.step_angular_mass;
-        apply_angular_impulse(a, b, impulse);
-        state.step_angular += impulse;
-      }
+    if (state.angular_active) {
+      const double rate = a.state->yaw_rate - (c.b >= 0 ? b.state->yaw_rate : 0.0);
+      const double impulse =
+          -(rate + state.step_angular_bias + state.step_angular_gamma * state.step_angular) /
+          state.step_angular_mass;
+      apply_angular_impulse(a, b, impulse);
+      state.step_angular += impulse;
     }
   }
+}
 
-  // Capacities: a constraint that would exceed its maximum impulse delivers what is left of it
-  // (the excess of the step impulse is taken back, exactly, since velocities are linear in the
-  // impulses) and then releases.
+// Capacities: a constraint that would exceed its maximum impulse delivers what is left of it
+// (the excess of the step impulse is taken back, exactly, since velocities are linear in the
+// impulses) and then releases.
+void limit_constraint_impulse(const JointBody& a, const JointBody& b, const Constraint& c,
+                              ConstraintState& state, ConstraintOutcome& outcome) {
+  if (state.linear_active) {
+    const double magnitude = state.step_impulse.norm();
+    const double left = c.spec->max_impulse - outcome.linear_impulse;
+    if (magnitude >= left) {
+      const Vec2 excess = state.step_impulse * (1.0 - left / magnitude);
+      apply_point_impulse(a, b, state.step_point, -excess);
+      state.step_impulse -= excess;
+      state.linear_active = false;
+      outcome.released = true;
+    }
+    outcome.linear_impulse += state.step_impulse.norm();
+  }
+  if (state.angular_active) {
+    const double magnitude = std::abs(state.step_angular);
+    const double left = c.spec->max_angular_impulse - outcome.angular_impulse;
+    if (magnitude >= left) {
+      const double excess = state.step_angular * (1.0 - left / magnitude);
+      apply_angular_impulse(a, b, -excess);
+      state.step_angular -= excess;
+      state.angular_active = false;
+      outcome.released = true;
+    }
+    outcome.angular_impulse += std::abs(state.step_angular);
+  }
+}
+
+// After the passes: each open constraint's capacity, the work of its step impulses, its share
+// of the collision impulse, and its release once both rows have given out.
+void settle_constraints(const SimModel& m, SimData& d, double dt) {
   for (std::size_t k = 0; k < m.constraints.size(); ++k) {
     const Constraint& c = m.constraints[k];
     ConstraintState& state = d.constraints[k];
@@ -271,30 +328,7 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
     ConstraintOutcome& outcome = d.constraint_outcomes[k];
     const JointBody a = joint_body(m, d, c.a);
     const JointBody b = joint_body(m, d, c.b);
-    if (state.linear_active) {
-      const double magnitude = state.step_impulse.norm();
-      const double left = c.spec->max_impulse - outcome.linear_impulse;
-      if (magnitude >= left) {
-        const Vec2 excess = state.step_impulse * (1.0 - left / magnitude);
-        apply_point_impulse(a, b, state.step_point, -excess);
-        state.step_impulse -= excess;
-        state.linear_active = false;
-        outcome.released = true;
-      }
-      outcome.linear_impulse += state.step_impulse.norm();
-    }
-    if (state.angular_active) {
-      const double magnitude = std::abs(state.step_angular);
-      const double left = c.spec->max_angular_impulse - outcome.angular_impulse;
-      if (magnitude >= left) {
-        const double excess = state.step_angular * (1.0 - left / magnitude);
-        apply_angular_impulse(a, b, -excess);
-        state.step_angular -= excess;
-        state.angular_active = false;
-        outcome.released = true;
-      }
-      outcome.angular_impulse += std::abs(state.step_angular);
-    }
+    limit_constraint_impulse(a, b, c, state, outcome);
     // Work of the step's impulses, from the relative velocities at the start and at the end.
     const Vec2 rate_after =
         point_velocity(a, state.step_point) - point_velocity(b, state.step_point);
@@ -315,6 +349,25 @@ void solve_joints(const SimModel& m, SimData& d, double dt) {
       outcome.closed_at = d.previous_time + dt;
     }
   }
+}
+
+}  // namespace
+
+// The joints of the step as sequential impulses (joints.h): each hitch an exact point
+// constraint (its drift corrected by a fraction kHitchDriftCorrection of the gap per step) and a
+// Coulomb articulation friction; each open impulsive constraint a soft point and/or angular
+// constraint. One pass is exact for a single joint; several joints are iterated.
+void solve_joints(const SimModel& m, SimData& d, double dt) {
+  const int active = count_active_joints(m, d);
+  if (active == 0) return;
+  const int iterations = active > 1 ? kJointIterations : 1;
+  prepare_hitches(m, d, dt);
+  prepare_constraints(m, d, dt);
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    hitch_impulse_pass(m, d, dt);
+    constraint_impulse_pass(m, d);
+  }
+  settle_constraints(m, d, dt);
 }
 
 void track_articulation(const SimModel& m, SimData& d, double t) {

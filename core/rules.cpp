@@ -467,44 +467,55 @@ std::vector<Problem> SimulationSettings::validate() const {
   return rules.take();
 }
 
-std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) const {
-  Rules rules;
+namespace {
+
+// The vehicle an evidence item refers to, or nullptr (reported) when there is none of that
+// index.
+const Vehicle* vehicle_of(Rules& rules, const std::vector<Vehicle>& vehicles, std::string_view list,
+                          std::size_t k, int vehicle) {
   const std::size_t count = vehicles.size();
-  // The vehicle an item refers to, or nullptr (reported) when there is none of that index.
-  const auto vehicle_of = [&](std::string_view list, std::size_t k, int vehicle) -> const Vehicle* {
-    if (vehicle >= 0 && static_cast<std::size_t>(vehicle) < count) return &vehicles[vehicle];
-    rules.add(indexed(list, k) + ".vehicle", "refers to vehicle " + std::to_string(vehicle) +
-                                                 "; the vehicles are 0 .. " +
-                                                 std::to_string(static_cast<long>(count) - 1));
+  if (vehicle >= 0 && static_cast<std::size_t>(vehicle) < count) return &vehicles[vehicle];
+  rules.add(indexed(list, k) + ".vehicle", "refers to vehicle " + std::to_string(vehicle) +
+                                               "; the vehicles are 0 .. " +
+                                               std::to_string(static_cast<long>(count) - 1));
+  return nullptr;
+}
+
+// A fixed object never moves and has no mass to change speed: no evidence of where it came
+// to rest, of its marks, its departure, its delta-V or its speed; nor of its crush, which
+// CRASH3 could not turn into a delta-V (a barrier's crush is the vehicle's). The moving vehicle
+// an item refers to, or nullptr (reported).
+const Vehicle* moving_vehicle_of(Rules& rules, const std::vector<Vehicle>& vehicles,
+                                 std::string_view list, std::size_t k, int index) {
+  const Vehicle* vehicle = vehicle_of(rules, vehicles, list, k, index);
+  if (vehicle && vehicle->fixed) {
+    rules.add(indexed(list, k) + ".vehicle",
+              "'" + vehicle->id +
+                  "' is a fixed object, which never moves; evidence of this kind "
+                  "belongs to a moving vehicle");
     return nullptr;
-  };
-  // A fixed object never moves and has no mass to change speed: no evidence of where it came
-  // to rest, of its marks, its departure, its delta-V or its speed; nor of its crush, which
-  // CRASH3 could not turn into a delta-V (a barrier's crush is the vehicle's).
-  const auto moving_vehicle_of = [&](std::string_view list, std::size_t k,
-                                     int index) -> const Vehicle* {
-    const Vehicle* vehicle = vehicle_of(list, k, index);
-    if (vehicle && vehicle->fixed) {
-      rules.add(indexed(list, k) + ".vehicle",
-                "'" + vehicle->id +
-                    "' is a fixed object, which never moves; evidence of this kind "
-                    "belongs to a moving vehicle");
-      return nullptr;
+  }
+  return vehicle;
+}
+
+// Rest positions and intermediate positions: of a moving vehicle, a trailer's only when the
+// vehicle has one.
+void validate_located(Rules& rules, const std::vector<Vehicle>& vehicles, std::string_view list,
+                      const std::vector<RestEvidence>& items) {
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const Vehicle* vehicle = moving_vehicle_of(rules, vehicles, list, k, items[k].vehicle);
+    if (vehicle && items[k].trailer && !vehicle->trailer) {
+      rules.add(indexed(list, k) + ".trailer", "vehicle " + vehicle->id + " has no trailer");
     }
-    return vehicle;
-  };
-  const auto located = [&](std::string_view list, const std::vector<RestEvidence>& items) {
-    for (std::size_t k = 0; k < items.size(); ++k) {
-      const Vehicle* vehicle = moving_vehicle_of(list, k, items[k].vehicle);
-      if (vehicle && items[k].trailer && !vehicle->trailer) {
-        rules.add(indexed(list, k) + ".trailer", "vehicle " + vehicle->id + " has no trailer");
-      }
-    }
-  };
-  located("rest", rest);
-  located("positions", positions);
+  }
+}
+
+// Tire marks: of a moving vehicle, by one of its wheels (a trailer's only when it has one) or
+// its CG.
+void validate_marks(Rules& rules, const std::vector<Vehicle>& vehicles,
+                    const std::vector<MarkEvidence>& marks) {
   for (std::size_t k = 0; k < marks.size(); ++k) {
-    const Vehicle* vehicle = moving_vehicle_of("marks", k, marks[k].vehicle);
+    const Vehicle* vehicle = moving_vehicle_of(rules, vehicles, "marks", k, marks[k].vehicle);
     const int wheel = marks[k].wheel;
     if (wheel < -1 || wheel > kTrailerWheelRT) {
       rules.add(indexed("marks", k) + ".wheel",
@@ -516,16 +527,13 @@ std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) co
                                                     " has no trailer");
     }
   }
-  for (std::size_t k = 0; k < crush.size(); ++k) moving_vehicle_of("crush", k, crush[k].vehicle);
-  for (std::size_t k = 0; k < departure.size(); ++k) {
-    moving_vehicle_of("departure", k, departure[k].vehicle);
-  }
-  for (std::size_t k = 0; k < delta_v.size(); ++k) {
-    moving_vehicle_of("delta_v", k, delta_v[k].vehicle);
-  }
-  for (std::size_t k = 0; k < speed.size(); ++k) moving_vehicle_of("speed", k, speed[k].vehicle);
+}
+
+// Event data recorders: one per moving vehicle, the module inside the vehicle's outline.
+void validate_edr(Rules& rules, const std::vector<Vehicle>& vehicles,
+                  const std::vector<EdrEvidence>& edr) {
   for (std::size_t k = 0; k < edr.size(); ++k) {
-    const Vehicle* vehicle = vehicle_of("edr", k, edr[k].vehicle);
+    const Vehicle* vehicle = vehicle_of(rules, vehicles, "edr", k, edr[k].vehicle);
     if (!vehicle) continue;
     if (vehicle->fixed) {
       rules.add(indexed("edr", k) + ".vehicle",
@@ -551,6 +559,28 @@ std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) co
                 "vehicle '" + vehicle->id + "' already has an edr item; give one per vehicle");
     }
   }
+}
+
+}  // namespace
+
+std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) const {
+  Rules rules;
+  validate_located(rules, vehicles, "rest", rest);
+  validate_located(rules, vehicles, "positions", positions);
+  validate_marks(rules, vehicles, marks);
+  for (std::size_t k = 0; k < crush.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "crush", k, crush[k].vehicle);
+  }
+  for (std::size_t k = 0; k < departure.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "departure", k, departure[k].vehicle);
+  }
+  for (std::size_t k = 0; k < delta_v.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "delta_v", k, delta_v[k].vehicle);
+  }
+  for (std::size_t k = 0; k < speed.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "speed", k, speed[k].vehicle);
+  }
+  validate_edr(rules, vehicles, edr);
   return rules.take();
 }
 

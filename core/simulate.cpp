@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <sstream>
+#include <utility>
 
 #include "core/crush_summary.h"
 #include "core/planar.h"
@@ -117,92 +118,87 @@ void notify(const SimModel& m, const SimData& d, double t, double dt) {
   d.observer->record(record);
 }
 
-SimulationResult run(const SimModel& m, SimData& d) {
-  const SimulationSettings& sim = m.scenario.simulation;
-  SimulationResult result;
-
-  // Time runs in segments of constant step size: t = segment_start + k * dt, so that step
-  // boundaries do not drift by round-off. A new segment starts whenever the step size changes
-  // (phase change) and where a step is shortened to end exactly on a property change or at
-  // max_time.
+// The clock of a run. Time runs in segments of constant step size: t = segment_start + k * dt,
+// so that step boundaries do not drift by round-off. A new segment starts whenever the step size
+// changes (phase change) and where a step is shortened to end exactly on a property change or
+// at max_time.
+struct StepClock {
   double t = 0.0;
   double segment_start = 0.0;
   double segment_dt = 0.0;
   long segment_steps = 0;
-  double last_dt = 0.0;
-  bool was_in_contact = false;
-  update_rest(m, d, t);
-  while (true) {
-    apply_due_changes(m, d, t);
-    if (t >= sim.max_time - kTimeTolerance) break;
-    // Contact first: a contact found now (a side-slap, say) gets the collision step at once.
-    if (!m.pairs.empty() && !collision_forces(m, d, t, &result.message)) {
-      result.status = RunStatus::InvalidInput;
-      result.end_time = t;
-      return result;
-    }
-    if (!m.constraints.empty()) update_constraint_windows(m, d, t);
-    if (m.any_steering) update_steering_modes(m, d, t);
-    // The primary collision is over once no contact has begun for separation_window after
-    // the last one ended; a later contact is a secondary collision (e.g. in the run-out).
-    if (!d.primary_over && !d.contact_this_step &&
-        t > d.last_contact_end + sim.separation_window + kTimeTolerance) {
-      d.primary_over = std::isfinite(d.last_contact_end);
-    }
-    // A contact that ended at the start of this step: record the separation state.
-    if (was_in_contact && !d.contact_this_step) {
-      d.last_contact_end = t;
-      record_separation(d, t);
-    }
-    const double nominal_dt = choose_step(m, d, t);
-    if (nominal_dt != segment_dt) {
-      segment_start = t;
-      segment_steps = 0;
-      segment_dt = nominal_dt;
-    }
-    const double event_time = std::min(next_change_time(m, d, t), sim.max_time);
-    double dt = nominal_dt;
-    bool truncated = false;
-    if (event_time - t < nominal_dt - kTimeTolerance) {
-      dt = event_time - t;
-      truncated = true;
-    }
-    compute_tire_forces(m, d, t, dt);
-    if (!m.hitches.empty() && m.options.hitch == EngineOptions::Hitch::Spring) hitch_springs(m, d);
-    record_impulses(m, d, dt);
-    was_in_contact = d.contact_this_step;
-    // Separation is the window after the end of a contact, whatever the step.
-    const bool in_separation_window =
-        t >= d.last_contact_end && t < d.last_contact_end + sim.separation_window - kTimeTolerance;
-    d.phase = d.contact_this_step    ? Phase::Collision
-              : in_separation_window ? Phase::Separation
-                                     : Phase::Trajectory;
-    if (all_at_rest(d) && !d.contact_this_step) break;
-    notify(m, d, t, last_dt);
-    d.previous_time = t;
-    integrate(m, d, dt);
-    if (d.contact_this_step) account_collision_work(m, d, dt);
-    ++result.steps;
-    last_dt = dt;
+};
 
-    if (truncated) {
-      t = event_time;
-      segment_start = t;
-      segment_steps = 0;
-    } else {
-      ++segment_steps;
-      t = segment_start + static_cast<double>(segment_steps) * nominal_dt;
-    }
-    if (!m.hitches.empty()) track_articulation(m, d, t);
-    if (!check_numerics(m, d, t, &result.message)) {
-      result.status = RunStatus::NumericalFailure;
-      result.end_time = t;
-      return result;
-    }
-    update_rest(m, d, t);
+// The step about to be taken: its size, and whether it was shortened to end on an event.
+struct Step {
+  double nominal_dt = 0.0;
+  double dt = 0.0;
+  double event_time = 0.0;
+  bool truncated = false;
+};
+
+// The phase's step size (choose_step), shortened to end exactly on the next property change
+// or at max_time; a new step size starts a new segment of the clock.
+Step next_step(const SimModel& m, const SimData& d, StepClock& clock) {
+  const double t = clock.t;
+  Step step;
+  step.nominal_dt = choose_step(m, d, t);
+  if (step.nominal_dt != clock.segment_dt) {
+    clock.segment_start = t;
+    clock.segment_steps = 0;
+    clock.segment_dt = step.nominal_dt;
   }
+  step.event_time = std::min(next_change_time(m, d, t), m.scenario.simulation.max_time);
+  step.dt = step.nominal_dt;
+  if (step.event_time - t < step.nominal_dt - kTimeTolerance) {
+    step.dt = step.event_time - t;
+    step.truncated = true;
+  }
+  return step;
+}
 
-  // A contact still open at the end: separation is the end state.
+// The clock after a step: on the event that shortened it, or the segment's next multiple.
+void advance(const Step& step, StepClock& clock) {
+  if (step.truncated) {
+    clock.t = step.event_time;
+    clock.segment_start = clock.t;
+    clock.segment_steps = 0;
+  } else {
+    ++clock.segment_steps;
+    clock.t = clock.segment_start + static_cast<double>(clock.segment_steps) * step.nominal_dt;
+  }
+}
+
+// Contact bookkeeping at the start of a step. The primary collision is over once no contact
+// has begun for separation_window after the last one ended; a later contact is a secondary
+// collision (e.g. in the run-out). A contact that ended at the start of this step records the
+// separation state.
+void track_contacts(const SimModel& m, SimData& d, double t, bool was_in_contact) {
+  const SimulationSettings& sim = m.scenario.simulation;
+  if (!d.primary_over && !d.contact_this_step &&
+      t > d.last_contact_end + sim.separation_window + kTimeTolerance) {
+    d.primary_over = std::isfinite(d.last_contact_end);
+  }
+  if (was_in_contact && !d.contact_this_step) {
+    d.last_contact_end = t;
+    record_separation(d, t);
+  }
+}
+
+// The phase of the step (which the observer records): collision while in contact, separation
+// for the window after the end of a contact, whatever the step, trajectory otherwise.
+void set_phase(const SimModel& m, SimData& d, double t) {
+  const SimulationSettings& sim = m.scenario.simulation;
+  const bool in_separation_window =
+      t >= d.last_contact_end && t < d.last_contact_end + sim.separation_window - kTimeTolerance;
+  d.phase = d.contact_this_step    ? Phase::Collision
+            : in_separation_window ? Phase::Separation
+                                   : Phase::Trajectory;
+}
+
+// The end of the run at t: a contact still open is separated at the end state (with a
+// warning); the observer's final record is the end state with the forces acting on it.
+void end_run(const SimModel& m, SimData& d, double t, double last_dt, bool was_in_contact) {
   if (was_in_contact) {
     record_separation(d, t);
     Warning contact_at_end;
@@ -210,18 +206,67 @@ SimulationResult run(const SimModel& m, SimData& d) {
     contact_at_end.time = t;
     d.warnings.add(contact_at_end);
   }
-  // Final record: the end state with the forces acting on it.
   if (d.observer != nullptr) {
     for (std::size_t i = 0; i < d.states.size(); ++i) {
       d.collision_force[i].setZero();
       d.collision_moment[i] = 0.0;
     }
     d.contact_this_step = false;
-    compute_tire_forces(m, d, t, last_dt > 0 ? last_dt : sim.dt_trajectory);
+    compute_tire_forces(m, d, t, last_dt > 0 ? last_dt : m.scenario.simulation.dt_trajectory);
     notify(m, d, t, last_dt);
   }
-  result.status = RunStatus::Completed;
+}
+
+// A run stopped at t before its end.
+SimulationResult stopped(SimulationResult result, RunStatus status, double t) {
+  result.status = status;
   result.end_time = t;
+  return result;
+}
+
+// The step pipeline: contact first (a contact found now, a side-slap say, gets the collision
+// step at once), joints' windows and steering modes, the step size, tire forces and hitch
+// springs, then the integration with the joint impulses, the collision work, the articulation
+// and the numerical checks; until max_time or everything is at rest out of contact.
+SimulationResult run(const SimModel& m, SimData& d) {
+  SimulationResult result;
+  StepClock clock;
+  double last_dt = 0.0;
+  bool was_in_contact = false;
+  update_rest(m, d, clock.t);
+  while (true) {
+    const double t = clock.t;
+    apply_due_changes(m, d, t);
+    if (t >= m.scenario.simulation.max_time - kTimeTolerance) break;
+    if (!m.pairs.empty() && !collision_forces(m, d, t, &result.message)) {
+      return stopped(std::move(result), RunStatus::InvalidInput, t);
+    }
+    if (!m.constraints.empty()) update_constraint_windows(m, d, t);
+    if (m.any_steering) update_steering_modes(m, d, t);
+    track_contacts(m, d, t, was_in_contact);
+    const Step step = next_step(m, d, clock);
+    compute_tire_forces(m, d, t, step.dt);
+    if (!m.hitches.empty() && m.options.hitch == EngineOptions::Hitch::Spring) hitch_springs(m, d);
+    record_impulses(m, d, step.dt);
+    was_in_contact = d.contact_this_step;
+    set_phase(m, d, t);
+    if (all_at_rest(d) && !d.contact_this_step) break;
+    notify(m, d, t, last_dt);
+    d.previous_time = t;
+    integrate(m, d, step.dt);
+    if (d.contact_this_step) account_collision_work(m, d, step.dt);
+    ++result.steps;
+    last_dt = step.dt;
+    advance(step, clock);
+    if (!m.hitches.empty()) track_articulation(m, d, clock.t);
+    if (!check_numerics(m, d, clock.t, &result.message)) {
+      return stopped(std::move(result), RunStatus::NumericalFailure, clock.t);
+    }
+    update_rest(m, d, clock.t);
+  }
+  end_run(m, d, clock.t, last_dt, was_in_contact);
+  result.status = RunStatus::Completed;
+  result.end_time = clock.t;
   finish(m, d, &result);
   return result;
 }

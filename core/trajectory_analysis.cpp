@@ -268,22 +268,24 @@ SeparationVelocity TrajectoryAnalysis::separation() const {
   return out;
 }
 
-TrajectoryAnalysis analyze_trajectory(const Scenario& scenario, int vehicle, int rest_index,
-                                      const TrajectoryOptions& options) {
-  TrajectoryAnalysis out;
-  out.vehicle = vehicle;
-  out.rest_evidence = rest_index;
+namespace {
+
+// The target of the shooting from the case: start (= separation, CRASH3) and measured rest
+// position and heading; false (with the message) when the vehicle, its start state or the rest
+// item does not exist or the vehicle is a fixed object.
+bool set_target(const Scenario& scenario, int vehicle, int rest_index,
+                const TrajectoryOptions& options, TrajectoryAnalysis& out) {
   const int vehicle_count = static_cast<int>(scenario.vehicles.size());
   if (vehicle < 0 || vehicle >= vehicle_count ||
       scenario.start.size() != scenario.vehicles.size() || rest_index < 0 ||
       rest_index >= static_cast<int>(scenario.evidence.rest.size())) {
     out.message = "no such vehicle, start state or rest evidence";
-    return out;
+    return false;
   }
   const Vehicle& car = scenario.vehicles[static_cast<std::size_t>(vehicle)];
   if (car.fixed) {
     out.message = car.id + " is a fixed object: it does not move";
-    return out;
+    return false;
   }
   const StartState& start = scenario.start[static_cast<std::size_t>(vehicle)];
   const RestEvidence& rest = scenario.evidence.rest[static_cast<std::size_t>(rest_index)];
@@ -304,8 +306,12 @@ TrajectoryAnalysis analyze_trajectory(const Scenario& scenario, int vehicle, int
                         " gives no heading: straight rollout, separation yaw rate 0, only the "
                         "rest position is matched");
   }
+  return true;
+}
 
-  // ---- Seed (D8 step 1): rotating skid with the upstream departure, or a straight rollout.
+// Seed (D8 step 1): rotating skid with the upstream departure, or a straight rollout at the
+// drag the engine will apply, braked wheels plus rolling resistance.
+void seed_separation(const Scenario& scenario, const Vehicle& car, TrajectoryAnalysis& out) {
   SpinOutInput seed_input;
   seed_input.separation_position = out.start_position;
   seed_input.separation_heading = out.start_heading;
@@ -315,7 +321,6 @@ TrajectoryAnalysis analyze_trajectory(const Scenario& scenario, int vehicle, int
   seed_input.load_fraction = static_load_fractions(car.geometry);
   out.seed = estimate_spin_out(seed_input);
   if (!out.seed.rotating) {
-    // Straight rollout: the drag the engine will apply, braked wheels plus rolling resistance.
     out.seed_drag_factor = rollout_drag_factor(car, scenario.surface.friction);
     out.seed.drag_factor = out.seed_drag_factor;
     out.seed.speed = rollout_speed(out.seed_drag_factor, out.seed.path_length);
@@ -323,45 +328,30 @@ TrajectoryAnalysis analyze_trajectory(const Scenario& scenario, int vehicle, int
     out.seed.time_to_rest = out.seed.speed > 0 ? 2.0 * out.seed.path_length / out.seed.speed : 0;
     out.seed.velocity = out.seed.speed * Rotation(out.seed.departure_direction).forward();
   }
+}
 
-  // ---- Shooting (D8 step 2). Residual scales: the tolerances at the seed's path length.
-  const TrajectoryTolerances& tol = options.tolerances;
-  const double position_scale =
-      std::max(tol.position_fraction * out.seed.path_length, tol.min_position);
-  const double heading_scale =
-      std::max(tol.heading_fraction * std::abs(out.rotation), tol.min_heading);
-  RunOut run_out(scenario, vehicle, out.run_time_limit);
-  Shooter shooter(&run_out, out, options, position_scale, heading_scale);
-
-  // Starting points [ours]: the seed; the seed departing along the chord to rest (no upstream
-  // angle); and the seed with speed and yaw rate scaled by 0.6 and 1.5. The spin-out seed is an
-  // approximation (constant decelerations ending together); these cover the usual ways it is
-  // wrong, in the spirit of EDCRASH's up-to-5 trajectory runs. The first start that reaches the
-  // target ends the search.
-  const Trial seed{out.seed.speed, out.seed.departure_direction, out.seed.yaw_rate};
+// Starting points [ours]: the seed; the seed departing along the chord to rest (no upstream
+// angle); and the seed with speed and yaw rate scaled by 0.6 and 1.5. The spin-out seed is an
+// approximation (constant decelerations ending together); these cover the usual ways it is
+// wrong, in the spirit of EDCRASH's up-to-5 trajectory runs.
+std::vector<Trial> starting_points(const SpinOutEstimate& spin_out) {
+  const Trial seed{spin_out.speed, spin_out.departure_direction, spin_out.yaw_rate};
   std::vector<Trial> starts = {seed};
-  if (out.seed.rotating) starts.push_back({seed.speed, out.seed.chord_direction, seed.yaw_rate});
+  if (spin_out.rotating) starts.push_back({seed.speed, spin_out.chord_direction, seed.yaw_rate});
   starts.push_back({0.6 * seed.speed, seed.direction, 0.6 * seed.yaw_rate});
   starts.push_back({1.5 * seed.speed + 0.5, seed.direction, 1.5 * seed.yaw_rate});
+  return starts;
+}
 
-  bool have_best = false;
-  for (const Trial& trial : starts) {
-    ++out.starts;
-    const TrajectoryRun run = shooter.solve(trial, &out.iterations);
-    if (!have_best || shooter.merit(run) < shooter.merit(out.best)) {
-      out.best = run;
-      have_best = true;
-    }
-    if (shooter.within(out.best, options.target_fraction)) break;
-  }
-  out.simulations = run_out.count();
-
+// The misses of the best run and whether it is within the tolerances; the message says by how
+// much it is not, or that no run came to rest.
+void judge_best_run(const Vehicle& car, const Shooter& shooter, TrajectoryAnalysis& out) {
   out.position_tolerance = shooter.position_tolerance(out.best);
   out.heading_tolerance = shooter.heading_tolerance();
   if (!out.best.valid) {
     out.message =
         "no trial run of " + car.id + " came to rest within " + fixed(out.run_time_limit, 0) + " s";
-    return out;
+    return;
   }
   out.position_miss = shooter.position_miss(out.best);
   out.heading_miss = out.heading_known ? shooter.heading_miss(out.best) : 0.0;
@@ -374,6 +364,40 @@ TrajectoryAnalysis analyze_trajectory(const Scenario& scenario, int vehicle, int
                      degrees(out.heading_tolerance) + ")";
     }
   }
+}
+
+}  // namespace
+
+TrajectoryAnalysis analyze_trajectory(const Scenario& scenario, int vehicle, int rest_index,
+                                      const TrajectoryOptions& options) {
+  TrajectoryAnalysis out;
+  out.vehicle = vehicle;
+  out.rest_evidence = rest_index;
+  if (!set_target(scenario, vehicle, rest_index, options, out)) return out;
+  const Vehicle& car = scenario.vehicles[static_cast<std::size_t>(vehicle)];
+  seed_separation(scenario, car, out);
+
+  // ---- Shooting (D8 step 2). Residual scales: the tolerances at the seed's path length.
+  const TrajectoryTolerances& tol = options.tolerances;
+  const double position_scale =
+      std::max(tol.position_fraction * out.seed.path_length, tol.min_position);
+  const double heading_scale =
+      std::max(tol.heading_fraction * std::abs(out.rotation), tol.min_heading);
+  RunOut run_out(scenario, vehicle, out.run_time_limit);
+  Shooter shooter(&run_out, out, options, position_scale, heading_scale);
+  // The first start that reaches the target ends the search.
+  bool have_best = false;
+  for (const Trial& trial : starting_points(out.seed)) {
+    ++out.starts;
+    const TrajectoryRun run = shooter.solve(trial, &out.iterations);
+    if (!have_best || shooter.merit(run) < shooter.merit(out.best)) {
+      out.best = run;
+      have_best = true;
+    }
+    if (shooter.within(out.best, options.target_fraction)) break;
+  }
+  out.simulations = run_out.count();
+  judge_best_run(car, shooter, out);
   return out;
 }
 
