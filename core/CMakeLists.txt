@@ -10,6 +10,7 @@ add_library(smacfit_core
   joints.cpp
   tire_set.cpp
   trailer.cpp
+  stiffness.cpp
   structure.cpp
   crush_summary.cpp
   sim_model.cpp
@@ -23,6 +24,7 @@ add_library(smacfit_core
   broad_phase.cpp
   crash3.cpp
   crash3_case.cpp
+  crash3_damage.cpp
   trajectory_analysis.cpp
   warning.cpp
 )

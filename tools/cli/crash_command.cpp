@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "core/limits.h"
+#include "core/stiffness.h"
 #include "core/units.h"
 #include "tools/case/input_text.h"
 #include "tools/cli/cli_support.h"

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/stiffness.h"
 #include "core/units.h"
 #include "tools/case/input_text.h"
 #include "tools/report/results_json.h"
