@@ -144,10 +144,21 @@ Proposal propose_differential(const Ensemble& ensemble, int walker, int partner_
   return proposal;
 }
 
+// The batch's values, one per point (an evaluator that gives another number is a bug of its own).
+std::vector<double> evaluate_batch(const BatchLogDensity& log_densities,
+                                   const std::vector<std::vector<double>>& points) {
+  std::vector<double> values = log_densities(points);
+  if (values.size() != points.size()) {
+    throw std::invalid_argument("ensemble sampler: " + std::to_string(values.size()) +
+                                " log-densities for " + std::to_string(points.size()) + " points");
+  }
+  return values;
+}
+
 // One half of the parallel stretch move (Foreman-Mackey et al. 2013, algorithm 3): the walkers
 // [first, first + half) each proposed against a partner of the other half, their log-densities
 // computed concurrently, the acceptances applied in walker order.
-void update_half(Ensemble& ensemble, int first, const LogDensity& log_density, int step,
+void update_half(Ensemble& ensemble, int first, const BatchLogDensity& log_densities, int step,
                  const EnsembleOptions& options) {
   const int half = ensemble.walkers / 2;
   const int partner_first = first == 0 ? half : 0;
@@ -163,9 +174,11 @@ void update_half(Ensemble& ensemble, int first, const LogDensity& log_density, i
                             ? propose_differential(ensemble, k, partner_first, stream)
                             : propose(ensemble, k, partner_first, options.stretch, stream));
   }
-  parallel_for(half, options.threads, [&](int i) {
-    proposals[i].log_density = finite_or_minus_infinity(log_density(proposals[i].point));
-  });
+  std::vector<std::vector<double>> points;
+  points.reserve(half);
+  for (const Proposal& proposal : proposals) points.push_back(proposal.point);
+  const std::vector<double> values = evaluate_batch(log_densities, points);
+  for (int i = 0; i < half; ++i) proposals[i].log_density = finite_or_minus_infinity(values[i]);
   for (int i = 0; i < half; ++i) {
     Proposal& proposal = proposals[i];
     const int k = first + i;
@@ -180,15 +193,13 @@ void update_half(Ensemble& ensemble, int first, const LogDensity& log_density, i
   }
 }
 
-Ensemble start_ensemble(const LogDensity& log_density,
-                        const std::vector<std::vector<double>>& initial_walkers, int threads) {
+Ensemble start_ensemble(const BatchLogDensity& log_densities,
+                        const std::vector<std::vector<double>>& initial_walkers) {
   Ensemble ensemble;
   ensemble.walkers = static_cast<int>(initial_walkers.size());
   ensemble.dimension = static_cast<int>(initial_walkers.front().size());
   ensemble.position = initial_walkers;
-  ensemble.log_density.resize(ensemble.walkers);
-  parallel_for(ensemble.walkers, threads,
-               [&](int k) { ensemble.log_density[k] = log_density(ensemble.position[k]); });
+  ensemble.log_density = evaluate_batch(log_densities, ensemble.position);
   for (int k = 0; k < ensemble.walkers; ++k) {
     if (!std::isfinite(ensemble.log_density[k])) {
       throw InitialWalkerError(k, ensemble.log_density[k]);
@@ -258,8 +269,22 @@ std::vector<double> EnsembleChain::coordinate(int i, int discard) const {
 EnsembleChain sample_ensemble(const LogDensity& log_density,
                               const std::vector<std::vector<double>>& initial_walkers,
                               const EnsembleOptions& options) {
+  const int threads = options.threads;
+  return sample_ensemble_batches(
+      [&log_density, threads](const std::vector<std::vector<double>>& points) {
+        std::vector<double> values(points.size());
+        parallel_for(static_cast<int>(points.size()), threads,
+                     [&](int i) { values[i] = log_density(points[i]); });
+        return values;
+      },
+      initial_walkers, options);
+}
+
+EnsembleChain sample_ensemble_batches(const BatchLogDensity& log_densities,
+                                      const std::vector<std::vector<double>>& initial_walkers,
+                                      const EnsembleOptions& options) {
   check_inputs(initial_walkers, options);
-  Ensemble ensemble = start_ensemble(log_density, initial_walkers, options.threads);
+  Ensemble ensemble = start_ensemble(log_densities, initial_walkers);
   EnsembleChain chain;
   chain.walkers = ensemble.walkers;
   chain.dimension = ensemble.dimension;
@@ -271,8 +296,8 @@ EnsembleChain sample_ensemble(const LogDensity& log_density,
       chain.stopped = true;
       break;
     }
-    update_half(ensemble, 0, log_density, step, options);
-    update_half(ensemble, ensemble.walkers / 2, log_density, step, options);
+    update_half(ensemble, 0, log_densities, step, options);
+    update_half(ensemble, ensemble.walkers / 2, log_densities, step, options);
     record(ensemble, chain);
     if (options.progress) options.progress(step + 1, options.steps);
   }

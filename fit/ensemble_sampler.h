@@ -63,6 +63,16 @@ EnsembleChain sample_ensemble(const LogDensity& log_density,
                               const std::vector<std::vector<double>>& initial_walkers,
                               const EnsembleOptions& options);
 
+// The log-densities of a batch of points, one per point and in their order: how the sampler
+// evaluates its starting walkers and, at each step, the proposals of each half of the ensemble.
+// sample_ensemble evaluates a batch with `log_density` on options.threads threads; another
+// evaluator (one that spreads the points over the processes of a cluster) gives the same chain,
+// bit for bit, when it gives the same values. Values that are not finite count as -inf.
+using BatchLogDensity = std::function<std::vector<double>(const std::vector<std::vector<double>>&)>;
+EnsembleChain sample_ensemble_batches(const BatchLogDensity& log_densities,
+                                      const std::vector<std::vector<double>>& initial_walkers,
+                                      const EnsembleOptions& options);
+
 // Diagnostics of one series laid out [step][walker] (walkers series of equal length).
 //
 // Integrated autocorrelation time tau = 1 + 2 sum_{t=1}^{M} rho(t), rho the walkers' average of

@@ -87,7 +87,7 @@ struct UnknownBox {
   }
 };
 
-// The guards of FitOptions on a run (the wall clock, the evaluations asked for).
+// The guards of FitOptions on a run (the wall clock, the evaluations asked for, a cancel flag).
 // Once one has tripped, it stays tripped, and `reason` says which. Thread-safe.
 class RunGuard {
  public:
@@ -95,13 +95,16 @@ class RunGuard {
       : start_(std::chrono::steady_clock::now()),
         max_wall_seconds_(options.max_wall_seconds),
         wall_source_(options.max_wall_seconds_source),
-        max_evaluations_(options.max_evaluations) {}
+        max_evaluations_(options.max_evaluations),
+        cancel_(options.cancel) {}
 
   // Checked before each new simulation, with the evaluations asked for so far.
   bool stops(long requests) {
     if (stopped_.load()) return true;
     std::string reason;
-    if (max_evaluations_ > 0 && requests > max_evaluations_) {
+    if (cancel_ != nullptr && cancel_->load()) {
+      reason = "the run was interrupted";
+    } else if (max_evaluations_ > 0 && requests > max_evaluations_) {
       reason = "the run reached its limit of " + std::to_string(max_evaluations_) +
                " evaluations (fit.max_evaluations)";
     } else if (max_wall_seconds_ > 0 && elapsed_seconds() > max_wall_seconds_) {
@@ -134,6 +137,7 @@ class RunGuard {
   double max_wall_seconds_;
   std::string wall_source_;
   long max_evaluations_;
+  const std::atomic<bool>* cancel_;
   std::atomic<bool> stopped_{false};
   mutable std::mutex mutex_;
   std::string reason_;

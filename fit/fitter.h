@@ -9,6 +9,7 @@
 // are combined in start order, so they are identical for any thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -54,6 +55,9 @@ struct FitOptions {
   double max_wall_seconds = 0;
   std::string max_wall_seconds_source = "fit.max_wall_seconds";  // what set it, for the report
   long max_evaluations = 0;
+  // Set by the caller to stop the run as the other guards do (the Python module's Ctrl-C):
+  // checked before each new simulation, the reason "the run was interrupted".
+  const std::atomic<bool>* cancel = nullptr;
 
   // The options' problems (core/problem.h), at the case format's path of the field they come
   // from ("fit.optimizer", "fit.starts") or the command line's option ("threads").

@@ -8,6 +8,8 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace smacfit {
@@ -58,19 +60,32 @@ class EvaluatedPoints {
   std::map<std::vector<std::uint64_t>, std::vector<double>> points_;
 };
 
-// log p(x) = -chi-square(x) / 2 inside the box, -inf outside it or where the simulation fails.
+// The sampler's log-density: evaluate_posterior_point, each point of finite density kept with
+// its delta-V.
 LogDensity log_posterior(const ResidualModel& model, EvaluatedPoints* points) {
   return [&model, points](const std::vector<double>& x) {
-    const ParameterSet& set = model.parameters();
-    for (int i = 0; i < set.size(); ++i) {
-      if (!(x[i] >= set.unknowns[i].lower && x[i] <= set.unknowns[i].upper)) return kMinusInfinity;
+    PosteriorPoint point = evaluate_posterior_point(model, x);
+    if (std::isfinite(point.log_density)) points->add(x, std::move(point.delta_v));
+    return point.log_density;
+  };
+}
+
+// The same over batches evaluated by `evaluate`.
+BatchLogDensity batch_log_posterior(const PosteriorBatch& evaluate, EvaluatedPoints* points) {
+  return [&evaluate, points](const std::vector<std::vector<double>>& xs) {
+    std::vector<PosteriorPoint> evaluated = evaluate(xs);
+    if (evaluated.size() != xs.size()) {
+      throw std::invalid_argument("posterior: " + std::to_string(evaluated.size()) +
+                                  " evaluations for " + std::to_string(xs.size()) + " points");
     }
-    const Evaluation e = model.evaluate(x);
-    if (!e.ok || !std::isfinite(e.cost)) return kMinusInfinity;
-    std::vector<double> delta_v;
-    for (const VehicleOutcome& vehicle : e.simulation.vehicles) delta_v.push_back(vehicle.delta_v);
-    points->add(x, std::move(delta_v));
-    return -0.5 * e.cost;
+    std::vector<double> values;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      if (std::isfinite(evaluated[i].log_density)) {
+        points->add(xs[i], std::move(evaluated[i].delta_v));
+      }
+      values.push_back(evaluated[i].log_density);
+    }
+    return values;
   };
 }
 
@@ -210,8 +225,15 @@ int posterior_walkers(const PosteriorOptions& options, int unknowns) {
   return walkers + walkers % 2;
 }
 
-PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& fit,
-                                  const PosteriorOptions& options) {
+namespace {
+
+// The chain of `ensemble` from `walkers`, evaluated one way or another (sample_posterior).
+using ChainRunner = std::function<EnsembleChain(const std::vector<std::vector<double>>& walkers,
+                                                const EnsembleOptions& ensemble)>;
+
+PosteriorSummary run_posterior(const ResidualModel& model, const FitSummary& fit,
+                               const PosteriorOptions& options, EvaluatedPoints& points,
+                               const ChainRunner& run_chain) {
   PosteriorSummary out;
   const ParameterSet& set = model.parameters();
   if (const std::vector<Problem> problems = options.validate(set.size()); !problems.empty()) {
@@ -225,7 +247,6 @@ PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& 
   out.walkers = posterior_walkers(options, set.size());
   const int kept = (options.samples + out.walkers - 1) / out.walkers;
   out.burn_in = static_cast<int>(std::ceil(options.burn_in_fraction * kept));
-  EvaluatedPoints points;
   std::vector<PosteriorBasin> basins = starting_basins(fit);
   EnsembleOptions ensemble;
   ensemble.steps = out.burn_in + std::max(kept, 4);
@@ -233,12 +254,16 @@ PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& 
   ensemble.seed = options.seed;
   ensemble.threads = options.threads;
   ensemble.progress = options.progress;
+  ensemble.cancel = options.cancel;
   try {
     out.chain =
-        sample_ensemble(log_posterior(model, &points),
-                        starting_walkers(model, fit, basins, out.walkers, options.seed), ensemble);
+        run_chain(starting_walkers(model, fit, basins, out.walkers, options.seed), ensemble);
   } catch (const InitialWalkerError& error) {
     out.message = std::string("a starting walker cannot be simulated: ") + error.what();
+    return out;
+  }
+  if (out.chain.stopped) {
+    out.message = "the run was interrupted";
     return out;
   }
   out.ok = true;
@@ -254,6 +279,45 @@ PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& 
   basin_shares(set, out.chain, discard, &basins);
   out.basins = std::move(basins);
   return out;
+}
+
+}  // namespace
+
+PosteriorPoint evaluate_posterior_point(const ResidualModel& model, const std::vector<double>& x) {
+  PosteriorPoint point;
+  point.log_density = kMinusInfinity;
+  const ParameterSet& set = model.parameters();
+  if (static_cast<int>(x.size()) != set.size()) return point;
+  for (int i = 0; i < set.size(); ++i) {
+    if (!(x[i] >= set.unknowns[i].lower && x[i] <= set.unknowns[i].upper)) return point;
+  }
+  const Evaluation e = model.evaluate(x);
+  if (!e.ok || !std::isfinite(e.cost)) return point;
+  for (const VehicleOutcome& vehicle : e.simulation.vehicles) {
+    point.delta_v.push_back(vehicle.delta_v);
+  }
+  point.log_density = -0.5 * e.cost;  // log p(x) = -chi-square(x) / 2 inside the box
+  return point;
+}
+
+PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& fit,
+                                  const PosteriorOptions& options) {
+  EvaluatedPoints points;
+  return run_posterior(
+      model, fit, options, points,
+      [&](const std::vector<std::vector<double>>& walkers, const EnsembleOptions& ensemble) {
+        return sample_ensemble(log_posterior(model, &points), walkers, ensemble);
+      });
+}
+
+PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& fit,
+                                  const PosteriorOptions& options, const PosteriorBatch& evaluate) {
+  EvaluatedPoints points;
+  return run_posterior(
+      model, fit, options, points,
+      [&](const std::vector<std::vector<double>>& walkers, const EnsembleOptions& ensemble) {
+        return sample_ensemble_batches(batch_log_posterior(evaluate, &points), walkers, ensemble);
+      });
 }
 
 std::string posterior_chain_csv(const PosteriorSummary& posterior, const ParameterSet& parameters) {

@@ -5,6 +5,7 @@
 // alternative, so that a second basin is sampled, not lost.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -24,6 +25,9 @@ struct PosteriorOptions {
   std::uint64_t seed = 1;
   int threads = 1;
   std::function<void(int, int)> progress;  // (steps done, steps), never concurrently
+  // Set by the caller to stop the sampler before its next step (the Python module's Ctrl-C): the
+  // summary is then not ok, and says so.
+  const std::atomic<bool>* cancel = nullptr;
 
   // The options' problems, at the case format's paths (fit.posterior.samples, ...).
   std::vector<Problem> validate(int unknowns) const;
@@ -59,6 +63,22 @@ struct PosteriorSummary {
 
 PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& fit,
                                   const PosteriorOptions& options);
+
+// The log-density of the posterior at a point, and each vehicle's delta-V there (m/s; none where
+// the log-density is -inf: outside the unknowns' box or where the simulation fails).
+struct PosteriorPoint {
+  double log_density = 0;
+  std::vector<double> delta_v;
+};
+PosteriorPoint evaluate_posterior_point(const ResidualModel& model, const std::vector<double>& x);
+
+// The points of a batch evaluated (evaluate_posterior_point of each, in order) elsewhere: on the
+// workers of a cluster (tools/python/smacfit/dask.py). With it the sampler runs as it does
+// locally, with the same samples, bit for bit, at the same seed; options.threads is not used.
+using PosteriorBatch =
+    std::function<std::vector<PosteriorPoint>(const std::vector<std::vector<double>>&)>;
+PosteriorSummary sample_posterior(const ResidualModel& model, const FitSummary& fit,
+                                  const PosteriorOptions& options, const PosteriorBatch& evaluate);
 
 // The kept samples as CSV: a header `step,walker,<unknown names>,log_density`, one row per walker
 // and kept step, SI.

@@ -442,9 +442,10 @@ std::optional<PosteriorOptions> posterior_options(const FitSpec& spec, const Fit
   if (samples <= 0) return std::nullopt;
   PosteriorOptions options;
   options.samples = samples;
-  options.walkers = spec.posterior.walkers;
+  options.walkers = run.posterior_walkers > 0 ? run.posterior_walkers : spec.posterior.walkers;
   options.seed = spec.posterior.seed.value_or(fit_seed);
   options.threads = run.threads;
+  options.cancel = run.cancel;
   return options;
 }
 
@@ -467,6 +468,7 @@ FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options) {
   fit_options.random_seed = options.random_seed.value_or(case_file.fit.random_seed);
   fit_options.threads = options.threads;
   fit_options.max_evaluations = case_file.fit.max_evaluations;
+  fit_options.cancel = options.cancel;
   fit_options.max_wall_seconds = case_file.fit.max_wall_seconds;
   if (options.max_wall_seconds > 0 && (fit_options.max_wall_seconds == 0 ||
                                        options.max_wall_seconds < fit_options.max_wall_seconds)) {

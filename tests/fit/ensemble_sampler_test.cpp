@@ -280,6 +280,39 @@ TEST(EnsembleSampler, TheSameChainOnAnyNumberOfThreadsAndAnotherForAnotherSeed) 
   EXPECT_NE(sample_ensemble(density, start, options).positions, one.positions);
 }
 
+// A batch evaluator that asks for the points in another order (as a cluster's workers would
+// answer) gives the chain of the local run: the sampler's draws do not depend on how a batch is
+// evaluated, only on its values.
+TEST(EnsembleSampler, ABatchEvaluatorGivesTheChainOfTheLocalRun) {
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Identity(3, 3);
+  covariance(0, 2) = covariance(2, 0) = -0.4;
+  const Gaussian density(Eigen::VectorXd::Zero(3), covariance);
+  const std::vector<std::vector<double>> start =
+      initial_ball({{0.0, 0.0, 0.0}}, {1.0}, {0.1, 0.1, 0.1}, {-9, -9, -9}, {9, 9, 9}, 12, 1);
+  EnsembleOptions options;
+  options.steps = 150;
+  options.seed = 7;
+  options.differential_evolution = 0.5;
+  const EnsembleChain local = sample_ensemble(density, start, options);
+  int batches = 0;
+  const EnsembleChain batched = sample_ensemble_batches(
+      [&](const std::vector<std::vector<double>>& points) {
+        ++batches;
+        std::vector<double> values(points.size());
+        for (std::size_t i = points.size(); i-- > 0;) values[i] = density(points[i]);
+        return values;
+      },
+      start, options);
+  EXPECT_EQ(batched.positions, local.positions);
+  EXPECT_EQ(batched.log_density, local.log_density);
+  EXPECT_EQ(batched.acceptance_fraction, local.acceptance_fraction);
+  EXPECT_EQ(batches, 1 + 2 * options.steps);  // the start, then each half of each step
+  EXPECT_THROW(sample_ensemble_batches(
+                   [](const std::vector<std::vector<double>>&) { return std::vector<double>(); },
+                   start, options),
+               std::invalid_argument);
+}
+
 // AR(1) x_t = phi x_{t-1} + e_t: rho(t) = phi^t, tau = (1 + phi) / (1 - phi). Sokal's variance of
 // the estimate, var(tau) ~ 2 (2M + 1) / N tau^2 with M ~ 5 tau: over N = 4e5 values, 3.1 % of tau
 // at phi = 0.9 (tau 19) and 1.2 % at phi = 0.5 (tau 3); the checks allow 4 of these.
