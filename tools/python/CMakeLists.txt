@@ -71,6 +71,7 @@ if(SMACFIT_BUILD_TESTS)
   python_test(bindings test_bindings.py LABELS python)
   python_test(round_trip test_round_trip.py LABELS python)
   python_test(dask test_dask.py LABELS python)
+  python_test(interrupt test_interrupt.py LABELS python)
   python_test(install test_install.py LABELS python)
   python_test(unbuilt_package test_unbuilt_package.py LABELS python)
   python_test(deb test_deb.py LABELS python package)  # cpack and dpkg-shlibdeps: about 10 s

@@ -6,9 +6,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -210,14 +212,55 @@ py::object crash_case(const Case& loaded, double restitution) {
 }
 
 FitRunOptions run_options(int threads, int monte_carlo, std::optional<std::uint64_t> seed,
-                          const std::string& optimizer, int posterior = 0) {
+                          const std::string& optimizer, int posterior = 0, int walkers = 0) {
   FitRunOptions options;
   options.threads = threads;
   options.monte_carlo = monte_carlo;
   options.posterior = posterior;
+  options.posterior_walkers = walkers;
   options.random_seed = seed;
   options.optimizer = optimizer;
   return options;
+}
+
+// How often a fit waiting on the interpreter's main thread looks for a signal (Ctrl-C).
+constexpr std::chrono::milliseconds kSignalPoll{50};
+
+bool on_main_thread() {
+  const py::module_ threading = py::module_::import("threading");
+  return threading.attr("current_thread")().is(threading.attr("main_thread")());
+}
+
+// Runs `work(cancel)` (a fit with `cancel` in its options) with the GIL released. On the
+// interpreter's main thread the work runs on a thread of its own while this one checks every
+// 50 ms for a signal Python has to handle (PyErr_CheckSignals): on Ctrl-C `cancel` is set, the
+// fit's guards refuse every further simulation so that it ends within one, and the signal's
+// exception (KeyboardInterrupt) is raised instead of a result. Elsewhere (a Dask worker's
+// thread) no signal reaches the thread, and the work runs here.
+template <typename Work>
+auto interruptible(const Work& work) {
+  std::atomic<bool> cancel{false};
+  if (!on_main_thread()) {
+    py::gil_scoped_release released;
+    return work(&cancel);
+  }
+  auto done = std::async(std::launch::async, [&work, &cancel] { return work(&cancel); });
+  for (;;) {
+    bool ready = false;
+    {
+      py::gil_scoped_release released;
+      ready = done.wait_for(kSignalPoll) == std::future_status::ready;
+    }
+    if (ready) return done.get();
+    if (PyErr_CheckSignals() != 0) {
+      cancel.store(true);
+      {
+        py::gil_scoped_release released;
+        done.wait();  // what it ends with (a stopped fit, an error) is dropped with it
+      }
+      throw py::error_already_set();
+    }
+  }
 }
 
 // The kept posterior samples as a numpy array (samples x unknowns), in the units of the result's
@@ -225,7 +268,8 @@ FitRunOptions run_options(int threads, int monte_carlo, std::optional<std::uint6
 py::array_t<double> posterior_samples(const FitRun& run) {
   const PosteriorSummary& posterior = *run.posterior;
   const EnsembleChain& chain = posterior.chain;
-  const py::ssize_t kept = static_cast<py::ssize_t>(chain.steps - posterior.burn_in) * chain.walkers;
+  const py::ssize_t kept =
+      static_cast<py::ssize_t>(chain.steps - posterior.burn_in) * chain.walkers;
   py::array_t<double> samples({kept, static_cast<py::ssize_t>(chain.dimension)});
   auto view = samples.mutable_unchecked<2>();
   py::ssize_t row = 0;
@@ -259,14 +303,16 @@ py::object fit_result(const CaseFile& case_file, const FitRun& run) {
 }
 
 py::object fit_case(const Case& loaded, int threads, int monte_carlo,
-                    std::optional<std::uint64_t> seed, const std::string& optimizer,
-                    int posterior) {
-  FitRun run;
-  {
-    py::gil_scoped_release released;
-    run = run_fit(loaded.file, run_options(threads, monte_carlo, seed, optimizer, posterior),
-                  std::chrono::steady_clock::now());
-  }
+                    std::optional<std::uint64_t> seed, const std::string& optimizer, int posterior,
+                    int walkers) {
+  const FitRunOptions options =
+      run_options(threads, monte_carlo, seed, optimizer, posterior, walkers);
+  const auto started = std::chrono::steady_clock::now();
+  const FitRun run = interruptible([&](const std::atomic<bool>* cancel) {
+    FitRunOptions with_cancel = options;
+    with_cancel.cancel = cancel;
+    return run_fit(loaded.file, with_cancel, started);
+  });
   return fit_result(loaded.file, run);
 }
 
@@ -279,8 +325,11 @@ class SplitFit {
       : case_(std::move(loaded)), started_(std::chrono::steady_clock::now()) {
     plan_ = plan_fit(case_->file, run_options(threads, monte_carlo, seed, optimizer));
     if (!plan_.problems.empty()) throw InputProblems(plan_.problems);
-    py::gil_scoped_release released;
-    summary_ = fit(*plan_.model, plan_.fit_options);
+    summary_ = interruptible([this](const std::atomic<bool>* cancel) {
+      FitOptions options = plan_.fit_options;
+      options.cancel = cancel;
+      return fit(*plan_.model, options);
+    });
   }
 
   bool failed() const { return summary_.status == FitStatus::Failed; }
@@ -319,6 +368,109 @@ class SplitFit {
   FitPlan plan_;
   FitSummary summary_;
 };
+
+// A posterior whose walkers' log-densities are evaluated elsewhere (smacfit.dask.posterior): the
+// search here, then the sampler of `smacfit fit --posterior`, each batch of its points (the
+// starting walkers, then the proposals of each half of the ensemble) given to a Python function
+// that answers (log-density, delta-V per vehicle) per point, as PosteriorDensity does. The chain
+// is that of the local run, bit for bit, at the same seed.
+class DistributedPosterior {
+ public:
+  DistributedPosterior(std::shared_ptr<Case> loaded, int threads, int samples, int walkers,
+                       std::optional<std::uint64_t> seed, const std::string& optimizer)
+      : case_(std::move(loaded)), started_(std::chrono::steady_clock::now()) {
+    plan_ = plan_fit(case_->file, run_options(threads, 0, seed, optimizer, samples, walkers));
+    if (!plan_.problems.empty()) throw InputProblems(plan_.problems);
+    summary_ = interruptible([this](const std::atomic<bool>* cancel) {
+      FitOptions options = plan_.fit_options;
+      options.cancel = cancel;
+      return fit(*plan_.model, options);
+    });
+  }
+
+  // Whether the search left a best fit to sample around (as run_fit: not failed, not stopped).
+  bool samples() const {
+    return plan_.posterior && summary_.status != FitStatus::Failed && summary_.stopped_by.empty();
+  }
+
+  // The result, as smacfit.fit(case, posterior=N) gives it; `evaluate(points)` is called with
+  // a list of points (lists of floats, SI) and returns a list of (log_density, delta_v) tuples.
+  py::object sample(const py::object& evaluate) {
+    std::optional<PosteriorSummary> posterior;
+    if (samples()) {
+      const PosteriorBatch batch = [&evaluate](const std::vector<std::vector<double>>& points) {
+        py::gil_scoped_acquire held;
+        const py::object answered = evaluate(py::cast(points));
+        std::vector<PosteriorPoint> out;
+        for (const py::handle& item : answered) {
+          const auto pair = item.cast<py::tuple>();
+          out.push_back({pair[0].cast<double>(), pair[1].cast<std::vector<double>>()});
+        }
+        return out;
+      };
+      posterior = interruptible([&](const std::atomic<bool>* cancel) {
+        PosteriorOptions options = *plan_.posterior;
+        options.cancel = cancel;
+        return sample_posterior(*plan_.model, summary_, options, batch);
+      });
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    FitRun run;
+    {
+      py::gil_scoped_release released;
+      run = finish_fit(case_->file, plan_, summary_, std::nullopt, wall, true, posterior);
+    }
+    return fit_result(case_->file, run);
+  }
+
+ private:
+  std::shared_ptr<Case> case_;
+  std::chrono::steady_clock::time_point started_;
+  FitPlan plan_;
+  FitSummary summary_;
+};
+
+// The posterior's log-density of a case's fit at any point (evaluate_posterior_point), for the
+// workers of smacfit.dask.posterior: the model is set up once, and each batch is evaluated with
+// the GIL released.
+class PosteriorDensity {
+ public:
+  explicit PosteriorDensity(const std::shared_ptr<Case>& loaded)
+      : plan_(plan_fit(loaded->file, run_options(1, 0, std::nullopt, ""))) {
+    if (!plan_.problems.empty()) throw InputProblems(plan_.problems);
+  }
+
+  py::list evaluate(const std::vector<std::vector<double>>& points) const {
+    std::vector<PosteriorPoint> evaluated;
+    {
+      py::gil_scoped_release released;
+      for (const std::vector<double>& x : points) {
+        evaluated.push_back(evaluate_posterior_point(*plan_.model, x));
+      }
+    }
+    py::list out;
+    for (const PosteriorPoint& point : evaluated) {
+      out.append(py::make_tuple(point.log_density, point.delta_v));
+    }
+    return out;
+  }
+
+ private:
+  FitPlan plan_;
+};
+
+// The names of a case's unknowns (the fit's ParameterSet); none without a fit section or when
+// they cannot be built (the case's problems say why when it is fitted).
+std::vector<std::string> unknown_names(const Case& loaded) {
+  std::vector<std::string> names;
+  if (!loaded.file.has_fit_section) return names;
+  std::vector<std::string> errors;
+  const ParameterSet set = build_parameters(loaded.file.scenario, loaded.file.fit, &errors);
+  if (!errors.empty()) return names;
+  for (const Unknown& unknown : set.unknowns) names.push_back(unknown.name);
+  return names;
+}
 
 // Monte Carlo samples [first, first + count) of a fit whose search ended at `best_values`:
 // (ok, unknowns SI, delta-V per vehicle) each.
@@ -397,11 +549,29 @@ PYBIND11_MODULE(_smacfit, m) {
     }
   });
 
-  py::class_<Case, std::shared_ptr<Case>>(m, "Case")
-      .def_property_readonly("path", [](const Case& c) { return c.file.path; })
-      .def_property_readonly("name", [](const Case& c) { return c.file.scenario.name; })
-      .def_property_readonly("input_sha256", [](const Case& c) { return c.file.sha256; })
-      .def_property_readonly("text", [](const Case& c) { return py::bytes(c.file.text); })
+  py::class_<Case, std::shared_ptr<Case>>(m, "Case", R"doc(A case read and checked, field by field.
+
+Made by smacfit.load_case (from a YAML or JSON case file, or a dict of the same structure), and
+taken by every function that takes a case. It pickles as its text and its file name, so it
+travels to Dask workers without the file (and is read there again).
+
+Attributes: path (the file it was read from, or the dict's label), name (the scenario's name),
+input_sha256 (of the text read), text (that text, bytes), unknowns (the names of the fit's
+unknowns, nuisance parameters included; empty without a fit section).)doc")
+      .def_property_readonly(
+          "path", [](const Case& c) { return c.file.path; },
+          "The file the case was read from, or the label of a dict.")
+      .def_property_readonly(
+          "name", [](const Case& c) { return c.file.scenario.name; }, "The scenario's name.")
+      .def_property_readonly(
+          "input_sha256", [](const Case& c) { return c.file.sha256; },
+          "The SHA-256 of the text read, as results record it (run.input_sha256).")
+      .def_property_readonly(
+          "text", [](const Case& c) { return py::bytes(c.file.text); }, "The text read (bytes).")
+      .def_property_readonly("unknowns", &unknown_names,
+                             "The names of the fit's unknowns, in the order of a result's "
+                             "`unknowns` and of posterior draws' columns; empty without a fit "
+                             "section.")
       .def("__repr__",
            [](const Case& c) {
              return "<smacfit.Case " + c.file.path + ": " + c.file.scenario.name + ">";
@@ -418,7 +588,11 @@ PYBIND11_MODULE(_smacfit, m) {
   m.def("simulate", &simulate_case, py::arg("case"), py::arg("history"));
   m.def("crash", &crash_case, py::arg("case"), py::arg("restitution"));
   m.def("fit", &fit_case, py::arg("case"), py::arg("threads"), py::arg("monte_carlo"),
-        py::arg("seed"), py::arg("optimizer"), py::arg("posterior") = 0);
+        py::arg("seed"), py::arg("optimizer"), py::arg("posterior") = 0, py::arg("walkers") = 0);
+  m.attr("max_threads") = limits::kMaxThreads;
+  m.attr("max_monte_carlo_samples") = limits::kMaxMonteCarloSamples;
+  m.attr("max_posterior_samples") = limits::kMaxPosteriorSamples;
+  m.attr("optimizers") = known_optimizers();
   m.def("monte_carlo_samples", &monte_carlo_sample_range, py::arg("case"), py::arg("best_values"),
         py::arg("first"), py::arg("count"), py::arg("seed"), py::arg("optimizer"),
         py::arg("threads"));
@@ -433,4 +607,16 @@ PYBIND11_MODULE(_smacfit, m) {
       .def_property_readonly("best_values", &SplitFit::best_values)
       .def_property_readonly("monte_carlo", &SplitFit::monte_carlo)
       .def("finish", &SplitFit::finish, py::arg("samples"));
+
+  py::class_<DistributedPosterior>(m, "DistributedPosterior")
+      .def(py::init<std::shared_ptr<Case>, int, int, int, std::optional<std::uint64_t>,
+                    const std::string&>(),
+           py::arg("case"), py::arg("threads"), py::arg("samples"), py::arg("walkers"),
+           py::arg("seed"), py::arg("optimizer"))
+      .def_property_readonly("samples", &DistributedPosterior::samples)
+      .def("sample", &DistributedPosterior::sample, py::arg("evaluate"));
+
+  py::class_<PosteriorDensity>(m, "PosteriorDensity")
+      .def(py::init<const std::shared_ptr<Case>&>(), py::arg("case"))
+      .def("evaluate", &PosteriorDensity::evaluate, py::arg("points"));
 }

@@ -11,9 +11,12 @@ numpy arrays. See tools/python/python.md.
         print(row["evidence"], row["component"], row["normalized"])
 """
 
+import errno
 import glob
 import importlib.machinery
 import json
+import math
+import numbers
 import os
 import sys
 
@@ -73,18 +76,76 @@ Case = _smacfit.Case
 version = _smacfit.version
 
 
+def _whole(name, value, minimum, maximum=None):
+    """``value`` as an int within [minimum, maximum]; ValueError naming the argument otherwise
+    (TypeError when it is no whole number at all)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name}: must be a whole number, got {value!r}")
+    value = int(value)
+    if value < minimum or (maximum is not None and value > maximum):
+        bound = f"between {minimum} and {maximum}" if maximum is not None else f">= {minimum}"
+        raise ValueError(f"{name}: must be {bound}, got {value}")
+    return value
+
+
+def _fit_arguments(threads, monte_carlo, seed, optimizer, posterior, walkers=None):
+    """The arguments of a fit, checked one by one: ValueError (or TypeError) naming the one
+    that is wrong, before anything runs."""
+    threads = _whole("threads", threads, 1, _smacfit.max_threads)
+    monte_carlo = _whole("monte_carlo", monte_carlo, 0, _smacfit.max_monte_carlo_samples)
+    posterior = _whole("posterior", posterior, 0, _smacfit.max_posterior_samples)
+    if seed is not None:
+        seed = _whole("seed", seed, 0, 2**64 - 1)
+    if optimizer is None:
+        optimizer = ""
+    elif not isinstance(optimizer, str):
+        raise TypeError(f"optimizer: must be a name (str), got {optimizer!r}")
+    elif optimizer not in _smacfit.optimizers:
+        raise ValueError(
+            f"optimizer: unknown optimizer {optimizer!r}; expected one of "
+            + ", ".join(_smacfit.optimizers)
+        )
+    if walkers is None:
+        walkers = 0
+    else:
+        walkers = _whole("walkers", walkers, 2)
+        if walkers % 2:
+            raise ValueError(f"walkers: must be even, got {walkers}")
+    return threads, monte_carlo, seed, optimizer, posterior, walkers
+
+
+def _check_walkers(case, walkers):
+    """ValueError naming ``walkers`` when the case's unknowns need more of them."""
+    unknowns = len(case.unknowns)
+    if walkers and walkers < 2 * unknowns:
+        raise ValueError(
+            f"walkers: must be at least twice the unknowns of {case.path} "
+            f"({unknowns} unknowns: {2 * unknowns}), got {walkers}"
+        )
+
+
 def load_case(path_or_dict, label=None):
     """Reads a case: a path to a YAML or JSON case file, a dict of the same structure (named
     ``label`` in its error messages, ``<dict>`` by default), or a Case (returned as it is).
-    Every field is checked; problems raise CaseError with all of them."""
+    Every field is checked; problems raise CaseError with all of them. A path that names no
+    file raises FileNotFoundError."""
     if isinstance(path_or_dict, Case):
         return path_or_dict
     if isinstance(path_or_dict, dict):
+        if label is not None and not isinstance(label, str):
+            raise TypeError(f"label: must be a str, got {label!r}")
         text = json.dumps(path_or_dict, indent=1, allow_nan=False)
         return _smacfit.read_case_text(text, label or "<dict>")
     if isinstance(path_or_dict, (str, os.PathLike)):
-        return _smacfit.read_case_file(os.fspath(path_or_dict))
-    raise TypeError("load_case: give a path, a dict or a smacfit.Case")
+        path = os.fspath(path_or_dict)
+        if isinstance(path, bytes):
+            path = os.fsdecode(path)
+        if not os.path.exists(path):
+            raise FileNotFoundError(errno.ENOENT, "smacfit: no such case file", path)
+        return _smacfit.read_case_file(path)
+    raise TypeError(
+        f"path_or_dict: give a path, a dict or a smacfit.Case, got a {type(path_or_dict).__name__}"
+    )
 
 
 def check(case):
@@ -117,40 +178,61 @@ def simulate(case, history=False):
     """``smacfit simulate --json``: the result object, with the report data (``scene``,
     ``outlines``) and, with ``history=True``, the sampled time history as numpy arrays. The
     GIL is released while the engine runs."""
-    return _with_arrays(_smacfit.simulate(load_case(case), bool(history)))
+    if not isinstance(history, bool):
+        raise TypeError(f"history: must be True or False, got {history!r}")
+    return _with_arrays(_smacfit.simulate(load_case(case), history))
 
 
 def crash(case, restitution=0.0):
-    """``smacfit crash --json``: the CRASH3 estimate."""
+    """``smacfit crash --json``: the CRASH3 estimate, with the coefficient of restitution
+    ``restitution`` (0 to 1)."""
+    if isinstance(restitution, bool) or not isinstance(restitution, numbers.Real):
+        raise TypeError(f"restitution: must be a number, got {restitution!r}")
+    if not (math.isfinite(restitution) and 0.0 <= restitution <= 1.0):
+        raise ValueError(f"restitution: must be between 0 and 1, got {restitution!r}")
     return _smacfit.crash(load_case(case), float(restitution))
 
 
-def fit_with_report(case, threads=1, monte_carlo=0, seed=None, optimizer=None, posterior=0):
-    """``fit`` and the Markdown report ``smacfit fit`` prints: ``(result, report)``."""
-    out = _smacfit.fit(
-        load_case(case), int(threads), int(monte_carlo), seed, optimizer or "", int(posterior)
-    )
+def _fit_output(out):
+    """The result of the module's fit, with its arrays (and the posterior's draws)."""
     result = _with_arrays(out["result"])
     if "posterior_samples" in out and "posterior" in result:
         result["posterior"]["draws"] = out["posterior_samples"]
     return result, out["report"]
 
 
-def fit(case, threads=1, monte_carlo=0, seed=None, optimizer=None, posterior=0):
+def fit_with_report(case, threads=1, monte_carlo=0, seed=None, optimizer=None, posterior=0,
+                    walkers=None):
+    """``fit`` and the Markdown report ``smacfit fit`` prints: ``(result, report)``."""
+    arguments = _fit_arguments(threads, monte_carlo, seed, optimizer, posterior, walkers)
+    threads, monte_carlo, seed, optimizer, posterior, walkers = arguments
+    loaded = load_case(case)
+    _check_walkers(loaded, walkers)
+    return _fit_output(
+        _smacfit.fit(loaded, threads, monte_carlo, seed, optimizer, posterior, walkers)
+    )
+
+
+def fit(case, threads=1, monte_carlo=0, seed=None, optimizer=None, posterior=0, walkers=None):
     """``smacfit fit --json``: the best fit, its uncertainty, the residuals, CRASH3 beside it
     and the alternatives; with ``monte_carlo=N`` the 5/50/95 % percentiles of N re-fits; with
     ``posterior=N`` the posterior of every unknown from N kept MCMC samples
     (``result["posterior"]``, as ``--posterior N`` writes it, and its ``draws``: a numpy array
-    of the samples x unknowns, in the units of ``result["unknowns"]``). ``seed`` replaces the case's
-    ``fit.random_seed``, ``optimizer`` its ``fit.optimizer``. A fit that did not converge is
-    returned (its ``status`` says so; a posterior that did not, its ``converged``); one with no
-    usable result raises NumericalError. The GIL is released while it runs."""
-    return fit_with_report(case, threads, monte_carlo, seed, optimizer, posterior)[0]
+    of the samples x unknowns, in the units of ``result["unknowns"]``), on ``walkers`` walkers
+    (default: the case's ``fit.posterior.walkers``, else 4 per unknown). ``seed`` replaces the
+    case's ``fit.random_seed``, ``optimizer`` its ``fit.optimizer``. A fit that did not converge
+    is returned (its ``status`` says so; a posterior that did not, its ``converged``); one with
+    no usable result raises NumericalError. A bad argument raises ValueError (or TypeError)
+    naming it. The GIL is released while it runs, and Ctrl-C stops it within a fraction of a
+    second (KeyboardInterrupt, no result)."""
+    return fit_with_report(case, threads, monte_carlo, seed, optimizer, posterior, walkers)[0]
 
 
 def report(result, html=None, svg=None):
     """Writes the HTML report and/or the scene diagram of a ``simulate`` (with its history)
     or ``fit`` result, all-or-nothing; returns the paths written."""
+    if not isinstance(result, dict):
+        raise TypeError(f"result: must be a result dict, got a {type(result).__name__}")
     return _smacfit.report(result, os.fspath(html) if html else "", os.fspath(svg) if svg else "")
 
 

@@ -58,10 +58,11 @@ class BindingsTest(unittest.TestCase):
                             for e in errors), errors)
         self.assertTrue(all(e.startswith("bad.json:") for e in errors), errors)
         self.assertIsInstance(raised.exception, ValueError)
-        missing = os.path.join(self.directory.name, "missing.yaml")
+        # A path that is there but is no case file is the case's problem (a missing one raises
+        # FileNotFoundError: ConventionsTest).
         with self.assertRaises(smacfit.CaseError) as raised:
-            smacfit.load_case(missing)
-        self.assertIn("cannot open the case file", raised.exception.errors[0])
+            smacfit.load_case(self.directory.name)
+        self.assertIn("not a regular file", raised.exception.errors[0])
 
     def test_check_lists_what_would_stop_the_other_commands(self):
         checked = smacfit.check(support.bundled_case("spin-out-gravel-shoulder.yaml"))
@@ -205,6 +206,87 @@ class BindingsTest(unittest.TestCase):
         self.assertEqual(copy.path, case.path)
         self.assertEqual(copy.input_sha256, case.input_sha256)
         self.assertEqual(copy.text, case.text)
+
+
+class ConventionsTest(unittest.TestCase):
+    """Python's conventions: FileNotFoundError for a missing file, ValueError (or TypeError)
+    naming the argument that is wrong, a docstring on every public name."""
+
+    def setUp(self):
+        self.directory = tempfile.TemporaryDirectory()
+        self.braking = support.write(self.directory.name, "braking.yaml", support.STRAIGHT_BRAKING)
+
+    def tearDown(self):
+        self.directory.cleanup()
+
+    def test_a_missing_case_file_raises_file_not_found(self):
+        missing = os.path.join(self.directory.name, "no-such-case.yaml")
+        for call in (smacfit.load_case, smacfit.check, smacfit.simulate, smacfit.crash,
+                     smacfit.fit):
+            with self.assertRaises(FileNotFoundError) as raised:
+                call(missing)
+            self.assertEqual(raised.exception.filename, missing)
+            self.assertNotIsInstance(raised.exception, smacfit.CaseError)
+
+    def test_a_bad_argument_is_named_not_blamed_on_the_case(self):
+        bad = [
+            (dict(threads=0), "threads"),
+            (dict(threads=10**6), "threads"),
+            (dict(monte_carlo=-1), "monte_carlo"),
+            (dict(posterior=-5), "posterior"),
+            (dict(seed=-1), "seed"),
+            (dict(optimizer="LN_NOPE"), "optimizer"),
+            (dict(posterior=100, walkers=3), "walkers"),
+            (dict(posterior=100, walkers=0), "walkers"),
+        ]
+        for arguments, name in bad:
+            with self.subTest(**arguments):
+                with self.assertRaises(ValueError) as raised:
+                    smacfit.fit(self.braking, **arguments)
+                self.assertNotIsInstance(raised.exception, smacfit.CaseError)
+                self.assertTrue(str(raised.exception).startswith(name + ":"), raised.exception)
+                self.assertNotIn(self.braking, str(raised.exception))
+        with self.assertRaises(TypeError) as raised:
+            smacfit.fit(self.braking, threads="2")
+        self.assertTrue(str(raised.exception).startswith("threads:"))
+        with self.assertRaises(ValueError) as raised:
+            smacfit.crash(self.braking, restitution=1.5)
+        self.assertTrue(str(raised.exception).startswith("restitution:"))
+        with self.assertRaises(TypeError) as raised:
+            smacfit.simulate(self.braking, history="yes")
+        self.assertTrue(str(raised.exception).startswith("history:"))
+
+    def test_too_few_walkers_for_the_unknowns_name_walkers(self):
+        case = os.path.join(support.SOURCE_DIR, "tests", "data", "braking-two-unknowns.yaml")
+        self.assertEqual(len(smacfit.load_case(case).unknowns), 2)
+        with self.assertRaises(ValueError) as raised:
+            smacfit.fit(case, posterior=100, walkers=2)
+        self.assertTrue(str(raised.exception).startswith("walkers:"), raised.exception)
+        self.assertIn("2 unknowns", str(raised.exception))
+
+    def test_walkers_choose_the_ensemble_of_the_posterior(self):
+        result = smacfit.fit(self.braking, posterior=64, walkers=8)
+        self.assertEqual(result["posterior"]["walkers"], 8)
+        self.assertEqual(result["posterior"]["draws"].shape[0] % 8, 0)
+
+    def test_every_public_name_has_a_docstring(self):
+        import pydoc
+
+        import smacfit.dask
+
+        for module in (smacfit, smacfit.dask):
+            for name in module.__all__:
+                if name == "version":  # a str: its value is its documentation
+                    continue
+                value = getattr(module, name)
+                with self.subTest(name=f"{module.__name__}.{name}"):
+                    self.assertTrue((value.__doc__ or "").strip(), name)
+        for attribute in ("path", "name", "input_sha256", "text", "unknowns"):
+            self.assertTrue(getattr(smacfit.Case, attribute).__doc__.strip(), attribute)
+        text = pydoc.render_doc(smacfit.Case, renderer=pydoc.plaintext)
+        self.assertIn("A case read and checked", text)
+        self.assertIn("pickles as its text", text)
+        self.assertIn("input_sha256", text)
 
 
 if __name__ == "__main__":
