@@ -90,7 +90,8 @@ def main():
             rows.append(("cluster round trip of one task (submit, result)",
                          f"{statistics.median(latencies) * 1e3:.2f} ms", "median of 20"))
             if not arguments.skip_batch:
-                seconds, entries = timed(lambda: smacfit.dask.batch(cases, client))
+                seconds, entries = timed(
+                    lambda: smacfit.dask.gather(smacfit.dask.batch(cases, client)))
                 assert all(e["result"] is not None for e in entries)
                 rows.append((f"`smacfit.dask.batch`, {len(cases)} bundled cases, 2 workers",
                              f"{seconds:.1f} s", f"{len(cases) / seconds:.3f} cases/s"))
@@ -101,7 +102,8 @@ def main():
             local2_seconds, _ = timed(lambda: smacfit.fit(braking, monte_carlo=n, threads=2))
             rows.append((f"Monte Carlo {n} samples, local, 2 threads", f"{local2_seconds:.1f} s",
                          f"{n / local2_seconds:.0f} samples/s"))
-            spread_seconds, spread = timed(lambda: smacfit.dask.monte_carlo(braking, n, client))
+            spread_seconds, spread = timed(
+                lambda: smacfit.dask.monte_carlo(braking, n, client).result())
             rows.append((f"Monte Carlo {n} samples, 2 workers (8 tasks)", f"{spread_seconds:.1f} s",
                          f"{n / spread_seconds:.0f} samples/s"))
             same = [u["p50"] for u in local["unknowns"]] == [u["p50"] for u in spread["unknowns"]]
@@ -113,7 +115,7 @@ def main():
                 rows.append((f"RICSAC 3 fit + Monte Carlo {m} samples, local, 2 threads",
                              f"{local_seconds:.1f} s", f"{m / local_seconds:.2f} samples/s"))
                 spread_seconds, spread = timed(
-                    lambda: smacfit.dask.monte_carlo(ricsac, m, client, threads=2))
+                    lambda: smacfit.dask.monte_carlo(ricsac, m, client, threads=2).result())
                 rows.append((f"RICSAC 3 fit + Monte Carlo {m} samples, 2 workers",
                              f"{spread_seconds:.1f} s", f"{m / spread_seconds:.2f} samples/s"))
                 same = [u["p50"] for u in local["unknowns"]] == [u["p50"] for u in spread["unknowns"]]
