@@ -8,6 +8,11 @@ add_library(smacfit_fit
   fit_spec.cpp
   parameters.cpp
   residuals.cpp
+  cost_memory.cpp
+  search.cpp
+  polish.cpp
+  uncertainty.cpp
+  monte_carlo.cpp
   fitter.cpp
   crash3_seed.cpp
   edr.cpp

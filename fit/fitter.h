@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/problem.h"
+#include "fit/monte_carlo.h"
 #include "fit/residuals.h"
 
 namespace smacfit {
@@ -114,47 +115,5 @@ inline constexpr double kGoodFitP = 0.05;
 inline constexpr double kPoorFitP = 0.001;
 FitQuality fit_quality(const FitSummary& summary);
 const char* fit_quality_name(FitQuality quality);
-
-// Monte Carlo uncertainty: re-fits with the evidence perturbed by its sigmas (and declared
-// uncertain inputs drawn from their ranges), each from the best fit, in parallel.
-struct Percentiles {
-  double p05 = 0;
-  double p50 = 0;
-  double p95 = 0;
-};
-
-struct MonteCarloSummary {
-  int samples = 0;
-  int failed = 0;                           // samples whose re-fit failed (left out)
-  int stopped = 0;                          // of which stopped by the run's guards
-  std::vector<Percentiles> unknowns;        // per unknown, SI
-  std::vector<Percentiles> delta_v;         // per vehicle, m/s
-  std::vector<std::vector<double>> values;  // per sample, SI (for histograms)
-};
-
-MonteCarloSummary monte_carlo(const ResidualModel& model, const FitSummary& best, int samples,
-                              const std::vector<UncertainInput>& uncertain,
-                              const FitOptions& options);
-
-// The same run split up, for spreading the samples over processes or machines: sample i
-// (0-based) draws its evidence from a generator seeded from options.random_seed and i alone,
-// and re-fits from `best_values`, so any split gives the samples of one monte_carlo() run.
-struct MonteCarloSample {
-  bool ok = false;              // the re-fit succeeded (a failed one is counted, left out)
-  std::vector<double> values;   // SI, per unknown
-  std::vector<double> delta_v;  // m/s, per vehicle
-  bool stopped = false;         // the run's guards stopped it (FitOptions::max_wall_seconds)
-};
-// Samples [first, first + count), in index order. The wall-clock guard of `options` (from this
-// call's start) stops the samples still running; those are failed and stopped.
-
-std::vector<MonteCarloSample> monte_carlo_samples(const ResidualModel& model,
-                                                  const std::vector<double>& best_values, int first,
-                                                  int count,
-                                                  const std::vector<UncertainInput>& uncertain,
-                                                  const FitOptions& options);
-// The summary of samples 0 .. N-1 given in index order: monte_carlo() = this of all of them.
-MonteCarloSummary combine_monte_carlo(const std::vector<MonteCarloSample>& samples, int unknowns,
-                                      std::size_t vehicles);
 
 }  // namespace smacfit
