@@ -150,6 +150,13 @@ PreCrashComparison compare_pre_crash(const EdrEvidence& edr, const std::vector<d
   return out;
 }
 
+const EdrEvidence* edr_of(const Scenario& scenario, int vehicle) {
+  for (const EdrEvidence& edr : scenario.evidence.edr) {
+    if (edr.vehicle == vehicle) return &edr;
+  }
+  return nullptr;
+}
+
 double speed_scale_log_sd(const EdrEvidence& edr) {
   double highest = 0.0;
   for (const EdrPreCrashSample& sample : edr.pre_crash) highest = std::max(highest, sample.speed);

@@ -82,6 +82,9 @@ std::vector<bool> hard_braking_samples(const std::vector<EdrPreCrashSample>& sam
 // braking.
 double pre_crash_sigma(const EdrEvidence& edr, const EdrPreCrashSample& sample, bool hard);
 
+// The EDR item of a vehicle, or nullptr (the case rules allow one per vehicle).
+const EdrEvidence* edr_of(const Scenario& scenario, int vehicle);
+
 // Sd of ln of the record's calibration factor <vehicle>.edr_speed_scale (its prior):
 // edr.speed_scale_sd, and at least Part 563's +-1 km/h at the record's highest speed.
 double speed_scale_log_sd(const EdrEvidence& edr);

@@ -7,45 +7,9 @@
 #include <vector>
 
 #include "core/units.h"
+#include "fit/unknown_kinds.h"
 
 namespace smacfit {
-
-// The quantities a fit may vary, as named in the case format.
-enum class UnknownKind {
-  Speed,                 // <vehicle>.speed
-  Heading,               // <vehicle>.heading
-  X,                     // <vehicle>.x
-  Y,                     // <vehicle>.y
-  Sideslip,              // <vehicle>.sideslip
-  YawRate,               // <vehicle>.yaw_rate
-  BrakeScale,            // <vehicle>.brake (scale of the vehicle's brake tables)
-  Articulation,          // <vehicle>.articulation (a trailer's start articulation; ours)
-  ArticulationRate,      // <vehicle>.articulation_rate (ours)
-  SurfaceFriction,       // surface.friction
-  InterVehicleFriction,  // inter_vehicle_friction
-  StiffnessScale,        // <vehicle>.stiffness: a factor on all of its Kv, A and B (ours)
-  RestitutionScale,      // restitution: a factor on every vehicle's restitution parabola (ours)
-  BrakeTime,             // <vehicle>.brake_time: a shift (s) of the brake tables' times (ours)
-  SteerScale,            // <vehicle>.steer: a factor on the steer table's angles (ours)
-  SteerTime,             // <vehicle>.steer_time: a shift (s) of the steer table's times (ours)
-  // The event data recorder's nuisance parameters (fit/fit.md, "EDR evidence"); they change the
-  // comparison with the record, not the simulation:
-  EdrTimeZero,          // <vehicle>.edr_time_zero: recorder time zero minus first contact (s)
-  EdrScale,             // <vehicle>.edr_scale: the recorder's gain on its delta-V pulse
-  EdrSpeedScale,        // <vehicle>.edr_speed_scale: its calibration factor on pre-crash speeds
-  BrakingDeceleration,  // <vehicle>.braking_deceleration: before contact, brake on (in g)
-};
-
-// Is this kind a dimensionless factor on a model input (stiffness, restitution)? Its prior is
-// log-normal and its nominal value is 1.
-bool is_factor(UnknownKind kind);
-
-// Does this kind change only the comparison with an EDR record, not the simulation?
-bool is_edr_nuisance(UnknownKind kind);
-
-// Is this kind an input of the model rather than of the event (a friction or a factor)? With a
-// prior it is a nuisance parameter.
-bool is_model_input(UnknownKind kind);
 
 // A prior on an unknown: a residual (value - mean) / sd that enters the same chi-square as the
 // evidence (fit/fit.md, "Priors and nuisance parameters"). For a factor (is_factor) the prior
@@ -65,21 +29,11 @@ struct UnknownSpec {
   std::optional<PriorSpec> prior;
 };
 
-// Dimension of the bounds of an unknown of this kind (for unit parsing).
-Dimension unknown_dimension(UnknownKind kind);
-
-// Splits "<vehicle>.<field>" or a global name into its kind; the vehicle id (if any) is returned
-// in vehicle_id. nullopt when the name is not one of the case format's names.
-std::optional<UnknownKind> parse_unknown_name(const std::string& name, std::string* vehicle_id);
-
 // An input that is not fitted but uncertain: Monte Carlo draws it uniformly from [min, max].
 struct UncertainInput {
   std::string name;  // surface.friction | inter_vehicle_friction | <vehicle>.stiffness
-  enum class Kind {
-    SurfaceFriction,
-    InterVehicleFriction,
-    StiffnessScale
-  } kind = Kind::SurfaceFriction;
+  // One of those three kinds; applied as the fit applies an unknown of it (apply_unknown).
+  UnknownKind kind = UnknownKind::SurfaceFriction;
   int vehicle = -1;  // for <vehicle>.stiffness: a factor on all of its Kv, A and B
   double min = 0;
   double max = 0;

@@ -59,22 +59,6 @@ Scenario perturbed_evidence(const Scenario& base, const ResidualOptions& model_e
   return s;
 }
 
-void apply_uncertain(const UncertainInput& input, double value, Scenario* s) {
-  switch (input.kind) {
-    case UncertainInput::Kind::SurfaceFriction:
-      s->surface.friction = value;
-      break;
-    case UncertainInput::Kind::InterVehicleFriction:
-      s->simulation.inter_vehicle_friction = value;
-      break;
-    case UncertainInput::Kind::StiffnessScale:
-      if (auto& structure = s->vehicles[input.vehicle].structure) {
-        scale_stiffness(&*structure, value);
-      }
-      break;
-  }
-}
-
 Percentiles percentiles(std::vector<double> values) {
   Percentiles p;
   if (values.empty()) return p;
@@ -114,7 +98,7 @@ std::vector<MonteCarloSample> monte_carlo_samples(const ResidualModel& model,
     Scenario sample = perturbed_evidence(model.base(), model.options(), rng);
     for (const UncertainInput& input : uncertain) {
       std::uniform_real_distribution<double> range(input.min, input.max);
-      apply_uncertain(input, range(rng), &sample);
+      apply_unknown(input.kind, input.vehicle, range(rng), &sample);
     }
     // The priors are measurements too (of the model's inputs): each sample draws their means
     // from them, as it draws the evidence from its sigmas.

@@ -10,105 +10,6 @@ namespace smacfit {
 
 namespace {
 
-// Default search ranges where the fit section gives neither min/max nor within (ours,
-// fit/fit.md): wide enough for any passenger-car reconstruction, narrow enough that the
-// optimiser's box is not mostly unphysical.
-struct DefaultRange {
-  double half_width;  // +- around the start value, SI
-  double scale;       // SI
-};
-
-DefaultRange default_range(UnknownKind kind) {
-  switch (kind) {
-    case UnknownKind::Speed:
-      return {0.0, 1.0};  // absolute 0 .. 60 m/s, see below
-    case UnknownKind::Heading:
-      return {10.0 * kDegToRad, 1.0 * kDegToRad};
-    case UnknownKind::X:
-    case UnknownKind::Y:
-      return {1.0, 0.1};
-    case UnknownKind::Sideslip:
-      return {20.0 * kDegToRad, 1.0 * kDegToRad};
-    case UnknownKind::YawRate:
-      return {90.0 * kDegToRad, 5.0 * kDegToRad};
-    case UnknownKind::Articulation:
-      return {20.0 * kDegToRad, 1.0 * kDegToRad};
-    case UnknownKind::ArticulationRate:
-      return {30.0 * kDegToRad, 2.0 * kDegToRad};
-    case UnknownKind::BrakeScale:
-      return {0.0, 0.05};  // absolute 0 .. 1
-    case UnknownKind::SurfaceFriction:
-      return {0.0, 0.02};  // absolute 0.1 .. 1.2
-    case UnknownKind::InterVehicleFriction:
-      return {0.0, 0.02};  // absolute 0 .. 1
-    case UnknownKind::StiffnessScale:
-    case UnknownKind::RestitutionScale:
-      return {0.0, 0.05};  // absolute 0.2 .. 5
-    case UnknownKind::BrakeTime:
-    case UnknownKind::SteerTime:
-      return {1.0, 0.02};  // +- 1 s around the tables as written
-    case UnknownKind::SteerScale:
-      return {0.0, 0.05};  // absolute 0 .. 3
-    case UnknownKind::EdrTimeZero:
-      return {0.0, 0.001};  // absolute: the record's time_zero window
-    case UnknownKind::EdrScale:
-    case UnknownKind::EdrSpeedScale:
-      return {0.0, 0.02};  // absolute 0.2 .. 5, narrowed by its prior
-    case UnknownKind::BrakingDeceleration:
-      return {0.0, 0.02};  // absolute 0.05 g .. the road friction
-  }
-  return {1.0, 1.0};
-}
-
-double current_value(const Scenario& scenario, const UnknownSpec& spec) {
-  const StartState* start = spec.vehicle >= 0 ? &scenario.start[spec.vehicle] : nullptr;
-  switch (spec.kind) {
-    case UnknownKind::Speed:
-      return start->speed;
-    case UnknownKind::Heading:
-      return start->heading;
-    case UnknownKind::X:
-      return start->x;
-    case UnknownKind::Y:
-      return start->y;
-    case UnknownKind::Sideslip:
-      return start->sideslip;
-    case UnknownKind::YawRate:
-      return start->yaw_rate;
-    case UnknownKind::Articulation:
-      return start->articulation;
-    case UnknownKind::ArticulationRate:
-      return start->articulation_rate;
-    case UnknownKind::BrakeScale:
-      return 1.0;
-    case UnknownKind::SurfaceFriction:
-      return scenario.surface.friction;
-    case UnknownKind::InterVehicleFriction:
-      return scenario.simulation.inter_vehicle_friction;
-    case UnknownKind::StiffnessScale:
-    case UnknownKind::RestitutionScale:
-    case UnknownKind::SteerScale:
-    case UnknownKind::EdrScale:
-    case UnknownKind::EdrSpeedScale:
-      return 1.0;
-    case UnknownKind::BrakeTime:
-    case UnknownKind::SteerTime:
-    case UnknownKind::EdrTimeZero:
-      return 0.0;
-    case UnknownKind::BrakingDeceleration:
-      return kBrakingDecelerationFraction * scenario.surface.friction;
-  }
-  return 0.0;
-}
-
-// The EDR item of a vehicle, or nullptr.
-const EdrEvidence* edr_of(const Scenario& scenario, int vehicle) {
-  for (const EdrEvidence& edr : scenario.evidence.edr) {
-    if (edr.vehicle == vehicle) return &edr;
-  }
-  return nullptr;
-}
-
 // Does the case have evidence a collision alone explains (crush, departure, delta-V), or of
 // the motion after it (rest, positions, marks)?
 bool has_collision_evidence(const Evidence& e) {
@@ -126,12 +27,13 @@ bool has_trajectory_evidence(const Evidence& e) {
 std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
   std::vector<UnknownSpec> out;
   const Evidence& e = scenario.evidence;
-  const auto add = [&](const std::string& name, UnknownKind kind, int vehicle, double sd) {
+  // With its default prior (UnknownKindInfo::default_prior_sd).
+  const auto add = [&](const std::string& name, UnknownKind kind, int vehicle) {
     UnknownSpec spec;
     spec.name = name;
     spec.kind = kind;
     spec.vehicle = vehicle;
-    spec.prior = PriorSpec{std::nullopt, sd};
+    spec.prior = PriorSpec{std::nullopt, unknown_kind(kind).default_prior_sd(scenario, vehicle)};
     out.push_back(spec);
   };
   int structures = 0;
@@ -140,16 +42,15 @@ std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
     for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
       const Vehicle& v = scenario.vehicles[i];
       if (v.fixed || !v.structure) continue;
-      add(v.id + ".stiffness", UnknownKind::StiffnessScale, static_cast<int>(i), kStiffnessLogSd);
+      add(v.id + ".stiffness", UnknownKind::StiffnessScale, static_cast<int>(i));
     }
   }
   if (has_collision_evidence(e) && scenario.vehicles.size() >= 2 && structures >= 1) {
-    add("restitution", UnknownKind::RestitutionScale, -1, kRestitutionLogSd);
-    add("inter_vehicle_friction", UnknownKind::InterVehicleFriction, -1, kInterVehicleFrictionSd);
+    add("restitution", UnknownKind::RestitutionScale, -1);
+    add("inter_vehicle_friction", UnknownKind::InterVehicleFriction, -1);
   }
   if (has_trajectory_evidence(e)) {
-    add("surface.friction", UnknownKind::SurfaceFriction, -1,
-        kSurfaceFrictionRelativeSd * scenario.surface.friction);
+    add("surface.friction", UnknownKind::SurfaceFriction, -1);
   }
   // Every event data recorder (fit/fit.md, "EDR evidence"): with a delta-V pulse, its time
   // zero within the record's window (no prior: uniform over it; a window of no width is a time
@@ -166,19 +67,129 @@ std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
       time_zero.vehicle = edr.vehicle;
       out.push_back(time_zero);
     }
-    if (has_pulse) add(id + ".edr_scale", UnknownKind::EdrScale, edr.vehicle, kEdrScaleLogSd);
-    if (!edr.pre_crash.empty()) {
-      add(id + ".edr_speed_scale", UnknownKind::EdrSpeedScale, edr.vehicle,
-          speed_scale_log_sd(edr));
-    }
+    if (has_pulse) add(id + ".edr_scale", UnknownKind::EdrScale, edr.vehicle);
+    if (!edr.pre_crash.empty())
+      add(id + ".edr_speed_scale", UnknownKind::EdrSpeedScale, edr.vehicle);
     const bool braked = std::any_of(edr.pre_crash.begin(), edr.pre_crash.end(),
                                     [](const EdrPreCrashSample& p) { return p.brake; });
-    if (braked) {
-      add(id + ".braking_deceleration", UnknownKind::BrakingDeceleration, edr.vehicle,
-          kBrakingDecelerationRelativeSd * scenario.surface.friction);
-    }
+    if (braked) add(id + ".braking_deceleration", UnknownKind::BrakingDeceleration, edr.vehicle);
   }
   return out;
+}
+
+// The unknowns a fit varies: the fit section's (by default the start speed of every moving
+// vehicle), then the default nuisance parameters it neither lists nor fixes, and that
+// fit.uncertain does not let Monte Carlo draw; `is_nuisance` marks those.
+std::vector<UnknownSpec> unknown_specs(const Scenario& scenario, const FitSpec& spec,
+                                       std::vector<bool>* is_nuisance) {
+  std::vector<UnknownSpec> specs = spec.unknowns;
+  if (specs.empty()) {
+    for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+      if (scenario.vehicles[i].fixed) continue;
+      UnknownSpec speed;
+      speed.name = scenario.vehicles[i].id + ".speed";
+      speed.kind = UnknownKind::Speed;
+      speed.vehicle = static_cast<int>(i);
+      specs.push_back(speed);
+    }
+  }
+  is_nuisance->assign(specs.size(), false);
+  if (!spec.model_uncertainty.automatic) return specs;
+  const std::vector<std::string>& fixed = spec.model_uncertainty.fixed;
+  for (const UnknownSpec& n : default_nuisance(scenario)) {
+    const bool listed = std::any_of(specs.begin(), specs.end(),
+                                    [&](const UnknownSpec& s) { return s.name == n.name; });
+    const bool held = std::find(fixed.begin(), fixed.end(), n.name) != fixed.end();
+    // An input that fit.uncertain lets Monte Carlo draw is not also fitted.
+    const bool drawn = std::any_of(spec.uncertain.begin(), spec.uncertain.end(),
+                                   [&](const UncertainInput& in) { return in.name == n.name; });
+    if (listed || held || drawn) continue;
+    specs.push_back(n);
+    is_nuisance->push_back(true);
+  }
+  return specs;
+}
+
+// The bounds of an unknown whose spec gives none (DefaultBounds), `u->start` set.
+void set_default_bounds(const Scenario& scenario, const UnknownKindInfo& kind, int vehicle,
+                        Unknown* u) {
+  switch (kind.bounds) {
+    case DefaultBounds::Absolute:
+      u->lower = kind.lower;
+      u->upper = kind.upper;
+      break;
+    case DefaultBounds::EdrWindow:
+      if (const EdrEvidence* edr = edr_of(scenario, vehicle)) {
+        u->lower = edr->time_zero_min;
+        u->upper = edr->time_zero_max;
+      }
+      break;
+    case DefaultBounds::UpToFriction:
+      // A tyre cannot decelerate the car by more than the road friction times g.
+      u->lower = kind.lower;
+      u->upper = std::max(kind.lower, scenario.surface.friction);
+      break;
+    case DefaultBounds::AroundStart:
+      u->lower = u->start - kind.half_width;
+      u->upper = u->start + kind.half_width;
+      break;
+  }
+}
+
+// The prior of an unknown from its spec; without bounds of its own, an unknown with a prior
+// ranges over mean +- 4 sd (in ln for a factor), within the kind's natural limits.
+void set_prior(const UnknownSpec& s, const UnknownKindInfo& kind, Unknown* u) {
+  Prior prior;
+  prior.log_normal = kind.factor;
+  prior.mean = s.prior->mean.value_or(u->start);
+  prior.sd = s.prior->sd;
+  u->prior = prior;
+  if (s.within || s.min || s.max) return;
+  const double reach = kPriorBoundSds * prior.sd;
+  const double low = prior.log_normal ? prior.mean * std::exp(-reach) : prior.mean - reach;
+  const double high = prior.log_normal ? prior.mean * std::exp(reach) : prior.mean + reach;
+  const bool limited = kind.bounds != DefaultBounds::AroundStart;
+  if (kind.bounds_with_prior) {
+    u->lower = kind.bounds_with_prior->first;
+    u->upper = kind.bounds_with_prior->second;
+  }
+  u->lower = limited ? std::max(u->lower, low) : low;
+  u->upper = limited ? std::min(u->upper, high) : high;
+}
+
+// One unknown of the parameter set from its spec; `errors` receives its impossible bounds.
+Unknown make_unknown(const Scenario& scenario, const UnknownSpec& s, bool is_nuisance,
+                     std::vector<std::string>* errors) {
+  const UnknownKindInfo& kind = unknown_kind(s.kind);
+  Unknown u;
+  u.name = s.name;
+  u.kind = s.kind;
+  u.vehicle = s.vehicle;
+  u.dimension = kind.dimension;
+  u.start = kind.case_value(scenario, s.vehicle);
+  u.scale = kind.scale;
+  set_default_bounds(scenario, kind, s.vehicle, &u);
+  u.nuisance = is_nuisance || (s.prior && kind.model_input);
+  u.listed = !is_nuisance;
+  if (s.prior) set_prior(s, kind, &u);
+  if (s.within) {
+    u.lower = u.start - *s.within;
+    u.upper = u.start + *s.within;
+  }
+  if (s.min) u.lower = *s.min;
+  if (s.max) u.upper = *s.max;
+  if (s.vehicle >= 0 && static_cast<std::size_t>(s.vehicle) < scenario.vehicles.size() &&
+      scenario.vehicles[s.vehicle].fixed && s.kind != UnknownKind::StiffnessScale) {
+    errors->push_back("fit.unknowns " + u.name + ": " + scenario.vehicles[s.vehicle].id +
+                      " is a fixed object, which never moves; only its stiffness can be fitted");
+  }
+  if (!(u.upper > u.lower)) {
+    std::ostringstream out;
+    out << "fit.unknowns " << u.name << ": empty range (" << u.lower << " .. " << u.upper << " "
+        << display_unit(u.dimension) << " in SI)";
+    errors->push_back(out.str());
+  }
+  return u;
 }
 
 }  // namespace
@@ -246,136 +257,11 @@ int ParameterSet::find(UnknownKind kind, int vehicle) const {
 
 ParameterSet build_parameters(const Scenario& scenario, const FitSpec& spec,
                               std::vector<std::string>* errors) {
-  std::vector<UnknownSpec> specs = spec.unknowns;
-  if (specs.empty()) {
-    for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
-      if (scenario.vehicles[i].fixed) continue;
-      UnknownSpec speed;
-      speed.name = scenario.vehicles[i].id + ".speed";
-      speed.kind = UnknownKind::Speed;
-      speed.vehicle = static_cast<int>(i);
-      specs.push_back(speed);
-    }
-  }
-  // The default nuisance parameters the fit section neither lists nor fixes.
-  std::vector<bool> is_nuisance(specs.size(), false);
-  if (spec.model_uncertainty.automatic) {
-    const std::vector<std::string>& fixed = spec.model_uncertainty.fixed;
-    for (const UnknownSpec& n : default_nuisance(scenario)) {
-      const bool listed = std::any_of(specs.begin(), specs.end(),
-                                      [&](const UnknownSpec& s) { return s.name == n.name; });
-      const bool held = std::find(fixed.begin(), fixed.end(), n.name) != fixed.end();
-      // An input that fit.uncertain lets Monte Carlo draw is not also fitted.
-      const bool drawn = std::any_of(spec.uncertain.begin(), spec.uncertain.end(),
-                                     [&](const UncertainInput& in) { return in.name == n.name; });
-      if (listed || held || drawn) continue;
-      specs.push_back(n);
-      is_nuisance.push_back(true);
-    }
-  }
+  std::vector<bool> is_nuisance;
+  const std::vector<UnknownSpec> specs = unknown_specs(scenario, spec, &is_nuisance);
   ParameterSet set;
   for (std::size_t k = 0; k < specs.size(); ++k) {
-    const UnknownSpec& s = specs[k];
-    Unknown u;
-    u.name = s.name;
-    u.kind = s.kind;
-    u.vehicle = s.vehicle;
-    u.dimension = unknown_dimension(s.kind);
-    u.start = current_value(scenario, s);
-    const DefaultRange range = default_range(s.kind);
-    u.scale = range.scale;
-    // Absolute defaults for the kinds that have natural limits; +- half_width otherwise.
-    switch (s.kind) {
-      case UnknownKind::Speed:
-        u.lower = 0.0;
-        u.upper = 60.0;
-        break;
-      case UnknownKind::BrakeScale:
-        u.lower = 0.0;
-        u.upper = 1.0;
-        break;
-      case UnknownKind::SurfaceFriction:
-        u.lower = 0.1;
-        u.upper = 1.2;
-        break;
-      case UnknownKind::InterVehicleFriction:
-        u.lower = 0.0;
-        u.upper = 1.0;
-        break;
-      case UnknownKind::StiffnessScale:
-      case UnknownKind::RestitutionScale:
-      case UnknownKind::EdrScale:
-      case UnknownKind::EdrSpeedScale:
-        u.lower = 0.2;
-        u.upper = 5.0;
-        break;
-      case UnknownKind::SteerScale:
-        u.lower = 0.0;
-        u.upper = 3.0;
-        break;
-      case UnknownKind::EdrTimeZero:
-        if (const EdrEvidence* edr = edr_of(scenario, s.vehicle)) {
-          u.lower = edr->time_zero_min;
-          u.upper = edr->time_zero_max;
-        }
-        break;
-      case UnknownKind::BrakingDeceleration:
-        // A tyre cannot decelerate the car by more than the road friction times g.
-        u.lower = kMinBrakingDeceleration;
-        u.upper = std::max(kMinBrakingDeceleration, scenario.surface.friction);
-        break;
-      default:
-        u.lower = u.start - range.half_width;
-        u.upper = u.start + range.half_width;
-        break;
-    }
-    u.nuisance = is_nuisance[k] || (s.prior && is_model_input(s.kind));
-    u.listed = !is_nuisance[k];
-    if (s.prior) {
-      Prior prior;
-      prior.log_normal = is_factor(s.kind);
-      prior.mean = s.prior->mean.value_or(u.start);
-      prior.sd = s.prior->sd;
-      u.prior = prior;
-      // Without bounds of its own, an unknown with a prior ranges over mean +- 4 sd (in ln for
-      // a factor), within the kind's natural limits.
-      if (!s.within && !s.min && !s.max) {
-        const double reach = kPriorBoundSds * prior.sd;
-        const double low = prior.log_normal ? prior.mean * std::exp(-reach) : prior.mean - reach;
-        const double high = prior.log_normal ? prior.mean * std::exp(reach) : prior.mean + reach;
-        const bool limited =
-            s.kind == UnknownKind::Speed || s.kind == UnknownKind::BrakeScale ||
-            s.kind == UnknownKind::SurfaceFriction || s.kind == UnknownKind::InterVehicleFriction ||
-            is_factor(s.kind) || s.kind == UnknownKind::SteerScale ||
-            s.kind == UnknownKind::EdrTimeZero || s.kind == UnknownKind::BrakingDeceleration;
-        // A road friction with a prior keeps only its physical limits (ice to racing tyres), so
-        // that a measured friction outside the search default 0.1 .. 1.2 stays inside.
-        if (s.kind == UnknownKind::SurfaceFriction) {
-          u.lower = kMinSurfaceFriction;
-          u.upper = kMaxSurfaceFriction;
-        }
-        u.lower = limited ? std::max(u.lower, low) : low;
-        u.upper = limited ? std::min(u.upper, high) : high;
-      }
-    }
-    if (s.within) {
-      u.lower = u.start - *s.within;
-      u.upper = u.start + *s.within;
-    }
-    if (s.min) u.lower = *s.min;
-    if (s.max) u.upper = *s.max;
-    if (s.vehicle >= 0 && static_cast<std::size_t>(s.vehicle) < scenario.vehicles.size() &&
-        scenario.vehicles[s.vehicle].fixed && s.kind != UnknownKind::StiffnessScale) {
-      errors->push_back("fit.unknowns " + u.name + ": " + scenario.vehicles[s.vehicle].id +
-                        " is a fixed object, which never moves; only its stiffness can be fitted");
-    }
-    if (!(u.upper > u.lower)) {
-      std::ostringstream out;
-      out << "fit.unknowns " << u.name << ": empty range (" << u.lower << " .. " << u.upper << " "
-          << display_unit(u.dimension) << " in SI)";
-      errors->push_back(out.str());
-    }
-    set.unknowns.push_back(u);
+    set.unknowns.push_back(make_unknown(scenario, specs[k], is_nuisance[k], errors));
   }
   return set;
 }
@@ -387,89 +273,21 @@ Scenario apply_parameters(const Scenario& base, const ParameterSet& parameters,
   return scenario;
 }
 
-namespace {
-
-// Resets the fields of `target` that unknown `u` changes to their values in `base`.
-void reset_from_base(const Scenario& base, const Unknown& u, Scenario* target) {
-  switch (u.kind) {
-    case UnknownKind::BrakeScale:
-    case UnknownKind::BrakeTime: {
-      const Vehicle& from = base.vehicles[u.vehicle];
-      Vehicle& to = target->vehicles[u.vehicle];
-      to.controls.brake = from.controls.brake;
-      if (from.trailer) to.trailer->brake = from.trailer->brake;
-      break;
-    }
-    case UnknownKind::SteerScale:
-    case UnknownKind::SteerTime:
-      target->vehicles[u.vehicle].controls.steer = base.vehicles[u.vehicle].controls.steer;
-      break;
-    case UnknownKind::StiffnessScale:
-      if (base.vehicles[u.vehicle].structure) {
-        *target->vehicles[u.vehicle].structure = *base.vehicles[u.vehicle].structure;
-      }
-      break;
-    case UnknownKind::RestitutionScale:
-      for (std::size_t v = 0; v < base.vehicles.size(); ++v) {
-        const Vehicle& from = base.vehicles[v];
-        Vehicle& to = target->vehicles[v];
-        if (from.structure) *to.structure = *from.structure;
-        if (from.trailer && from.trailer->structure) {
-          *to.trailer->structure = *from.trailer->structure;
-        }
-      }
-      break;
-    case UnknownKind::Speed:
-    case UnknownKind::Heading:
-    case UnknownKind::X:
-    case UnknownKind::Y:
-    case UnknownKind::Sideslip:
-    case UnknownKind::YawRate:
-    case UnknownKind::Articulation:
-    case UnknownKind::ArticulationRate:
-    case UnknownKind::SurfaceFriction:
-    case UnknownKind::InterVehicleFriction:
-    case UnknownKind::EdrTimeZero:
-    case UnknownKind::EdrScale:
-    case UnknownKind::EdrSpeedScale:
-    case UnknownKind::BrakingDeceleration:
-      break;  // set outright by apply_parameters, or not in the scenario at all
-  }
-}
-
-}  // namespace
-
 ModelRefresh model_parts(const ParameterSet& parameters) {
   ModelRefresh parts;
   for (const Unknown& u : parameters.unknowns) {
-    switch (u.kind) {
-      case UnknownKind::Speed:
-      case UnknownKind::Heading:
-      case UnknownKind::X:
-      case UnknownKind::Y:
-      case UnknownKind::Sideslip:
-      case UnknownKind::YawRate:
-      case UnknownKind::Articulation:
-      case UnknownKind::ArticulationRate:
+    switch (unknown_kind(u.kind).model_part) {
+      case ModelPart::StartStates:
         parts.start_states = true;
         break;
-      case UnknownKind::BrakeTime:
-        parts.trailer_bodies = true;  // a trailer's brake tables move with its vehicle's
+      case ModelPart::TrailerBodies:
+        parts.trailer_bodies = true;
         break;
-      case UnknownKind::InterVehicleFriction:
-      case UnknownKind::StiffnessScale:
-      case UnknownKind::RestitutionScale:
+      case ModelPart::Collisions:
         parts.collisions = true;
         break;
-      case UnknownKind::BrakeScale:
-      case UnknownKind::SteerScale:
-      case UnknownKind::SteerTime:
-      case UnknownKind::SurfaceFriction:
-      case UnknownKind::EdrTimeZero:
-      case UnknownKind::EdrScale:
-      case UnknownKind::EdrSpeedScale:
-      case UnknownKind::BrakingDeceleration:
-        break;  // read by the run from the scenario, or compared with the record only
+      case ModelPart::None:
+        break;
     }
   }
   return parts;
@@ -479,78 +297,12 @@ void apply_parameters(const Scenario& base, const ParameterSet& parameters,
                       const std::vector<double>& values, Scenario* target) {
   // Every field first back to the base, then the unknowns in their order: two unknowns of one
   // field (a brake table's scale and its time) compose as on a fresh copy.
-  for (const Unknown& u : parameters.unknowns) reset_from_base(base, u, target);
-  Scenario& scenario = *target;
+  for (const Unknown& u : parameters.unknowns) {
+    if (const auto reset = unknown_kind(u.kind).reset) reset(base, u.vehicle, target);
+  }
   for (int i = 0; i < parameters.size(); ++i) {
     const Unknown& u = parameters.unknowns[i];
-    const double x = values[i];
-    StartState* start = u.vehicle >= 0 ? &scenario.start[u.vehicle] : nullptr;
-    switch (u.kind) {
-      case UnknownKind::Speed:
-        start->speed = x;
-        break;
-      case UnknownKind::Heading:
-        start->heading = x;
-        break;
-      case UnknownKind::X:
-        start->x = x;
-        break;
-      case UnknownKind::Y:
-        start->y = x;
-        break;
-      case UnknownKind::Sideslip:
-        start->sideslip = x;
-        break;
-      case UnknownKind::YawRate:
-        start->yaw_rate = x;
-        break;
-      case UnknownKind::Articulation:
-        start->articulation = x;
-        break;
-      case UnknownKind::ArticulationRate:
-        start->articulation_rate = x;
-        break;
-      case UnknownKind::BrakeScale:
-        for (TimeTable& table : scenario.vehicles[u.vehicle].controls.brake) {
-          for (double& value : table.values) value *= x;
-        }
-        break;
-      case UnknownKind::BrakeTime:
-        shift_brake_tables(&scenario.vehicles[u.vehicle], x);
-        break;
-      case UnknownKind::SteerScale:
-        for (double& value : scenario.vehicles[u.vehicle].controls.steer.values) value *= x;
-        break;
-      case UnknownKind::SteerTime:
-        shift_table(&scenario.vehicles[u.vehicle].controls.steer, x);
-        break;
-      case UnknownKind::EdrTimeZero:
-      case UnknownKind::EdrScale:
-      case UnknownKind::EdrSpeedScale:
-      case UnknownKind::BrakingDeceleration:
-        break;  // compared with the record only (fit/edr.cpp)
-      case UnknownKind::SurfaceFriction:
-        scenario.surface.friction = x;
-        break;
-      case UnknownKind::InterVehicleFriction:
-        scenario.simulation.inter_vehicle_friction = x;
-        break;
-      case UnknownKind::StiffnessScale:
-        if (auto& structure = scenario.vehicles[u.vehicle].structure) {
-          scale_stiffness(&*structure, x);
-        }
-        break;
-      case UnknownKind::RestitutionScale:
-        for (Vehicle& vehicle : scenario.vehicles) {
-          for (Structure* structure :
-               {vehicle.structure ? &*vehicle.structure : nullptr,
-                vehicle.trailer && vehicle.trailer->structure ? &*vehicle.trailer->structure
-                                                              : nullptr}) {
-            if (structure != nullptr) scale_restitution(structure, x);
-          }
-        }
-        break;
-    }
+    apply_unknown(u.kind, u.vehicle, values[i], target);
   }
 }
 

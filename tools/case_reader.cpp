@@ -2038,11 +2038,11 @@ class CaseParser {
         name_ok = true;
         const std::size_t dot = name->rfind('.');
         if (*name == "surface.friction") {
-          input.kind = UncertainInput::Kind::SurfaceFriction;
+          input.kind = UnknownKind::SurfaceFriction;
         } else if (*name == "inter_vehicle_friction") {
-          input.kind = UncertainInput::Kind::InterVehicleFriction;
+          input.kind = UnknownKind::InterVehicleFriction;
         } else if (dot != std::string::npos && name->substr(dot + 1) == "stiffness") {
-          input.kind = UncertainInput::Kind::StiffnessScale;
+          input.kind = UnknownKind::StiffnessScale;
           input.vehicle = scenario_.vehicle_index(name->substr(0, dot));
           if (input.vehicle < 0 && vehicles_listed_) {
             error(*name_field, "no vehicle '" + name->substr(0, dot) + "' in the case");
@@ -2279,13 +2279,8 @@ class CaseParser {
         std::string vehicle_id;
         kind = parse_unknown_name(*name, &vehicle_id);
         if (!kind) {
-          error(*name_field, "unknown fit parameter '" + *name +
-                                 "'; expected <vehicle>.speed, .heading, .x, .y, .sideslip, "
-                                 ".yaw_rate, .brake, .articulation, .articulation_rate, "
-                                 ".stiffness, .brake_time, .steer, .steer_time, "
-                                 ".edr_time_zero, .edr_scale, .edr_speed_scale, "
-                                 ".braking_deceleration, "
-                                 "surface.friction, inter_vehicle_friction or restitution");
+          error(*name_field,
+                "unknown fit parameter '" + *name + "'; expected " + unknown_names_text());
         } else if (!vehicle_id.empty()) {
           unknown.vehicle = scenario_.vehicle_index(vehicle_id);
           const bool articulation =
