@@ -240,6 +240,187 @@ double exchange_impulse_sd(const Scenario& scenario, double fraction) {
   return std::isfinite(impulse) ? fraction * impulse : 0.0;
 }
 
+// The rest blocks: the final state of the body each item names (the vehicle, or its trailer).
+void add_rest_blocks(const std::vector<RestEvidence>& rest, const Scenario& scenario,
+                     const SimulationResult& simulation, std::vector<ResidualBlock>* blocks) {
+  auto body_of = [&](const RestEvidence& r) -> const VehicleOutcome& {
+    if (r.trailer) {
+      for (const TrailerOutcome& t : simulation.trailers) {
+        if (t.vehicle == r.vehicle) return t.body;
+      }
+    }
+    return simulation.vehicles[r.vehicle];
+  };
+  for (const RestEvidence& r : rest) {
+    ResidualBlock block;
+    block.evidence = "rest " + scenario.vehicles[r.vehicle].id + (r.trailer ? " trailer" : "");
+    const VehicleOutcome& v = body_of(r);
+    add(&block, "x", r.position.x(), v.final_state.position.x(), r.sigma_position);
+    add(&block, "y", r.position.y(), v.final_state.position.y(), r.sigma_position);
+    if (r.heading) {
+      add(&block, "heading", *r.heading * kRadToDeg, v.final_state.heading * kRadToDeg,
+          r.sigma_heading * kRadToDeg);
+    }
+    // A vehicle still moving at max_time: its final speed is a penalty (0 when at rest).
+    add(&block, "still moving (speed)", 0.0, v.at_rest ? 0.0 : v.final_state.speed(),
+        kMovingSpeedSigma, false);
+    blocks->push_back(block);
+  }
+}
+
+// The position blocks: the closest approach of the CG path (the vehicle's or its trailer's) to
+// each point, and the heading interpolated there.
+void add_position_blocks(const std::vector<PositionEvidence>& positions, const Scenario& scenario,
+                         const PathRecorder& recorder, std::vector<ResidualBlock>* blocks) {
+  for (const PositionEvidence& p : positions) {
+    ResidualBlock block;
+    block.evidence = "position " + scenario.vehicles[p.vehicle].id + (p.trailer ? " trailer" : "");
+    const std::vector<Vec2>& path =
+        p.trailer ? recorder.trailer_cg_[p.vehicle] : recorder.cg_[p.vehicle];
+    const Closest closest = closest_on_path(path, p.position);
+    add(&block, "distance", 0.0, closest.distance, p.sigma_position);
+    if (p.heading) {
+      const auto& headings =
+          p.trailer ? recorder.trailer_heading_[p.vehicle] : recorder.heading_[p.vehicle];
+      double heading = headings.empty() ? 0.0 : headings[closest.segment];
+      if (closest.segment + 1 < headings.size()) {
+        heading += closest.fraction * (headings[closest.segment + 1] - headings[closest.segment]);
+      }
+      add(&block, "heading", *p.heading * kRadToDeg, heading * kRadToDeg,
+          p.sigma_heading * kRadToDeg);
+    }
+    blocks->push_back(block);
+  }
+}
+
+// The mark blocks: the distance of each point from the path of the named wheel (or the CG).
+void add_mark_blocks(const std::vector<MarkEvidence>& marks, const Scenario& scenario,
+                     const PathRecorder& recorder, std::vector<ResidualBlock>* blocks) {
+  for (const MarkEvidence& m : marks) {
+    ResidualBlock block;
+    const std::string wheel(mark_wheel_name(m.wheel));
+    block.evidence = "mark " + scenario.vehicles[m.vehicle].id + " " + wheel;
+    const std::vector<Vec2>& path =
+        m.wheel >= 0 ? recorder.wheels_[m.vehicle][m.wheel] : recorder.cg_[m.vehicle];
+    for (std::size_t i = 0; i < m.points.size(); ++i) {
+      add(&block, "point " + std::to_string(i + 1), 0.0,
+          closest_on_path(path, m.points[i]).distance, m.sigma);
+    }
+    blocks->push_back(block);
+  }
+}
+
+// The crush blocks: the residual crush of the deformed outline at each measured station, with
+// the profile's model error (add_crush_residuals).
+void add_crush_blocks(const std::vector<CrushEvidence>& crush, const Scenario& scenario,
+                      const SimulationResult& simulation, const ResidualOptions& options,
+                      std::vector<ResidualBlock>* blocks) {
+  for (const CrushEvidence& c : crush) {
+    ResidualBlock block;
+    block.evidence = "crush " + scenario.vehicles[c.vehicle].id + " " +
+                     std::string(kSideNames[static_cast<int>(c.side)]);
+    const Vehicle& vehicle = scenario.vehicles[c.vehicle];
+    const bool has_periphery = static_cast<std::size_t>(c.vehicle) < simulation.peripheries.size();
+    std::vector<double> simulated(c.depths.size(), 0.0);
+    for (std::size_t i = 0; i < c.depths.size() && has_periphery; ++i) {
+      simulated[i] = residual_crush_at(simulation.peripheries[c.vehicle], c.side,
+                                       station_position(c, vehicle.geometry, i));
+    }
+    add_crush_residuals(&block, c.depths, simulated, c.sigma, options.crush_offset_sd,
+                        options.crush_shape_fraction);
+    blocks->push_back(block);
+  }
+}
+
+// The departure blocks: direction, speed and yaw rate of the primary separation state.
+void add_departure_blocks(const std::vector<DepartureEvidence>& departures,
+                          const Scenario& scenario, const SimulationResult& simulation,
+                          const PathRecorder& recorder, std::vector<ResidualBlock>* blocks) {
+  const auto& vehicles = simulation.vehicles;
+  for (const DepartureEvidence& d : departures) {
+    ResidualBlock block;
+    block.evidence = "departure " + scenario.vehicles[d.vehicle].id;
+    // Without contact there is no separation: the state at the closest approach stands in, so
+    // the residual stays defined and continuous as the trial moves toward contact.
+    const VehicleState state =
+        vehicles[d.vehicle].primary_separation.valid
+            ? vehicles[d.vehicle].primary_separation.state
+            : (recorder.gap_state_.size() > static_cast<std::size_t>(d.vehicle)
+                   ? recorder.gap_state_[d.vehicle]
+                   : vehicles[d.vehicle].final_state);
+    const double direction = std::atan2(state.velocity.y(), state.velocity.x()) * kRadToDeg;
+    const double measured = d.direction * kRadToDeg;
+    add(&block, "direction", measured, measured + wrap_degrees(direction - measured),
+        d.sigma_direction * kRadToDeg);
+    if (d.speed) add(&block, "speed", *d.speed, state.speed(), d.sigma_speed);
+    if (d.yaw_rate) {
+      add(&block, "yaw rate", *d.yaw_rate * kRadToDeg, state.yaw_rate * kRadToDeg,
+          d.sigma_yaw_rate * kRadToDeg);
+    }
+    blocks->push_back(block);
+  }
+}
+
+// The delta-V blocks (|collision impulse| / mass) and the speed blocks (the start speed).
+void add_scalar_blocks(const Evidence& evidence, const Scenario& scenario,
+                       const SimulationResult& simulation, std::vector<ResidualBlock>* blocks) {
+  for (const ScalarEvidence& dv : evidence.delta_v) {
+    ResidualBlock block;
+    block.evidence = "delta_v " + scenario.vehicles[dv.vehicle].id;
+    add(&block, "delta_v", dv.value, simulation.vehicles[dv.vehicle].delta_v, dv.sigma);
+    blocks->push_back(block);
+  }
+  for (const ScalarEvidence& sp : evidence.speed) {
+    ResidualBlock block;
+    block.evidence = "speed " + scenario.vehicles[sp.vehicle].id;
+    add(&block, "speed", sp.value, scenario.start[sp.vehicle].speed, sp.sigma);
+    blocks->push_back(block);
+  }
+}
+
+// The priors, after the evidence: value against prior mean, in the prior's own sd (for a
+// factor the normalized residual is ln(value / mean) / sd).
+void add_prior_blocks(const ParameterSet& parameters, const std::vector<double>& values,
+                      std::vector<ResidualBlock>* blocks) {
+  for (int i = 0; i < parameters.size(); ++i) {
+    const Unknown& u = parameters.unknowns[i];
+    if (!u.prior) continue;
+    ResidualBlock block;
+    block.evidence = "prior " + u.name;
+    // Angles as everywhere in the blocks, in degrees; a factor's sd is that of its logarithm.
+    const bool angular = u.dimension == Dimension::Angle || u.dimension == Dimension::AngularRate;
+    const double unit = angular ? kRadToDeg : 1.0;
+    add(&block, u.prior->log_normal ? "factor (sd of ln)" : "value", u.prior->mean * unit,
+        values[i] * unit, u.prior->sd * unit);
+    block.normalized.back() = u.prior->residual(values[i]);
+    blocks->push_back(block);
+  }
+}
+
+// The residual vector and the chi-square of the blocks. A residual that is not a finite number
+// (evidence far beyond anything the simulation can reach) makes the point unusable, and the
+// failure says which evidence.
+void sum_residuals(int residual_count, Evaluation* out) {
+  out->residuals.reserve(residual_count);
+  for (const ResidualBlock& block : out->blocks) {
+    out->residuals.insert(out->residuals.end(), block.normalized.begin(), block.normalized.end());
+  }
+  out->cost = 0;
+  for (double r : out->residuals) out->cost += r * r;
+  if (!std::isfinite(out->cost)) {
+    out->ok = false;
+    out->failure = "the cost is not a finite number";
+    for (const ResidualBlock& block : out->blocks) {
+      const bool finite = std::all_of(block.normalized.begin(), block.normalized.end(),
+                                      [](double r) { return std::isfinite(r * r); });
+      if (!finite) {
+        out->failure = "the residual of " + block.evidence + " is not a finite number";
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 ResidualOptions residual_options(const FitSpec& spec) {
@@ -393,103 +574,12 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
   }
   out.ok = true;
   out.contact = out.simulation.contact;
-  const auto& vehicles = out.simulation.vehicles;
-  auto id = [&](int v) { return scenario.vehicles[v].id; };
-
-  // The outcome of the body an item names: the vehicle, or its trailer.
-  auto body_of = [&](const RestEvidence& r) -> const VehicleOutcome& {
-    if (r.trailer) {
-      for (const TrailerOutcome& t : out.simulation.trailers) {
-        if (t.vehicle == r.vehicle) return t.body;
-      }
-    }
-    return vehicles[r.vehicle];
-  };
-  for (const RestEvidence& r : evidence.rest) {
-    ResidualBlock block;
-    block.evidence = "rest " + id(r.vehicle) + (r.trailer ? " trailer" : "");
-    const VehicleOutcome& v = body_of(r);
-    add(&block, "x", r.position.x(), v.final_state.position.x(), r.sigma_position);
-    add(&block, "y", r.position.y(), v.final_state.position.y(), r.sigma_position);
-    if (r.heading) {
-      add(&block, "heading", *r.heading * kRadToDeg, v.final_state.heading * kRadToDeg,
-          r.sigma_heading * kRadToDeg);
-    }
-    // A vehicle still moving at max_time: its final speed is a penalty (0 when at rest).
-    add(&block, "still moving (speed)", 0.0, v.at_rest ? 0.0 : v.final_state.speed(),
-        kMovingSpeedSigma, false);
-    out.blocks.push_back(block);
-  }
-  for (const PositionEvidence& p : evidence.positions) {
-    ResidualBlock block;
-    block.evidence = "position " + id(p.vehicle) + (p.trailer ? " trailer" : "");
-    const std::vector<Vec2>& path =
-        p.trailer ? recorder.trailer_cg_[p.vehicle] : recorder.cg_[p.vehicle];
-    const Closest closest = closest_on_path(path, p.position);
-    add(&block, "distance", 0.0, closest.distance, p.sigma_position);
-    if (p.heading) {
-      const auto& headings =
-          p.trailer ? recorder.trailer_heading_[p.vehicle] : recorder.heading_[p.vehicle];
-      double heading = headings.empty() ? 0.0 : headings[closest.segment];
-      if (closest.segment + 1 < headings.size()) {
-        heading += closest.fraction * (headings[closest.segment + 1] - headings[closest.segment]);
-      }
-      add(&block, "heading", *p.heading * kRadToDeg, heading * kRadToDeg,
-          p.sigma_heading * kRadToDeg);
-    }
-    out.blocks.push_back(block);
-  }
-  for (const MarkEvidence& m : evidence.marks) {
-    ResidualBlock block;
-    const std::string wheel(mark_wheel_name(m.wheel));
-    block.evidence = "mark " + id(m.vehicle) + " " + wheel;
-    const std::vector<Vec2>& path =
-        m.wheel >= 0 ? recorder.wheels_[m.vehicle][m.wheel] : recorder.cg_[m.vehicle];
-    for (std::size_t i = 0; i < m.points.size(); ++i) {
-      add(&block, "point " + std::to_string(i + 1), 0.0,
-          closest_on_path(path, m.points[i]).distance, m.sigma);
-    }
-    out.blocks.push_back(block);
-  }
-  for (const CrushEvidence& c : evidence.crush) {
-    ResidualBlock block;
-    block.evidence =
-        "crush " + id(c.vehicle) + " " + std::string(kSideNames[static_cast<int>(c.side)]);
-    const Vehicle& vehicle = scenario.vehicles[c.vehicle];
-    const bool has_periphery =
-        static_cast<std::size_t>(c.vehicle) < out.simulation.peripheries.size();
-    std::vector<double> simulated(c.depths.size(), 0.0);
-    for (std::size_t i = 0; i < c.depths.size() && has_periphery; ++i) {
-      simulated[i] = residual_crush_at(out.simulation.peripheries[c.vehicle], c.side,
-                                       station_position(c, vehicle.geometry, i));
-    }
-    add_crush_residuals(&block, c.depths, simulated, c.sigma, options_.crush_offset_sd,
-                        options_.crush_shape_fraction);
-    out.blocks.push_back(block);
-  }
+  add_rest_blocks(evidence.rest, scenario, out.simulation, &out.blocks);
+  add_position_blocks(evidence.positions, scenario, recorder, &out.blocks);
+  add_mark_blocks(evidence.marks, scenario, recorder, &out.blocks);
+  add_crush_blocks(evidence.crush, scenario, out.simulation, options_, &out.blocks);
   const std::size_t first_departure_block = out.blocks.size();
-  for (const DepartureEvidence& d : evidence.departure) {
-    ResidualBlock block;
-    block.evidence = "departure " + id(d.vehicle);
-    // Without contact there is no separation: the state at the closest approach stands in, so
-    // the residual stays defined and continuous as the trial moves toward contact.
-    const VehicleState state =
-        vehicles[d.vehicle].primary_separation.valid
-            ? vehicles[d.vehicle].primary_separation.state
-            : (recorder.gap_state_.size() > static_cast<std::size_t>(d.vehicle)
-                   ? recorder.gap_state_[d.vehicle]
-                   : vehicles[d.vehicle].final_state);
-    const double direction = std::atan2(state.velocity.y(), state.velocity.x()) * kRadToDeg;
-    const double measured = d.direction * kRadToDeg;
-    add(&block, "direction", measured, measured + wrap_degrees(direction - measured),
-        d.sigma_direction * kRadToDeg);
-    if (d.speed) add(&block, "speed", *d.speed, state.speed(), d.sigma_speed);
-    if (d.yaw_rate) {
-      add(&block, "yaw rate", *d.yaw_rate * kRadToDeg, state.yaw_rate * kRadToDeg,
-          d.sigma_yaw_rate * kRadToDeg);
-    }
-    out.blocks.push_back(block);
-  }
+  add_departure_blocks(evidence.departure, scenario, out.simulation, recorder, &out.blocks);
   if (exchange_impulse_sd_ > 0) {
     ResidualBlock exchange;
     exchange.evidence = "departure impulse exchange";
@@ -501,18 +591,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
         {scenario.vehicles[0].mass, scenario.vehicles[1].mass}, exchange_impulse_sd_, &exchange);
     out.blocks.push_back(exchange);
   }
-  for (const ScalarEvidence& dv : evidence.delta_v) {
-    ResidualBlock block;
-    block.evidence = "delta_v " + id(dv.vehicle);
-    add(&block, "delta_v", dv.value, vehicles[dv.vehicle].delta_v, dv.sigma);
-    out.blocks.push_back(block);
-  }
-  for (const ScalarEvidence& sp : evidence.speed) {
-    ResidualBlock block;
-    block.evidence = "speed " + id(sp.vehicle);
-    add(&block, "speed", sp.value, scenario.start[sp.vehicle].speed, sp.sigma);
-    out.blocks.push_back(block);
-  }
+  add_scalar_blocks(evidence, scenario, out.simulation, &out.blocks);
   add_edr_blocks(scenario, evidence, parameters_, values, edr_recorder, &out.blocks);
   if (needs_contact_) {
     ResidualBlock block;
@@ -521,42 +600,8 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
     add(&block, "outline gap", 0.0, std::isfinite(gap) ? gap : 100.0, kContactGapSigma, false);
     out.blocks.push_back(block);
   }
-  // The priors, after the evidence: value against prior mean, in the prior's own sd (for a
-  // factor the normalized residual is ln(value / mean) / sd).
-  for (int i = 0; i < parameters_.size(); ++i) {
-    const Unknown& u = parameters_.unknowns[i];
-    if (!u.prior) continue;
-    ResidualBlock block;
-    block.evidence = "prior " + u.name;
-    // Angles as everywhere in the blocks, in degrees; a factor's sd is that of its logarithm.
-    const bool angular = u.dimension == Dimension::Angle || u.dimension == Dimension::AngularRate;
-    const double unit = angular ? kRadToDeg : 1.0;
-    add(&block, u.prior->log_normal ? "factor (sd of ln)" : "value", u.prior->mean * unit,
-        values[i] * unit, u.prior->sd * unit);
-    block.normalized.back() = u.prior->residual(values[i]);
-    out.blocks.push_back(block);
-  }
-
-  out.residuals.reserve(residual_count_);
-  for (const ResidualBlock& block : out.blocks) {
-    out.residuals.insert(out.residuals.end(), block.normalized.begin(), block.normalized.end());
-  }
-  out.cost = 0;
-  for (double r : out.residuals) out.cost += r * r;
-  // A residual that is not a finite number (evidence far beyond anything the simulation can
-  // reach) makes the point unusable, and the failure says which evidence.
-  if (!std::isfinite(out.cost)) {
-    out.ok = false;
-    out.failure = "the cost is not a finite number";
-    for (const ResidualBlock& block : out.blocks) {
-      const bool finite = std::all_of(block.normalized.begin(), block.normalized.end(),
-                                      [](double r) { return std::isfinite(r * r); });
-      if (!finite) {
-        out.failure = "the residual of " + block.evidence + " is not a finite number";
-        break;
-      }
-    }
-  }
+  add_prior_blocks(parameters_, values, &out.blocks);
+  sum_residuals(residual_count_, &out);
   return out;
 }
 
