@@ -17,6 +17,7 @@
 #include "fit/fitter.h"
 #include "fit/parameters.h"
 #include "fit/residuals.h"
+#include "fit/unknown_kinds.h"
 #include "tests/support/synthetic_evidence.h"
 #include "tests/support/test_scenarios.h"
 #include "tools/case_reader.h"
@@ -105,6 +106,64 @@ TEST(NuisanceParameters, DefaultsFollowTheEvidence) {
   EXPECT_EQ(names(parameters(no_crush, FitSpec{})),
             (std::vector<std::string>{"V1.speed", "V2.speed", "restitution",
                                       "inter_vehicle_friction", "surface.friction"}));
+}
+
+// The table of unknown kinds: every kind's case-file name parses back to it, the message of a
+// misspelt name lists every name, and an input Monte Carlo draws (fit.uncertain) is applied as
+// the fitted unknown of its kind is.
+TEST(UnknownKinds, NamesRoundTripAndAnUncertainInputIsAppliedAsTheUnknown) {
+  ASSERT_EQ(unknown_kinds().size(), 20U);
+  for (const UnknownKindInfo& info : unknown_kinds()) {
+    const std::string name =
+        info.per_vehicle ? "car.1." + std::string(info.name) : std::string(info.name);
+    std::string vehicle;
+    EXPECT_EQ(parse_unknown_name(name, &vehicle), info.kind) << name;
+    EXPECT_EQ(vehicle, info.per_vehicle ? "car.1" : "") << name;
+    EXPECT_EQ(&unknown_kind(info.kind), &info) << name;
+    EXPECT_NE(unknown_names_text().find(info.per_vehicle ? "." + std::string(info.name) : name),
+              std::string::npos)
+        << name;
+  }
+  EXPECT_EQ(parse_unknown_name("V1.mass", nullptr), std::nullopt);
+
+  // Every Kv, A and B of a vehicle's structure.
+  const auto stiffness = [](const Scenario& scenario, int v) {
+    std::vector<double> values;
+    for (const auto& kv : scenario.vehicles[v].structure->kv) values.push_back(kv.value_or(0.0));
+    for (const auto& c : scenario.vehicles[v].structure->crash3) {
+      values.push_back(c ? c->A : 0.0);
+      values.push_back(c ? c->B : 0.0);
+    }
+    return values;
+  };
+  const Scenario s = front_to_side_with_evidence();
+  for (const UnknownKind kind : {UnknownKind::SurfaceFriction, UnknownKind::InterVehicleFriction,
+                                 UnknownKind::StiffnessScale}) {
+    FitSpec spec;
+    spec.model_uncertainty.automatic = false;
+    UnknownSpec unknown;
+    unknown.kind = kind;
+    unknown.vehicle = kind == UnknownKind::StiffnessScale ? 1 : -1;
+    unknown.name =
+        kind == UnknownKind::StiffnessScale ? "V2.stiffness" : std::string(unknown_kind(kind).name);
+    spec.unknowns = {unknown};
+    const Scenario fitted = apply_parameters(s, parameters(s, spec), {0.7});
+    Scenario drawn = s;
+    apply_unknown(kind, unknown.vehicle, 0.7, &drawn);
+    EXPECT_EQ(drawn.surface.friction, fitted.surface.friction) << unknown.name;
+    EXPECT_EQ(drawn.simulation.inter_vehicle_friction, fitted.simulation.inter_vehicle_friction)
+        << unknown.name;
+    EXPECT_EQ(stiffness(drawn, 1), stiffness(fitted, 1)) << unknown.name;
+    if (kind == UnknownKind::StiffnessScale) {
+      EXPECT_NE(stiffness(fitted, 1), stiffness(s, 1));
+    }
+    if (kind == UnknownKind::SurfaceFriction) {
+      EXPECT_EQ(fitted.surface.friction, 0.7);
+    }
+    if (kind == UnknownKind::InterVehicleFriction) {
+      EXPECT_EQ(fitted.simulation.inter_vehicle_friction, 0.7);
+    }
+  }
 }
 
 // A case fixes a default (it is then not fitted), replaces its prior by listing it, or switches
