@@ -1,10 +1,13 @@
-// The search for the unknowns that best explain the evidence (fit/fit.md):
+// The search for the unknowns that best explain the evidence (fit/fit.md, "The search"), the
+// public entry point of fit/ (fit/README.md):
 //   1. seeds (the CRASH3 estimate, the case's own start values) and quasi-random start points
-//      over the bounded box;
-//   2. a derivative-free local search with NLopt from every start (the global stage);
-//   3. refinement of the best distinct basins with NLopt;
-//   4. a Levenberg-Marquardt polish with Ceres on the residual vector, whose Jacobian gives
-//      the covariance and the standard deviations.
+//      over the bounded box (fit/search.cpp);
+//   2. a derivative-free local search with NLopt from every start (the global stage), and
+//   3. refinement of the best distinct basins with NLopt (fit/search.cpp);
+//   4. a Levenberg-Marquardt polish with Ceres on the residual vector (fit/polish.cpp);
+//   5. the covariance from its Jacobian, widened by the profile of the chi-square and capped by
+//      the ranges: the standard deviations (fit/uncertainty.cpp).
+// Monte Carlo (fit/monte_carlo.h) is declared through this header.
 // Deterministic: fixed seeds; with several threads the starts run in parallel and the results
 // are combined in start order, so they are identical for any thread count.
 #pragma once
