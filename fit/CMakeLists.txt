@@ -5,9 +5,14 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED CONFIG)
 
 add_library(smacfit_fit
-  fit_spec.cpp
+  unknown_kinds.cpp
   parameters.cpp
   residuals.cpp
+  cost_memory.cpp
+  search.cpp
+  polish.cpp
+  uncertainty.cpp
+  monte_carlo.cpp
   fitter.cpp
   crash3_seed.cpp
   edr.cpp
