@@ -78,3 +78,6 @@ smacfit_test(golden_test cli/golden_test.cpp LABELS golden)
 add_dependencies(golden_test smacfit)
 smacfit_test(batch_cli_test cli/batch_cli_test.cpp LABELS cli)
 add_dependencies(batch_cli_test smacfit)
+# check, simulate, fit, crash and batch give the same located problems for one broken case.
+smacfit_test(same_problems_test cli/same_problems_test.cpp LABELS cli)
+add_dependencies(same_problems_test smacfit)

@@ -289,5 +289,37 @@ class ConventionsTest(unittest.TestCase):
         self.assertIn("input_sha256", text)
 
 
+# The fixtures of tests/cli/same_problems_test.cpp: RICSAC 1 with one field broken.
+BROKEN_FIELDS = [
+    ("zero_mass", "mass: 2096", "mass: 0"),
+    ("negative_stiffness", 'A: "624 N/cm"', 'A: "-624 N/cm"'),
+    ("heading_not_a_number", "heading: 0, speed: 8.8", "heading: north, speed: 8.8"),
+    ("crush_of_an_unknown_vehicle", "{vehicle: V1, side: front", "{vehicle: V9, side: front"),
+    ("crush_deeper_than_a_car", "depths: [0.10, 0.14", "depths: [12.10, 0.14"),
+]
+
+
+class SameProblemsTest(unittest.TestCase):
+    """One place decides whether a case is valid: the module names the same located problems
+    as `smacfit check` for the same broken case, whichever function reads it."""
+
+    def test_every_function_names_the_problems_the_command_line_names(self):
+        with open(support.bundled_case("ricsac-01.yaml"), encoding="utf-8") as source:
+            ricsac = source.read()
+        with tempfile.TemporaryDirectory() as directory:
+            for name, before, after in BROKEN_FIELDS:
+                with self.subTest(name):
+                    self.assertIn(before, ricsac)
+                    path = support.write(directory, name + ".yaml", ricsac.replace(before, after, 1))
+                    status, _, stderr = support.run_smacfit("check", path)
+                    self.assertEqual(status, 2, stderr)
+                    expected = {line for line in stderr.splitlines() if line.startswith(path + ":")}
+                    self.assertTrue(expected, stderr)
+                    for function in (smacfit.check, smacfit.simulate, smacfit.fit, smacfit.crash):
+                        with self.assertRaises(smacfit.CaseError) as raised:
+                            function(path)
+                        self.assertEqual(set(raised.exception.errors), expected, function.__name__)
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

@@ -1,0 +1,100 @@
+// One place decides whether a case is valid: a case that breaks one rule of the model gets the
+// same located problems ("file:line:col: field: problem") from every command that reads it:
+// `check`, `simulate`, `fit`, `crash`, and `batch` in its summary. Each fixture is the RICSAC 1
+// case (cases/ricsac-01.yaml, which every command accepts) with one field broken; what the
+// Python module says of the same fixtures is tools/python/tests/test_bindings.py's.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/cli_harness.h"
+
+namespace smacfit::testing {
+namespace {
+
+struct Fixture {
+  const char* name;
+  const char* from;  // the text of cases/ricsac-01.yaml that is broken
+  const char* to;
+};
+
+// The test's name in gtest's output, not the struct's bytes.
+void PrintTo(const Fixture& fixture, std::ostream* out) { *out << fixture.name; }
+
+// One per kind of rule: reader syntax and types, units, references, and the model's ranges.
+const Fixture kFixtures[] = {
+    {"negative_wheelbase", "wheelbase: \"116 in\"", "wheelbase: \"-116 in\""},
+    {"zero_mass", "mass: 2096", "mass: 0"},
+    {"zero_yaw_inertia", "yaw_inertia: 2659", "yaw_inertia: 0"},
+    {"zero_track", "track: 1.55}", "track: 0}"},
+    {"cg_behind_the_car", "cg_to_front: 2.51", "cg_to_front: 7.51"},
+    {"negative_stiffness", "A: \"624 N/cm\"", "A: \"-624 N/cm\""},
+    {"unknown_restitution", "restitution: normal\n  - id: V2", "restitution: bouncy\n  - id: V2"},
+    {"heading_not_a_number", "heading: 0, speed: 8.8", "heading: north, speed: 8.8"},
+    {"speed_in_a_wrong_unit", "heading: 0, speed: 8.8", "heading: 0, speed: \"8.8 kg\""},
+    {"negative_max_time", "max_time: 1.0", "max_time: -1.0"},
+    {"crush_of_an_unknown_vehicle", "{vehicle: V1, side: front", "{vehicle: V9, side: front"},
+    {"crush_deeper_than_a_car", "depths: [0.10, 0.14", "depths: [12.10, 0.14"},
+    {"misspelt_key", "yaw_inertia: 5054", "yaw_inertia: 5054\n    yaw_inertai: 5054"},
+};
+
+// The located problem lines of a command's stderr (or a batch entry's errors), as a set: the
+// commands may close with different summary lines, never with different problems.
+std::set<std::string> located_lines(const std::string& text, const std::string& path) {
+  std::set<std::string> lines;
+  std::istringstream in(text);
+  const std::regex located(
+      "^" + std::regex_replace(path, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+      R"(:\d+:\d+: .*)");
+  for (std::string line; std::getline(in, line);) {
+    if (std::regex_match(line, located)) lines.insert(line);
+  }
+  return lines;
+}
+
+class SameProblemsTest : public CliHarness, public ::testing::WithParamInterface<Fixture> {};
+
+TEST_P(SameProblemsTest, EveryCommandNamesTheSameProblemsOfABrokenCase) {
+  const Fixture& fixture = GetParam();
+  const fs::path cases = dir_ / "cases";
+  fs::create_directories(cases);
+  const fs::path path = cases / (std::string(fixture.name) + ".yaml");
+  write_file(path, replaced(read_file(bundled_case("ricsac-01.yaml")), fixture.from, fixture.to));
+
+  const CommandResult check = smacfit("check " + path.string());
+  ASSERT_EQ(check.exit_status, 2) << check.out << check.err;
+  const std::set<std::string> expected = located_lines(check.err, path.string());
+  ASSERT_FALSE(expected.empty()) << check.err;
+
+  for (const std::string command : {"simulate", "fit", "crash"}) {
+    const CommandResult run =
+        smacfit(command + " " + path.string() + " --json " + (dir_ / (command + ".json")).string());
+    EXPECT_EQ(run.exit_status, 2) << command << ": " << run.err;
+    EXPECT_EQ(located_lines(run.err, path.string()), expected) << command << ":\n" << run.err;
+    EXPECT_FALSE(fs::exists(dir_ / (command + ".json"))) << command << " wrote its result";
+  }
+
+  const fs::path out = dir_ / "batch";
+  const CommandResult batch = smacfit("batch " + path.string() + " --out " + out.string());
+  EXPECT_NE(batch.exit_status, 0) << batch.err;
+  const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  std::string errors;
+  for (const nlohmann::json& entry : summary.at("cases")) {
+    for (const nlohmann::json& error : entry.at("errors"))
+      errors += error.get<std::string>() + "\n";
+  }
+  EXPECT_EQ(located_lines(errors, path.string()), expected) << "batch:\n" << errors;
+}
+
+INSTANTIATE_TEST_SUITE_P(OneRuleBroken, SameProblemsTest, ::testing::ValuesIn(kFixtures),
+                         [](const ::testing::TestParamInfo<Fixture>& param) {
+                           return std::string(param.param.name);
+                         });
+
+}  // namespace
+}  // namespace smacfit::testing
