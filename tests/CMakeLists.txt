@@ -58,6 +58,7 @@ find_package(PNG REQUIRED)
 smacfit_test(report_test report/report_test.cpp LABELS report)
 target_link_libraries(report_test PRIVATE EXPAT::EXPAT)
 add_dependencies(report_test smacfit)
+smacfit_test(fit_report_test report/fit_report_test.cpp LABELS report)
 smacfit_test(report_browser_test report/browser_test.cpp LABELS report)
 target_link_libraries(report_browser_test PRIVATE EXPAT::EXPAT PNG::PNG)
 target_compile_definitions(report_browser_test PRIVATE

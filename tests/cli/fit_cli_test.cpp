@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,6 +33,16 @@ using smacfit::testing::write_file;
 // hand; the friction nuisance has its own tests (tests/fit/nuisance_test.cpp). Shared with the
 // batch and Python tests and the batch benchmark.
 const std::string kStraightBrakingCase = smacfit::testing::test_case_text("straight-braking.yaml");
+
+// Whether a line of `text` matches `pattern` whole.
+bool has_line(const std::string& text, const std::string& pattern) {
+  const std::regex line_pattern(pattern);
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (std::regex_match(line, line_pattern)) return true;
+  }
+  return false;
+}
 
 class FitCliTest : public CliHarness {
  protected:
@@ -69,6 +80,37 @@ class FitCliTest : public CliHarness {
     EXPECT_FALSE(fs::exists(json_path));
     EXPECT_FALSE(fs::exists(report_path));
     EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+
+  // One CRASH3 answer: the fit's CRASH3 section (report and JSON) is `smacfit crash`'s result
+  // for the case, the same method and numbers. The intersection case has no departure
+  // evidence: the fit's CRASH3 said "n/a" (method damage: its start point's separation
+  // velocities are those of evidence.departure only) where `crash`, with the trajectory
+  // analysis of the rest positions, gives 16.44 / 9.05 m/s by momentum.
+  void expect_crash_commands_answer(const std::string& case_path, const nlohmann::json& fit,
+                                    const std::string& report) const {
+    const fs::path crash_json = dir_ / "crash.json";
+    const CommandResult crash = smacfit("crash " + case_path + " --json " + crash_json.string());
+    ASSERT_EQ(crash.exit_status, 0) << crash.err;
+    const nlohmann::json c = nlohmann::json::parse(read_file(crash_json));
+    EXPECT_EQ(c["method"], "momentum");
+    EXPECT_EQ(fit["crash3"]["method"], c["method"]);
+    ASSERT_EQ(fit["crash3"]["vehicles"].size(), c["vehicles"].size());
+    for (std::size_t v = 0; v < c["vehicles"].size(); ++v) {
+      const nlohmann::json& mine = fit["crash3"]["vehicles"][v];
+      const nlohmann::json& theirs = c["vehicles"][v];
+      EXPECT_EQ(mine["id"], theirs["id"]);
+      EXPECT_EQ(mine["impact_speed"], theirs["impact_speed"]);
+      EXPECT_EQ(mine["delta_v"], theirs["delta_v"]);
+      EXPECT_EQ(mine["impact_speed_method"], "momentum");
+      EXPECT_EQ(mine["separation_source"], "trajectory");
+    }
+    EXPECT_EQ(fit["crash3"]["seed"]["method"], "damage");  // what seeded the search
+    EXPECT_NE(report.find("| V1 | 8.63 m/s | "), std::string::npos) << report;
+    EXPECT_NE(report.find("| 16.44 m/s (momentum) |"), std::string::npos) << report;
+    EXPECT_NE(report.find("| 9.05 m/s (momentum) |"), std::string::npos) << report;
+    EXPECT_NE(report.find("**The search's CRASH3 start point differs:**"), std::string::npos)
+        << report;
   }
 };
 
@@ -142,12 +184,14 @@ TEST_F(FitCliTest, ResidualReportMatchesAHandComputation) {
   EXPECT_EQ(j["degrees_of_freedom"], 2);
   const std::string report = read_file(report_path);
   EXPECT_EQ(report, r.out);  // the report printed is the report written
-  EXPECT_NE(report.find("| rest V1 | y | 0.600 | 0.000 | 0.300 | -2.00 | 30.8 % |"),
+  // Each row with its unit, at the decimals of two significant digits of its sigma.
+  EXPECT_NE(report.find("| rest V1 | y | m | 0.60 | 0.00 | 0.30 | -2.00 | 30.8 % |"),
             std::string::npos)
       << report;
-  EXPECT_NE(report.find("| rest V1 | heading | 15.000 | 0.000 | 5.000 | -3.00 | 69.2 % |"),
+  EXPECT_NE(report.find("| rest V1 | heading | deg | 15.0 | 0.0 | 5.0 | -3.00 | 69.2 % |"),
             std::string::npos)
       << report;
+  EXPECT_EQ(report.find("-0.0"), std::string::npos) << report;
   EXPECT_NE(report.find("Cost (chi-square) 13.000 over 4 residuals, 2 degrees of freedom"),
             std::string::npos)
       << report;
@@ -265,7 +309,14 @@ TEST_F(FitCliTest, EveryMarkdownTableHasOneSeparatorCellPerColumn) {
       for (const std::string& cell : cells) EXPECT_EQ(cell, "---") << line;
     }
   }
-  EXPECT_EQ(tables, 5) << report;  // unknowns, vehicles, residuals, CRASH3, alternatives
+  // Unknowns, vehicles, residuals, alternatives; no CRASH3 table: the case has no crush
+  // evidence, and the section says why `smacfit crash` refuses it, located, instead of a table
+  // of "n/a".
+  EXPECT_EQ(tables, 4) << report;
+  EXPECT_NE(report.find("CRASH3 was not run: `smacfit crash` refuses this case:\n\n- " +
+                        case_path.string() + ":"),
+            std::string::npos)
+      << report;
   EXPECT_NE(report.find("| cost | V1.speed | inter_vehicle_friction |\n|---|---|---|\n"),
             std::string::npos)
       << report;
@@ -336,9 +387,9 @@ TEST_F(FitCliTest, NotConvergedExitsThreeAndStillWritesTheResults) {
 
 // The worked example, as the README runs it: the synthetic intersection case is fitted from its
 // rest positions, tire marks and crush profiles with a point of impact under priors, and the
-// truth it was made from (tools/scripts/make_synthetic_intersection.py: 15.6 and 9.4 m/s) lies within
-// 2 sd of each fitted speed; the fit is called good and every default nuisance parameter is in
-// the result with its prior. `check` lists the priors the fit will use.
+// truth it was made from (tools/scripts/make_synthetic_intersection.py: 15.6 and 9.4 m/s) lies
+// within 2 sd of each fitted speed; the fit is called good and every default nuisance parameter is
+// in the result with its prior. `check` lists the priors the fit will use.
 TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
   const std::string case_path = smacfit::testing::bundled_case("intersection-synthetic.yaml");
   const CommandResult check = smacfit("check " + case_path);
@@ -355,6 +406,7 @@ TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
   EXPECT_EQ(j["quality"], "good");
+  expect_crash_commands_answer(case_path, j, r.out);
   const std::vector<std::pair<std::string, double>> truth = {{"V1.speed", 15.6}, {"V2.speed", 9.4}};
   std::vector<std::string> names;
   std::vector<std::string> nuisance;
@@ -392,7 +444,30 @@ TEST_F(FitCliTest, EdrWorkedExampleRecoversItsTruthAndPlotsTheRecord) {
                                   " --html " + html_path.string());
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
-  EXPECT_EQ(j["quality"], "good");
+  // p = 1.0000 at chi-square/dof 0.11: the synthetic record's sigmas are wide, and the verdict
+  // says so (it said "good").
+  EXPECT_EQ(j["quality"], "suspiciously good");
+  EXPECT_NE(r.out.find("**fit suspiciously good**"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("**Suspiciously good fit:** p > 0.999"), std::string::npos) << r.out;
+  // Each quantity with its unit: the time zero in ms, the deceleration in g, the EDR's rows in
+  // km/h like its plot; the message not said twice after the status.
+  EXPECT_TRUE(
+      has_line(r.out, R"(\| V1\.edr_time_zero \| \d\.\d ms \| \d\.\d ms \| -20 ms \| 20 ms \|.*)"))
+      << r.out;
+  EXPECT_TRUE(has_line(r.out, R"(\| V1\.braking_deceleration \| 0\.\d{3} g \| 0\.0\d{2} g \|.*)"))
+      << r.out;
+  EXPECT_TRUE(
+      has_line(r.out, R"(\| edr V1 pre-crash speed \| t = -2\.000 s \| km/h \| 84\.0 \| .*)"))
+      << r.out;
+  EXPECT_EQ(r.out.find("(converged)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("-0.00 "), std::string::npos) << r.out;
+  // The restitution factor stays at its prior (0.97 +- 0.47 against median 1, sd of ln 0.5).
+  for (const nlohmann::json& u : j["nuisance_parameters"]) {
+    EXPECT_EQ(u["set_by_prior"], u["name"] == "restitution") << u["name"];
+  }
+  EXPECT_TRUE(
+      has_line(r.out, R"(\| restitution \| 0\.\d\d \| 0\.\d\d \| .*\*\*set by its prior.*)"))
+      << r.out;
   for (const nlohmann::json& u : j["unknowns"]) {
     const double truth = u["name"] == "V1.speed" ? 17.0 : 8.5;
     ASSERT_TRUE(u["sd"].is_number()) << u["name"];

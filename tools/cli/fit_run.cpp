@@ -93,6 +93,7 @@ FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options) {
   plan.threads = options.threads;
   plan.crash3 = crash3_seed(scenario, plan.parameters);
   add_crash3_seed(plan.crash3, &fit_options);
+  plan.crash3_case = analyze_case_crash3(scenario, 0.0);
   plan.model.emplace(scenario, plan.parameters, residual_options(case_file.fit));
   return plan;
 }
@@ -129,9 +130,10 @@ FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSumma
     run["posterior"] = plan.posterior ? plan.posterior->samples : 0;
     run["posterior_evaluations"] = posterior->evaluations;
   }
-  run_result.report =
-      markdown_report(case_file, plan.parameters, summary, plan.crash3, mc, run, posterior);
-  run_result.result = fit_json(case_file, plan.parameters, summary, plan.crash3, mc, run);
+  const FitReportInput report_input{
+      case_file, plan.parameters, summary, plan.crash3_case, plan.crash3, mc, run, posterior};
+  run_result.report = markdown_report(report_input);
+  run_result.result = fit_json(report_input);
   if (posterior && posterior->ok) {
     run_result.result["posterior"] =
         posterior_json(plan.parameters, case_file.scenario, *posterior);

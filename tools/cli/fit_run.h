@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/crash3_case.h"
 #include "fit/crash3_seed.h"
 #include "fit/fitter.h"
 #include "fit/parameters.h"
@@ -53,6 +54,8 @@ struct FitPlan {
   ParameterSet parameters;
   FitOptions fit_options;
   Crash3Seed crash3;
+  // `smacfit crash`'s analysis of the case: the CRASH3 answer the report and result give.
+  Crash3CaseAnalysis crash3_case;
   std::optional<ResidualModel> model;
   int monte_carlo = 0;
   int threads = 1;

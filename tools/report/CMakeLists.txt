@@ -5,6 +5,7 @@ add_library(smacfit_report
   results_json.cpp
   crash_report.cpp
   fit_report.cpp
+  quantity_text.cpp
   simulation_report.cpp
   warning_text.cpp
   trace_csv.cpp

@@ -110,8 +110,9 @@ void read_header_fields(const Json& result, HostileReader* in, SummaryEntry* ent
     }
   }
   entry->quality = in->text(result, "quality", "");
-  if (in->ok() && !one_of(*entry->quality, {"good", "questionable", "poor", "unassessed"})) {
-    in->fail("quality", "not good, questionable, poor or unassessed");
+  if (in->ok() && !one_of(*entry->quality,
+                          {"good", "suspiciously good", "questionable", "poor", "unassessed"})) {
+    in->fail("quality", "not good, suspiciously good, questionable, poor or unassessed");
   }
   entry->cost = in->number(result, "cost", "", true);
   const Json& dof = in->member(result, "degrees_of_freedom", "");
