@@ -169,6 +169,47 @@ TEST_F(CliTest, CheckReportsProblemsOrWhatWasRead) {
   EXPECT_NE(bad.err.find("vehicles[0].mass"), std::string::npos) << bad.err;
 }
 
+// `check --json`: the case as read, SI with angles in degrees, with what would stop `crash`
+// (a case without crush evidence), located; the text is still printed. Bad input writes
+// nothing, and an input is never written over.
+TEST_F(CliTest, CheckWritesTheCaseAsReadAsJsonAndNothingOnBadInput) {
+  const std::string case_path = bundled("spin-out-gravel-shoulder.yaml");
+  const fs::path json_path = dir_ / "check.json";
+  const CommandResult good = smacfit("check " + case_path + " --json " + json_path.string());
+  ASSERT_EQ(good.exit_status, 0) << good.err;
+  EXPECT_NE(good.out.find("no problems found"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
+  EXPECT_EQ(j["format"], "smacfit-result/1");
+  EXPECT_EQ(j["command"], "check");
+  EXPECT_EQ(j["summary"], good.out.substr(0, j["summary"].get<std::string>().size()));
+  ASSERT_FALSE(j["vehicles"].empty());
+  const nlohmann::json& v = j["vehicles"][0];
+  EXPECT_GT(v["mass"].get<double>(), 0.0);
+  EXPECT_TRUE(v["start"]["heading"].is_number());
+  EXPECT_TRUE(v["geometry"]["wheelbase"].is_number());
+  EXPECT_EQ(j["run"]["input_sha256"].get<std::string>().size(), 64u);
+  ASSERT_FALSE(j["would_not_run"]["crash"].empty());
+  const nlohmann::json& problem = j["would_not_run"]["crash"][0];
+  EXPECT_EQ(problem["field"], "evidence.crush");
+  EXPECT_GT(problem["line"].get<int>(), 0);
+  EXPECT_EQ(problem["file"], case_path);
+
+  const fs::path bad_path = dir_ / "bad.yaml";
+  write_file(bad_path, kBadCase);
+  const fs::path bad_json = dir_ / "bad.json";
+  const CommandResult bad = smacfit("check " + bad_path.string() + " --json " + bad_json.string());
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_NE(bad.err.find(bad_path.string() + ":5:"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(bad_json));
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+
+  const std::string before = read_file(bad_path);
+  const CommandResult over = smacfit("check " + bad_path.string() + " --json " + bad_path.string());
+  EXPECT_EQ(over.exit_status, 2);
+  EXPECT_NE(over.err.find("an input is never overwritten"), std::string::npos) << over.err;
+  EXPECT_EQ(read_file(bad_path), before);
+}
+
 // Crush summaries: a profile only across a damaged width of at least 1 cm, every station no
 // deeper than the side's deepest residual crush. In RICSAC 3 (cases/ricsac-03.yaml) the
 // Torino's bumper corner leaves residual crush at a single vector of its right side: that

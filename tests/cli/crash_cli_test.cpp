@@ -355,4 +355,47 @@ TEST_F(CrashCliTest, StiffnessRejectsAWrongUnitNamingTheOption) {
   EXPECT_FALSE(fs::exists(json_path));
 }
 
+// `crash --html`: the report as one self-contained page (no external resource) with the case's
+// SHA-256, the result table, the text report and the `--json` object embedded, the same object
+// `--json` writes. Bad input writes nothing; an input is never written over.
+TEST_F(CrashCliTest, HtmlIsOneSelfContainedPageWithTheResult) {
+  const std::string case_path = bundled("intersection-synthetic.yaml");
+  const fs::path html_path = dir_ / "crash.html";
+  const fs::path json_path = dir_ / "crash.json";
+  const CommandResult r = smacfit("crash " + case_path + " --html " + html_path.string() +
+                                  " --json " + json_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::string html = read_file(html_path);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(html.find("</html>"), std::string::npos);
+  for (const char* external : {"src=", "href=", "http://", "https://", "@import"}) {
+    EXPECT_EQ(html.find(external), std::string::npos) << external;
+  }
+  const nlohmann::json result = nlohmann::json::parse(read_file(json_path));
+  EXPECT_NE(html.find(result["run"]["input_sha256"].get<std::string>()), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"number\">16.44</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td class=\"number\">9.05</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("IMPACT SPEEDS"), std::string::npos);
+  const std::string open = "<script type=\"application/json\" id=\"smacfit-result\">";
+  const std::size_t from = html.find(open);
+  ASSERT_NE(from, std::string::npos);
+  const std::size_t to = html.find("</script>", from);
+  ASSERT_NE(to, std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(html.substr(from + open.size(), to - from - open.size())),
+            result);
+
+  const fs::path bad_path = dir_ / "bad.yaml";
+  write_file(bad_path, replaced(ricsac1_text(), "  crush:", "  crushh:"));
+  const fs::path bad_html = dir_ / "bad.html";
+  const CommandResult bad = smacfit("crash " + bad_path.string() + " --html " + bad_html.string());
+  EXPECT_EQ(bad.exit_status, 2) << bad.err;
+  EXPECT_FALSE(fs::exists(bad_html));
+
+  const std::string before = read_file(bad_path);
+  const CommandResult over = smacfit("crash " + bad_path.string() + " --html " + bad_path.string());
+  EXPECT_EQ(over.exit_status, 2);
+  EXPECT_NE(over.err.find("an input is never overwritten"), std::string::npos) << over.err;
+  EXPECT_EQ(read_file(bad_path), before);
+}
+
 }  // namespace

@@ -7,16 +7,22 @@
 #include "tools/case/case_summary.h"
 #include "tools/case/input_text.h"
 #include "tools/cli/cli_support.h"
+#include "tools/cli/output_files.h"
+#include "tools/report/case_json.h"
 
 namespace smacfit {
 
 // The case must pass every rule of `simulate`, and of `fit` when it has a fit section (it is
 // meant to be fitted); what would stop `crash` (or `fit`, without a fit section) is listed.
-int run_check_command(const std::string& path) {
+int run_check_command(const std::string& path, const std::string& json_path) {
   CaseFile case_file;
   if (!load_case(path, &case_file, std::cerr)) return kExitBadInput;
   const CaseCommand required = case_file.has_fit_section ? CaseCommand::Fit : CaseCommand::Simulate;
   if (!report_command_problems(case_file, required, std::cerr)) return kExitBadInput;
+  const std::vector<Diagnostic> crash_problems = case_problems(case_file, CaseCommand::Crash);
+  const std::vector<Diagnostic> fit_problems = case_file.has_fit_section
+                                                   ? std::vector<Diagnostic>{}
+                                                   : case_problems(case_file, CaseCommand::Fit);
   std::ostringstream out;
   out << describe_case(case_file);
   const auto list = [&](const char* command, const std::vector<Diagnostic>& problems) {
@@ -24,11 +30,15 @@ int run_check_command(const std::string& path) {
     out << "\n`smacfit " << command << "` would not run on this case:\n";
     for (const Diagnostic& d : problems) out << "  " << d.to_string() << '\n';
   };
-  list("crash", case_problems(case_file, CaseCommand::Crash));
-  if (!case_file.has_fit_section) list("fit", case_problems(case_file, CaseCommand::Fit));
+  list("crash", crash_problems);
+  list("fit", fit_problems);
   out << "\n" << printable(path) << ": no problems found\n";
-  std::cout << out.str();
-  return kExitOk;
+  OutputFiles outputs;
+  if (!json_path.empty()) {
+    outputs.add_json(json_path, check_result_json(case_file, crash_problems, fit_problems), 2);
+  }
+  outputs.set_stdout(out.str());
+  return outputs.commit(std::cout, std::cerr);
 }
 
 }  // namespace smacfit

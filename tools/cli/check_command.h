@@ -1,12 +1,13 @@
 // `smacfit check`: a case read and checked against the rules of every command; what was read
-// printed with its units.
+// printed with its units, and with --json written as an object (tools/report/case_json.h).
 #pragma once
 
 #include <string>
 
 namespace smacfit {
 
-// Exit status 0, or 2 when the case has problems (each on stderr, located).
-int run_check_command(const std::string& path);
+// Exit status 0, or 2 when the case has problems (each on stderr, located; nothing written).
+// `json_path` empty: no JSON file.
+int run_check_command(const std::string& path, const std::string& json_path = "");
 
 }  // namespace smacfit

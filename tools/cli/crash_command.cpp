@@ -17,6 +17,7 @@
 #include "tools/case/input_text.h"
 #include "tools/cli/cli_support.h"
 #include "tools/cli/output_files.h"
+#include "tools/report/crash_page.h"
 #include "tools/report/crash_report.h"
 #include "tools/report/results_json.h"
 #include "tools/report/text_format.h"
@@ -49,6 +50,7 @@ int run_crash_command(const std::string& case_path, const CrashCommandOptions& o
   if (!options.json_path.empty()) {
     outputs.add_json(options.json_path, crash_result_json(case_file, analysis), 2);
   }
+  if (!options.html_path.empty()) outputs.add(options.html_path, crash_html(case_file, analysis));
   outputs.set_stdout(crash_report(case_file, analysis));
   return outputs.commit(out, err);
 }

@@ -10,11 +10,12 @@ namespace smacfit {
 
 struct CrashCommandOptions {
   std::string json_path;     // empty: no JSON file
+  std::string html_path;     // empty: no HTML page
   double restitution = 0.0;  // e, 0 = classic CRASH3 (common velocity at maximum engagement)
 };
 
-// `smacfit crash CASE [--json OUT]`: exit status 0, or 2 for bad input (messages on `err`, each
-// "file:line:column: field: problem", nothing written).
+// `smacfit crash CASE [--json OUT] [--html OUT]`: exit status 0, or 2 for bad input (messages on
+// `err`, each "file:line:column: field: problem", nothing written).
 int run_crash_command(const std::string& case_path, const CrashCommandOptions& options,
                       std::ostream& out, std::ostream& err);
 

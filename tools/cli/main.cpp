@@ -55,10 +55,13 @@ bool command_is_known(int argc, char** argv, const std::vector<std::string>& com
   return false;
 }
 
-void add_check(CLI::App& app, std::string* case_path) {
+void add_check(CLI::App& app, std::string* case_path, std::string* json_path) {
   CLI::App* command = app.add_subcommand(
       "check", "Validate a case file and print what was read, with units (exit 2 on problems)");
   command->add_option("CASE", *case_path, "Case file (.yaml or .json)")->required();
+  command->add_option("--json", *json_path,
+                      "Write the case as read (SI, angles in degrees) with what would stop "
+                      "`crash` and `fit` (format smacfit-result/1) to this file");
 }
 
 void add_simulate(CLI::App& app, SimulateCommandOptions* options) {
@@ -138,6 +141,8 @@ void add_crash(CLI::App& app, std::string* case_path, CrashCommandOptions* optio
   command->add_option("CASE", *case_path, "Case file (.yaml or .json)")->required();
   command->add_option("--json", options->json_path,
                       "Write the result object (format smacfit-result/1) to this file");
+  command->add_option("--html", options->html_path,
+                      "Write the report as one self-contained HTML page to this file");
   command->add_option("--restitution", options->restitution,
                       "Coefficient of restitution e (0 <= e < 1) applied to the damage "
                       "delta-V as (1 + e) (default 0: classic CRASH3, common velocity)");
@@ -215,6 +220,7 @@ void add_report(CLI::App& app, ReportCommandOptions* options) {
 // Every command's options, bound to the command line by the add_* functions.
 struct CommandLine {
   std::string case_path;  // check, crash
+  std::string check_json_path;
   SimulateCommandOptions simulate;
   FitCommandOptions fit;
   CrashCommandOptions crash;
@@ -226,9 +232,15 @@ struct CommandLine {
 // Runs the command that was parsed, after refusing any output that would destroy an input.
 int dispatch(const CLI::App& app, const CommandLine& c) {
   const auto parsed = [&app](const char* name) { return app.got_subcommand(name); };
-  if (parsed("check")) return run_check_command(c.case_path);
+  if (parsed("check")) {
+    if (!outputs_are_safe({{"CASE", c.case_path}}, {{"--json", c.check_json_path}})) {
+      return kExitBadInput;
+    }
+    return run_check_command(c.case_path, c.check_json_path);
+  }
   if (parsed("crash")) {
-    if (!outputs_are_safe({{"CASE", c.case_path}}, {{"--json", c.crash.json_path}})) {
+    if (!outputs_are_safe({{"CASE", c.case_path}},
+                          {{"--json", c.crash.json_path}, {"--html", c.crash.html_path}})) {
       return kExitBadInput;
     }
     return run_crash_command(c.case_path, c.crash, std::cout, std::cerr);
@@ -276,7 +288,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", program_version());
   CommandLine c;
-  add_check(app, &c.case_path);
+  add_check(app, &c.case_path, &c.check_json_path);
   add_simulate(app, &c.simulate);
   add_fit(app, &c.fit);
   add_crash(app, &c.case_path, &c.crash);

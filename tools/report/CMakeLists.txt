@@ -6,6 +6,8 @@ add_library(smacfit_report
   crash_report.cpp
   fit_report.cpp
   quantity_text.cpp
+  case_json.cpp
+  crash_page.cpp
   simulation_report.cpp
   warning_text.cpp
   trace_csv.cpp

@@ -1,0 +1,67 @@
+#include "tools/report/crash_page.h"
+
+#include <sstream>
+
+#include "core/units.h"
+#include "tools/case/input_text.h"
+#include "tools/report/crash_report.h"
+#include "tools/report/html_report.h"
+#include "tools/report/text_format.h"
+
+namespace smacfit {
+
+namespace {
+
+// Print-friendly and plain: the page is an exhibit, read on screen or printed to PDF.
+constexpr const char* kStyle =
+    "body{font-family:system-ui,sans-serif;margin:1.5em;color:#222;max-width:70em}\n"
+    "table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #ccc;padding:.3em .6em;"
+    "text-align:left}th{background:#f0f0f0}td.number{text-align:right;"
+    "font-variant-numeric:tabular-nums}\npre{background:#f8f8f8;padding:1em;overflow-x:auto;"
+    "font-size:.85em}\n.meta{color:#555;font-size:.9em}\n"
+    "@media print{pre{white-space:pre-wrap;background:none}}\n";
+
+std::string cell(const std::optional<double>& value, double scale, int decimals) {
+  return value ? fixed(*value * scale, decimals) : std::string("-");
+}
+
+void result_table(const Crash3CaseAnalysis& a, std::ostream& out) {
+  out << "<table>\n<tr><th>vehicle</th><th>crush energy (kJ)</th><th>delta-V (m/s)</th>"
+         "<th>PDOF (deg)</th><th>impact speed (m/s)</th><th>impact speed (km/h)</th>"
+         "<th>impact speed (mph)</th></tr>\n";
+  for (const Crash3VehicleResult& v : a.crash3.vehicles) {
+    const auto in_unit_of = [&v](const char* unit) {
+      return v.impact_speed ? fixed(in_unit(*v.impact_speed, Dimension::Speed, unit), 1)
+                            : std::string("-");
+    };
+    out << "<tr><td>" << xml_escape(v.id) << "</td><td class=\"number\">"
+        << fixed(v.crush_energy / 1000.0, 2) << "</td><td class=\"number\">"
+        << cell(v.delta_v, 1.0, 2) << "</td><td class=\"number\">" << cell(v.pdof, kRadToDeg, 1)
+        << "</td><td class=\"number\">" << cell(v.impact_speed, 1.0, 2)
+        << "</td><td class=\"number\">" << in_unit_of("km/h") << "</td><td class=\"number\">"
+        << in_unit_of("mph") << "</td></tr>\n";
+  }
+  out << "</table>\n";
+}
+
+}  // namespace
+
+std::string crash_html(const CaseFile& case_file, const Crash3CaseAnalysis& a) {
+  const std::string name = a.scenario.name;
+  std::ostringstream out;
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>smacfit "
+         "crash: "
+      << xml_escape(name) << "</title>\n<style>\n"
+      << kStyle << "</style>\n</head>\n<body>\n<h1>smacfit crash: " << xml_escape(name)
+      << "</h1>\n<p class=\"meta\">Case <code>" << xml_escape(printable(case_file.path))
+      << "</code>, SHA-256 <code>" << xml_escape(case_file.sha256) << "</code></p>\n";
+  out << "<h2>Result (method: " << xml_escape(std::string(crash3_method_name(a.crash3.method)))
+      << ")</h2>\n";
+  result_table(a, out);
+  out << "<h2>Report</h2>\n<pre>" << xml_escape(crash_report(case_file, a)) << "</pre>\n";
+  out << "<script type=\"application/json\" id=\"smacfit-result\">"
+      << embedded_json(crash_result_json(case_file, a)) << "</script>\n</body>\n</html>\n";
+  return out.str();
+}
+
+}  // namespace smacfit
