@@ -186,6 +186,27 @@ TEST_F(BatchCliTest, EveryCaseGetsItsResultAndABadCaseIsRecordedWhileTheBatchGoe
   EXPECT_EQ(index.find("href=\"bad.html\""), std::string::npos);
 }
 
+// The summary's CRASH3 columns are `smacfit crash`'s impact speeds for the case (16.44 and
+// 9.05 m/s by momentum for the intersection example, whose separation velocities come from the
+// trajectory analysis of its rest positions); they were empty.
+TEST_F(BatchCliTest, TheSummarysCrash3ColumnsAreTheCrashCommandsAnswer) {
+  const std::string text = read_file(smacfit::testing::bundled_case("intersection-synthetic.yaml"));
+  write_cases({{"intersection.yaml", replaced(text, "  starts: 16\n", "  starts: 2\n")}});
+  const fs::path out = dir_ / "out";
+  const CommandResult batch = smacfit("batch " + cases_dir().string() + " --out " + out.string());
+  ASSERT_TRUE(batch.exit_status == 0 || batch.exit_status == 3) << batch.err;
+  const nlohmann::json summary = read_json(out / "summary.json");
+  ASSERT_EQ(summary["cases"].size(), 1u);
+  const nlohmann::json& vehicles = summary["cases"][0]["vehicles"];
+  ASSERT_EQ(vehicles.size(), 2u);
+  EXPECT_NEAR(vehicles[0]["crash3_impact_speed"].get<double>(), 16.44, 0.005);
+  EXPECT_NEAR(vehicles[1]["crash3_impact_speed"].get<double>(), 9.05, 0.005);
+  const std::string csv = read_file(out / "summary.csv");
+  const std::string row = csv.substr(csv.find('\n') + 1);
+  EXPECT_NE(row.find(vehicles[0]["crash3_impact_speed"].dump()), std::string::npos) << csv;
+  EXPECT_NE(row.find(vehicles[1]["crash3_impact_speed"].dump()), std::string::npos) << csv;
+}
+
 TEST_F(BatchCliTest, ResultsAndSummaryAreIdenticalForOneAndTwoJobs) {
   write_cases({{"a.yaml", kBrakingCase}, {"b.yaml", faster_case()}, {"c.yaml", kBrakingCase}});
   const CommandResult one =
