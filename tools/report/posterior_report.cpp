@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/units.h"
+#include "tools/report/quantity_text.h"
 #include "tools/report/text_format.h"
 
 namespace smacfit {
@@ -91,11 +92,14 @@ std::string posterior_markdown(const ParameterSet& parameters, const Scenario& s
   for (int i = 0; i < parameters.size() && i < static_cast<int>(posterior.unknowns.size()); ++i) {
     const Unknown& u = parameters.unknowns[i];
     const CoordinateSummary& s = posterior.unknowns[i];
-    const std::string unit = unit_suffix(u.dimension);
-    out << "| " << u.name << " | " << fixed(shown(u, s.median), 3) << unit << " | "
-        << fixed(shown(u, s.q16), 3) << " .. " << fixed(shown(u, s.q84), 3) << " | "
-        << fixed(shown(u, s.q05), 3) << " .. " << fixed(shown(u, s.q95), 3) << " | "
-        << fixed(shown(u, s.mean), 3) << " | " << fixed(posterior.diagnostics.ess[i], 0) << " | "
+    // In the report's unit of the unknown (ms, g, deg), to two significant digits of the
+    // 68 % half-width.
+    const ReportUnit unit = unknown_unit(u);
+    const int decimals = decimals_for(0.5 * (s.q84 - s.q16) * unit.scale);
+    const auto text = [&](double si) { return clean_fixed(si * unit.scale, decimals); };
+    out << "| " << u.name << " | " << with_unit(s.median * unit.scale, unit, decimals) << " | "
+        << text(s.q16) << " .. " << text(s.q84) << " | " << text(s.q05) << " .. " << text(s.q95)
+        << " | " << text(s.mean) << " | " << fixed(posterior.diagnostics.ess[i], 0) << " | "
         << fixed(posterior.diagnostics.split_rhat[i], 4) << " | "
         << fixed(posterior.diagnostics.tau[i], 1) << " |\n";
   }
