@@ -39,9 +39,9 @@ smacfit_test(nuisance_test fit/nuisance_test.cpp LABELS fit)
 smacfit_test(edr_test fit/edr_test.cpp LABELS fit)
 smacfit_test(model_reuse_test fit/model_reuse_test.cpp LABELS fit)
 smacfit_test(ensemble_sampler_test fit/ensemble_sampler_test.cpp LABELS fit)
-# The calibration study of the error bars: 40 synthetic fits, the longest test. Registered by
-# name, not discovered: the properties of discovered tests cannot hold a list, so the second
-# label (long, which `ctest -LE long` leaves out) would be lost.
+# The calibration study of the error bars: 88 synthetic fits in 10 families, the longest test.
+# Registered by name, not discovered: the properties of discovered tests cannot hold a list, so
+# the second label (long, which `ctest -LE long` leaves out) would be lost.
 add_executable(calibration_test fit/calibration_test.cpp)
 target_link_libraries(calibration_test PRIVATE smacfit::io GTest::gtest_main smacfit_warnings)
 target_compile_definitions(calibration_test PRIVATE SMACFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
