@@ -18,6 +18,8 @@
 // alone, the median relative error and the share of fits called good, as lines
 //   [ family ] NAME n within1 within2 median_err     (n: true speeds, shares as fractions)
 //   [ curvature ] NAME n within1 within2 median_err   (the curvature sd alone)
+// and per case the chi-square at the truth beside the best fit's (a best that costs more than
+// the truth is a search stopped short; the [ good ] lines count them per family).
 // Asserted: overall 60 .. 85 % within 1 sd and at least 90 % within 2 sd, at least 80 % of the
 // fits called good, and in every family at least 80 % within 2 sd. The truth is drawn from the
 // fit's own priors: this checks that the error bars are what they claim under the model's stated
@@ -36,6 +38,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <string>
@@ -67,6 +70,11 @@ struct CalibrationCase {
   Scenario nominal;            // the model the fit assumes, with the evidence
   FitSpec spec;                // the defaults unless the family lists its own unknowns
   std::vector<double> speeds;  // the true impact speeds, m/s
+  Scenario truth;              // the truth run's scenario (its start, its model inputs)
+  // V1's pre-crash record: its calibration factor and the braking deceleration (g) before
+  // contact, as drawn.
+  double edr_calibration = 1.0;
+  double braking_g = 0.0;
 };
 
 // One case's random draws, from its own fixed seed.
@@ -236,7 +244,7 @@ CalibrationCase make_original_case(int k) {
   const SimulationResult r = simulate_truth(truth, name);
   add_crush(truth, r, Side::Front, p.struck, &d, &nominal.evidence);
   add_motion_evidence((k / 4) % 3, r, &d, &nominal.evidence);
-  return {p.name, name, nominal, FitSpec{}, {speed1, speed2}};
+  return {p.name, name, nominal, FitSpec{}, {speed1, speed2}, truth};
 }
 
 // Sideswipes: opposing (even k: V2 heading 180 +- 6 deg, the left sides overlapping by
@@ -277,7 +285,7 @@ CalibrationCase make_sideswipe(int k) {
   const Side second = most_crushed(r, 1, {Side::Front, Side::Left});
   add_crush(truth, r, first, second, &d, &nominal.evidence);
   add_motion_evidence(k % 3, r, &d, &nominal.evidence);
-  return {"sideswipe", name, nominal, FitSpec{}, {speed1, speed2}};
+  return {"sideswipe", name, nominal, FitSpec{}, {speed1, speed2}, truth};
 }
 
 // A mass ratio of 2.5 .. 3.2: V2 heavy when struck (even k), V1 heavy when striking (odd k),
@@ -303,7 +311,7 @@ CalibrationCase make_mass_ratio(int k) {
   const SimulationResult r = simulate_truth(truth, name);
   add_crush(truth, r, Side::Front, p.struck, &d, &nominal.evidence);
   add_motion_evidence(k % 3, r, &d, &nominal.evidence);
-  return {"mass-ratio", name, nominal, FitSpec{}, {speed1, speed2}};
+  return {"mass-ratio", name, nominal, FitSpec{}, {speed1, speed2}, truth};
 }
 
 // Both rest positions (and headings) the only evidence, in the four configurations in turn.
@@ -317,7 +325,7 @@ CalibrationCase make_rest_only(int k) {
   const std::string name = "rest only " + p.name + " #" + std::to_string(k);
   const SimulationResult r = simulate_truth(truth, name);
   add_rest(r, &d, &nominal.evidence);
-  return {"rest-only", name, nominal, FitSpec{}, {speed1, speed2}};
+  return {"rest-only", name, nominal, FitSpec{}, {speed1, speed2}, truth};
 }
 
 UnknownSpec unknown(const std::string& name, UnknownKind kind, int vehicle) {
@@ -346,7 +354,7 @@ CalibrationCase make_heading_unknown(int k) {
   spec.unknowns = {unknown("V1.speed", UnknownKind::Speed, 0),
                    unknown("V2.speed", UnknownKind::Speed, 1),
                    unknown("V2.heading", UnknownKind::Heading, 1)};
-  return {"heading-unknown", name, nominal, spec, {speed1, speed2}};
+  return {"heading-unknown", name, nominal, spec, {speed1, speed2}, truth};
 }
 
 // V1's EDR pre-crash record (every 0.5 s from -5 s to 0 s, no pulse, accelerator not
@@ -355,7 +363,8 @@ CalibrationCase make_heading_unknown(int k) {
 // errors under the fit's own model: one calibration factor for the record (its prior) and each
 // sample's own sigma (widened during hard braking).
 EdrEvidence pre_crash_record(const Scenario& truth, const std::string& name, double brake_from,
-                             double braking_g, Draws* d, SimulationResult* r) {
+                             double braking_g, Draws* d, SimulationResult* r,
+                             double* calibration_drawn) {
   EdrEvidence edr;
   edr.vehicle = 0;
   edr.time_zero_min = edr.time_zero_max = 0.0;
@@ -374,6 +383,7 @@ EdrEvidence pre_crash_record(const Scenario& truth, const std::string& name, dou
                        pre_crash_model(truth.vehicles[0].mass, braking_g));
   for (std::size_t i = 0; i < speeds.size(); ++i) edr.pre_crash[i].speed = speeds[i];
   const double calibration = std::exp(speed_scale_log_sd(edr) * d->normal());
+  *calibration_drawn = calibration;
   const std::vector<bool> hard = hard_braking_samples(edr.pre_crash);
   for (std::size_t i = 0; i < speeds.size(); ++i) {
     EdrPreCrashSample& sample = edr.pre_crash[i];
@@ -400,11 +410,16 @@ CalibrationCase make_edr_case(int k, bool braking) {
   const double braking_g = std::clamp(
       mu * (kBrakingDecelerationFraction + kBrakingDecelerationRelativeSd * d.normal()), 0.15, mu);
   SimulationResult r;
-  const EdrEvidence edr = pre_crash_record(truth, name, brake_from, braking_g, &d, &r);
+  double calibration = 1.0;
+  const EdrEvidence edr =
+      pre_crash_record(truth, name, brake_from, braking_g, &d, &r, &calibration);
   add_crush(truth, r, Side::Front, p.struck, &d, &nominal.evidence);
   add_motion_evidence(k % 3, r, &d, &nominal.evidence);
   nominal.evidence.edr = {edr};
-  return {family, name, nominal, FitSpec{}, {speed1, speed2}};
+  CalibrationCase c{family, name, nominal, FitSpec{}, {speed1, speed2}, truth};
+  c.edr_calibration = calibration;
+  c.braking_g = braking_g;
+  return c;
 }
 
 // Every case of the study, family by family.
@@ -444,8 +459,11 @@ struct Coverage {
   std::vector<double> error_in_sd;            // per true speed: |fit - truth| / sd
   std::vector<double> error_in_curvature_sd;  // the same over the covariance's sd alone
   std::vector<double> relative_error;         // per true speed with truth > 1 m/s
+  // Per true speed, with SMACFIT_CALIBRATION_MONTE_CARLO: inside the 5 .. 95 % Monte Carlo band.
+  std::vector<double> monte_carlo_inside;
   int fits = 0;
   int good = 0;
+  int short_searches = 0;  // fits whose best costs more than the truth
 
   void add(const Coverage& other) {
     const auto append = [](std::vector<double>* to, const std::vector<double>& from) {
@@ -454,8 +472,10 @@ struct Coverage {
     append(&error_in_sd, other.error_in_sd);
     append(&error_in_curvature_sd, other.error_in_curvature_sd);
     append(&relative_error, other.relative_error);
+    append(&monte_carlo_inside, other.monte_carlo_inside);
     fits += other.fits;
     good += other.good;
+    short_searches += other.short_searches;
   }
 };
 
@@ -475,6 +495,70 @@ double good_share(const Coverage& c) {
   return c.fits > 0 ? static_cast<double>(c.good) / c.fits : 0.0;
 }
 
+// The unknowns at the truth: the true speeds and heading, the truth run's model inputs as the
+// nuisance parameters see them (factors against the nominal model), the record's calibration
+// and braking; any other unknown at its case value.
+std::vector<double> truth_values(const CalibrationCase& c, const ParameterSet& parameters) {
+  std::vector<double> values = parameters.start_values();
+  for (int i = 0; i < parameters.size(); ++i) {
+    const Unknown& u = parameters.unknowns[i];
+    const auto kv = [&](const Scenario& s) { return *s.vehicles[u.vehicle].structure->kv[0]; };
+    switch (u.kind) {
+      case UnknownKind::Speed:
+        values[i] = c.speeds[u.vehicle];
+        break;
+      case UnknownKind::Heading:
+        values[i] = c.truth.start[u.vehicle].heading;
+        break;
+      case UnknownKind::StiffnessScale:
+        values[i] = kv(c.truth) / kv(c.nominal);
+        break;
+      case UnknownKind::RestitutionScale:
+        values[i] = c.truth.vehicles[0].structure->restitution.c0 /
+                    c.nominal.vehicles[0].structure->restitution.c0;
+        break;
+      case UnknownKind::InterVehicleFriction:
+        values[i] = c.truth.simulation.inter_vehicle_friction;
+        break;
+      case UnknownKind::SurfaceFriction:
+        values[i] = c.truth.surface.friction;
+        break;
+      case UnknownKind::EdrSpeedScale:
+        values[i] = c.edr_calibration;
+        break;
+      case UnknownKind::BrakingDeceleration:
+        values[i] = c.braking_g;
+        break;
+      default:
+        break;
+    }
+  }
+  return values;
+}
+
+// SMACFIT_CALIBRATION_MONTE_CARLO=N also runs `--monte-carlo N` after every fit (not by
+// default: it costs N re-fits a case) and reports the share of true speeds inside its 5 .. 95 %
+// band (target 90 %).
+int monte_carlo_samples() {
+  const char* samples = std::getenv("SMACFIT_CALIBRATION_MONTE_CARLO");
+  return samples ? std::max(0, std::atoi(samples)) : 0;
+}
+
+// The share of true speeds inside the Monte Carlo band of `fit` (one entry per speed).
+void add_monte_carlo(const ResidualModel& model, const FitSummary& fit, const CalibrationCase& c,
+                     const FitOptions& options, Coverage* out) {
+  const MonteCarloSummary mc =
+      monte_carlo(model, fit, monte_carlo_samples(), c.spec.uncertain, options);
+  const ParameterSet& parameters = model.parameters();
+  for (int v = 0; v < 2; ++v) {
+    const Percentiles& band = mc.unknowns[parameters.find(UnknownKind::Speed, v)];
+    const bool inside = band.p05 <= c.speeds[v] && c.speeds[v] <= band.p95;
+    std::printf("[ monte-carlo ] %-44s V%d true %6.2f band %6.2f .. %6.2f %s\n", c.name.c_str(),
+                v + 1, c.speeds[v], band.p05, band.p95, inside ? "inside" : "outside");
+    out->monte_carlo_inside.push_back(inside ? 1.0 : 0.0);
+  }
+}
+
 // One case fitted as `smacfit fit` runs it (4 quasi-random starts besides the CRASH3 seed, on
 // 2 threads), its speeds' errors added to `out`.
 void fit_case(const CalibrationCase& c, Coverage* out) {
@@ -492,20 +576,25 @@ void fit_case(const CalibrationCase& c, Coverage* out) {
   ASSERT_TRUE(s.sd.has_value()) << c.name;
   ++out->fits;
   out->good += fit_quality(s) == FitQuality::Good ? 1 : 0;
+  // The chi-square at the truth: a best fit that costs more than it is a search stopped short.
+  const Evaluation at_truth = model.evaluate(truth_values(c, parameters));
+  const double truth_cost = at_truth.ok ? at_truth.cost : -1.0;
+  out->short_searches += at_truth.ok && truth_cost < s.cost ? 1 : 0;
   for (int v = 0; v < 2; ++v) {
     const int i = parameters.find(UnknownKind::Speed, v);
     const double error = s.values[i] - c.speeds[v];
     const double sd = (*s.sd)[i];
     std::printf(
-        "[ case ] %-44s V%d true %6.2f fit %6.2f sd %5.2f error/sd %+6.2f cost %7.2f dof %d "
-        "p %.3f %s\n",
-        c.name.c_str(), v + 1, c.speeds[v], s.values[i], sd, error / sd, s.cost,
+        "[ case ] %-44s V%d true %6.2f fit %6.2f sd %5.2f error/sd %+6.2f cost %7.2f truth "
+        "%7.2f dof %d p %.3f %s\n",
+        c.name.c_str(), v + 1, c.speeds[v], s.values[i], sd, error / sd, s.cost, truth_cost,
         s.degrees_of_freedom, s.p_value.value_or(-1.0), fit_status_name(s.status));
     out->error_in_sd.push_back(std::abs(error) / sd);
     if (s.sd_curvature)
       out->error_in_curvature_sd.push_back(std::abs(error) / (*s.sd_curvature)[i]);
     if (c.speeds[v] > 1.0) out->relative_error.push_back(std::abs(error) / c.speeds[v]);
   }
+  if (monte_carlo_samples() > 0) add_monte_carlo(model, s, c, options, out);
 }
 
 // The study's coverage per family (in the order the families come) and overall, fitted once
@@ -538,7 +627,16 @@ void print_tables(const Study& study) {
     print_row(table, "overall", errors(study.overall), study.overall.relative_error);
   }
   for (const auto& [name, c] : study.families) {
-    std::printf("[ good ] %-18s %d of %d\n", name.c_str(), c.good, c.fits);
+    std::printf("[ good ] %-18s %d of %d good, %d costing more than the truth\n", name.c_str(),
+                c.good, c.fits, c.short_searches);
+  }
+  if (monte_carlo_samples() == 0) return;
+  for (const auto& [name, c] : study.families) {
+    const std::vector<double>& inside = c.monte_carlo_inside;
+    const double share = inside.empty() ? 0.0
+                                        : std::accumulate(inside.begin(), inside.end(), 0.0) /
+                                              static_cast<double>(inside.size());
+    std::printf("[ monte-carlo ] %-18s %3zu within90 %5.3f\n", name.c_str(), inside.size(), share);
   }
 }
 
