@@ -11,6 +11,10 @@ add_library(smacfit_report
   finite_guard.cpp
   report_data.cpp
   scene_svg.cpp
+  scene_svg_data.cpp
+  scene_svg_layout.cpp
+  scene_svg_vehicles.cpp
+  scene_svg_frame.cpp
   html_report.cpp
   edr_report.cpp
   result_checks.cpp
