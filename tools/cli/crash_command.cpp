@@ -86,6 +86,107 @@ std::optional<double> cli_quantity(const std::string& option, const std::string&
   return value;
 }
 
+// The inputs of a barrier test, SI.
+struct BarrierTest {
+  double mass, speed, crush, width, b0;
+};
+
+// The test's stiffness and what is derived from it for the outputs.
+struct StiffnessFigures {
+  BarrierTestStiffness result;
+  double kv = 0;           // N/m^2, at the test crush
+  double check_speed = 0;  // m/s, the barrier-equivalent speed of the test crush
+  double d0_ip = 0;        // sqrt(lb)
+  double d1_ip = 0;        // sqrt(lb)/in
+  double b1_ip = 0;        // mph/in
+  const Crash3Stiffness& s() const { return result.stiffness; }
+};
+
+StiffnessFigures stiffness_figures(const BarrierTest& in, const BarrierTestStiffness& result) {
+  StiffnessFigures f{result};
+  const Crash3Stiffness& s = result.stiffness;
+  f.kv = energy_equivalent_kv(s, in.crush);
+  // Round trip: the barrier-equivalent speed of the test crush must be the test speed (D1).
+  f.check_speed = barrier_equivalent_speed(s, in.mass, in.width, in.crush);
+  const double inch = unit_factor(Dimension::Length, "in").value_or(1.0);
+  const double pound = unit_factor(Dimension::Force, "lbf").value_or(1.0);
+  f.d0_ip = result.d0 / std::sqrt(pound);
+  f.d1_ip = result.d1 * inch / std::sqrt(pound);
+  f.b1_ip = in_unit(result.speed_per_crush * inch, Dimension::Speed, "mph");
+  return f;
+}
+
+nlohmann::json stiffness_json(const BarrierTest& in, const StiffnessFigures& f) {
+  return {
+      {"format", "smacfit-result/1"},
+      {"command", "stiffness"},
+      {"inputs",
+       {{"mass", in.mass},
+        {"speed", in.speed},
+        {"average_crush", in.crush},
+        {"width", in.width},
+        {"no_damage_speed", in.b0}}},
+      {"b0", f.result.no_damage_speed},
+      {"b1", f.result.speed_per_crush},
+      {"A", f.s().A},
+      {"B", f.s().B},
+      {"G", f.result.G},
+      {"d0", f.result.d0},
+      {"d1", f.result.d1},
+      {"kv_at_test_crush", f.kv},
+      {"inch_pound",
+       {{"A_lb_per_in", in_unit(f.s().A, Dimension::ForcePerLength, "lb/in")},
+        {"B_lb_per_in2", in_unit(f.s().B, Dimension::ForcePerArea, "lb/in^2")},
+        {"G_lb", in_unit(f.result.G, Dimension::Force, "lbf")},
+        {"d0_sqrt_lb", f.d0_ip},
+        {"d1_sqrt_lb_per_in", f.d1_ip},
+        {"b1_mph_per_in", f.b1_ip},
+        {"kv_lb_per_in2", in_unit(f.kv, Dimension::ForcePerArea, "lb/in^2")}}},
+      {"check", {{"barrier_equivalent_speed_at_test_crush", f.check_speed}}},
+      {"run", {{"version", program_version()}}},
+  };
+}
+
+std::string stiffness_text(const BarrierTest& in, const StiffnessFigures& f) {
+  std::ostringstream text;
+  text << "smacfit stiffness: CRASH3 A, B, G from one full-width barrier test (Campbell: "
+          "V = b0 + b1 C; design note D1)\n\n";
+  text << "Inputs\n";
+  text << "  test mass m            " << fixed(in.mass, 2) << " kg ["
+       << fixed(in_unit(in.mass, Dimension::Mass, "lb"), 1) << " lb]\n";
+  text << "  test speed V           " << fixed(in.speed, 4) << " m/s ["
+       << fixed(in_unit(in.speed, Dimension::Speed, "mph"), 3) << " mph]\n";
+  text << "  average crush C        " << fixed(in.crush, 4) << " m ["
+       << fixed(in_unit(in.crush, Dimension::Length, "in"), 3) << " in]\n";
+  text << "  crush width L          " << fixed(in.width, 4) << " m ["
+       << fixed(in_unit(in.width, Dimension::Length, "in"), 3) << " in]\n";
+  text << "  no-damage speed b0     " << fixed(in.b0, 4) << " m/s ["
+       << fixed(in_unit(in.b0, Dimension::Speed, "mph"), 3) << " mph] (chosen by the user)\n\n";
+  text << "Campbell line\n";
+  text << "  b1 = (V - b0) / C      " << fixed(f.result.speed_per_crush, 4) << " 1/s ["
+       << fixed(f.b1_ip, 5) << " mph/in]\n\n";
+  text << "Stiffness\n";
+  text << "  A = m b0 b1 / L        " << fixed(f.s().A, 1) << " N/m ["
+       << fixed(in_unit(f.s().A, Dimension::ForcePerLength, "lb/in"), 3) << " lb/in]\n";
+  text << "  B = m b1^2 / L         " << fixed(f.s().B, 1) << " N/m^2 ["
+       << fixed(in_unit(f.s().B, Dimension::ForcePerArea, "lb/in^2"), 4) << " lb/in^2]\n";
+  text << "  G = m b0^2 / (2L)      " << fixed(f.result.G, 2) << " N ["
+       << fixed(in_unit(f.result.G, Dimension::Force, "lbf"), 3) << " lb]\n";
+  text << "  d0 = A / sqrt(B)       " << fixed(f.result.d0, 4) << " N^0.5 [" << fixed(f.d0_ip, 4)
+       << " lb^0.5]\n";
+  text << "  d1 = sqrt(B)           " << fixed(f.result.d1, 4) << " N^0.5/m [" << fixed(f.d1_ip, 5)
+       << " lb^0.5/in]\n";
+  text << "  Kv at C (equal energy) " << fixed(f.kv, 1) << " N/m^2 ["
+       << fixed(in_unit(f.kv, Dimension::ForcePerArea, "lb/in^2"), 3)
+       << " lb/in^2], Kv = (A + B C)^2 / (B C^2)\n\n";
+  text << "Check: barrier-equivalent speed of the test crush (A + B C) sqrt(L / (m B)) = "
+       << fixed(f.check_speed, 4) << " m/s ["
+       << fixed(in_unit(f.check_speed, Dimension::Speed, "mph"), 3) << " mph]\n";
+  text << "Inch-pound values use the standard pound-force (g = 9.80665 m/s^2 = 386.09 in/s^2); "
+          "with SMAC's g = 386.4 in/s^2 (m = W/386.4) A, B and G come out 0.08 % lower.\n";
+  return text.str();
+}
+
 }  // namespace
 
 int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& out,
@@ -108,85 +209,12 @@ int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& 
         << " m/s\nsmacfit: nothing was written\n";
     return kExitBadInput;
   }
-  const Crash3Stiffness& s = result.stiffness;
-  const double kv = energy_equivalent_kv(s, *crush);
-  // Round trip: the barrier-equivalent speed of the test crush must be the test speed (D1).
-  const double check_speed = barrier_equivalent_speed(s, *mass, *width, *crush);
-  const double inch = unit_factor(Dimension::Length, "in").value_or(1.0);
-  const double pound = unit_factor(Dimension::Force, "lbf").value_or(1.0);
-  const double d0_ip = result.d0 / std::sqrt(pound);         // sqrt(lb)
-  const double d1_ip = result.d1 * inch / std::sqrt(pound);  // sqrt(lb)/in
-  const double b1_ip = in_unit(result.speed_per_crush * inch, Dimension::Speed, "mph");  // mph/in
-
+  const BarrierTest test{*mass, *speed, *crush, *width, *b0};
+  const StiffnessFigures figures = stiffness_figures(test, result);
   OutputFiles outputs;
-  if (!options.json_path.empty()) {
-    const nlohmann::json json = {
-        {"format", "smacfit-result/1"},
-        {"command", "stiffness"},
-        {"inputs",
-         {{"mass", *mass},
-          {"speed", *speed},
-          {"average_crush", *crush},
-          {"width", *width},
-          {"no_damage_speed", *b0}}},
-        {"b0", result.no_damage_speed},
-        {"b1", result.speed_per_crush},
-        {"A", s.A},
-        {"B", s.B},
-        {"G", result.G},
-        {"d0", result.d0},
-        {"d1", result.d1},
-        {"kv_at_test_crush", kv},
-        {"inch_pound",
-         {{"A_lb_per_in", in_unit(s.A, Dimension::ForcePerLength, "lb/in")},
-          {"B_lb_per_in2", in_unit(s.B, Dimension::ForcePerArea, "lb/in^2")},
-          {"G_lb", in_unit(result.G, Dimension::Force, "lbf")},
-          {"d0_sqrt_lb", d0_ip},
-          {"d1_sqrt_lb_per_in", d1_ip},
-          {"b1_mph_per_in", b1_ip},
-          {"kv_lb_per_in2", in_unit(kv, Dimension::ForcePerArea, "lb/in^2")}}},
-        {"check", {{"barrier_equivalent_speed_at_test_crush", check_speed}}},
-        {"run", {{"version", program_version()}}},
-    };
-    outputs.add_json(options.json_path, json, 2);
-  }
-  std::ostringstream text;
-  text << "smacfit stiffness: CRASH3 A, B, G from one full-width barrier test (Campbell: "
-          "V = b0 + b1 C; design note D1)\n\n";
-  text << "Inputs\n";
-  text << "  test mass m            " << fixed(*mass, 2) << " kg ["
-       << fixed(in_unit(*mass, Dimension::Mass, "lb"), 1) << " lb]\n";
-  text << "  test speed V           " << fixed(*speed, 4) << " m/s ["
-       << fixed(in_unit(*speed, Dimension::Speed, "mph"), 3) << " mph]\n";
-  text << "  average crush C        " << fixed(*crush, 4) << " m ["
-       << fixed(in_unit(*crush, Dimension::Length, "in"), 3) << " in]\n";
-  text << "  crush width L          " << fixed(*width, 4) << " m ["
-       << fixed(in_unit(*width, Dimension::Length, "in"), 3) << " in]\n";
-  text << "  no-damage speed b0     " << fixed(*b0, 4) << " m/s ["
-       << fixed(in_unit(*b0, Dimension::Speed, "mph"), 3) << " mph] (chosen by the user)\n\n";
-  text << "Campbell line\n";
-  text << "  b1 = (V - b0) / C      " << fixed(result.speed_per_crush, 4) << " 1/s ["
-       << fixed(b1_ip, 5) << " mph/in]\n\n";
-  text << "Stiffness\n";
-  text << "  A = m b0 b1 / L        " << fixed(s.A, 1) << " N/m ["
-       << fixed(in_unit(s.A, Dimension::ForcePerLength, "lb/in"), 3) << " lb/in]\n";
-  text << "  B = m b1^2 / L         " << fixed(s.B, 1) << " N/m^2 ["
-       << fixed(in_unit(s.B, Dimension::ForcePerArea, "lb/in^2"), 4) << " lb/in^2]\n";
-  text << "  G = m b0^2 / (2L)      " << fixed(result.G, 2) << " N ["
-       << fixed(in_unit(result.G, Dimension::Force, "lbf"), 3) << " lb]\n";
-  text << "  d0 = A / sqrt(B)       " << fixed(result.d0, 4) << " N^0.5 [" << fixed(d0_ip, 4)
-       << " lb^0.5]\n";
-  text << "  d1 = sqrt(B)           " << fixed(result.d1, 4) << " N^0.5/m [" << fixed(d1_ip, 5)
-       << " lb^0.5/in]\n";
-  text << "  Kv at C (equal energy) " << fixed(kv, 1) << " N/m^2 ["
-       << fixed(in_unit(kv, Dimension::ForcePerArea, "lb/in^2"), 3)
-       << " lb/in^2], Kv = (A + B C)^2 / (B C^2)\n\n";
-  text << "Check: barrier-equivalent speed of the test crush (A + B C) sqrt(L / (m B)) = "
-       << fixed(check_speed, 4) << " m/s ["
-       << fixed(in_unit(check_speed, Dimension::Speed, "mph"), 3) << " mph]\n";
-  text << "Inch-pound values use the standard pound-force (g = 9.80665 m/s^2 = 386.09 in/s^2); "
-          "with SMAC's g = 386.4 in/s^2 (m = W/386.4) A, B and G come out 0.08 % lower.\n";
-  outputs.set_stdout(text.str());
+  if (!options.json_path.empty())
+    outputs.add_json(options.json_path, stiffness_json(test, figures), 2);
+  outputs.set_stdout(stiffness_text(test, figures));
   return outputs.commit(out, err);
 }
 

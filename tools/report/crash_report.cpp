@@ -177,95 +177,110 @@ nlohmann::json impact_speed_method(const Crash3Result& r, const Crash3VehicleRes
   return "separation_minus_damage_delta_v";
 }
 
+// Where a vehicle's separation came from, and the separation itself (or why there is none).
+nlohmann::json separation_json(const VehicleSeparation& sep) {
+  nlohmann::json separation = {{"source", separation_source_name(sep.source)}};
+  if (sep.separation) {
+    const Vec2& velocity = sep.separation->velocity;
+    separation["speed"] = velocity.norm();
+    separation["direction"] = std::atan2(velocity.y(), velocity.x()) * kRadToDeg;
+    separation["velocity"] = xy_json(velocity);
+    separation["yaw_rate"] = optional_number(sep.separation->yaw_rate, kRadToDeg);
+  } else {
+    separation["reason"] = sep.reason;
+  }
+  separation["departure_evidence"] =
+      sep.departure_evidence >= 0 ? nlohmann::json(sep.departure_evidence) : nullptr;
+  separation["trajectory"] = sep.trajectory ? trajectory_json(*sep.trajectory) : nullptr;
+  return separation;
+}
+
+// Vehicle v's CRASH3 result: delta-V, PDOF and impact speed, by damage and by momentum.
+nlohmann::json crash_vehicle_json(const Crash3CaseAnalysis& a, std::size_t v) {
+  const Crash3Result& r = a.crash3;
+  const Crash3VehicleResult& vr = r.vehicles[v];
+  nlohmann::json damage_items = nlohmann::json::array();
+  for (int item : vr.damage_items) {
+    damage_items.push_back(crush_label(a.case_crush[static_cast<std::size_t>(item)]));
+  }
+  const StartState& start = a.scenario.start[v];
+  return {
+      {"id", vr.id},
+      {"crush_energy", vr.crush_energy},
+      {"delta_v", optional_number(vr.delta_v)},
+      {"pdof", optional_number(vr.pdof, kRadToDeg)},
+      {"impact_speed", optional_number(vr.impact_speed)},
+      {"impact_speed_method", impact_speed_method(r, vr)},
+      {"impact_velocity", vr.impact_velocity ? xy_json(*vr.impact_velocity) : nullptr},
+      {"impact_heading", start.heading * kRadToDeg},
+      {"impact_course", (start.heading + start.sideslip) * kRadToDeg},
+      {"crush_items", damage_items},
+      {"crush_force", optional_number(vr.crush_force)},
+      {"gamma", vr.gamma},
+      {"pdof_source", vr.pdof_source ? nlohmann::json(pdof_source_name(*vr.pdof_source)) : nullptr},
+      {"delta_v_damage", optional_number(vr.delta_v_damage)},
+      {"pdof_damage", optional_number(vr.pdof_damage, kRadToDeg)},
+      {"delta_v_damage_components",
+       vr.delta_v_damage_vehicle ? xy_json(*vr.delta_v_damage_vehicle) : nullptr},
+      {"yaw_rate_change_damage", optional_number(vr.yaw_rate_change_damage, kRadToDeg)},
+      {"delta_v_momentum", optional_number(vr.delta_v_momentum)},
+      {"pdof_momentum", optional_number(vr.pdof_momentum, kRadToDeg)},
+      {"separation", separation_json(a.separations[v])},
+  };
+}
+
+// The damage method's common solution (energy, reduced mass, impulse), or null.
+nlohmann::json damage_solution_json(const Crash3Result& r) {
+  if (!r.damage_delta_v) return nullptr;
+  const DamageDeltaV& d = *r.damage_delta_v;
+  return {{"barrier", d.barrier},
+          {"total_energy", d.total_energy},
+          {"reduced_mass", d.reduced_mass},
+          {"impulse_common", d.impulse_common},
+          {"restitution_factor", d.restitution_factor},
+          {"impulse", d.impulse}};
+}
+
+// The momentum method's solution, or null.
+nlohmann::json momentum_json(const Crash3Result& r) {
+  if (!r.momentum) return nullptr;
+  return {{"singular", r.momentum->singular},
+          {"course_difference", r.momentum->course_difference * kRadToDeg},
+          {"message", r.momentum->message},
+          {"total_momentum", xy_json(r.momentum->total_momentum)},
+          {"kinetic_energy_loss", r.momentum->singular
+                                      ? nlohmann::json(nullptr)
+                                      : nlohmann::json(r.momentum->kinetic_energy_loss)}};
+}
+
+// A consistency check, its angles in degrees.
+nlohmann::json check_json(const ConsistencyCheck& c) {
+  const bool angle = c.name == "pdof" || c.name == "pdof_relation";
+  const double scale = angle ? kRadToDeg : 1.0;
+  return nlohmann::json{{"name", c.name},
+                        {"vehicle", c.vehicle},
+                        {"value", c.value * scale},
+                        {"reference", c.reference * scale},
+                        {"deviation", c.deviation * scale},
+                        {"limit", c.limit * scale},
+                        {"passed", c.passed},
+                        {"message", c.message}};
+}
+
 }  // namespace
 
 nlohmann::json crash_result_json(const CaseFile& case_file, const Crash3CaseAnalysis& a) {
   const Crash3Result& r = a.crash3;
   const Scenario& scenario = a.scenario;
   nlohmann::json vehicles = nlohmann::json::array();
-  for (std::size_t v = 0; v < r.vehicles.size(); ++v) {
-    const Crash3VehicleResult& vr = r.vehicles[v];
-    const VehicleSeparation& sep = a.separations[v];
-    nlohmann::json separation = {{"source", separation_source_name(sep.source)}};
-    if (sep.separation) {
-      const Vec2& velocity = sep.separation->velocity;
-      separation["speed"] = velocity.norm();
-      separation["direction"] = std::atan2(velocity.y(), velocity.x()) * kRadToDeg;
-      separation["velocity"] = xy_json(velocity);
-      separation["yaw_rate"] = optional_number(sep.separation->yaw_rate, kRadToDeg);
-    } else {
-      separation["reason"] = sep.reason;
-    }
-    separation["departure_evidence"] =
-        sep.departure_evidence >= 0 ? nlohmann::json(sep.departure_evidence) : nullptr;
-    separation["trajectory"] = sep.trajectory ? trajectory_json(*sep.trajectory) : nullptr;
-    nlohmann::json damage_items = nlohmann::json::array();
-    for (int item : vr.damage_items) {
-      damage_items.push_back(crush_label(a.case_crush[static_cast<std::size_t>(item)]));
-    }
-    const StartState& start = scenario.start[v];
-    vehicles.push_back({
-        {"id", vr.id},
-        {"crush_energy", vr.crush_energy},
-        {"delta_v", optional_number(vr.delta_v)},
-        {"pdof", optional_number(vr.pdof, kRadToDeg)},
-        {"impact_speed", optional_number(vr.impact_speed)},
-        {"impact_speed_method", impact_speed_method(r, vr)},
-        {"impact_velocity", vr.impact_velocity ? xy_json(*vr.impact_velocity) : nullptr},
-        {"impact_heading", start.heading * kRadToDeg},
-        {"impact_course", (start.heading + start.sideslip) * kRadToDeg},
-        {"crush_items", damage_items},
-        {"crush_force", optional_number(vr.crush_force)},
-        {"gamma", vr.gamma},
-        {"pdof_source",
-         vr.pdof_source ? nlohmann::json(pdof_source_name(*vr.pdof_source)) : nullptr},
-        {"delta_v_damage", optional_number(vr.delta_v_damage)},
-        {"pdof_damage", optional_number(vr.pdof_damage, kRadToDeg)},
-        {"delta_v_damage_components",
-         vr.delta_v_damage_vehicle ? xy_json(*vr.delta_v_damage_vehicle) : nullptr},
-        {"yaw_rate_change_damage", optional_number(vr.yaw_rate_change_damage, kRadToDeg)},
-        {"delta_v_momentum", optional_number(vr.delta_v_momentum)},
-        {"pdof_momentum", optional_number(vr.pdof_momentum, kRadToDeg)},
-        {"separation", separation},
-    });
-  }
+  for (std::size_t v = 0; v < r.vehicles.size(); ++v) vehicles.push_back(crash_vehicle_json(a, v));
   nlohmann::json damage = nlohmann::json::array();
   for (std::size_t k = 0; k < r.damage.size(); ++k) {
     damage.push_back(
         damage_json(r.damage[k], a.case_crush[k], scenario, scenario.evidence.crush[k]));
   }
-  nlohmann::json damage_solution = nullptr;
-  if (r.damage_delta_v) {
-    const DamageDeltaV& d = *r.damage_delta_v;
-    damage_solution = {{"barrier", d.barrier},
-                       {"total_energy", d.total_energy},
-                       {"reduced_mass", d.reduced_mass},
-                       {"impulse_common", d.impulse_common},
-                       {"restitution_factor", d.restitution_factor},
-                       {"impulse", d.impulse}};
-  }
-  nlohmann::json momentum = nullptr;
-  if (r.momentum) {
-    momentum = {{"singular", r.momentum->singular},
-                {"course_difference", r.momentum->course_difference * kRadToDeg},
-                {"message", r.momentum->message},
-                {"total_momentum", xy_json(r.momentum->total_momentum)},
-                {"kinetic_energy_loss", r.momentum->singular
-                                            ? nlohmann::json(nullptr)
-                                            : nlohmann::json(r.momentum->kinetic_energy_loss)}};
-  }
-  const auto check_json = [](const ConsistencyCheck& c) {
-    const bool angle = c.name == "pdof" || c.name == "pdof_relation";
-    const double scale = angle ? kRadToDeg : 1.0;
-    return nlohmann::json{{"name", c.name},
-                          {"vehicle", c.vehicle},
-                          {"value", c.value * scale},
-                          {"reference", c.reference * scale},
-                          {"deviation", c.deviation * scale},
-                          {"limit", c.limit * scale},
-                          {"passed", c.passed},
-                          {"message", c.message}};
-  };
+  const nlohmann::json damage_solution = damage_solution_json(r);
+  const nlohmann::json momentum = momentum_json(r);
   nlohmann::json checks = nlohmann::json::array();
   for (const ConsistencyCheck& c : r.checks) checks.push_back(check_json(c));
   nlohmann::json warnings = nlohmann::json::array();

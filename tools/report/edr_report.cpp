@@ -65,12 +65,26 @@ Series read_series(const nlohmann::json& j) {
   return s;
 }
 
-// A plot of recorded (points with +-1 sigma bars) against simulated (line) series, in the
-// display unit `scale` (e.g. 3.6 for km/h); `flags` marks points drawn hollow (hard braking).
-std::string plot_svg(const std::string& title, const std::string& unit, double scale,
-                     const std::vector<std::pair<std::string, Series>>& curves,
-                     const std::vector<double>& flagged_times) {
-  constexpr double kWidth = 520, kHeight = 260, kLeft = 56, kRight = 12, kTop = 52, kBottom = 40;
+// The plot's frame: its size (px), the ranges of time (s) and of the value in the display unit
+// widened to whole round steps, and the mapping of both to pixels.
+struct PlotFrame {
+  static constexpr double kWidth = 520, kHeight = 260, kLeft = 56, kRight = 12, kTop = 52,
+                          kBottom = 40;
+  double scale = 1;  // display unit per SI unit
+  double t_lo = 0, t_hi = 1, y_lo = 0, y_hi = 1, t_step = 1, y_step = 1;
+  int t_decimals = 0, y_decimals = 0;
+  double px(double t) const {
+    return kLeft + (t - t_lo) / (t_hi - t_lo) * (kWidth - kLeft - kRight);
+  }
+  // An SI value's pixel row.
+  double py(double y) const {
+    return kHeight - kBottom - (y * scale - y_lo) / (y_hi - y_lo) * (kHeight - kTop - kBottom);
+  }
+};
+
+PlotFrame plot_frame(double scale, const std::vector<std::pair<std::string, Series>>& curves) {
+  PlotFrame f;
+  f.scale = scale;
   double t_lo = std::numeric_limits<double>::infinity(), t_hi = -t_lo;
   double y_lo = 0.0, y_hi = 0.0;
   for (const auto& [name, s] : curves) {
@@ -89,79 +103,98 @@ std::string plot_svg(const std::string& title, const std::string& unit, double s
   }
   if (!(y_hi > y_lo)) y_hi = y_lo + 1.0;
   // Ticks at round values: about four steps on each axis, the value range widened to whole steps.
-  const double t_step = nice_step((t_hi - t_lo) / 5.0);
-  const double y_step = nice_step((y_hi - y_lo) / 4.0);
-  y_lo = std::floor(y_lo / y_step) * y_step;
-  y_hi = std::ceil(y_hi / y_step) * y_step;
-  const int t_decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(t_step) - 1e-9)));
-  const int y_decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(y_step) - 1e-9)));
-  const auto px = [&](double t) {
-    return kLeft + (t - t_lo) / (t_hi - t_lo) * (kWidth - kLeft - kRight);
+  f.t_step = nice_step((t_hi - t_lo) / 5.0);
+  f.y_step = nice_step((y_hi - y_lo) / 4.0);
+  f.t_lo = t_lo;
+  f.t_hi = t_hi;
+  f.y_lo = std::floor(y_lo / f.y_step) * f.y_step;
+  f.y_hi = std::ceil(y_hi / f.y_step) * f.y_step;
+  f.t_decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(f.t_step) - 1e-9)));
+  f.y_decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(f.y_step) - 1e-9)));
+  return f;
+}
+
+// Grid lines and labels at the round ticks within the range, and the axis titles.
+void plot_axes(std::ostream& out, const PlotFrame& f, const std::string& unit) {
+  using F = PlotFrame;
+  out << "<g stroke=\"#999\" stroke-width=\"1\" font-size=\"10\" fill=\"#333\">\n";
+  // A tick value by its index, exactly 0 at the origin (no "-0" label).
+  const auto tick = [](long index, double step) {
+    return index == 0 ? 0.0 : static_cast<double>(index) * step;
   };
-  const auto py = [&](double y) {
-    return kHeight - kBottom - (y * scale - y_lo) / (y_hi - y_lo) * (kHeight - kTop - kBottom);
-  };
+  const long t_first = std::lround(std::ceil(f.t_lo / f.t_step - 1e-9));
+  const long t_last = std::lround(std::floor(f.t_hi / f.t_step + 1e-9));
+  for (long i = t_first; i <= t_last; ++i) {
+    const double t = tick(i, f.t_step);
+    const double x_px = f.px(t);
+    out << "<line x1=\"" << fixed(x_px, 1) << "\" y1=\"" << F::kHeight - F::kBottom << "\" x2=\""
+        << fixed(x_px, 1) << "\" y2=\"" << F::kTop << "\" stroke=\"#eee\"/>"
+        << "<text x=\"" << fixed(x_px, 1) << "\" y=\"" << F::kHeight - F::kBottom + 14
+        << "\" text-anchor=\"middle\" stroke=\"none\">" << fixed(t, f.t_decimals) << "</text>\n";
+  }
+  const long y_first = std::lround(f.y_lo / f.y_step);
+  const long y_last = std::lround(f.y_hi / f.y_step);
+  for (long i = y_first; i <= y_last; ++i) {
+    const double y = tick(i, f.y_step);
+    const double y_px = F::kHeight - F::kBottom -
+                        (y - f.y_lo) / (f.y_hi - f.y_lo) * (F::kHeight - F::kTop - F::kBottom);
+    out << "<line x1=\"" << F::kLeft << "\" y1=\"" << fixed(y_px, 1) << "\" x2=\""
+        << F::kWidth - F::kRight << "\" y2=\"" << fixed(y_px, 1) << "\" stroke=\"#eee\"/>"
+        << "<text x=\"" << F::kLeft - 4 << "\" y=\"" << fixed(y_px + 3, 1)
+        << "\" text-anchor=\"end\" stroke=\"none\">" << fixed(y, f.y_decimals) << "</text>\n";
+  }
+  out << "<text x=\"" << (F::kLeft + F::kWidth - F::kRight) / 2 << "\" y=\"" << F::kHeight - 6
+      << "\" text-anchor=\"middle\" stroke=\"none\">recorder time (s)</text>\n"
+      << "<text x=\"12\" y=\"" << (F::kTop + F::kHeight - F::kBottom) / 2
+      << "\" text-anchor=\"middle\" stroke=\"none\" transform=\"rotate(-90 12 "
+      << (F::kTop + F::kHeight - F::kBottom) / 2 << ")\">" << xml_escape(unit) << "</text>\n</g>\n";
+}
+
+// One curve: the simulated line, the recorded points with their +-1 sigma bars (hollow at the
+// flagged times), and its key at the top right (row `c`).
+void plot_curve(std::ostream& out, const PlotFrame& f, const std::string& name, const Series& s,
+                std::size_t c, const std::vector<double>& flagged_times) {
+  const char* colours[] = {"#1f5fa8", "#c0392b"};
+  const char* colour = colours[c % 2];
+  out << "<polyline class=\"simulated\" fill=\"none\" stroke=\"" << colour
+      << "\" stroke-width=\"1.8\" points=\"";
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    out << fixed(f.px(s.t[k]), 1) << "," << fixed(f.py(s.simulated[k]), 1) << " ";
+  }
+  out << "\"/>\n<g class=\"recorded\" stroke=\"" << colour << "\">\n";
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    const bool hollow = std::any_of(flagged_times.begin(), flagged_times.end(),
+                                    [&](double t) { return std::abs(t - s.t[k]) < 1e-9; });
+    out << "<line x1=\"" << fixed(f.px(s.t[k]), 1) << "\" y1=\""
+        << fixed(f.py(s.recorded[k] - s.sigma[k]), 1) << "\" x2=\"" << fixed(f.px(s.t[k]), 1)
+        << "\" y2=\"" << fixed(f.py(s.recorded[k] + s.sigma[k]), 1) << "\"/>"
+        << "<circle cx=\"" << fixed(f.px(s.t[k]), 1) << "\" cy=\"" << fixed(f.py(s.recorded[k]), 1)
+        << "\" r=\"3\" fill=\"" << (hollow ? "#fff" : colour) << "\"/>\n";
+  }
+  out << "</g>\n<text x=\"" << PlotFrame::kWidth - PlotFrame::kRight << "\" y=\""
+      << 30 + 13 * static_cast<double>(c) << "\" font-size=\"11\" text-anchor=\"end\" fill=\""
+      << colour << "\">" << xml_escape(name)
+      << ": points recorded (+-1 sigma), line simulated</text>\n";
+}
+
+// A plot of recorded (points with +-1 sigma bars) against simulated (line) series, in the
+// display unit `scale` (e.g. 3.6 for km/h); `flags` marks points drawn hollow (hard braking).
+std::string plot_svg(const std::string& title, const std::string& unit, double scale,
+                     const std::vector<std::pair<std::string, Series>>& curves,
+                     const std::vector<double>& flagged_times) {
+  const PlotFrame f = plot_frame(scale, curves);
+  constexpr double kWidth = PlotFrame::kWidth, kHeight = PlotFrame::kHeight;
   std::ostringstream out;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"edr-plot\" viewBox=\"0 0 " << kWidth
       << " " << kHeight << "\" width=\"" << kWidth << "\" height=\"" << kHeight
       << "\" role=\"img\" aria-label=\"" << xml_escape(title) << "\">\n"
       << "<rect x=\"0\" y=\"0\" width=\"" << kWidth << "\" height=\"" << kHeight
       << "\" fill=\"#fff\"/>\n"
-      << "<text x=\"" << kLeft << "\" y=\"16\" font-size=\"13\">" << xml_escape(title)
+      << "<text x=\"" << PlotFrame::kLeft << "\" y=\"16\" font-size=\"13\">" << xml_escape(title)
       << "</text>\n";
-  // Grid lines and labels at the round ticks within the range.
-  out << "<g stroke=\"#999\" stroke-width=\"1\" font-size=\"10\" fill=\"#333\">\n";
-  // A tick value by its index, exactly 0 at the origin (no "-0" label).
-  const auto tick = [](long index, double step) {
-    return index == 0 ? 0.0 : static_cast<double>(index) * step;
-  };
-  const long t_first = std::lround(std::ceil(t_lo / t_step - 1e-9));
-  const long t_last = std::lround(std::floor(t_hi / t_step + 1e-9));
-  for (long i = t_first; i <= t_last; ++i) {
-    const double t = tick(i, t_step);
-    const double x_px = px(t);
-    out << "<line x1=\"" << fixed(x_px, 1) << "\" y1=\"" << kHeight - kBottom << "\" x2=\""
-        << fixed(x_px, 1) << "\" y2=\"" << kTop << "\" stroke=\"#eee\"/>"
-        << "<text x=\"" << fixed(x_px, 1) << "\" y=\"" << kHeight - kBottom + 14
-        << "\" text-anchor=\"middle\" stroke=\"none\">" << fixed(t, t_decimals) << "</text>\n";
-  }
-  const long y_first = std::lround(y_lo / y_step);
-  const long y_last = std::lround(y_hi / y_step);
-  for (long i = y_first; i <= y_last; ++i) {
-    const double y = tick(i, y_step);
-    const double y_px = kHeight - kBottom - (y - y_lo) / (y_hi - y_lo) * (kHeight - kTop - kBottom);
-    out << "<line x1=\"" << kLeft << "\" y1=\"" << fixed(y_px, 1) << "\" x2=\"" << kWidth - kRight
-        << "\" y2=\"" << fixed(y_px, 1) << "\" stroke=\"#eee\"/>"
-        << "<text x=\"" << kLeft - 4 << "\" y=\"" << fixed(y_px + 3, 1)
-        << "\" text-anchor=\"end\" stroke=\"none\">" << fixed(y, y_decimals) << "</text>\n";
-  }
-  out << "<text x=\"" << (kLeft + kWidth - kRight) / 2 << "\" y=\"" << kHeight - 6
-      << "\" text-anchor=\"middle\" stroke=\"none\">recorder time (s)</text>\n"
-      << "<text x=\"12\" y=\"" << (kTop + kHeight - kBottom) / 2
-      << "\" text-anchor=\"middle\" stroke=\"none\" transform=\"rotate(-90 12 "
-      << (kTop + kHeight - kBottom) / 2 << ")\">" << xml_escape(unit) << "</text>\n</g>\n";
-  const char* colours[] = {"#1f5fa8", "#c0392b"};
+  plot_axes(out, f, unit);
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    const Series& s = curves[c].second;
-    const char* colour = colours[c % 2];
-    out << "<polyline class=\"simulated\" fill=\"none\" stroke=\"" << colour
-        << "\" stroke-width=\"1.8\" points=\"";
-    for (std::size_t k = 0; k < s.t.size(); ++k) {
-      out << fixed(px(s.t[k]), 1) << "," << fixed(py(s.simulated[k]), 1) << " ";
-    }
-    out << "\"/>\n<g class=\"recorded\" stroke=\"" << colour << "\">\n";
-    for (std::size_t k = 0; k < s.t.size(); ++k) {
-      const bool hollow = std::any_of(flagged_times.begin(), flagged_times.end(),
-                                      [&](double t) { return std::abs(t - s.t[k]) < 1e-9; });
-      out << "<line x1=\"" << fixed(px(s.t[k]), 1) << "\" y1=\""
-          << fixed(py(s.recorded[k] - s.sigma[k]), 1) << "\" x2=\"" << fixed(px(s.t[k]), 1)
-          << "\" y2=\"" << fixed(py(s.recorded[k] + s.sigma[k]), 1) << "\"/>"
-          << "<circle cx=\"" << fixed(px(s.t[k]), 1) << "\" cy=\"" << fixed(py(s.recorded[k]), 1)
-          << "\" r=\"3\" fill=\"" << (hollow ? "#fff" : colour) << "\"/>\n";
-    }
-    out << "</g>\n<text x=\"" << kWidth - kRight << "\" y=\"" << 30 + 13 * static_cast<double>(c)
-        << "\" font-size=\"11\" text-anchor=\"end\" fill=\"" << colour << "\">"
-        << xml_escape(curves[c].first) << ": points recorded (+-1 sigma), line simulated</text>\n";
+    plot_curve(out, f, curves[c].first, curves[c].second, c, flagged_times);
   }
   out << "</svg>\n";
   return out.str();

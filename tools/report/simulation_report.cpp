@@ -10,6 +10,76 @@
 
 namespace smacfit {
 
+namespace {
+
+// The crush of every damaged side (the stream fixed, two decimals).
+void crush_table(std::ostream& out, const SimulationResult& result) {
+  out << "\nvehicle    side    max crush (m)  residual (m)  damaged width (m)  C1..C6 (m)\n";
+  for (const VehicleOutcome& v : result.vehicles) {
+    for (int side = 0; side < 4; ++side) {
+      const SideCrush& c = v.crush[side];
+      if (!c.damaged) continue;
+      out << std::left << std::setw(10) << v.id << ' ' << std::setw(6) << kSideNames[side]
+          << std::right << std::setw(15) << c.max_crush << std::setw(14) << c.max_residual
+          << std::setw(19) << c.width << "  ";
+      if (c.has_profile) {
+        for (double d : c.profile) out << ' ' << d;
+      } else {
+        out << " none (damaged width below " << kMinimumProfileWidth << " m)";
+      }
+      out << '\n';
+    }
+  }
+}
+
+// The contacts, each vehicle's delta-V and primary separation (and a later last contact), the
+// crush and the collision energy (the stream fixed, two decimals).
+void contact_summary(std::ostream& out, const CaseFile& case_file, const SimulationResult& result) {
+  out << "\nContacts:";
+  for (const ContactInterval& c : result.contacts) {
+    out << "  " << body_id(result, c.vehicle_a) << "-" << body_id(result, c.vehicle_b) << " "
+        << std::setprecision(3) << c.start << " to " << c.end << " s;";
+  }
+  // The separation is the primary one (the end of the primary collision, which departure
+  // evidence is compared with); the end of a later collision is listed under its own name.
+  out << std::setprecision(2) << "\n\nvehicle    delta-V (m/s)  PDOF (deg)  "
+      << "primary separation: time (s)  speed (m/s)  direction (deg)  yaw rate (deg/s)\n";
+  auto print_state = [&out](const SeparationState& s, int time_width) {
+    out << std::setw(time_width) << s.time << std::setw(13) << s.speed() << std::setw(17)
+        << s.direction() * kRadToDeg << std::setw(18) << s.state.yaw_rate * kRadToDeg << '\n';
+  };
+  bool later_contacts = false;
+  for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
+    const VehicleOutcome& v = result.vehicles[i];
+    if (!v.contact || case_file.scenario.vehicles[i].fixed) continue;
+    later_contacts = later_contacts || last_contact_is_later(v);
+    out << std::left << std::setw(10) << v.id << std::right << std::setw(14) << v.delta_v
+        << std::setw(12) << v.pdof * kRadToDeg;
+    if (v.primary_separation.valid) {
+      print_state(v.primary_separation, 30);
+    } else {
+      out << "  none (not in the primary collision)\n";
+    }
+  }
+  if (later_contacts) {
+    out << "\nvehicle    last contact (a later collision): time (s)  speed (m/s)  "
+           "direction (deg)  yaw rate (deg/s)\n";
+    for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
+      const VehicleOutcome& v = result.vehicles[i];
+      if (case_file.scenario.vehicles[i].fixed || !last_contact_is_later(v)) continue;
+      out << std::left << std::setw(10) << v.id << std::right;
+      print_state(v.last_contact, 43);
+    }
+  }
+  crush_table(out, result);
+  out << "\nCollision energy: " << std::setprecision(0) << result.energy.crush
+      << " J absorbed in crush, " << result.energy.friction << " J by inter-vehicle friction, "
+      << result.energy.restitution << " J returned by restitution\n"
+      << std::setprecision(2);
+}
+
+}  // namespace
+
 std::string simulation_summary(const CaseFile& case_file, const SimulationResult& result) {
   const Scenario& scenario = case_file.scenario;
   std::ostringstream out;
@@ -25,64 +95,7 @@ std::string simulation_summary(const CaseFile& case_file, const SimulationResult
         << std::setw(10) << s.position.y() << std::setw(15) << s.heading * kRadToDeg
         << std::setw(10) << v.path_length << '\n';
   }
-  if (result.contact) {
-    out << "\nContacts:";
-    for (const ContactInterval& c : result.contacts) {
-      out << "  " << body_id(result, c.vehicle_a) << "-" << body_id(result, c.vehicle_b) << " "
-          << std::setprecision(3) << c.start << " to " << c.end << " s;";
-    }
-    // The separation is the primary one (the end of the primary collision, which departure
-    // evidence is compared with); the end of a later collision is listed under its own name.
-    out << std::setprecision(2) << "\n\nvehicle    delta-V (m/s)  PDOF (deg)  "
-        << "primary separation: time (s)  speed (m/s)  direction (deg)  yaw rate (deg/s)\n";
-    auto print_state = [&out](const SeparationState& s, int time_width) {
-      out << std::setw(time_width) << s.time << std::setw(13) << s.speed() << std::setw(17)
-          << s.direction() * kRadToDeg << std::setw(18) << s.state.yaw_rate * kRadToDeg << '\n';
-    };
-    bool later_contacts = false;
-    for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
-      const VehicleOutcome& v = result.vehicles[i];
-      if (!v.contact || case_file.scenario.vehicles[i].fixed) continue;
-      later_contacts = later_contacts || last_contact_is_later(v);
-      out << std::left << std::setw(10) << v.id << std::right << std::setw(14) << v.delta_v
-          << std::setw(12) << v.pdof * kRadToDeg;
-      if (v.primary_separation.valid) {
-        print_state(v.primary_separation, 30);
-      } else {
-        out << "  none (not in the primary collision)\n";
-      }
-    }
-    if (later_contacts) {
-      out << "\nvehicle    last contact (a later collision): time (s)  speed (m/s)  "
-             "direction (deg)  yaw rate (deg/s)\n";
-      for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
-        const VehicleOutcome& v = result.vehicles[i];
-        if (case_file.scenario.vehicles[i].fixed || !last_contact_is_later(v)) continue;
-        out << std::left << std::setw(10) << v.id << std::right;
-        print_state(v.last_contact, 43);
-      }
-    }
-    out << "\nvehicle    side    max crush (m)  residual (m)  damaged width (m)  C1..C6 (m)\n";
-    for (const VehicleOutcome& v : result.vehicles) {
-      for (int side = 0; side < 4; ++side) {
-        const SideCrush& c = v.crush[side];
-        if (!c.damaged) continue;
-        out << std::left << std::setw(10) << v.id << ' ' << std::setw(6) << kSideNames[side]
-            << std::right << std::setw(15) << c.max_crush << std::setw(14) << c.max_residual
-            << std::setw(19) << c.width << "  ";
-        if (c.has_profile) {
-          for (double d : c.profile) out << ' ' << d;
-        } else {
-          out << " none (damaged width below " << kMinimumProfileWidth << " m)";
-        }
-        out << '\n';
-      }
-    }
-    out << "\nCollision energy: " << std::setprecision(0) << result.energy.crush
-        << " J absorbed in crush, " << result.energy.friction << " J by inter-vehicle friction, "
-        << result.energy.restitution << " J returned by restitution\n"
-        << std::setprecision(2);
-  }
+  if (result.contact) contact_summary(out, case_file, result);
   const std::string extensions = describe_extension_results(scenario, result);
   if (!extensions.empty()) out << "\nSMAC-87 options:\n" << extensions;
   for (const std::string& w : warning_texts(result.warnings, scenario))
