@@ -58,6 +58,10 @@ find_package(PNG REQUIRED)
 smacfit_test(report_test report/report_test.cpp LABELS report)
 target_link_libraries(report_test PRIVATE EXPAT::EXPAT)
 add_dependencies(report_test smacfit)
+# Labels that never overlap: every bundled case's diagram and plots (tools/report/label_placement.h).
+smacfit_test(label_test report/label_test.cpp LABELS report)
+target_link_libraries(label_test PRIVATE EXPAT::EXPAT)
+add_dependencies(label_test smacfit)
 smacfit_test(report_browser_test report/browser_test.cpp LABELS report)
 target_link_libraries(report_browser_test PRIVATE EXPAT::EXPAT PNG::PNG)
 target_compile_definitions(report_browser_test PRIVATE

@@ -15,6 +15,8 @@ add_library(smacfit_report
   scene_svg_layout.cpp
   scene_svg_vehicles.cpp
   scene_svg_frame.cpp
+  scene_svg_labels.cpp
+  label_placement.cpp
   html_report.cpp
   edr_report.cpp
   result_checks.cpp

@@ -49,6 +49,7 @@ std::string SceneWriter::write(const SceneSvgOptions& options) {
   paths(out);
   alternatives(out);
   outlines(out);
+  labels(out);
   if (options.moving_layer) out << "<g id=\"smacfit-moving\"></g>\n";
   axes_glyph(out);
   scale_bar(out);

@@ -48,7 +48,7 @@ void SceneWriter::zones(std::ostream& out) const {
     out << "\" fill=\"" << kZoneFills[z % kZoneFills.size()]
         << "\" stroke=\"#b8a878\" stroke-width=\"" << px(0.8) << "\"/>\n";
     const Pt c = centroid(polygon);
-    label(out, c, zone.name + " (\xce\xbc " + num(zone.friction) + ")", 11, "#6b5a2a");
+    label(5, c, c, zone.name + " (\xce\xbc " + num(zone.friction) + ")", 11, "#6b5a2a");
   }
   out << "</g>\n";
 }

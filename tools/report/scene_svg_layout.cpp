@@ -178,12 +178,4 @@ void SceneWriter::layout() {
   view_h_ = h_ + top + bottom;
 }
 
-void SceneWriter::label(std::ostream& out, const Pt& at, const std::string& text, double size_px,
-                        const std::string& colour, const char* anchor, const char* weight) const {
-  out << "<text x=\"" << num(at.x) << "\" y=\"" << num(at.y) << "\" font-size=\"" << px(size_px)
-      << "\" text-anchor=\"" << anchor << "\" font-weight=\"" << weight << "\" fill=\"" << colour
-      << "\" stroke=\"#ffffff\" stroke-width=\"" << px(3) << "\" paint-order=\"stroke\">"
-      << xml_escape(text) << "</text>\n";
-}
-
 }  // namespace smacfit::scene_svg_detail

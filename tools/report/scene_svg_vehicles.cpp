@@ -18,7 +18,7 @@ void SceneWriter::evidence(std::ostream& out) const {
         << "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
     if (!m.points.empty()) {
       const Pt p = u(m.points.front());
-      label(out, {p.x, p.y - 6 / scale_}, v.id + " " + m.wheel + " mark", 9.5, "#2b2b2b");
+      label(3, p, {p.x, p.y - 6 / scale_}, v.id + " " + m.wheel + " mark", 9.5, "#2b2b2b");
     }
   }
   for (const Evidence::Rest& r : s_.evidence.positions) {
@@ -30,7 +30,7 @@ void SceneWriter::evidence(std::ostream& out) const {
         << " M" << num(c.x - d) << ',' << num(c.y + d) << " L" << num(c.x + d) << ','
         << num(c.y - d) << "\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(2)
         << "\" fill=\"none\"/>\n";
-    label(out, {c.x + 8 / scale_, c.y - 6 / scale_}, v.id + " position", 9.5, v.colour, "start");
+    label(2, c, {c.x + 8 / scale_, c.y - 6 / scale_}, v.id + " position", 9.5, v.colour, "start");
   }
   for (const Evidence::Rest& r : s_.evidence.rest) {
     const VehicleInfo& v = measured_body(r);
@@ -50,7 +50,7 @@ void SceneWriter::evidence(std::ostream& out) const {
           << "\" stroke-dasharray=\"" << px(5) << ' ' << px(3) << "\"/>\n";
     }
     const Pt c = u({r.pose.x, r.pose.y});
-    label(out, {c.x, c.y + 0.5 * v.width * s_.k + 14 / scale_},
+    label(1, c, {c.x, c.y + 0.5 * v.width * s_.k + 14 / scale_},
           v.id + " measured rest" + (r.has_heading ? "" : " (no heading; circle: sigma)"), 10,
           v.colour);
   }
@@ -123,7 +123,8 @@ void SceneWriter::alternatives(std::ostream& out) const {
           << "\" data-cost=\"" << num(a.cost) << "\" points=\"" << pts(state.points)
           << "\" fill=\"none\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(1.2)
           << "\" stroke-dasharray=\"" << px(1.5) << ' ' << px(2.5) << "\"/>\n";
-      label(out, u({state.pose.x, state.pose.y}), "alt " + std::to_string(a.number), 9, v.colour);
+      const Pt c = u({state.pose.x, state.pose.y});
+      label(4, c, c, "alt " + std::to_string(a.number), 9, v.colour);
     }
     for (const auto& [vehicle, state] : a.trailer_rests) {
       const VehicleInfo& t = s_.vehicles[vehicle].trailer.front();
@@ -228,29 +229,29 @@ void SceneWriter::outlines(std::ostream& out) const {
       trailer_outlines(out, v, draw_start);
     }
   }
-  vehicle_labels(out);
+  vehicle_labels();
   out << "</g>\n";
 }
 
 // The labels of the vehicles at rest and at their start, on top of every outline.
-void SceneWriter::vehicle_labels(std::ostream& out) const {
+void SceneWriter::vehicle_labels() const {
   for (const VehicleInfo& v : s_.vehicles) {
     for (const VehicleInfo& t : v.trailer) {
       const auto rest = t.states.find("rest");
       if (rest == t.states.end()) continue;
       const Pt c = u({rest->second.pose.x, rest->second.pose.y});
-      label(out, {c.x, c.y + 4 / scale_}, t.id, 10, t.colour, "middle", "bold");
+      label(0, c, {c.x, c.y + 4 / scale_}, t.id, 10, t.colour, "middle", "bold");
     }
     const auto rest = v.states.find("rest");
     if (rest != v.states.end()) {
       const Pt c = u({rest->second.pose.x, rest->second.pose.y});
-      label(out, {c.x, c.y - 0.5 * v.width * s_.k - 8 / scale_}, v.fixed ? v.id : v.id + " rest",
+      label(0, c, {c.x, c.y - 0.5 * v.width * s_.k - 8 / scale_}, v.fixed ? v.id : v.id + " rest",
             12, v.colour, "middle", "bold");
     }
     const auto start = v.states.find("start");
     if (!v.fixed && start != v.states.end() && !v.x.empty()) {
       const Pt c = u({start->second.pose.x, start->second.pose.y});
-      label(out, {c.x, c.y + 0.5 * v.width * s_.k + 16 / scale_}, v.id + " start", 11, v.colour,
+      label(0, c, {c.x, c.y + 0.5 * v.width * s_.k + 16 / scale_}, v.id + " start", 11, v.colour,
             "middle", "bold");
     }
   }

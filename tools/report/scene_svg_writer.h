@@ -1,7 +1,8 @@
 // The writer of the scene diagram (tools/report/scene_svg.h), its methods in the files of their
 // concept: scene_svg_layout.cpp (the plot's extent, scale and legend entries),
 // scene_svg_vehicles.cpp (paths, outlines, crush, evidence, alternatives), scene_svg_frame.cpp
-// (title, zones, grid, axes glyph, scale bar, legend), scene_svg.cpp (the document). Internal to
+// (title, zones, grid, axes glyph, scale bar, legend), scene_svg_labels.cpp (the labels placed
+// clear of each other), scene_svg.cpp (the document). Internal to
 // the diagram's files.
 #pragma once
 
@@ -51,7 +52,7 @@ class SceneWriter {
   void time_ticks(std::ostream& out, const VehicleInfo& v) const;
   void alternatives(std::ostream& out) const;
   void outlines(std::ostream& out) const;
-  void vehicle_labels(std::ostream& out) const;
+  void vehicle_labels() const;
   void outline(std::ostream& out, const VehicleInfo& v, const std::string& state_name,
                const OutlineState& state, int weight) const;
   void crush(std::ostream& out, const VehicleInfo& v, const std::string& state_name,
@@ -62,9 +63,12 @@ class SceneWriter {
   void legend(std::ostream& out) const;
   void legend_glyph(std::ostream& out, const LegendEntry& e, double gx, double gy) const;
   void legend_frame_note(std::ostream& out, double foot) const;
-  void label(std::ostream& out, const Pt& at_user, const std::string& text, double size_px,
+  // Queues a label naming the point `target` (user units), preferably drawn at `at`; `labels`
+  // places them all, `priority` 0 first (tools/report/label_placement.h).
+  void label(int priority, const Pt& target, const Pt& at, const std::string& text, double size_px,
              const std::string& colour, const char* anchor = "middle",
              const char* weight = "normal") const;
+  void labels(std::ostream& out) const;
 
   SceneData s_;
 
@@ -77,6 +81,16 @@ class SceneWriter {
   double tick_interval_ = 0.1;  // s, dots on the CG paths
   std::vector<LegendEntry> legend_;
   int legend_rows_ = 0;
+
+  struct PendingLabel {
+    int priority = 0;
+    Pt target, at;  // user units
+    std::string text;
+    double size_px = 10;
+    std::string colour, anchor, weight;
+  };
+  // Filled while the layers are written (which are const: they only write), placed last.
+  mutable std::vector<PendingLabel> labels_;
 };
 
 }  // namespace smacfit::scene_svg_detail
