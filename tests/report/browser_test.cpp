@@ -213,10 +213,61 @@ TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump(1);
   const json& checks = result["checks"];
   EXPECT_TRUE(checks["slider_moves_vehicles"].get<bool>());
-  EXPECT_EQ(checks["histograms"], 2);                // the speed and the road friction (a nuisance)
+  EXPECT_EQ(checks["histograms"], 2);  // the speed and the road friction (a nuisance)
+  // Every histogram text clear of every other, as the browser drew them (getBBox), the
+  // percentile and best-fit markers included; titles with the unknown's name and its unit.
+  ASSERT_TRUE(checks["histogram_text_overlaps"].is_array()) << checks.dump(1);
+  EXPECT_TRUE(checks["histogram_text_overlaps"].empty())
+      << checks["histogram_text_overlaps"].dump(1);
+  ASSERT_EQ(checks["histogram_titles"].size(), 2u);
+  EXPECT_EQ(checks["histogram_titles"][0],
+            "V1.speed | in m/s; 6 Monte Carlo samples; count per bin");
   EXPECT_GE(checks["residual_rows"].get<int>(), 4);  // rest x, y, heading and the mark
   EXPECT_NE(dom_.find("id=\"crash3\""), std::string::npos);
   EXPECT_NE(dom_.find("id=\"unknowns\""), std::string::npos);
+}
+
+// The page printed to PDF as a browser's "print to PDF" does: every page names the case and
+// carries the input's SHA-256 and its number ("page N of M"); the controls are not printed.
+// The PDF's pages are counted in the file; its text is read with pdftotext (poppler-utils).
+TEST_F(BrowserTest, PrintedToPdfEveryPageCarriesTheCaseTheInputShaAndItsNumber) {
+  ASSERT_EQ(smacfit("simulate " + bundled_case("ricsac-01.yaml") + " --json " + path("r.json") +
+                    " --html " + path("r.html")),
+            0)
+      << err();
+  ASSERT_EQ(run_browser("--no-pdf-header-footer --print-to-pdf=" + path("r.pdf") + " \"file://" +
+                            path("r.html") + "\"",
+                        "print.txt"),
+            0)
+      << read_file(path("browser-stderr.txt"));
+  const std::string pdf = read_file(path("r.pdf"));
+  ASSERT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  int pages = 0;
+  for (std::size_t at = pdf.find("/Type /Page"); at != std::string::npos;
+       at = pdf.find("/Type /Page", at + 1)) {
+    if (pdf.compare(at, 12, "/Type /Pages") != 0) ++pages;
+  }
+  EXPECT_GE(pages, 2);
+  EXPECT_LE(pages, 6);  // the diagram, the plots and the tables: a few pages, not one per element
+  if (run_command("command -v pdftotext >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "pdftotext (poppler-utils) is not installed: the pages were counted, their "
+                    "text not read";
+  }
+  const std::string sha = json::parse(read_file(path("r.json")))["run"]["input_sha256"];
+  for (int page = 1; page <= pages; ++page) {
+    const std::string text_file = path("page" + std::to_string(page) + ".txt");
+    ASSERT_EQ(run_command("pdftotext -f " + std::to_string(page) + " -l " + std::to_string(page) +
+                          " " + path("r.pdf") + " " + text_file),
+              0);
+    const std::string text = read_file(text_file);
+    EXPECT_NE(text.find("RICSAC 1, 60 degree front-to-side"), std::string::npos) << page;
+    EXPECT_NE(text.find("case input SHA-256 " + sha), std::string::npos) << page << ":\n" << text;
+    EXPECT_NE(text.find("page " + std::to_string(page) + " of " + std::to_string(pages)),
+              std::string::npos)
+        << page << ":\n"
+        << text;
+    EXPECT_EQ(text.find("Play"), std::string::npos) << page;  // no controls
+  }
 }
 
 TEST_F(BrowserTest, ScreenshotsOfThePageAndTheDiagramShowTheScene) {

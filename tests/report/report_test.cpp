@@ -235,6 +235,37 @@ TEST_F(ReportTest, HtmlEmbedsExactlyTheJsonResultAndAWellFormedDiagram) {
   EXPECT_NE(html.find("@media print"), std::string::npos);
 }
 
+// The print stylesheet: controls hidden, figures kept whole, and on every page the case name,
+// the command, "page N of M" and the SHA-256 of the input the result records (run.input_sha256),
+// the case's text escaped so that it cannot end the style element.
+TEST_F(ReportTest, PrintStyleCarriesTheCaseNameAndInputShaOnEveryPage) {
+  write_file(path("skid.yaml"),
+             replaced(skid_case(false), "name: Braked skid to rest (report test)",
+                      "name: 'Skid \"A\" </style> test'"));
+  ASSERT_EQ(smacfit("simulate " + path("skid.yaml") + " --json " + path("r.json") + " --html " +
+                    path("r.html")),
+            0)
+      << err();
+  const std::string html = read_file(path("r.html"));
+  const std::string sha = json::parse(read_file(path("r.json")))["run"]["input_sha256"];
+  ASSERT_EQ(sha.size(), 64u);
+  const std::size_t head = html.find("<style media=\"print\" id=\"print-running-head\">");
+  ASSERT_NE(head, std::string::npos);
+  const std::string style = html.substr(head, html.find("</style>", head) - head);
+  EXPECT_NE(style.find("@top-left { content: \"Skid \\22 A\\22  \\3c /style> test\"; }"),
+            std::string::npos)
+      << style;
+  EXPECT_NE(style.find("@top-right { content: \"smacfit simulate"), std::string::npos) << style;
+  EXPECT_NE(style.find("@bottom-left { content: \"case input SHA-256 " + sha + "\"; }"),
+            std::string::npos)
+      << style;
+  for (const char* rule :
+       {"@media print", "@page", "counter(page)", "counter(pages)", "break-inside: avoid",
+        ".controls, .noprint, #selftest, noscript { display: none !important; }"}) {
+    EXPECT_NE(html.find(rule), std::string::npos) << rule;
+  }
+}
+
 TEST_F(ReportTest, ReportCommandRedrawsASavedResultIdentically) {
   ASSERT_EQ(smacfit("simulate " + bundled_case("ricsac-01.yaml") + " --json " + path("r.json") +
                     " --svg " + path("r.svg") + " --html " + path("r.html")),

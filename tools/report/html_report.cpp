@@ -1,5 +1,6 @@
 #include "tools/report/html_report.h"
 
+#include <cstdio>
 #include <sstream>
 
 #include "tools/report/edr_report.h"
@@ -45,6 +46,39 @@ constexpr const char* kSelftestFallback = R"(if (window.location.hash === '#self
 }
 )";
 
+// `text` as a CSS string literal: quotes, backslashes and control characters escaped, and `<`
+// too, so that no text can close the <style> element.
+std::string css_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\' || c == '<' || byte < 0x20 || byte == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\%x ", byte);
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// The running head and foot of every printed page: the case name and the command at the top,
+// the SHA-256 of the case input at the bottom (beside report.css's page number), in the page's
+// margin boxes, so that each page of a printed exhibit names the run it shows.
+std::string print_page_style(const std::string& command, const std::string& name,
+                             const std::string& sha, const std::string& version) {
+  std::ostringstream out;
+  out << "<style media=\"print\" id=\"print-running-head\">\n@page {\n"
+      << "  @top-left { content: " << css_string(name) << "; }\n"
+      << "  @top-right { content: "
+      << css_string("smacfit " + command + (version.empty() ? "" : " " + version)) << "; }\n"
+      << "  @bottom-left { content: "
+      << css_string("case input SHA-256 " + (sha.empty() ? std::string("not recorded") : sha))
+      << "; }\n}\n</style>\n";
+  return out.str();
+}
+
 }  // namespace
 
 std::string embedded_json(const nlohmann::json& result) {
@@ -68,6 +102,7 @@ std::string html_report(const nlohmann::json& result) {
   std::string name = string_at(result, "scene", "name");
   if (name.empty()) name = "smacfit result";
   const std::string version = string_at(result, "run", "version");
+  const std::string sha = string_at(result, "run", "input_sha256");
   SceneSvgOptions svg_options;
   svg_options.standalone = false;
   svg_options.moving_layer = true;
@@ -79,7 +114,8 @@ std::string html_report(const nlohmann::json& result) {
       << "<title>smacfit " << xml_escape(command) << ": " << xml_escape(name) << "</title>\n"
       << "<style>\n"
       << report_assets::kCss << "</style>\n<script>\n"
-      << kErrorCapture << "</script>\n</head>\n<body>\n"
+      << kErrorCapture << "</script>\n"
+      << print_page_style(command, name, sha, version) << "</head>\n<body>\n"
       << "<header id=\"report-header\"></header>\n"
       << "<noscript><p class=\"warning\">The diagram below is static; the time slider, the plots "
          "and the tables need JavaScript.</p></noscript>\n"

@@ -627,16 +627,53 @@
     }
   }
 
+  // The advance width of a text in px, estimated generously (DejaVu Sans is about 0.62 em on
+  // average, bold 10 % wider), as tools/report/label_placement.h does for the scene.
+  function textWidth(text, size, bold) {
+    return String(text).length * size * 0.62 * (bold ? 1.1 : 1);
+  }
+
+  // Places the marker labels of a histogram (percentiles and the best fit) in rows below the
+  // top of the plot: each beside its line, right or left, in the first row where it overlaps
+  // no label already placed. Deterministic; rows are 12 px apart.
+  function placeMarkLabels(marks, X, left, right, top) {
+    const placed = [];
+    const size = 10;
+    return marks.map(([name, v, colour]) => {
+      const w = textWidth(name, size, false);
+      const x = X(v);
+      for (let row = 0; ; ++row) {
+        for (const side of [1, -1]) {
+          const x0 = side > 0 ? x + 3 : x - 3 - w;
+          if (x0 < left || x0 + w > right) continue;
+          const box = { x0: x0, x1: x0 + w, row: row };
+          if (placed.every((p) => p.row !== row || p.x1 + 2 <= box.x0 || box.x1 + 2 <= p.x0)) {
+            placed.push(box);
+            return { name: name, colour: colour, x: x0, y: top + 10 + 12 * row, value: v };
+          }
+        }
+        if (row > 8) return { name: name, colour: colour, x: Math.max(left, x - w / 2), y: top + 10 + 12 * row, value: v };
+      }
+    });
+  }
+
   function histogram(container, unknown, values) {
     const width = 380;
-    const height = 190;
-    const m = { left: 40, right: 12, top: 24, bottom: 34 };
+    const height = 200;
+    const m = { left: 40, right: 12, top: 42, bottom: 44 };
+    const unit = unknown.unit ? unknown.unit : '';
     const svg = svgEl('svg', { viewBox: '0 0 ' + width + ' ' + height, class: 'histogram',
                                'data-unknown': unknown.name, 'font-family': 'Helvetica, Arial, sans-serif' });
     svg.appendChild(svgEl('rect', { x: 0, y: 0, width: width, height: height, fill: '#ffffff' }));
-    svg.appendChild(svgEl('text', { x: m.left, y: 15, 'font-size': 13, 'font-weight': 'bold', fill: '#222',
-                                    text: unknown.name + (unknown.unit ? ' (' + unknown.unit + ')' : '') +
-                                      ', ' + values.length + ' samples' }));
+    // The title: the unknown's name (smaller when long, so that it fits), then a key line with
+    // its unit and the number of samples.
+    const name = String(unknown.name);
+    const titleSize = Math.max(9, Math.min(13, (width - 16) / Math.max(1, textWidth(name, 1, true))));
+    svg.appendChild(svgEl('text', { class: 'histogram-title', x: 8, y: 16, 'font-size': titleSize,
+                                    'font-weight': 'bold', fill: '#222', text: name }));
+    svg.appendChild(svgEl('text', { class: 'histogram-key', x: 8, y: 31, 'font-size': 10.5, fill: '#555',
+                                    text: (unit ? 'in ' + unit + '; ' : 'no unit; ') + values.length +
+                                      ' Monte Carlo samples; count per bin' }));
     if (values.length) {
       let lo = Math.min.apply(null, values);
       let hi = Math.max.apply(null, values);
@@ -657,27 +694,55 @@
                                         width: Math.max(1, (width - m.left - m.right) / bins - 1),
                                         height: height - m.bottom - Y(c), fill: '#7fa7d9' }));
       });
-      const marks = [['p05', unknown.p05, '#555'], ['p50', unknown.p50, '#111'], ['p95', unknown.p95, '#555'],
-                     ['best', unknown.value, '#c0392b']];
+      const marks = [['best', unknown.value, '#c0392b'], ['p50', unknown.p50, '#111'],
+                     ['p05', unknown.p05, '#555'], ['p95', unknown.p95, '#555']]
+        .filter(([, v]) => v !== null && v !== undefined);
       for (const [name, v, colour] of marks) {
-        if (v === null || v === undefined) continue;
         svg.appendChild(svgEl('line', { x1: X(v), x2: X(v), y1: m.top, y2: height - m.bottom, stroke: colour,
                                         'stroke-dasharray': name === 'best' ? '' : '4 3', 'stroke-width': 1.5 }));
-        svg.appendChild(svgEl('text', { x: X(v) + (name === 'best' ? 3 : 0), y: name === 'best' ? m.top + 10 : m.top - 2,
-                                        'font-size': 10, 'text-anchor': name === 'best' ? 'start' : 'middle',
-                                        fill: colour, text: name }));
+      }
+      for (const l of placeMarkLabels(marks, X, m.left, width - m.right, m.top)) {
+        svg.appendChild(svgEl('text', { class: 'mark-label', x: l.x, y: l.y, 'font-size': 10, fill: l.colour,
+                                        stroke: '#ffffff', 'stroke-width': 3, 'paint-order': 'stroke',
+                                        text: l.name }));
       }
       const step = niceStep((hi - lo) / 5);
+      let lastRight = -Infinity;
       for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-6; v += step) {
+        const label = tickLabel(v, step);
+        const half = textWidth(label, 10, false) / 2;
+        if (X(v) - half < lastRight + 4) continue;  // a tick label clear of the one before
+        lastRight = X(v) + half;
         svg.appendChild(svgEl('text', { x: X(v), y: height - m.bottom + 14, 'font-size': 10,
-                                        'text-anchor': 'middle', fill: '#444', text: tickLabel(v, step) }));
+                                        'text-anchor': 'middle', fill: '#444', text: label }));
       }
+      svg.appendChild(svgEl('text', { class: 'histogram-axis', x: (m.left + width - m.right) / 2, y: height - 8,
+                                      'font-size': 10.5, 'text-anchor': 'middle', fill: '#333',
+                                      text: name + (unit ? ' (' + unit + ')' : '') }));
       svg.appendChild(svgEl('line', { x1: m.left, x2: width - m.right, y1: height - m.bottom,
                                       y2: height - m.bottom, stroke: '#666' }));
       svg.appendChild(svgEl('text', { x: m.left - 4, y: m.top + 8, 'font-size': 10, 'text-anchor': 'end',
                                       fill: '#444', text: String(top) }));
     }
     container.appendChild(el('div', { class: 'chart' }, [svg]));
+  }
+
+  // Pairs of text elements of the histograms whose drawn boxes overlap (the self-test's check).
+  function histogramTextOverlaps() {
+    const clashes = [];
+    document.querySelectorAll('svg.histogram').forEach((svg) => {
+      const boxes = Array.from(svg.querySelectorAll('text')).map((t) => ({ text: t.textContent, b: t.getBBox() }));
+      for (let i = 0; i < boxes.length; ++i) {
+        for (let j = i + 1; j < boxes.length; ++j) {
+          const a = boxes[i].b;
+          const c = boxes[j].b;
+          if (a.x < c.x + c.width && c.x < a.x + a.width && a.y < c.y + c.height && c.y < a.y + a.height) {
+            clashes.push(boxes[i].text + ' / ' + boxes[j].text);
+          }
+        }
+      }
+    });
+    return clashes;
   }
 
   // ---- notes, contacts and run record --------------------------------------------------
@@ -725,6 +790,9 @@
     result.checks.constraint_form = formCell ? formCell.textContent : '';
     result.checks.chart_series = document.querySelectorAll('.chart polyline.series').length;
     result.checks.histograms = document.querySelectorAll('svg.histogram').length;
+    result.checks.histogram_text_overlaps = histogramTextOverlaps();
+    result.checks.histogram_titles = Array.from(document.querySelectorAll('svg.histogram')).map((h) =>
+      h.querySelector('.histogram-title').textContent + ' | ' + h.querySelector('.histogram-key').textContent);
     result.checks.residual_rows = document.querySelectorAll('tr.residual').length;
     playButton.click();
     const playingAfterClick = playing;

@@ -12,6 +12,8 @@ packages=(
   # The report tests: an XML parser for the SVG, a PNG reader for the screenshots, and the
   # headless browser that renders the HTML report.
   libexpat1-dev libpng-dev chromium
+  # The print test reads the text of the printed PDF.
+  poppler-utils
   # The sanitizer and fuzzing run (tools/scripts/sanitize.sh): clang with its sanitizer and libFuzzer
   # runtimes.
   clang libclang-rt-14-dev
