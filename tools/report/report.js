@@ -627,33 +627,28 @@
     }
   }
 
-  // The advance width of a text in px, estimated generously (DejaVu Sans is about 0.62 em on
-  // average, bold 10 % wider), as tools/report/label_placement.h does for the scene.
-  function textWidth(text, size, bold) {
-    return String(text).length * size * 0.62 * (bold ? 1.1 : 1);
-  }
+  // A text's advance width in px, estimated generously (DejaVu Sans averages about 0.62 em, bold
+  // 10 % wider), as tools/report/label_placement.h does for the scene.
+  function textWidth(text, size, bold) { return String(text).length * size * 0.62 * (bold ? 1.1 : 1); }
 
-  // Places the marker labels of a histogram (percentiles and the best fit) in rows below the
-  // top of the plot: each beside its line, right or left, in the first row where it overlaps
-  // no label already placed. Deterministic; rows are 12 px apart.
+  // Places the marker labels of a histogram (percentiles and the best fit) in rows 12 px apart
+  // below the top of the plot: each beside its line, right or left, in the first row where it
+  // overlaps no label already placed (after ten rows, centred on its line). Deterministic.
   function placeMarkLabels(marks, X, left, right, top) {
     const placed = [];
-    const size = 10;
     return marks.map(([name, v, colour]) => {
-      const w = textWidth(name, size, false);
+      const w = textWidth(name, 10, false);
       const x = X(v);
-      for (let row = 0; ; ++row) {
-        for (const side of [1, -1]) {
-          const x0 = side > 0 ? x + 3 : x - 3 - w;
-          if (x0 < left || x0 + w > right) continue;
-          const box = { x0: x0, x1: x0 + w, row: row };
-          if (placed.every((p) => p.row !== row || p.x1 + 2 <= box.x0 || box.x1 + 2 <= p.x0)) {
-            placed.push(box);
-            return { name: name, colour: colour, x: x0, y: top + 10 + 12 * row, value: v };
+      for (let row = 0; row < 10; ++row) {
+        for (const x0 of [x + 3, x - 3 - w]) {
+          const fits = x0 >= left && x0 + w <= right;
+          if (fits && placed.every((p) => p.row !== row || p.x1 + 2 <= x0 || x0 + w + 2 <= p.x0)) {
+            placed.push({ x0: x0, x1: x0 + w, row: row });
+            return { name: name, colour: colour, x: x0, y: top + 10 + 12 * row };
           }
         }
-        if (row > 8) return { name: name, colour: colour, x: Math.max(left, x - w / 2), y: top + 10 + 12 * row, value: v };
       }
+      return { name: name, colour: colour, x: Math.max(left, x - w / 2), y: top + 10 };
     });
   }
 
@@ -671,9 +666,8 @@
     const titleSize = Math.max(9, Math.min(13, (width - 16) / Math.max(1, textWidth(name, 1, true))));
     svg.appendChild(svgEl('text', { class: 'histogram-title', x: 8, y: 16, 'font-size': titleSize,
                                     'font-weight': 'bold', fill: '#222', text: name }));
-    svg.appendChild(svgEl('text', { class: 'histogram-key', x: 8, y: 31, 'font-size': 10.5, fill: '#555',
-                                    text: (unit ? 'in ' + unit + '; ' : 'no unit; ') + values.length +
-                                      ' Monte Carlo samples; count per bin' }));
+    svg.appendChild(svgEl('text', { class: 'histogram-key', x: 8, y: 31, 'font-size': 10.5, fill: '#555', text:
+      (unit ? 'in ' + unit + '; ' : 'no unit; ') + values.length + ' Monte Carlo samples; count per bin' }));
     if (values.length) {
       let lo = Math.min.apply(null, values);
       let hi = Math.max.apply(null, values);
@@ -694,17 +688,15 @@
                                         width: Math.max(1, (width - m.left - m.right) / bins - 1),
                                         height: height - m.bottom - Y(c), fill: '#7fa7d9' }));
       });
-      const marks = [['best', unknown.value, '#c0392b'], ['p50', unknown.p50, '#111'],
-                     ['p05', unknown.p05, '#555'], ['p95', unknown.p95, '#555']]
-        .filter(([, v]) => v !== null && v !== undefined);
+      const marks = [['best', unknown.value, '#c0392b'], ['p50', unknown.p50, '#111'], ['p05', unknown.p05, '#555'],
+                     ['p95', unknown.p95, '#555']].filter(([, v]) => v !== null && v !== undefined);
       for (const [name, v, colour] of marks) {
         svg.appendChild(svgEl('line', { x1: X(v), x2: X(v), y1: m.top, y2: height - m.bottom, stroke: colour,
                                         'stroke-dasharray': name === 'best' ? '' : '4 3', 'stroke-width': 1.5 }));
       }
       for (const l of placeMarkLabels(marks, X, m.left, width - m.right, m.top)) {
         svg.appendChild(svgEl('text', { class: 'mark-label', x: l.x, y: l.y, 'font-size': 10, fill: l.colour,
-                                        stroke: '#ffffff', 'stroke-width': 3, 'paint-order': 'stroke',
-                                        text: l.name }));
+                                        stroke: '#ffffff', 'stroke-width': 3, 'paint-order': 'stroke', text: l.name }));
       }
       const step = niceStep((hi - lo) / 5);
       let lastRight = -Infinity;
@@ -730,17 +722,12 @@
   // Pairs of text elements of the histograms whose drawn boxes overlap (the self-test's check).
   function histogramTextOverlaps() {
     const clashes = [];
+    const apart = (a, c) => a.x >= c.x + c.width || c.x >= a.x + a.width || a.y >= c.y + c.height || c.y >= a.y + a.height;
     document.querySelectorAll('svg.histogram').forEach((svg) => {
-      const boxes = Array.from(svg.querySelectorAll('text')).map((t) => ({ text: t.textContent, b: t.getBBox() }));
-      for (let i = 0; i < boxes.length; ++i) {
-        for (let j = i + 1; j < boxes.length; ++j) {
-          const a = boxes[i].b;
-          const c = boxes[j].b;
-          if (a.x < c.x + c.width && c.x < a.x + a.width && a.y < c.y + c.height && c.y < a.y + a.height) {
-            clashes.push(boxes[i].text + ' / ' + boxes[j].text);
-          }
-        }
-      }
+      const texts = Array.from(svg.querySelectorAll('text'));
+      texts.forEach((a, i) => texts.slice(i + 1).forEach((c) => {
+        if (!apart(a.getBBox(), c.getBBox())) clashes.push(a.textContent + ' / ' + c.textContent);
+      }));
     });
     return clashes;
   }
