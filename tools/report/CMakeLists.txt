@@ -14,6 +14,12 @@ add_library(smacfit_report
   finite_guard.cpp
   report_data.cpp
   scene_svg.cpp
+  scene_svg_data.cpp
+  scene_svg_layout.cpp
+  scene_svg_vehicles.cpp
+  scene_svg_frame.cpp
+  scene_svg_labels.cpp
+  label_placement.cpp
   html_report.cpp
   edr_report.cpp
   result_checks.cpp
