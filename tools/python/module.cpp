@@ -529,15 +529,8 @@ std::vector<std::string> write_report(const py::handle& result, const std::strin
   return written;
 }
 
-}  // namespace
-}  // namespace smacfit
-
-PYBIND11_MODULE(_smacfit, m) {
-  using namespace smacfit;
-  m.doc() = "smacfit in process: the case reader, the SMAC engine, CRASH3 and the fitter";
-  m.attr("version") = program_version();
-
-  // The exceptions are the package's own (tools/python/smacfit/errors.py).
+// The exceptions are the package's own (tools/python/smacfit/errors.py).
+void register_exceptions() {
   py::register_exception_translator([](std::exception_ptr raised) {
     try {
       if (raised) std::rethrow_exception(raised);
@@ -550,7 +543,9 @@ PYBIND11_MODULE(_smacfit, m) {
       PyErr_SetString(errors.attr("NumericalError").ptr(), e.what());
     }
   });
+}
 
+void bind_case(py::module_& m) {
   py::class_<Case, std::shared_ptr<Case>>(m, "Case", R"doc(A case read and checked, field by field.
 
 Made by smacfit.load_case (from a YAML or JSON case file, or a dict of the same structure), and
@@ -583,7 +578,9 @@ unknowns, nuisance parameters included; empty without a fit section).)doc")
           [](const py::tuple& state) {
             return read_case(state[0].cast<std::string>(), state[1].cast<std::string>());
           }));
+}
 
+void bind_functions(py::module_& m) {
   m.def("read_case_file", &read_case_path, py::arg("path"));
   m.def("read_case_text", &read_case, py::arg("text"), py::arg("label"));
   m.def("check", &check_case, py::arg("case"));
@@ -599,7 +596,11 @@ unknowns, nuisance parameters included; empty without a fit section).)doc")
         py::arg("first"), py::arg("count"), py::arg("seed"), py::arg("optimizer"),
         py::arg("threads"));
   m.def("report", &write_report, py::arg("result"), py::arg("html"), py::arg("svg"));
+}
 
+// The pieces smacfit.dask drives: a fit split into its search and Monte Carlo samples, and the
+// posterior whose walkers' densities the workers evaluate.
+void bind_distributed(py::module_& m) {
   py::class_<SplitFit>(m, "SplitFit")
       .def(py::init<std::shared_ptr<Case>, int, int, std::optional<std::uint64_t>,
                     const std::string&>(),
@@ -621,4 +622,17 @@ unknowns, nuisance parameters included; empty without a fit section).)doc")
   py::class_<PosteriorDensity>(m, "PosteriorDensity")
       .def(py::init<const std::shared_ptr<Case>&>(), py::arg("case"))
       .def("evaluate", &PosteriorDensity::evaluate, py::arg("points"));
+}
+
+}  // namespace
+}  // namespace smacfit
+
+PYBIND11_MODULE(_smacfit, m) {
+  using namespace smacfit;
+  m.doc() = "smacfit in process: the case reader, the SMAC engine, CRASH3 and the fitter";
+  m.attr("version") = program_version();
+  register_exceptions();
+  bind_case(m);
+  bind_functions(m);
+  bind_distributed(m);
 }
