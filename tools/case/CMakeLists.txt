@@ -3,6 +3,11 @@
 add_library(smacfit_case
   case_document.cpp
   case_reader.cpp
+  case_fields.cpp
+  case_vehicles.cpp
+  case_road.cpp
+  case_evidence.cpp
+  case_fit.cpp
   case_text_checks.cpp
   case_rules.cpp
   case_summary.cpp

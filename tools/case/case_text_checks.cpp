@@ -18,6 +18,64 @@ Diagnostic located(const std::string& file_label, int line, int column, std::str
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
+// The start of the first line at `line_start` or after that is not a line of the block scalar
+// whose opening line is indented by `block_indent` (its lines are more indented, or blank);
+// `line` counts the lines skipped.
+std::size_t skip_block_scalar(const std::string& text, std::size_t line_start, int block_indent,
+                              int* line) {
+  std::size_t j = line_start;
+  while (j < text.size()) {
+    std::size_t end = text.find('\n', j);
+    if (end == std::string::npos) end = text.size();
+    std::size_t first = j;
+    while (first < end && is_blank(text[first])) ++first;
+    const bool blank_line = first == end;
+    if (!blank_line && static_cast<int>(first - j) <= block_indent) break;
+    if (end == text.size()) return end;
+    j = end + 1;
+    ++*line;
+  }
+  return j;
+}
+
+// The index of the quote that closes the quoted scalar opened at `open` (or the end of the
+// text); `line` and `line_start` follow the line breaks inside it.
+std::size_t skip_quoted(const std::string& text, std::size_t open, int* line,
+                        std::size_t* line_start) {
+  const char quote = text[open];
+  std::size_t i = open + 1;
+  for (; i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++*line;
+      *line_start = i + 1;
+    }
+    if (quote == '"' && text[i] == '\\') {
+      ++i;
+      continue;
+    }
+    if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;  // '' is an escaped quote
+        continue;
+      }
+      break;
+    }
+  }
+  return i;
+}
+
+// A block scalar indicator (`|` or `>` at `i`) ends its line, after optional indicators and a
+// comment.
+bool ends_line_as_block_indicator(const std::string& text, std::size_t i) {
+  std::size_t k = i + 1;
+  while (k < text.size() &&
+         (text[k] == '+' || text[k] == '-' || (text[k] >= '1' && text[k] <= '9'))) {
+    ++k;
+  }
+  while (k < text.size() && is_blank(text[k])) ++k;
+  return k == text.size() || text[k] == '\n' || text[k] == '#';
+}
+
 }  // namespace
 
 std::size_t utf8_sequence_length(const std::string& text, std::size_t i) {
@@ -96,23 +154,8 @@ std::vector<Diagnostic> trailing_comma_problems(const std::string& text,
       // Skip the lines of a block scalar opened on the line just ended.
       if (block_opened) {
         block_opened = false;
-        std::size_t j = line_start;
-        while (j < text.size()) {
-          std::size_t end = text.find('\n', j);
-          if (end == std::string::npos) end = text.size();
-          std::size_t first = j;
-          while (first < end && is_blank(text[first])) ++first;
-          const bool blank_line = first == end;
-          if (!blank_line && static_cast<int>(first - j) <= block_indent) break;
-          if (end == text.size()) {
-            j = end;
-            break;
-          }
-          j = end + 1;
-          ++line;
-        }
-        line_start = j;
-        i = j - 1;  // the loop's ++i lands on the first line after the scalar
+        line_start = skip_block_scalar(text, line_start, block_indent, &line);
+        i = line_start - 1;  // the loop's ++i lands on the first line after the scalar
       }
       continue;
     }
@@ -128,23 +171,7 @@ std::vector<Diagnostic> trailing_comma_problems(const std::string& text,
                              previous == '[' || previous == '{' || previous == ',' ||
                              previous == '?';
     if ((c == '"' || c == '\'') && token_start) {
-      for (++i; i < text.size(); ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          line_start = i + 1;
-        }
-        if (c == '"' && text[i] == '\\') {
-          ++i;
-          continue;
-        }
-        if (text[i] == c) {
-          if (c == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
-            ++i;  // '' is an escaped quote
-            continue;
-          }
-          break;
-        }
-      }
+      i = skip_quoted(text, i, &line, &line_start);
       previous = c;
       line_has_token = true;
       comma_line = 0;
@@ -165,14 +192,7 @@ std::vector<Diagnostic> trailing_comma_problems(const std::string& text,
             located(file_label, line, column, "an empty entry (a comma with nothing before it)"));
       }
     } else if ((c == '|' || c == '>') && depth == 0 && token_start && line_has_token) {
-      // A block scalar indicator ends its line (after optional indicators and a comment).
-      std::size_t k = i + 1;
-      while (k < text.size() &&
-             (text[k] == '+' || text[k] == '-' || (text[k] >= '1' && text[k] <= '9'))) {
-        ++k;
-      }
-      while (k < text.size() && is_blank(text[k])) ++k;
-      if (k == text.size() || text[k] == '\n' || text[k] == '#') {
+      if (ends_line_as_block_indicator(text, i)) {
         std::size_t first = line_start;
         while (first < text.size() && is_blank(text[first])) ++first;
         block_indent = static_cast<int>(first - line_start);

@@ -1,0 +1,405 @@
+// The evidence block of a case (cases/case-format.md): rest and intermediate positions, tire
+// marks, crush profiles, departures, delta-V and speed estimates, and event data recorders.
+#include <algorithm>
+#include <cctype>
+#include <string>
+
+#include "core/limits.h"
+#include "tools/case/case_parser.h"
+
+namespace smacfit::case_reading {
+
+void CaseParser::read_evidence(const Field& field) {
+  if (!expect_map(field, "a map {rest, positions, marks, crush, departure, delta_v, speed, edr}")) {
+    return;
+  }
+  MapFields map(reporter_, field);
+  Evidence& evidence = scenario_.evidence;
+  for_each_item(map, "rest", [&](const Field& item) { read_rest(item, evidence.rest); });
+  for_each_item(map, "positions", [&](const Field& item) { read_rest(item, evidence.positions); });
+  for_each_item(map, "marks", [&](const Field& item) { read_mark(item); });
+  for_each_item(map, "crush", [&](const Field& item) { read_crush(item); });
+  for_each_item(map, "departure", [&](const Field& item) { read_departure(item); });
+  for_each_item(map, "delta_v", [&](const Field& item) { read_scalar(item, evidence.delta_v); });
+  for_each_item(map, "speed", [&](const Field& item) { read_scalar(item, evidence.speed); });
+  for_each_item(map, "edr", [&](const Field& item) { read_edr(item); });
+  map.finish();
+}
+
+// An event data recorder's download (evidence.edr; cases/case-format.md).
+void CaseParser::read_edr(const Field& field) {
+  MapFields map(reporter_, field);
+  EdrEvidence item;
+  const auto vehicle = read_vehicle_reference(map);
+  bool vehicle_ok = vehicle.has_value();
+  if (vehicle) {
+    const auto vehicle_field = map.optional("vehicle");
+    if (scenario_.vehicles[*vehicle].fixed) {
+      error(*vehicle_field, "vehicle '" + scenario_.vehicles[*vehicle].id +
+                                "' is a fixed object; it has no event data recorder");
+      vehicle_ok = false;
+    }
+    for (const EdrEvidence& earlier : scenario_.evidence.edr) {
+      if (earlier.vehicle == *vehicle) {
+        error(*vehicle_field, "vehicle '" + scenario_.vehicles[*vehicle].id +
+                                  "' already has an edr item; give one per vehicle");
+        vehicle_ok = false;
+      }
+    }
+  }
+  if (const auto module = map.optional("module")) {
+    if (const auto point = read_point(*module)) item.module = *point;
+  }
+  if (const auto window = map.optional("time_zero")) read_edr_time_zero(*window, item);
+  bool has_record = false;
+  if (const auto delta_v = map.optional("delta_v")) has_record = read_edr_delta_v(*delta_v, item);
+  if (const auto pre_crash = map.optional("pre_crash")) {
+    read_pre_crash(*pre_crash, &item.pre_crash);
+    has_record = true;
+  }
+  if (const auto sigma = map.optional("sigma")) {
+    if (expect_map(*sigma, "a map {speed, speed_scale}")) {
+      MapFields sigmas(reporter_, *sigma);
+      read_positive(sigmas, "speed", Dimension::Speed, &item.speed_sigma);
+      read_positive(sigmas, "speed_scale", Dimension::Dimensionless, &item.speed_scale_sd);
+      sigmas.finish();
+    }
+  }
+  if (!has_record) error(field, "needs delta_v or pre_crash (or both)");
+  map.finish();
+  if (!vehicle_ok || !has_record) return;
+  item.vehicle = *vehicle;
+  scenario_.evidence.edr.push_back(std::move(item));
+}
+
+// The window of the recorder's time zero (evidence.edr[].time_zero): {min, max}.
+void CaseParser::read_edr_time_zero(const Field& window, EdrEvidence& item) {
+  if (expect_map(window, "a map {min, max}")) {
+    MapFields bounds(reporter_, window);
+    const auto low = optional_quantity(bounds, "min", Dimension::Time);
+    const auto high = optional_quantity(bounds, "max", Dimension::Time);
+    if (low) item.time_zero_min = low->value;
+    if (high) item.time_zero_max = high->value;
+    if (low && high) {
+      require(*low, low->value <= high->value,
+              "must be <= max (" + si_text(high->value, Dimension::Time) + ")");
+    } else if (low) {
+      require(*low, low->value <= item.time_zero_max,
+              "must be <= the default max " + si_text(item.time_zero_max, Dimension::Time));
+    } else if (high) {
+      require(*high, high->value >= item.time_zero_min,
+              "must be >= the default min " + si_text(item.time_zero_min, Dimension::Time));
+    }
+    bounds.finish();
+  }
+}
+
+// The recorded delta-V pulse (evidence.edr[].delta_v); true when it is a map (a record).
+bool CaseParser::read_edr_delta_v(const Field& delta_v, EdrEvidence& item) {
+  if (expect_map(delta_v, "a map {longitudinal, lateral, sigma}")) {
+    MapFields channels(reporter_, delta_v);
+    const auto any = [](const Quantity&) {};
+    if (const auto longitudinal = channels.required("longitudinal")) {
+      item.longitudinal = read_table(*longitudinal, Dimension::Speed, any);
+      if (longitudinal->node.IsSequence() && longitudinal->node.size() == 0) {
+        error(*longitudinal, "needs at least 1 row [t, dv]");
+      }
+    }
+    if (const auto lateral = channels.optional("lateral")) {
+      item.lateral = read_table(*lateral, Dimension::Speed, any);
+    }
+    if (const auto sigma = channels.optional("sigma")) {
+      if (expect_map(*sigma, "a map {fraction, floor}")) {
+        MapFields sigmas(reporter_, *sigma);
+        // 0 allowed: the pulse's +-10 % is carried by the recorder's gain.
+        if (const auto fraction = optional_quantity(sigmas, "fraction", Dimension::Dimensionless)) {
+          require_non_negative(*fraction, Dimension::Dimensionless);
+          item.delta_v_sigma_fraction = fraction->value;
+        }
+        read_positive(sigmas, "floor", Dimension::Speed, &item.delta_v_sigma_floor);
+        sigmas.finish();
+      }
+    }
+    channels.finish();
+    return true;
+  }
+  return false;
+}
+
+// Service brake as an EDR report prints it: on/off (any case), or true/false.
+std::optional<bool> CaseParser::read_on_off(const Field& field) {
+  if (field.node.IsScalar()) {
+    std::string text = field.node.Scalar();
+    std::transform(text.begin(), text.end(), text.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (text == "on" || text == "true") return true;
+    if (text == "off" || text == "false") return false;
+  }
+  error(field, "expected on or off (or true, false), got " + node_kind(field.node));
+  return std::nullopt;
+}
+
+// Pre-crash rows [t, speed, brake] with optional accelerator (fraction 0..1; null when not
+// recorded) and steering (steering-wheel angle) columns; t <= 0, not decreasing.
+void CaseParser::read_pre_crash(const Field& field, std::vector<EdrPreCrashSample>* samples) {
+  if (!expect_sequence(field, "a list of rows [t, speed, brake, accelerator, steering]")) return;
+  if (!within_count(field, limits::kMaxTableRows, "rows")) return;
+  if (field.node.size() == 0) error(field, "needs at least 1 row [t, speed, brake]");
+  std::optional<Quantity> previous_time;
+  for (std::size_t i = 0; i < field.node.size(); ++i) {
+    const Field row = element(field, i);
+    if (!row.node.IsSequence() || row.node.size() < 3 || row.node.size() > 5) {
+      error(row,
+            "each row must be [t, speed, brake] with optional accelerator and steering, "
+            "got " +
+                node_kind(row.node));
+      continue;
+    }
+    EdrPreCrashSample sample;
+    const auto time = read_quantity(element(row, 0), Dimension::Time);
+    const auto speed = read_quantity(element(row, 1), Dimension::Speed);
+    const auto brake = read_on_off(element(row, 2));
+    bool ok = time && speed && brake;
+    if (time && !require(*time, time->value <= 0.0, "must be <= 0 s (before time zero)")) {
+      ok = false;
+    }
+    if (speed && !require_non_negative(*speed, Dimension::Speed)) ok = false;
+    if (row.node.size() >= 4 && !row.node[3].IsNull()) {
+      if (const auto accelerator = read_quantity(element(row, 3), Dimension::Dimensionless)) {
+        if (require(*accelerator, accelerator->value >= 0.0 && accelerator->value <= 1.0,
+                    "must be a fraction 0 .. 1 of full pedal")) {
+          sample.accelerator = accelerator->value;
+        }
+      }
+    }
+    if (row.node.size() == 5 && !row.node[4].IsNull()) {
+      if (const auto steering = read_quantity(element(row, 4), Dimension::Angle)) {
+        sample.steering = steering->value;
+      }
+    }
+    if (!ok) continue;
+    if (previous_time && time->value < previous_time->value) {
+      error(row, "times must not decrease: t = " + time->written +
+                     " comes after t = " + previous_time->written);
+    }
+    previous_time = time;
+    sample.time = time->value;
+    sample.speed = speed->value;
+    sample.brake = *brake;
+    samples->push_back(sample);
+  }
+}
+
+void CaseParser::for_each_item(MapFields& map, std::string_view key,
+                               const std::function<void(const Field&)>& read_item) {
+  const auto list = map.optional(key);
+  if (!list || !expect_sequence(*list, "a list of evidence items")) return;
+  if (!within_count(*list, limits::kMaxListEntries, "evidence items")) return;
+  for (std::size_t i = 0; i < list->node.size(); ++i) {
+    const Field item = element(*list, i);
+    if (expect_map(item, "an evidence item {vehicle, ...}")) read_item(item);
+  }
+}
+
+void CaseParser::read_rest(const Field& field, std::vector<RestEvidence>& items) {
+  MapFields map(reporter_, field);
+  RestEvidence item;
+  const auto vehicle = read_vehicle_reference(map);
+  const auto x = required_quantity(map, "x", Dimension::Length);
+  const auto y = required_quantity(map, "y", Dimension::Length);
+  if (const auto heading = optional_quantity(map, "heading", Dimension::Angle)) {
+    item.heading = heading->value;
+  }
+  // The item may be the vehicle's trailer (smacfit).
+  if (const auto trailer = map.optional("trailer")) {
+    if (const auto value = read_bool(*trailer)) {
+      item.trailer = *value;
+      if (item.trailer && vehicle && !scenario_.vehicles[*vehicle].trailer) {
+        error(*trailer, "vehicle " + scenario_.vehicles[*vehicle].id + " has no trailer");
+      }
+    }
+  }
+  if (const auto sigma = map.optional("sigma")) {
+    if (expect_map(*sigma, "a map {position, heading}")) {
+      MapFields sigmas(reporter_, *sigma);
+      read_positive(sigmas, "position", Dimension::Length, &item.sigma_position);
+      read_positive(sigmas, "heading", Dimension::Angle, &item.sigma_heading);
+      sigmas.finish();
+    }
+  }
+  map.finish();
+  if (!vehicle || !x || !y) return;
+  item.vehicle = *vehicle;
+  item.position = Vec2(x->value, y->value);
+  items.push_back(item);
+}
+
+void CaseParser::read_mark(const Field& field) {
+  MapFields map(reporter_, field);
+  MarkEvidence item;
+  const auto vehicle = read_vehicle_reference(map);
+  bool wheel_ok = false;
+  if (const auto wheel = map.required("wheel")) {
+    if (const auto name = read_text(*wheel)) {
+      if (*name == "CG") {
+        item.wheel = -1;
+        wheel_ok = true;
+      } else if (const auto index = wheel_index(*name)) {
+        item.wheel = *index;
+        wheel_ok = true;
+      } else if (*name == "LT" || *name == "RT") {
+        // A trailer's wheel: only for a vehicle with a trailer.
+        if (vehicle && !scenario_.vehicles[*vehicle].trailer) {
+          error(*wheel, "wheel '" + *name + "' is a trailer's; vehicle " +
+                            scenario_.vehicles[*vehicle].id + " has no trailer");
+        } else {
+          item.wheel = *name == "LT" ? kTrailerWheelLT : kTrailerWheelRT;
+          wheel_ok = true;
+        }
+      } else {
+        error(*wheel, "unknown wheel '" + *name + "'; expected LF, RF, LR, RR, LT, RT or CG");
+      }
+    }
+  }
+  if (const auto points = map.required("points")) {
+    item.points = read_points(*points);
+    if (points->node.IsSequence() && points->node.size() == 0) {
+      error(*points, "needs at least 1 point");
+    }
+  }
+  read_positive(map, "sigma", Dimension::Length, &item.sigma);
+  map.finish();
+  if (!vehicle || !wheel_ok) return;
+  item.vehicle = *vehicle;
+  scenario_.evidence.marks.push_back(std::move(item));
+}
+
+void CaseParser::read_crush(const Field& field) {
+  MapFields map(reporter_, field);
+  CrushEvidence item;
+  const auto vehicle = read_vehicle_reference(map);
+  bool side_ok = false;
+  if (const auto side = map.required("side")) {
+    if (const auto name = read_text(*side)) {
+      if (const auto parsed = side_from_name(*name)) {
+        item.side = *parsed;
+        side_ok = true;
+      } else {
+        error(*side, "unknown side '" + *name + "'; expected front, rear, left or right");
+      }
+    }
+  }
+  if (const auto width = required_quantity(map, "width", Dimension::Length)) {
+    require_positive_within(*width, limits::kMinBodyLength, limits::kMaxCrushWidth,
+                            Dimension::Length);
+    item.width = width->value;
+  }
+  if (const auto offset = optional_quantity(map, "offset", Dimension::Length)) {
+    item.offset = offset->value;
+  }
+  std::optional<std::size_t> depth_count;
+  if (const auto depths = map.required("depths")) {
+    if (expect_sequence(*depths, "a list of crush depths [C1, ..., Cn]") &&
+        within_count(*depths, limits::kMaxListEntries, "depths")) {
+      depth_count = depths->node.size();
+      for (std::size_t i = 0; i < depths->node.size(); ++i) {
+        if (const auto depth = read_quantity(element(*depths, i), Dimension::Length)) {
+          if (require_non_negative(*depth, Dimension::Length)) {
+            require(*depth, depth->value <= limits::kMaxCrushDepth,
+                    "must be <= " + si_text(limits::kMaxCrushDepth, Dimension::Length));
+          }
+          item.depths.push_back(depth->value);
+        }
+      }
+      if (*depth_count < 2) {
+        error(*depths, "needs at least 2 depths (C1..Cn), got " + std::to_string(*depth_count));
+      }
+    }
+  }
+  if (const auto c1_end = map.optional("c1_end")) read_c1_end(*c1_end, side_ok, item);
+  if (const auto pdof = optional_quantity(map, "pdof", Dimension::Angle)) item.pdof = pdof->value;
+  if (const auto stiffness = map.optional("stiffness")) {
+    if (expect_sequence(*stiffness, "a list of zone stiffnesses [{A, B}, ...]") &&
+        within_count(*stiffness, limits::kMaxListEntries, "zone stiffnesses")) {
+      for (std::size_t i = 0; i < stiffness->node.size(); ++i) {
+        if (const auto zone = read_crash3_stiffness(element(*stiffness, i))) {
+          item.zone_stiffness.push_back(*zone);
+        }
+      }
+      const std::size_t count = stiffness->node.size();
+      if (depth_count && *depth_count >= 2 && count != *depth_count - 1) {
+        error(*stiffness, "needs " + std::to_string(*depth_count - 1) +
+                              " entries (one per zone between the " + std::to_string(*depth_count) +
+                              " depths), got " + std::to_string(count));
+      }
+    }
+  }
+  read_positive(map, "sigma", Dimension::Length, &item.sigma);
+  map.finish();
+  if (!vehicle || !side_ok) return;
+  item.vehicle = *vehicle;
+  scenario_.evidence.crush.push_back(std::move(item));
+}
+
+// The end of the crushed side where C1 is measured: one of the side's two ends.
+void CaseParser::read_c1_end(const Field& c1_end, bool side_ok, CrushEvidence& item) {
+  if (const auto name = read_text(c1_end)) {
+    const auto parsed = crush_end_from_name(*name);
+    const std::string side_name(kSideNames[static_cast<std::size_t>(item.side)]);
+    const bool across = item.side == Side::Front || item.side == Side::Rear;
+    const std::string expected = !side_ok ? "left, right, rear or front"
+                                 : across ? "left or right for a " + side_name + " profile"
+                                          : "rear or front for a " + side_name + " profile";
+    if (!parsed) {
+      error(c1_end, "unknown end '" + *name + "'; expected " + expected);
+    } else if (side_ok && !is_end_of(item.side, *parsed)) {
+      error(c1_end, "'" + *name + "' is not an end of the " + side_name + "; expected " + expected);
+    } else {
+      item.c1_end = *parsed;
+    }
+  }
+}
+
+void CaseParser::read_departure(const Field& field) {
+  MapFields map(reporter_, field);
+  DepartureEvidence item;
+  const auto vehicle = read_vehicle_reference(map);
+  const auto direction = required_quantity(map, "direction", Dimension::Angle);
+  if (const auto speed = optional_quantity(map, "speed", Dimension::Speed)) {
+    require_non_negative(*speed, Dimension::Speed);
+    item.speed = speed->value;
+  }
+  if (const auto yaw_rate = optional_quantity(map, "yaw_rate", Dimension::AngularRate)) {
+    item.yaw_rate = yaw_rate->value;
+  }
+  if (const auto sigma = map.optional("sigma")) {
+    if (expect_map(*sigma, "a map {direction, speed, yaw_rate}")) {
+      MapFields sigmas(reporter_, *sigma);
+      read_positive(sigmas, "direction", Dimension::Angle, &item.sigma_direction);
+      read_positive(sigmas, "speed", Dimension::Speed, &item.sigma_speed);
+      read_positive(sigmas, "yaw_rate", Dimension::AngularRate, &item.sigma_yaw_rate);
+      sigmas.finish();
+    }
+  }
+  map.finish();
+  if (!vehicle || !direction) return;
+  item.vehicle = *vehicle;
+  item.direction = direction->value;
+  scenario_.evidence.departure.push_back(item);
+}
+
+void CaseParser::read_scalar(const Field& field, std::vector<ScalarEvidence>& items) {
+  MapFields map(reporter_, field);
+  ScalarEvidence item;
+  const auto vehicle = read_vehicle_reference(map);
+  const auto value = required_quantity(map, "value", Dimension::Speed);
+  if (value) require_non_negative(*value, Dimension::Speed);
+  read_positive(map, "sigma", Dimension::Speed, &item.sigma);
+  map.finish();
+  if (!vehicle || !value) return;
+  item.vehicle = *vehicle;
+  item.value = value->value;
+  items.push_back(item);
+}
+
+}  // namespace smacfit::case_reading

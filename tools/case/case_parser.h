@@ -1,0 +1,166 @@
+// The reader of the case format's blocks (internal to tools/case): one CaseParser reads one
+// document into a CaseFile, reporting every problem with its field path. Its members are
+// defined by block: the basic values in case_fields.cpp, the vehicles in case_vehicles.cpp, the
+// road and the run (surface, start, constraints, simulation) in case_road.cpp, the evidence in
+// case_evidence.cpp, the fit in case_fit.cpp and the document's root in case_reader.cpp.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/limits.h"
+#include "core/scenario.h"
+#include "fit/fit_spec.h"
+#include "tools/case/case_fields.h"
+#include "tools/case/case_reader.h"
+
+namespace smacfit::case_reading {
+
+class CaseParser {
+ public:
+  CaseParser(Reporter& reporter, CaseFile& case_file)
+      : reporter_(reporter),
+        case_file_(case_file),
+        scenario_(case_file.scenario),
+        fit_(case_file.fit) {}
+
+  void read_root(const Field& root);
+
+ private:
+  // ---- Diagnostics and basic values (case_fields.cpp)
+
+  void error(const Field& field, const std::string& message);
+  void error(const Quantity& quantity, const std::string& message);
+  bool require(const Quantity& quantity, bool holds, const std::string& requirement);
+  bool require_positive(const Quantity& quantity, Dimension dimension);
+  bool require_non_negative(const Quantity& quantity, Dimension dimension);
+  bool require_positive_within(const Quantity& quantity, double low, double high,
+                               Dimension dimension);
+  bool require_body_length(const Quantity& quantity);
+  bool expect_map(const Field& field, std::string_view what);
+  bool expect_sequence(const Field& field, std::string_view what);
+  std::optional<std::string> read_text(const Field& field);
+  std::optional<std::int64_t> read_integer(const Field& field);
+  std::optional<Quantity> read_quantity(const Field& field, Dimension dimension);
+  std::optional<Quantity> within_limit(const Quantity& quantity, Dimension dimension);
+  std::optional<Quantity> optional_quantity(MapFields& map, std::string_view key,
+                                            Dimension dimension);
+  std::optional<Quantity> required_quantity(MapFields& map, std::string_view key,
+                                            Dimension dimension);
+  void read_positive(MapFields& map, std::string_view key, Dimension dimension, double* target);
+  std::optional<Vec2> read_point(const Field& field);
+  bool within_count(const Field& list, std::size_t limit, std::string_view what);
+  std::vector<Vec2> read_points(const Field& field, std::size_t limit = limits::kMaxPoints);
+  TimeTable read_table(const Field& field, Dimension value_dimension,
+                       const std::function<void(const Quantity&)>& check);
+  std::optional<int> read_vehicle_reference(MapFields& map);
+  std::string defined_vehicles() const;
+  std::optional<bool> read_bool(const Field& field);
+  std::optional<std::int64_t> read_count(const Field& field, std::int64_t low, std::int64_t high);
+
+  // ---- vehicles: geometry, tires, structure, controls, steering, trailer (case_vehicles.cpp)
+
+  template <class T, std::size_t N, class ReadValue>
+  std::array<std::optional<T>, N> read_per_wheel(const Field& field,
+                                                 const std::array<std::string_view, N>& wheels,
+                                                 WheelGroups groups, ReadValue read_value);
+  std::optional<double> read_wheel_quantity(const Field& field, Dimension dimension,
+                                            bool strictly_positive);
+  template <std::size_t N = kWheelCount>
+  std::array<std::optional<double>, N> read_wheel_quantities(
+      const Field& field, WheelGroups groups, Dimension dimension, bool strictly_positive,
+      const std::array<std::string_view, N>& wheels = kWheelNames);
+  void read_vehicles(const Field& field);
+  void read_vehicle(const Field& field, Vehicle& vehicle);
+  void read_fixed_object(MapFields& map, Vehicle& vehicle);
+  void read_geometry(const Field& field, Geometry& geometry);
+  void read_tracks(MapFields& map, const Field& field, Geometry& geometry);
+  void read_tires(const Field& field, TireProperties& tires);
+  std::optional<Structure> read_structure(const Field& field);
+  std::optional<Crash3Stiffness> read_crash3_stiffness(const Field& field);
+  void read_restitution(const Field& field, Restitution& restitution);
+  void read_controls(const Field& field, Controls& controls);
+  template <std::size_t N>
+  std::array<std::optional<TimeTable>, N> read_brake_tables(
+      const Field& field, const std::array<std::string_view, N>& wheels);
+  void read_changes(const Field& field, std::vector<PropertyChange>& changes);
+  void read_tire_change(const Field& field, PropertyChange& change);
+  void read_steering(const Field& field, SteeringSystem& steering);
+  void read_weight_transfer(const Field& field, WeightTransfer& transfer);
+  std::optional<Trailer> read_trailer(const Field& field, const Geometry& geometry);
+  std::optional<double> read_trailer_geometry(const Field& field, Trailer& trailer);
+  void read_hitch(const Field& field, const Geometry& geometry, std::optional<double> axle_x,
+                  Trailer& trailer);
+  std::array<std::optional<double>, 2> read_trailer_wheel_quantities(const Field& field,
+                                                                     Dimension dimension,
+                                                                     bool strictly_positive);
+  void read_trailer_tires(const Field& field, Trailer& trailer);
+  void read_trailer_controls(const Field& field, Trailer& trailer);
+  void read_articulation(const Field& field, Trailer& trailer);
+
+  // ---- surface, start, constraints, simulation (case_road.cpp)
+
+  struct PartDimensions {
+    Dimension stiffness;
+    Dimension damping;
+    Dimension max_impulse;
+  };
+
+  void read_surface(const Field& field);
+  void read_zone(const Field& field);
+  void read_half_plane(const Field& field, FrictionZone& zone);
+  void read_start(const Field& field);
+  void read_start_state(const Field& field, const Vehicle& vehicle, StartState& state);
+  void read_constraints(const Field& field);
+  void read_constraint(const Field& field, std::size_t index);
+  bool read_between(const Field& field, ImpulsiveConstraint& constraint);
+  void read_constraint_part(const Field& field, const PartDimensions& dimensions, double* stiffness,
+                            double* damping, double* max_impulse);
+  void read_simulation(const Field& field);
+  void validate_simulation();
+
+  // ---- evidence, with the EDR (case_evidence.cpp)
+
+  void read_evidence(const Field& field);
+  void read_edr(const Field& field);
+  void read_edr_time_zero(const Field& window, EdrEvidence& item);
+  bool read_edr_delta_v(const Field& delta_v, EdrEvidence& item);
+  std::optional<bool> read_on_off(const Field& field);
+  void read_pre_crash(const Field& field, std::vector<EdrPreCrashSample>* samples);
+  void for_each_item(MapFields& map, std::string_view key,
+                     const std::function<void(const Field&)>& read_item);
+  void read_rest(const Field& field, std::vector<RestEvidence>& items);
+  void read_mark(const Field& field);
+  void read_crush(const Field& field);
+  void read_c1_end(const Field& c1_end, bool side_ok, CrushEvidence& item);
+  void read_departure(const Field& field);
+  void read_scalar(const Field& field, std::vector<ScalarEvidence>& items);
+
+  // ---- fit (case_fit.cpp)
+
+  void read_uncertain(const Field& item);
+  void read_fit(const Field& field);
+  void read_posterior(const Field& field);
+  void read_run_guards(MapFields& map);
+  void read_model_uncertainty(const Field& field);
+  std::optional<PriorSpec> read_prior(const Field& field, UnknownKind kind);
+  bool read_unknown_vehicle(const Field& name_field, const std::string& vehicle_id,
+                            UnknownKind kind, UnknownSpec& unknown);
+  std::optional<UnknownSpec> read_unknown(const Field& field,
+                                          std::map<std::string, std::string>& seen);
+
+  Reporter& reporter_;
+  const CaseFile& case_file_;  // for the locations of the fields
+  Scenario& scenario_;
+  FitSpec& fit_;
+  bool vehicles_listed_ = false;  // the vehicles section was a list: references can be checked
+};
+
+}  // namespace smacfit::case_reading

@@ -1,0 +1,327 @@
+// The road and the run of a case (cases/case-format.md): the surface and its friction zones,
+// the start states, the impulsive constraints and the simulation settings.
+#include <cmath>
+#include <string>
+
+#include "core/limits.h"
+#include "tools/case/case_parser.h"
+
+namespace smacfit::case_reading {
+
+void CaseParser::read_surface(const Field& field) {
+  if (!expect_map(field, "a map {friction, zones}")) return;
+  MapFields map(reporter_, field);
+  Surface& surface = scenario_.surface;
+  if (const auto friction = optional_quantity(map, "friction", Dimension::Dimensionless)) {
+    require_non_negative(*friction, Dimension::Dimensionless);
+    surface.friction = friction->value;
+  }
+  if (const auto decrement =
+          optional_quantity(map, "friction_decrement", Dimension::InverseSpeed)) {
+    require_non_negative(*decrement, Dimension::InverseSpeed);
+    surface.speed_decrement = decrement->value;
+  }
+  if (const auto zones = map.optional("zones")) {
+    if (expect_sequence(*zones, "a list of zones")) {
+      if (within_count(*zones, limits::kMaxZones, "zones")) {
+        for (std::size_t i = 0; i < zones->node.size(); ++i) read_zone(element(*zones, i));
+      }
+    }
+  }
+  map.finish();
+}
+
+void CaseParser::read_zone(const Field& field) {
+  if (!expect_map(field, "a zone {name, friction, polygon | half_plane}")) return;
+  MapFields map(reporter_, field);
+  FrictionZone zone;
+  if (const auto name = map.optional("name")) zone.name = read_text(*name).value_or("");
+  if (const auto friction = required_quantity(map, "friction", Dimension::Dimensionless)) {
+    require_non_negative(*friction, Dimension::Dimensionless);
+    zone.friction = friction->value;
+  }
+  const auto polygon = map.optional("polygon");
+  const auto half_plane = map.optional("half_plane");
+  if (polygon && half_plane) {
+    error(*half_plane, "give either polygon or half_plane, not both");
+  } else if (!polygon && !half_plane) {
+    error(field, "needs either polygon or half_plane");
+  }
+  if (polygon) {
+    zone.kind = FrictionZone::Kind::Polygon;
+    const std::size_t written = polygon->node.IsSequence() ? polygon->node.size() : 0;
+    zone.polygon = read_points(*polygon, limits::kMaxPolygonPoints);
+    if (polygon->node.IsSequence() && written < 3) {
+      error(*polygon, "needs at least 3 points, got " + std::to_string(written));
+    }
+  } else if (half_plane) {
+    zone.kind = FrictionZone::Kind::HalfPlane;
+    read_half_plane(*half_plane, zone);
+  }
+  map.finish();
+  scenario_.surface.zones.push_back(std::move(zone));
+}
+
+void CaseParser::read_half_plane(const Field& field, FrictionZone& zone) {
+  if (!expect_map(field, "a map {through: [[x, y], [x, y]], side: right | left}")) return;
+  MapFields map(reporter_, field);
+  if (const auto through = map.required("through")) {
+    if (through->node.IsSequence() && through->node.size() == 2) {
+      const auto from = read_point(element(*through, 0));
+      const auto to = read_point(element(*through, 1));
+      if (from && to) {
+        zone.line_from = *from;
+        zone.line_to = *to;
+        if (*from == *to) {
+          error(*through, "the two points must differ, got (" + number_text(from->x()) + ", " +
+                              number_text(from->y()) + ") twice");
+        }
+      }
+    } else {
+      error(*through, "expected two points [[x, y], [x, y]], got " + node_kind(through->node));
+    }
+  }
+  if (const auto side = map.required("side")) {
+    if (const auto text = read_text(*side)) {
+      if (*text == "right" || *text == "left") {
+        zone.right_side = *text == "right";
+      } else {
+        error(*side, "unknown side '" + *text + "'; expected right or left");
+      }
+    }
+  }
+  map.finish();
+}
+
+void CaseParser::read_start(const Field& field) {
+  if (!expect_map(field, "a map of vehicle id to start state")) return;
+  MapFields map(reporter_, field);
+  for (std::size_t i = 0; i < scenario_.vehicles.size(); ++i) {
+    const std::string& id = scenario_.vehicles[i].id;
+    if (id.empty()) continue;
+    if (const auto state = map.optional(id)) {
+      read_start_state(*state, scenario_.vehicles[i], scenario_.start[i]);
+      const StartState& start = scenario_.start[i];
+      if (scenario_.vehicles[i].fixed && (start.speed != 0.0 || start.yaw_rate != 0.0)) {
+        error(*state, "vehicle '" + id + "' is a fixed object: its speed and yaw_rate must be 0");
+      }
+    } else {
+      reporter_.error(field.mark, join_path(field.path, id),
+                      "no start state for vehicle '" + id + "'; every vehicle needs one");
+    }
+  }
+  if (vehicles_listed_) map.finish("vehicle id");
+}
+
+void CaseParser::read_start_state(const Field& field, const Vehicle& vehicle, StartState& state) {
+  if (!expect_map(field, "a map {x, y, heading, speed, sideslip, yaw_rate}")) return;
+  MapFields map(reporter_, field);
+  if (const auto x = optional_quantity(map, "x", Dimension::Length)) state.x = x->value;
+  if (const auto y = optional_quantity(map, "y", Dimension::Length)) state.y = y->value;
+  if (const auto heading = optional_quantity(map, "heading", Dimension::Angle)) {
+    state.heading = heading->value;
+  }
+  if (const auto speed = optional_quantity(map, "speed", Dimension::Speed)) {
+    require_non_negative(*speed, Dimension::Speed);
+    state.speed = speed->value;
+  }
+  if (const auto sideslip = optional_quantity(map, "sideslip", Dimension::Angle)) {
+    state.sideslip = sideslip->value;
+  }
+  if (const auto yaw_rate = optional_quantity(map, "yaw_rate", Dimension::AngularRate)) {
+    state.yaw_rate = yaw_rate->value;
+  }
+  // Articulated vehicles: vehicle heading minus trailer heading, and its rate.
+  const auto articulation = optional_quantity(map, "articulation", Dimension::Angle);
+  const auto rate = optional_quantity(map, "articulation_rate", Dimension::AngularRate);
+  for (const auto& quantity : {articulation, rate}) {
+    if (quantity && !vehicle.trailer) {
+      error(*quantity, "only for a vehicle with a trailer (vehicle '" + vehicle.id + "' has none)");
+    }
+  }
+  if (articulation) state.articulation = articulation->value;
+  if (rate) state.articulation_rate = rate->value;
+  map.finish();
+}
+
+void CaseParser::read_constraints(const Field& field) {
+  if (!expect_sequence(field, "a list of constraints")) return;
+  if (!within_count(field, limits::kMaxConstraints, "constraints")) return;
+  for (std::size_t i = 0; i < field.node.size(); ++i) read_constraint(element(field, i), i);
+}
+
+void CaseParser::read_constraint(const Field& field, std::size_t index) {
+  if (!expect_map(field, "a constraint {name, between, point, start, duration, linear, angular}")) {
+    return;
+  }
+  MapFields map(reporter_, field);
+  ImpulsiveConstraint constraint;
+  constraint.name = "constraint " + std::to_string(index + 1);
+  if (const auto name = map.optional("name")) {
+    if (const auto text = read_text(*name)) constraint.name = *text;
+  }
+  bool between_ok = false;
+  if (const auto between = map.required("between")) {
+    between_ok = read_between(*between, constraint);
+  }
+  const auto point_field = map.required("point");
+  const std::optional<Vec2> point = point_field ? read_point(*point_field) : std::nullopt;
+  if (point) constraint.point = *point;
+  if (const auto start = map.optional("start")) {
+    // "contact" (the default) leaves the start to the first contact.
+    if (!(start->node.IsScalar() && start->node.Scalar() == "contact")) {
+      if (const auto time = read_quantity(*start, Dimension::Time)) {
+        require_non_negative(*time, Dimension::Time);
+        constraint.start = time->value;
+      }
+    }
+  }
+  if (const auto duration = required_quantity(map, "duration", Dimension::Time)) {
+    require_positive(*duration, Dimension::Time);
+    constraint.duration = duration->value;
+  }
+  const auto linear = map.optional("linear");
+  const auto angular = map.optional("angular");
+  if (!linear && !angular) error(field, "needs linear or angular (or both)");
+  if (linear) {
+    read_constraint_part(*linear,
+                         {Dimension::ForcePerLength, Dimension::Damping, Dimension::Impulse},
+                         &constraint.stiffness, &constraint.damping, &constraint.max_impulse);
+  }
+  if (angular) {
+    read_constraint_part(
+        *angular,
+        {Dimension::RotationalStiffness, Dimension::RotationalDamping, Dimension::AngularImpulse},
+        &constraint.angular_stiffness, &constraint.angular_damping,
+        &constraint.max_angular_impulse);
+  }
+  map.finish();
+  if (between_ok && point) scenario_.constraints.push_back(std::move(constraint));
+}
+
+// `between: [vehicle, vehicle]` or `[vehicle, ground]`; false when it is not usable.
+bool CaseParser::read_between(const Field& field, ImpulsiveConstraint& constraint) {
+  if (!field.node.IsSequence() || field.node.size() != 2) {
+    error(field, "expected [vehicle, vehicle] or [vehicle, ground], got " + node_kind(field.node));
+    return false;
+  }
+  std::array<std::optional<int>, 2> indices;  // -1: ground
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Field item = element(field, i);
+    const auto id = read_text(item);
+    if (!id) continue;
+    if (*id == "ground") {
+      if (i == 0) {
+        error(item, "ground may only be the second: [vehicle, ground]");
+      } else {
+        indices[i] = -1;
+      }
+      continue;
+    }
+    const int vehicle = scenario_.vehicle_index(*id);
+    if (vehicle < 0) {
+      if (vehicles_listed_) {
+        error(item, "no vehicle '" + *id + "' in vehicles" + defined_vehicles());
+      }
+      continue;
+    }
+    if (i == 1 && indices[0] == vehicle) {
+      error(item, "the same vehicle '" + *id +
+                      "' twice; a constraint joins two vehicles, or a vehicle and ground");
+      continue;
+    }
+    indices[i] = vehicle;
+  }
+  if (!indices[0] || !indices[1]) return false;
+  constraint.vehicle = *indices[0];
+  constraint.other = *indices[1];
+  return true;
+}
+
+// A linear or angular part {stiffness, damping, max_impulse}: a spring and/or damper (one of
+// them > 0) with a capacity.
+void CaseParser::read_constraint_part(const Field& field, const PartDimensions& dimensions,
+                                      double* stiffness, double* damping, double* max_impulse) {
+  if (!expect_map(field, "a map {stiffness, damping, max_impulse}")) return;
+  MapFields map(reporter_, field);
+  const auto spring = optional_quantity(map, "stiffness", dimensions.stiffness);
+  const auto damper = optional_quantity(map, "damping", dimensions.damping);
+  if (spring) {
+    require_non_negative(*spring, dimensions.stiffness);
+    *stiffness = spring->value;
+  }
+  if (damper) {
+    require_non_negative(*damper, dimensions.damping);
+    *damping = damper->value;
+  }
+  // Both zero (given as 0 or left out); a value already reported is not reported again.
+  const bool spring_zero = spring ? spring->value == 0 : !map.has("stiffness");
+  const bool damper_zero = damper ? damper->value == 0 : !map.has("damping");
+  if (spring_zero && damper_zero) error(field, "needs stiffness or damping (or both) > 0");
+  if (const auto capacity = required_quantity(map, "max_impulse", dimensions.max_impulse)) {
+    require_positive(*capacity, dimensions.max_impulse);
+    *max_impulse = capacity->value;
+  }
+  map.finish();
+}
+
+void CaseParser::read_simulation(const Field& field) {
+  if (!expect_map(field, "a map {max_time, dt, inter_vehicle_friction, ...}")) return;
+  MapFields map(reporter_, field);
+  SimulationSettings& settings = scenario_.simulation;
+  read_positive(map, "max_time", Dimension::Time, &settings.max_time);
+  if (const auto dt = map.optional("dt")) {
+    if (expect_map(*dt, "a map {trajectory, collision, separation}")) {
+      MapFields steps(reporter_, *dt);
+      read_positive(steps, "trajectory", Dimension::Time, &settings.dt_trajectory);
+      read_positive(steps, "collision", Dimension::Time, &settings.dt_collision);
+      read_positive(steps, "separation", Dimension::Time, &settings.dt_separation);
+      steps.finish();
+    }
+  }
+  // >= 0: SimulationSettings::validate (validate_simulation), whose message is the same.
+  if (const auto friction =
+          optional_quantity(map, "inter_vehicle_friction", Dimension::Dimensionless)) {
+    settings.inter_vehicle_friction = friction->value;
+  }
+  if (const auto band = optional_quantity(map, "inter_vehicle_friction_speed", Dimension::Speed)) {
+    require_positive(*band, Dimension::Speed);
+    settings.inter_vehicle_friction_speed = band->value;
+  }
+  if (const auto spacing = optional_quantity(map, "vector_spacing", Dimension::Angle)) {
+    const double count = 2.0 * kPi / spacing->value;
+    require(*spacing,
+            spacing->value >= 0.1 * kDegToRad && spacing->value <= 5.0 * kDegToRad &&
+                std::abs(count - std::round(count)) < 1e-6,
+            "must be between 0.1 and 5 deg and divide 360 deg into a whole number of vectors");
+    settings.vector_spacing = spacing->value;
+  }
+  if (const auto window = optional_quantity(map, "separation_window", Dimension::Time)) {
+    require_non_negative(*window, Dimension::Time);
+    settings.separation_window = window->value;
+  }
+  if (const auto rest = map.optional("rest")) {
+    if (expect_map(*rest, "a map {speed, yaw_rate}")) {
+      MapFields thresholds(reporter_, *rest);
+      read_positive(thresholds, "speed", Dimension::Speed, &settings.rest_speed);
+      read_positive(thresholds, "yaw_rate", Dimension::AngularRate, &settings.rest_yaw_rate);
+      thresholds.finish();
+    }
+  }
+  map.finish();
+}
+
+// The rules of the simulation settings (SimulationSettings::validate, core/rules.cpp) have
+// the last word on them, for every command: each problem is located at its field (or, for a
+// field the file leaves at its default, at the simulation block or the file's start), unless
+// the field already has a problem of its own from above. The rest of the model's rules are
+// the commands' that simulate (tools/case/case_rules.h).
+void CaseParser::validate_simulation() {
+  for (Problem& problem : scenario_.simulation.validate()) {
+    problem.field = "simulation." + problem.field;
+    if (reporter_.has_reported(problem.field)) continue;
+    reporter_.add(case_file_.diagnostic(problem.field, std::move(problem.message)));
+  }
+}
+
+}  // namespace smacfit::case_reading
