@@ -63,6 +63,13 @@ inline constexpr double kMaxBodyLength = 1000.0;  // m (a fixed object may be a 
 // CRASH3 B and SMAC Kv: B divides A^2 in G = A^2 / 2B, and Kv is a pressure per crush.
 inline constexpr double kMinStiffness = 1.0;  // N/m^2
 
+// The steering system (SMAC-87): the road wheels' stops short of a right angle, a pneumatic
+// trail shorter than any tire's contact patch; and the weight transfer's arm of the collision
+// force, within the height of any vehicle. Each bound is exclusive.
+inline constexpr double kMaxSteeringAngleDeg = 90.0;  // deg
+inline constexpr double kMaxPneumaticTrail = 0.3;     // m
+inline constexpr double kMaxPitchArm = 3.0;           // m, either side of the CG
+
 // Crush evidence.
 inline constexpr double kMaxCrushDepth = 10.0;   // m
 inline constexpr double kMaxCrushWidth = 100.0;  // m

@@ -276,14 +276,29 @@ std::vector<Problem> SteeringSystem::validate() const {
   if (!active()) return rules.take();
   rules.positive("inertia", inertia, Dimension::YawInertia);
   rules.non_negative("friction_torque", friction_torque, Dimension::Torque);
-  rules.positive("max_angle", max_angle, Dimension::Angle);
-  rules.non_negative("pneumatic_trail", pneumatic_trail, Dimension::Length);
+  const double max_stop = limits::kMaxSteeringAngleDeg * kDegToRad;
+  if (!(max_angle > 0 && max_angle < max_stop)) {
+    rules.require(false, "max_angle",
+                  "must be > 0 deg and < " + value_text(max_stop, Dimension::Angle), max_angle,
+                  Dimension::Angle);
+  }
+  if (!(pneumatic_trail >= 0 && pneumatic_trail < limits::kMaxPneumaticTrail)) {
+    rules.require(
+        false, "pneumatic_trail",
+        "must be >= 0 m and < " + value_text(limits::kMaxPneumaticTrail, Dimension::Length),
+        pneumatic_trail, Dimension::Length);
+  }
   return rules.take();
 }
 
 std::vector<Problem> WeightTransfer::validate() const {
   Rules rules;
   if (!enabled) return rules.take();
+  // Negative: the collision force acts above the CG (an underride).
+  if (!(std::abs(arm) < limits::kMaxPitchArm)) {
+    const std::string bound = value_text(limits::kMaxPitchArm, Dimension::Length);
+    rules.require(false, "arm", "must be > -" + bound + " and < " + bound, arm, Dimension::Length);
+  }
   rules.positive("frequency", frequency, Dimension::Frequency);
   rules.non_negative("damping_ratio", damping_ratio, Dimension::Dimensionless);
   return rules.take();

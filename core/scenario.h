@@ -176,7 +176,8 @@ struct SteeringSystem {
   double pneumatic_trail = 0.0381;      // m (1.5 in; design note C2: typical 1-2 in)
   bool active() const { return mode != Mode::Off; }
 
-  // When active: inertia > 0, friction_torque >= 0, max_angle > 0, pneumatic_trail >= 0.
+  // When active: inertia > 0, friction_torque >= 0, 0 < max_angle < 90 deg,
+  // 0 <= pneumatic_trail < 0.3 m (core/limits.h).
   std::vector<Problem> validate() const;
 };
 
@@ -195,7 +196,7 @@ struct WeightTransfer {
   double frequency = 1.2;      // Hz, pitch natural frequency of the sprung mass
   double damping_ratio = 0.3;  // of the pitch mode
 
-  // When enabled: frequency > 0 and damping_ratio >= 0.
+  // When enabled: |arm| < 3 m (core/limits.h), frequency > 0 and damping_ratio >= 0.
   std::vector<Problem> validate() const;
 };
 

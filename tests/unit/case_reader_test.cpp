@@ -1719,9 +1719,10 @@ TEST(CaseReader, Smac87ExtensionsAreOffByDefault) {
   // A weight_transfer block enables it, with the model's defaults; a minimal trailer keeps
   // the defaults of its optional blocks.
   std::string text = kMinimal;
+  // (A trailer light enough that its hitch load leaves V1's front axle on the road.)
   text.replace(text.find("start:"), 0, R"(    weight_transfer: {}
     trailer:
-      mass: 5000
+      mass: 2000
       yaw_inertia: 60000
       geometry: {length: 8, width: 2.4, cg_to_front: 4, axle_x: -3, track: 2}
       hitch: {x: -2.5, trailer_x: 3.5}
@@ -1746,6 +1747,22 @@ TEST(CaseReader, Smac87ExtensionsAreOffByDefault) {
   EXPECT_DOUBLE_EQ(v.trailer->stop_moment, trailer_defaults.stop_moment);
   EXPECT_DOUBLE_EQ(v.trailer->jackknife_angle, trailer_defaults.jackknife_angle);
   EXPECT_FALSE(v.trailer->structure.has_value());
+}
+
+// The model's rules (Scenario::validate, core/rules.cpp) decide the values the reader reads:
+// a case whose fields all read is still refused, located at the field, when its hitch load
+// would lift the towing vehicle's front axle off the road.
+TEST(CaseReader, TheModelsRulesAreReportedAtTheirFieldWhenTheFileReads) {
+  std::string text = kMinimal;
+  text.replace(text.find("start:"), 0, R"(    trailer:
+      mass: 5000
+      yaw_inertia: 60000
+      geometry: {length: 8, width: 2.4, cg_to_front: 4, axle_x: -3, track: 2}
+      hitch: {x: -2.5, trailer_x: 3.5}
+)");
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "vehicles[0].trailer.hitch.x", position_of(text, "-2.5"),
+                         "lifts an axle of the vehicle off the road (the front axle");
 }
 
 TEST(CaseReader, TrailerWheelValuesAsAllOrPerWheel) {

@@ -214,7 +214,12 @@ TEST(SteeringRules, OnlyWhenActive) {
   EXPECT_TRUE(only(s.validate(), "friction_torque", "must be >= 0 N m"));
   s = valid;
   s.max_angle = 0;
-  EXPECT_TRUE(only(s.validate(), "max_angle", "must be > 0 deg, got 0 deg"));
+  EXPECT_TRUE(only(s.validate(), "max_angle", "must be > 0 deg and < 90 deg, got 0 deg"));
+  s.max_angle = 90 * kDegToRad;  // the stops short of a right angle (core/limits.h)
+  EXPECT_TRUE(only(s.validate(), "max_angle", "must be > 0 deg and < 90 deg, got 90 deg"));
+  s = valid;
+  s.pneumatic_trail = 0.3;
+  EXPECT_TRUE(only(s.validate(), "pneumatic_trail", "must be >= 0 m and < 0.3 m, got 0.3 m"));
   s = valid;
   s.pneumatic_trail = kNaN;
   EXPECT_TRUE(only(s.validate(), "pneumatic_trail", "must be >= 0 m"));
@@ -233,6 +238,9 @@ TEST(WeightTransferRules, OnlyWhenEnabled) {
   w = valid;
   w.damping_ratio = -0.1;
   EXPECT_TRUE(only(w.validate(), "damping_ratio", "must be >= 0, got -0.1"));
+  w = valid;
+  w.arm = -3;  // within the height of any vehicle, either side of the CG (core/limits.h)
+  EXPECT_TRUE(only(w.validate(), "arm", "must be > -3 m and < 3 m, got -3 m"));
 }
 
 TEST(TrailerRules, EachFieldAtTheTrailerBlocksPath) {

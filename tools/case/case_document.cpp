@@ -106,8 +106,21 @@ std::optional<std::pair<DocumentNode::Entry, std::size_t>> longest_key(const Doc
 }  // namespace
 
 DocumentMark CaseDocument::locate(std::string_view path) const {
+  DocumentNode node;
+  DocumentMark mark{};
+  walk(path, &node, &mark);
+  return mark;
+}
+
+DocumentNode CaseDocument::find(std::string_view path) const {
+  DocumentNode node;
+  DocumentMark mark{};
+  return walk(path, &node, &mark) ? node : DocumentNode{};
+}
+
+bool CaseDocument::walk(std::string_view path, DocumentNode* deepest, DocumentMark* at_mark) const {
   DocumentNode node = root();
-  if (!node.IsDefined()) return {};
+  if (!node.IsDefined()) return false;
   DocumentMark mark = value_mark(node, DocumentMark{0, 0});
   std::size_t at = 0;
   while (at < path.size()) {
@@ -132,7 +145,9 @@ DocumentMark CaseDocument::locate(std::string_view path) const {
       break;
     }
   }
-  return mark;
+  *deepest = node;
+  *at_mark = mark;
+  return at >= path.size();
 }
 
 // ---- Building it from the parser's events ---------------------------------------------------

@@ -113,8 +113,14 @@ class CaseDocument {
   // Where the value at `path` ("vehicles[0].mass", as the reader names fields) is, or the
   // deepest part of the path the document has; none when not even the root is.
   DocumentMark locate(std::string_view path) const;
+  // The value at exactly `path`; undefined when the document does not have it.
+  DocumentNode find(std::string_view path) const;
 
  private:
+  // Follows `path` as far as the document has it: the deepest node and its mark; true when the
+  // whole path was found.
+  bool walk(std::string_view path, DocumentNode* deepest, DocumentMark* mark) const;
+
   friend class DocumentNode;
   friend class DocumentBuilder;
 

@@ -343,6 +343,12 @@ std::optional<Quantity> CaseParser::required_quantity(MapFields& map, std::strin
   return std::nullopt;
 }
 
+// Optional quantity; stores the SI value in `target` when given (its range is the rules').
+void CaseParser::read_value(MapFields& map, std::string_view key, Dimension dimension,
+                            double* target) {
+  if (const auto quantity = optional_quantity(map, key, dimension)) *target = quantity->value;
+}
+
 // Optional quantity that must be > 0; stores the SI value in `target` when given.
 void CaseParser::read_positive(MapFields& map, std::string_view key, Dimension dimension,
                                double* target) {

@@ -54,6 +54,7 @@ class CaseParser {
                                             Dimension dimension);
   std::optional<Quantity> required_quantity(MapFields& map, std::string_view key,
                                             Dimension dimension);
+  void read_value(MapFields& map, std::string_view key, Dimension dimension, double* target);
   void read_positive(MapFields& map, std::string_view key, Dimension dimension, double* target);
   std::optional<Vec2> read_point(const Field& field);
   bool within_count(const Field& list, std::size_t limit, std::string_view what);

@@ -87,6 +87,29 @@ using case_reading::Reporter;
 
 namespace {
 
+// A problem of the model's rules located at its field, its value quoted as the file writes it
+// ("got -5 lb", not the SI "got -2.26796 kg"), as the reader quotes the values of its own.
+Diagnostic rule_diagnostic(const CaseFile& case_file, Problem problem) {
+  constexpr std::string_view kGot = ", got ";
+  const DocumentNode node = case_file.document->find(problem.field);
+  const std::size_t got = problem.message.rfind(kGot);
+  if (node.IsScalar() && got != std::string::npos) {
+    problem.message = problem.message.substr(0, got + kGot.size()) + node.Scalar();
+  }
+  return case_file.diagnostic(problem.field, std::move(problem.message));
+}
+
+// The ranges of the model's values are decided by the structs' validate() (core/rules.cpp),
+// once: when the file reads without a problem of its own (its values are then all where the
+// rules' paths say), each of their problems is reported at its field. The simulation settings'
+// rules have already been applied (CaseParser::validate_simulation).
+void add_rule_problems(const CaseFile& case_file, Reporter& reporter) {
+  if (reporter.count() > 0) return;
+  for (Problem& problem : case_file.scenario.validate()) {
+    reporter.add(rule_diagnostic(case_file, std::move(problem)));
+  }
+}
+
 std::string too_large_message(std::uintmax_t size) {
   return "the file has " + grouped_digits(size) + " bytes, more than the " +
          std::to_string(limits::kMaxCaseBytes >> 20) + " MiB (" +
@@ -152,6 +175,7 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
       parser.read_root(Field{root, "", mark_of(root, start_mark)});
       // The stiffness matched once, from the evidence as read (core/structure.h).
       resolve_matching_depths(&result.case_file.scenario);
+      add_rule_problems(result.case_file, reporter);
     }
   }
   result.unlisted_problems = reporter.unlisted();

@@ -475,20 +475,11 @@ void CaseParser::read_steering(const Field& field, SteeringSystem& steering) {
       }
     }
   }
-  read_positive(map, "inertia", Dimension::YawInertia, &steering.inertia);
-  if (const auto friction = optional_quantity(map, "friction_torque", Dimension::Torque)) {
-    require_non_negative(*friction, Dimension::Torque);
-    steering.friction_torque = friction->value;
-  }
-  if (const auto max_angle = optional_quantity(map, "max_angle", Dimension::Angle)) {
-    require(*max_angle, max_angle->value > 0 && max_angle->value < 90.0 * kDegToRad,
-            "must be > 0 deg and < 90 deg");
-    steering.max_angle = max_angle->value;
-  }
-  if (const auto trail = optional_quantity(map, "pneumatic_trail", Dimension::Length)) {
-    require(*trail, trail->value >= 0 && trail->value < 0.3, "must be >= 0 m and < 0.3 m");
-    steering.pneumatic_trail = trail->value;
-  }
+  // The ranges: SteeringSystem::validate (core/rules.cpp).
+  read_value(map, "inertia", Dimension::YawInertia, &steering.inertia);
+  read_value(map, "friction_torque", Dimension::Torque, &steering.friction_torque);
+  read_value(map, "max_angle", Dimension::Angle, &steering.max_angle);
+  read_value(map, "pneumatic_trail", Dimension::Length, &steering.pneumatic_trail);
   map.finish();
 }
 
@@ -500,16 +491,11 @@ void CaseParser::read_weight_transfer(const Field& field, WeightTransfer& transf
   if (const auto enabled = map.optional("enabled")) {
     transfer.enabled = read_bool(*enabled).value_or(true);
   }
-  // Negative: the collision force acts above the CG (an underride), pitching the other way.
-  if (const auto arm = optional_quantity(map, "arm", Dimension::Length)) {
-    require(*arm, std::abs(arm->value) < 3.0, "must be > -3 m and < 3 m");
-    transfer.arm = arm->value;
-  }
-  read_positive(map, "frequency", Dimension::Frequency, &transfer.frequency);
-  if (const auto ratio = optional_quantity(map, "damping_ratio", Dimension::Dimensionless)) {
-    require_non_negative(*ratio, Dimension::Dimensionless);
-    transfer.damping_ratio = ratio->value;
-  }
+  // The ranges: WeightTransfer::validate (core/rules.cpp). A negative arm: the collision force
+  // acts above the CG (an underride), pitching the other way.
+  read_value(map, "arm", Dimension::Length, &transfer.arm);
+  read_value(map, "frequency", Dimension::Frequency, &transfer.frequency);
+  read_value(map, "damping_ratio", Dimension::Dimensionless, &transfer.damping_ratio);
   map.finish();
 }
 
