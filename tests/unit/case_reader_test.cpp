@@ -972,8 +972,9 @@ simulation:
 )";
   const CaseReadResult result = read(text);
   EXPECT_EQ(result.diagnostics.size(), 3u) << all_diagnostics(result);
-  expect_diagnostic(result, "surface.friction", {17, 13}, "must be >= 0, got -0.1");
-  expect_diagnostic(result, "surface.zones[0].friction", {20, 17}, "must be >= 0, got -0.2");
+  expect_diagnostic(result, "surface.friction", {17, 13}, "must be finite and >= 0, got -0.1");
+  expect_diagnostic(result, "surface.zones[0].friction", {20, 17},
+                    "must be finite and >= 0, got -0.2");
   expect_diagnostic(result, "simulation.inter_vehicle_friction", {23, 27},
                     "must be >= 0, got -0.5");
 }
@@ -1285,9 +1286,9 @@ TEST(CaseReaderErrors, TimeStepsAndMaxTimeMustBePositive) {
 )";
   const CaseReadResult result = read(text);
   EXPECT_EQ(result.diagnostics.size(), 2u) << all_diagnostics(result);
-  expect_diagnostic(result, "simulation.max_time", {17, 13}, "must be > 0 s, got 0");
+  expect_diagnostic(result, "simulation.max_time", {17, 13}, "must be finite and > 0 s, got 0");
   expect_diagnostic(result, "simulation.dt.collision", position_of(text, "\"-1 ms"),
-                    "must be > 0 s, got -1 ms");
+                    "must be finite and > 0 s, got -1 ms");
 }
 
 TEST(CaseReaderErrors, StructureWithoutKvOrCrash3) {

@@ -221,6 +221,18 @@ std::optional<CrushEnd> crush_end_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+// A problem of the model's rules located at its field, its value quoted as the file writes it
+// ("got -5 lb", not the SI "got -2.26796 kg"), as the reader quotes the values of its own.
+Diagnostic rule_diagnostic(const CaseFile& case_file, Problem problem) {
+  constexpr std::string_view kGot = ", got ";
+  const DocumentNode node = case_file.document->find(problem.field);
+  const std::size_t got = problem.message.rfind(kGot);
+  if (node.IsScalar() && got != std::string::npos) {
+    problem.message = problem.message.substr(0, got + kGot.size()) + node.Scalar();
+  }
+  return case_file.diagnostic(problem.field, std::move(problem.message));
+}
+
 void CaseParser::error(const Field& field, const std::string& message) {
   reporter_.error(field.mark, field.path, message);
 }

@@ -123,6 +123,9 @@ std::string wheel_list(const std::array<std::string_view, N>& wheels) {
   return text;
 }
 
+// A problem of the model's rules located at its field, its value quoted as the file writes it.
+Diagnostic rule_diagnostic(const CaseFile& case_file, Problem problem);
+
 std::optional<int> wheel_index(std::string_view name);
 std::optional<Side> side_from_name(std::string_view name);
 std::optional<CrushEnd> crush_end_from_name(std::string_view name);

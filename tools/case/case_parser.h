@@ -32,6 +32,9 @@ class CaseParser {
         fit_(case_file.fit) {}
 
   void read_root(const Field& root);
+  // The file read without a problem of the reader's own (syntax, types, units, keys,
+  // references): the model's rules may be applied to all of it.
+  bool read_cleanly() const { return reporter_.count() == rule_problems_; }
 
  private:
   // ---- Diagnostics and basic values (case_fields.cpp)
@@ -161,7 +164,8 @@ class CaseParser {
   const CaseFile& case_file_;  // for the locations of the fields
   Scenario& scenario_;
   FitSpec& fit_;
-  bool vehicles_listed_ = false;  // the vehicles section was a list: references can be checked
+  std::size_t rule_problems_ = 0;  // of the reporter's problems, those of validate_simulation
+  bool vehicles_listed_ = false;   // the vehicles section was a list: references can be checked
 };
 
 }  // namespace smacfit::case_reading

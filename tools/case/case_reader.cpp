@@ -84,28 +84,17 @@ using case_reading::CaseParser;
 using case_reading::Field;
 using case_reading::mark_of;
 using case_reading::Reporter;
+using case_reading::rule_diagnostic;
 
 namespace {
 
-// A problem of the model's rules located at its field, its value quoted as the file writes it
-// ("got -5 lb", not the SI "got -2.26796 kg"), as the reader quotes the values of its own.
-Diagnostic rule_diagnostic(const CaseFile& case_file, Problem problem) {
-  constexpr std::string_view kGot = ", got ";
-  const DocumentNode node = case_file.document->find(problem.field);
-  const std::size_t got = problem.message.rfind(kGot);
-  if (node.IsScalar() && got != std::string::npos) {
-    problem.message = problem.message.substr(0, got + kGot.size()) + node.Scalar();
-  }
-  return case_file.diagnostic(problem.field, std::move(problem.message));
-}
-
 // The ranges of the model's values are decided by the structs' validate() (core/rules.cpp),
-// once: when the file reads without a problem of its own (its values are then all where the
-// rules' paths say), each of their problems is reported at its field. The simulation settings'
-// rules have already been applied (CaseParser::validate_simulation).
+// once: when the file reads without a problem of the reader's own (its values are then all
+// where the rules' paths say), each of their problems is reported at its field. The simulation
+// settings' rules have already been applied (CaseParser::validate_simulation).
 void add_rule_problems(const CaseFile& case_file, Reporter& reporter) {
-  if (reporter.count() > 0) return;
   for (Problem& problem : case_file.scenario.validate()) {
+    if (problem.field.starts_with("simulation.")) continue;
     reporter.add(rule_diagnostic(case_file, std::move(problem)));
   }
 }
@@ -175,7 +164,7 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
       parser.read_root(Field{root, "", mark_of(root, start_mark)});
       // The stiffness matched once, from the evidence as read (core/structure.h).
       resolve_matching_depths(&result.case_file.scenario);
-      add_rule_problems(result.case_file, reporter);
+      if (parser.read_cleanly()) add_rule_problems(result.case_file, reporter);
     }
   }
   result.unlisted_problems = reporter.unlisted();

@@ -12,15 +12,9 @@ void CaseParser::read_surface(const Field& field) {
   if (!expect_map(field, "a map {friction, zones}")) return;
   MapFields map(reporter_, field);
   Surface& surface = scenario_.surface;
-  if (const auto friction = optional_quantity(map, "friction", Dimension::Dimensionless)) {
-    require_non_negative(*friction, Dimension::Dimensionless);
-    surface.friction = friction->value;
-  }
-  if (const auto decrement =
-          optional_quantity(map, "friction_decrement", Dimension::InverseSpeed)) {
-    require_non_negative(*decrement, Dimension::InverseSpeed);
-    surface.speed_decrement = decrement->value;
-  }
+  // The ranges: Surface::validate and FrictionZone::validate (core/rules.cpp).
+  read_value(map, "friction", Dimension::Dimensionless, &surface.friction);
+  read_value(map, "friction_decrement", Dimension::InverseSpeed, &surface.speed_decrement);
   if (const auto zones = map.optional("zones")) {
     if (expect_sequence(*zones, "a list of zones")) {
       if (within_count(*zones, limits::kMaxZones, "zones")) {
@@ -37,7 +31,6 @@ void CaseParser::read_zone(const Field& field) {
   FrictionZone zone;
   if (const auto name = map.optional("name")) zone.name = read_text(*name).value_or("");
   if (const auto friction = required_quantity(map, "friction", Dimension::Dimensionless)) {
-    require_non_negative(*friction, Dimension::Dimensionless);
     zone.friction = friction->value;
   }
   const auto polygon = map.optional("polygon");
@@ -265,46 +258,32 @@ void CaseParser::read_constraint_part(const Field& field, const PartDimensions& 
   map.finish();
 }
 
+// The ranges of every setting: SimulationSettings::validate (validate_simulation).
 void CaseParser::read_simulation(const Field& field) {
   if (!expect_map(field, "a map {max_time, dt, inter_vehicle_friction, ...}")) return;
   MapFields map(reporter_, field);
   SimulationSettings& settings = scenario_.simulation;
-  read_positive(map, "max_time", Dimension::Time, &settings.max_time);
+  read_value(map, "max_time", Dimension::Time, &settings.max_time);
   if (const auto dt = map.optional("dt")) {
     if (expect_map(*dt, "a map {trajectory, collision, separation}")) {
       MapFields steps(reporter_, *dt);
-      read_positive(steps, "trajectory", Dimension::Time, &settings.dt_trajectory);
-      read_positive(steps, "collision", Dimension::Time, &settings.dt_collision);
-      read_positive(steps, "separation", Dimension::Time, &settings.dt_separation);
+      read_value(steps, "trajectory", Dimension::Time, &settings.dt_trajectory);
+      read_value(steps, "collision", Dimension::Time, &settings.dt_collision);
+      read_value(steps, "separation", Dimension::Time, &settings.dt_separation);
       steps.finish();
     }
   }
-  // >= 0: SimulationSettings::validate (validate_simulation), whose message is the same.
-  if (const auto friction =
-          optional_quantity(map, "inter_vehicle_friction", Dimension::Dimensionless)) {
-    settings.inter_vehicle_friction = friction->value;
-  }
-  if (const auto band = optional_quantity(map, "inter_vehicle_friction_speed", Dimension::Speed)) {
-    require_positive(*band, Dimension::Speed);
-    settings.inter_vehicle_friction_speed = band->value;
-  }
-  if (const auto spacing = optional_quantity(map, "vector_spacing", Dimension::Angle)) {
-    const double count = 2.0 * kPi / spacing->value;
-    require(*spacing,
-            spacing->value >= 0.1 * kDegToRad && spacing->value <= 5.0 * kDegToRad &&
-                std::abs(count - std::round(count)) < 1e-6,
-            "must be between 0.1 and 5 deg and divide 360 deg into a whole number of vectors");
-    settings.vector_spacing = spacing->value;
-  }
-  if (const auto window = optional_quantity(map, "separation_window", Dimension::Time)) {
-    require_non_negative(*window, Dimension::Time);
-    settings.separation_window = window->value;
-  }
+  read_value(map, "inter_vehicle_friction", Dimension::Dimensionless,
+             &settings.inter_vehicle_friction);
+  read_value(map, "inter_vehicle_friction_speed", Dimension::Speed,
+             &settings.inter_vehicle_friction_speed);
+  read_value(map, "vector_spacing", Dimension::Angle, &settings.vector_spacing);
+  read_value(map, "separation_window", Dimension::Time, &settings.separation_window);
   if (const auto rest = map.optional("rest")) {
     if (expect_map(*rest, "a map {speed, yaw_rate}")) {
       MapFields thresholds(reporter_, *rest);
-      read_positive(thresholds, "speed", Dimension::Speed, &settings.rest_speed);
-      read_positive(thresholds, "yaw_rate", Dimension::AngularRate, &settings.rest_yaw_rate);
+      read_value(thresholds, "speed", Dimension::Speed, &settings.rest_speed);
+      read_value(thresholds, "yaw_rate", Dimension::AngularRate, &settings.rest_yaw_rate);
       thresholds.finish();
     }
   }
@@ -320,7 +299,8 @@ void CaseParser::validate_simulation() {
   for (Problem& problem : scenario_.simulation.validate()) {
     problem.field = "simulation." + problem.field;
     if (reporter_.has_reported(problem.field)) continue;
-    reporter_.add(case_file_.diagnostic(problem.field, std::move(problem.message)));
+    reporter_.add(rule_diagnostic(case_file_, std::move(problem)));
+    ++rule_problems_;
   }
 }
 

@@ -288,10 +288,8 @@ void CaseParser::read_tires(const Field& field, TireProperties& tires) {
       if (values[wheel]) tires.friction_multiplier[wheel] = *values[wheel];
     }
   }
-  if (const auto rolling = optional_quantity(map, "rolling_resistance", Dimension::Dimensionless)) {
-    require(*rolling, rolling->value >= 0 && rolling->value < 1, "must be >= 0 and < 1");
-    tires.rolling_resistance = rolling->value;
-  }
+  // In [0, 1): TireProperties::validate (core/rules.cpp).
+  read_value(map, "rolling_resistance", Dimension::Dimensionless, &tires.rolling_resistance);
   map.finish();
 }
 
@@ -447,8 +445,8 @@ void CaseParser::read_tire_change(const Field& field, PropertyChange& change) {
     change.cornering_stiffness =
         read_wheel_quantities(*stiffness, WheelGroups::Axles, Dimension::CorneringStiffness, true);
   }
+  // In [0, 1): PropertyChange::validate (core/rules.cpp).
   if (const auto rolling = optional_quantity(map, "rolling_resistance", Dimension::Dimensionless)) {
-    require(*rolling, rolling->value >= 0 && rolling->value < 1, "must be >= 0 and < 1");
     change.rolling_resistance = rolling->value;
   }
   map.finish();
