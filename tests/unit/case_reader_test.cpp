@@ -979,6 +979,21 @@ simulation:
                     "must be >= 0, got -0.5");
 }
 
+// The rolling resistance's range is the model's (TireProperties and PropertyChange::validate),
+// reported at the field with the value as written.
+TEST(CaseReaderErrors, RollingResistanceOutOfRange) {
+  std::string text = kMinimal;
+  text.replace(text.find("start:"), 0,
+               "    tires: {rolling_resistance: 1}\n"
+               "    changes: [{time: 0.5, tires: {rolling_resistance: -0.010}}]\n");
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 2u) << all_diagnostics(result);
+  expect_diagnostic(result, "vehicles[0].tires.rolling_resistance",
+                    after(text, "{rolling_resistance: "), "must be >= 0 and < 1, got 1");
+  expect_diagnostic(result, "vehicles[0].changes[0].tires.rolling_resistance",
+                    position_of(text, "-0.010"), "must be >= 0 and < 1, got -0.010");
+}
+
 TEST(CaseReaderErrors, NegativeFrictionMultiplier) {
   std::string text = kMinimal;
   text.replace(text.find("start:"), 0,
