@@ -972,10 +972,26 @@ simulation:
 )";
   const CaseReadResult result = read(text);
   EXPECT_EQ(result.diagnostics.size(), 3u) << all_diagnostics(result);
-  expect_diagnostic(result, "surface.friction", {17, 13}, "must be >= 0, got -0.1");
-  expect_diagnostic(result, "surface.zones[0].friction", {20, 17}, "must be >= 0, got -0.2");
+  expect_diagnostic(result, "surface.friction", {17, 13}, "must be finite and >= 0, got -0.1");
+  expect_diagnostic(result, "surface.zones[0].friction", {20, 17},
+                    "must be finite and >= 0, got -0.2");
   expect_diagnostic(result, "simulation.inter_vehicle_friction", {23, 27},
                     "must be >= 0, got -0.5");
+}
+
+// The rolling resistance's range is the model's (TireProperties and PropertyChange::validate),
+// reported at the field with the value as written.
+TEST(CaseReaderErrors, RollingResistanceOutOfRange) {
+  std::string text = kMinimal;
+  text.replace(text.find("start:"), 0,
+               "    tires: {rolling_resistance: 1}\n"
+               "    changes: [{time: 0.5, tires: {rolling_resistance: -0.010}}]\n");
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 2u) << all_diagnostics(result);
+  expect_diagnostic(result, "vehicles[0].tires.rolling_resistance",
+                    after(text, "{rolling_resistance: "), "must be >= 0 and < 1, got 1");
+  expect_diagnostic(result, "vehicles[0].changes[0].tires.rolling_resistance",
+                    position_of(text, "-0.010"), "must be >= 0 and < 1, got -0.010");
 }
 
 TEST(CaseReaderErrors, NegativeFrictionMultiplier) {
@@ -1285,9 +1301,9 @@ TEST(CaseReaderErrors, TimeStepsAndMaxTimeMustBePositive) {
 )";
   const CaseReadResult result = read(text);
   EXPECT_EQ(result.diagnostics.size(), 2u) << all_diagnostics(result);
-  expect_diagnostic(result, "simulation.max_time", {17, 13}, "must be > 0 s, got 0");
+  expect_diagnostic(result, "simulation.max_time", {17, 13}, "must be finite and > 0 s, got 0");
   expect_diagnostic(result, "simulation.dt.collision", position_of(text, "\"-1 ms"),
-                    "must be > 0 s, got -1 ms");
+                    "must be finite and > 0 s, got -1 ms");
 }
 
 TEST(CaseReaderErrors, StructureWithoutKvOrCrash3) {
@@ -1719,9 +1735,10 @@ TEST(CaseReader, Smac87ExtensionsAreOffByDefault) {
   // A weight_transfer block enables it, with the model's defaults; a minimal trailer keeps
   // the defaults of its optional blocks.
   std::string text = kMinimal;
+  // (A trailer light enough that its hitch load leaves V1's front axle on the road.)
   text.replace(text.find("start:"), 0, R"(    weight_transfer: {}
     trailer:
-      mass: 5000
+      mass: 2000
       yaw_inertia: 60000
       geometry: {length: 8, width: 2.4, cg_to_front: 4, axle_x: -3, track: 2}
       hitch: {x: -2.5, trailer_x: 3.5}
@@ -1746,6 +1763,22 @@ TEST(CaseReader, Smac87ExtensionsAreOffByDefault) {
   EXPECT_DOUBLE_EQ(v.trailer->stop_moment, trailer_defaults.stop_moment);
   EXPECT_DOUBLE_EQ(v.trailer->jackknife_angle, trailer_defaults.jackknife_angle);
   EXPECT_FALSE(v.trailer->structure.has_value());
+}
+
+// The model's rules (Scenario::validate, core/rules.cpp) decide the values the reader reads:
+// a case whose fields all read is still refused, located at the field, when its hitch load
+// would lift the towing vehicle's front axle off the road.
+TEST(CaseReader, TheModelsRulesAreReportedAtTheirFieldWhenTheFileReads) {
+  std::string text = kMinimal;
+  text.replace(text.find("start:"), 0, R"(    trailer:
+      mass: 5000
+      yaw_inertia: 60000
+      geometry: {length: 8, width: 2.4, cg_to_front: 4, axle_x: -3, track: 2}
+      hitch: {x: -2.5, trailer_x: 3.5}
+)");
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "vehicles[0].trailer.hitch.x", position_of(text, "-2.5"),
+                         "lifts an axle of the vehicle off the road (the front axle");
 }
 
 TEST(CaseReader, TrailerWheelValuesAsAllOrPerWheel) {
