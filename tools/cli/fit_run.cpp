@@ -139,6 +139,11 @@ FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSumma
         posterior_json(plan.parameters, case_file.scenario, *posterior);
   }
   if (report_data) add_fit_report_data(case_file, plan.parameters, summary, mc, &run_result.result);
+  // The posterior's draws for the page's histograms and corner plot (report data, as the Monte
+  // Carlo's values are).
+  if (report_data && posterior && posterior->ok) {
+    run_result.result["posterior_draws"] = posterior_draws_json(plan.parameters, *posterior);
+  }
   const bool mc_stopped = mc && mc->stopped > 0;
   // A posterior that has not converged is no result to rely on: exit 3, as a fit that has not.
   const bool posterior_short = posterior && (!posterior->ok || !posterior->converged);

@@ -1,5 +1,6 @@
 #include "tools/report/posterior_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -76,6 +77,32 @@ nlohmann::json posterior_json(const ParameterSet& parameters, const Scenario& sc
           {"unknowns", unknowns},
           {"delta_v", delta_v},
           {"basins", basins}};
+}
+
+nlohmann::json posterior_draws_json(const ParameterSet& parameters,
+                                    const PosteriorSummary& posterior) {
+  const EnsembleChain& chain = posterior.chain;
+  const int kept_steps = std::max(0, chain.steps - posterior.burn_in);
+  const long kept = static_cast<long>(kept_steps) * chain.walkers;
+  // The thinning step: the smallest that keeps at most kMaxPosteriorDraws draws.
+  const long every = std::max(1L, (kept + kMaxPosteriorDraws - 1) / kMaxPosteriorDraws);
+  nlohmann::json unknowns = nlohmann::json::array();
+  for (int i = 0; i < parameters.size() && i < chain.dimension; ++i) {
+    const Unknown& u = parameters.unknowns[i];
+    if (u.kind != UnknownKind::Speed) continue;
+    nlohmann::json values = nlohmann::json::array();
+    for (long j = 0; j < kept; j += every) {
+      const int step = posterior.burn_in + static_cast<int>(j / chain.walkers);
+      const int walker = static_cast<int>(j % chain.walkers);
+      // 0.1 mm/s: far below any speed's posterior width, and a short number on the page.
+      values.push_back(std::round(si_to_display(u.dimension, chain.at(step, walker, i)) * 1e4) /
+                       1e4);
+    }
+    unknowns.push_back(
+        {{"name", u.name}, {"unit", std::string(display_unit(u.dimension))}, {"values", values}});
+  }
+  const long count = kept > 0 ? (kept + every - 1) / every : 0;
+  return {{"every", every}, {"count", count}, {"kept", kept}, {"unknowns", unknowns}};
 }
 
 std::string posterior_markdown(const ParameterSet& parameters, const Scenario& scenario,

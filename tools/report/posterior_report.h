@@ -20,6 +20,15 @@ namespace smacfit {
 nlohmann::json posterior_json(const ParameterSet& parameters, const Scenario& scenario,
                               const PosteriorSummary& posterior);
 
+// The posterior's draws the HTML report draws its histograms and corner plot from (a report-data
+// extension, cases/case-format.md, "Results"): `posterior_draws {every, count, kept, unknowns
+// [{name, unit, values}]}`, every `every`-th of the `kept` samples in the chain's order (step,
+// then walker), at most kMaxPosteriorDraws of them, of each fitted impact speed (the unknowns of
+// kind speed), in m/s rounded to 0.1 mm/s. Deterministic: the same chain, the same draws.
+inline constexpr int kMaxPosteriorDraws = 2000;
+nlohmann::json posterior_draws_json(const ParameterSet& parameters,
+                                    const PosteriorSummary& posterior);
+
 // The report's "Posterior" section (Markdown).
 std::string posterior_markdown(const ParameterSet& parameters, const Scenario& scenario,
                                const PosteriorSummary& posterior);

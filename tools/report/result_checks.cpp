@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/limits.h"
+#include "tools/report/posterior_report.h"
 
 namespace smacfit {
 
@@ -106,6 +107,53 @@ void check_history(const json& history, std::vector<std::string>* problems) {
   }
 }
 
+// The posterior's draws (`posterior_draws`, tools/report/posterior_report.h): at most
+// kMaxPosteriorDraws of them and one list per fitted speed, at most one per vehicle, each a list
+// of `count` numbers (the corner plot pairs them point by point).
+void check_posterior_draws(const json& draws, std::vector<std::string>* problems) {
+  if (draws.is_null()) return;
+  if (!draws.is_object()) {
+    problems->push_back("/posterior_draws: expected an object {every, count, kept, unknowns}");
+    return;
+  }
+  const json& count = member(draws, "count");
+  if (!count.is_number_integer() || count.get<long>() < 0 ||
+      count.get<long>() > kMaxPosteriorDraws) {
+    problems->push_back("/posterior_draws/count: must be an integer within 0 .. " +
+                        std::to_string(kMaxPosteriorDraws) + ", got " + count.dump());
+    return;
+  }
+  const json& every = member(draws, "every");
+  if (!every.is_number_integer() || every.get<long>() < 1) {
+    problems->push_back("/posterior_draws/every: must be an integer >= 1, got " + every.dump());
+  }
+  const json& unknowns = member(draws, "unknowns");
+  if (!unknowns.is_array() || unknowns.size() > limits::kMaxVehicles) {
+    problems->push_back("/posterior_draws/unknowns: expected a list of at most " +
+                        std::to_string(limits::kMaxVehicles) + " speeds (one per vehicle)");
+    return;
+  }
+  for (std::size_t i = 0; i < unknowns.size() && problems->empty(); ++i) {
+    const std::string pointer = "/posterior_draws/unknowns/" + std::to_string(i);
+    const json& entry = unknowns[i];
+    const json& values = member(entry, "values");
+    if (!member(entry, "name").is_string() || !member(entry, "unit").is_string()) {
+      problems->push_back(pointer + ": expected {name, unit, values} with a name and a unit");
+    } else if (!values.is_array() || values.size() != count.get<std::size_t>()) {
+      problems->push_back(
+          pointer + "/values: expected a list of the " + count.dump() + " draws, got " +
+          (values.is_array() ? std::to_string(values.size()) + " values" : values.dump()));
+    } else {
+      const auto bad =
+          std::find_if(values.begin(), values.end(), [](const json& v) { return !v.is_number(); });
+      if (bad != values.end()) {
+        problems->push_back(pointer + "/values/" + std::to_string(bad - values.begin()) +
+                            ": expected a number, got " + bad->dump());
+      }
+    }
+  }
+}
+
 // Positions of the drawing: every number under `scene`, `history` and `outlines` that is a
 // coordinate (a member x or y, or a point [x, y]) lies within kMaxResultPosition.
 void check_positions(const json& root, std::vector<std::string>* problems) {
@@ -158,6 +206,7 @@ std::vector<std::string> result_problems(const json& result, const std::string& 
   std::vector<std::string> problems;
   check_every_value(result, &problems);
   if (problems.empty()) check_history(member(result, "history"), &problems);
+  if (problems.empty()) check_posterior_draws(member(result, "posterior_draws"), &problems);
   if (problems.empty()) check_positions(result, &problems);
   for (std::string& problem : problems) problem = file_label + ": " + problem;
   return problems;

@@ -6,7 +6,9 @@
 //   * every number finite and within kMaxResultMagnitude;
 //   * the history's times within [0, limits::kMaxRunTime] s and in order, its interval > 0, each
 //     vehicle's series as long as the times, and every position of the drawing (scene, history,
-//     outlines) within kMaxResultPosition of the origin.
+//     outlines) within kMaxResultPosition of the origin;
+//   * the posterior's draws (`posterior_draws`) at most kMaxPosteriorDraws, one list of that
+//     many numbers per speed, at most limits::kMaxVehicles lists.
 // Each problem names the file and the value's JSON pointer ("/history/t/3").
 #pragma once
 
