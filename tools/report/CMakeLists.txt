@@ -32,12 +32,15 @@ target_link_libraries(smacfit_report
   PRIVATE smacfit_warnings)
 target_compile_definitions(smacfit_report PRIVATE SMACFIT_VERSION="${PROJECT_VERSION}")
 
-# The HTML report's stylesheet and script are embedded into the program as string constants,
+# The HTML report's stylesheet and scripts (report_plots.js: the histograms and the posterior's
+# plots, which report.js draws with) are embedded into the program as string constants,
 # so that the page it writes is one self-contained file.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report.css SMACFIT_REPORT_CSS)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report.js SMACFIT_REPORT_JS)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report_plots.js SMACFIT_REPORT_PLOTS_JS)
 configure_file(report_assets.h.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/tools/report/report_assets.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/report.css ${CMAKE_CURRENT_SOURCE_DIR}/report.js)
+  ${CMAKE_CURRENT_SOURCE_DIR}/report.css ${CMAKE_CURRENT_SOURCE_DIR}/report.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/report_plots.js)
 target_include_directories(smacfit_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -137,6 +137,7 @@ std::string html_report(const nlohmann::json& result) {
       << "<pre id=\"selftest\" data-status=\"not-run\"></pre>\n"
       << "<script type=\"application/json\" id=\"smacfit-result\">" << embedded_json(result)
       << "</script>\n<script>\n"
+      << report_assets::kPlotsJs << "</script>\n<script>\n"
       << report_assets::kJs << "</script>\n<script>\n"
       << kSelftestFallback << "</script>\n</body>\n</html>\n";
   return out.str();

@@ -5,7 +5,9 @@
 (function () {
   'use strict';
 
-  const SVG_NS = 'http://www.w3.org/2000/svg';
+  // The histograms and the posterior's plots (report_plots.js, loaded before this script).
+  const plots = window.smacfitPlots;
+  const { svgEl, niceStep, tickLabel } = plots;
   const data = JSON.parse(document.getElementById('smacfit-result').textContent);
   const isFit = data.command === 'fit';
   const scene = data.scene || {};
@@ -24,14 +26,6 @@
       else node.setAttribute(key, value);
     }
     for (const child of children || []) node.appendChild(child);
-    return node;
-  }
-  function svgEl(tag, attributes) {
-    const node = document.createElementNS(SVG_NS, tag);
-    for (const [key, value] of Object.entries(attributes || {})) {
-      if (key === 'text') node.textContent = value;
-      else node.setAttribute(key, String(value));
-    }
     return node;
   }
   function fmt(value, digits) {
@@ -58,16 +52,6 @@
     const s = el('span', { class: 'swatch' });
     s.style.background = colourOf(index);
     return s;
-  }
-  function niceStep(raw) {
-    if (!(raw > 0)) return 1;
-    const base = Math.pow(10, Math.floor(Math.log10(raw)));
-    const f = raw / base;
-    return (f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10) * base;
-  }
-  function tickLabel(value, step) {
-    const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
-    return value.toFixed(decimals);
   }
 
   // ---- time interpolation --------------------------------------------------------------
@@ -576,7 +560,13 @@
     if (mc && mc.unknown_values) {
       const grid = el('div', { class: 'histograms' });
       unknowns.appendChild(grid);
-      parameters.forEach((u, i) => histogram(grid, u, mc.unknown_values[i] || []));
+      parameters.forEach((u, i) => plots.histogram(grid, {
+        name: u.name, unit: u.unit, values: mc.unknown_values[i] || [], what: 'Monte Carlo samples', cls: 'histogram',
+        marks: [['best', u.value, '#c0392b', true], ['p50', u.p50, '#111'], ['p05', u.p05, '#555'], ['p95', u.p95, '#555']],
+      }));
+    }
+    if (data.posterior_draws) {
+      plots.posterior(section('posterior', 'Posterior of the impact speeds'), data.posterior_draws, data.posterior);
     }
 
     const residuals = section('residuals', 'Residuals: what fits and what does not');
@@ -627,111 +617,6 @@
     }
   }
 
-  // A text's advance width in px, estimated generously (DejaVu Sans averages about 0.62 em, bold
-  // 10 % wider), as tools/report/label_placement.h does for the scene.
-  function textWidth(text, size, bold) { return String(text).length * size * 0.62 * (bold ? 1.1 : 1); }
-
-  // Places the marker labels of a histogram (percentiles and the best fit) in rows 12 px apart
-  // below the top of the plot: each beside its line, right or left, in the first row where it
-  // overlaps no label already placed (after ten rows, centred on its line). Deterministic.
-  function placeMarkLabels(marks, X, left, right, top) {
-    const placed = [];
-    return marks.map(([name, v, colour]) => {
-      const w = textWidth(name, 10, false);
-      const x = X(v);
-      for (let row = 0; row < 10; ++row) {
-        for (const x0 of [x + 3, x - 3 - w]) {
-          const fits = x0 >= left && x0 + w <= right;
-          if (fits && placed.every((p) => p.row !== row || p.x1 + 2 <= x0 || x0 + w + 2 <= p.x0)) {
-            placed.push({ x0: x0, x1: x0 + w, row: row });
-            return { name: name, colour: colour, x: x0, y: top + 10 + 12 * row };
-          }
-        }
-      }
-      return { name: name, colour: colour, x: Math.max(left, x - w / 2), y: top + 10 };
-    });
-  }
-
-  function histogram(container, unknown, values) {
-    const width = 380;
-    const height = 200;
-    const m = { left: 40, right: 12, top: 42, bottom: 44 };
-    const unit = unknown.unit ? unknown.unit : '';
-    const svg = svgEl('svg', { viewBox: '0 0 ' + width + ' ' + height, class: 'histogram',
-                               'data-unknown': unknown.name, 'font-family': 'Helvetica, Arial, sans-serif' });
-    svg.appendChild(svgEl('rect', { x: 0, y: 0, width: width, height: height, fill: '#ffffff' }));
-    // The title: the unknown's name (smaller when long, so that it fits), then a key line with
-    // its unit and the number of samples.
-    const name = String(unknown.name);
-    const titleSize = Math.max(9, Math.min(13, (width - 16) / Math.max(1, textWidth(name, 1, true))));
-    svg.appendChild(svgEl('text', { class: 'histogram-title', x: 8, y: 16, 'font-size': titleSize,
-                                    'font-weight': 'bold', fill: '#222', text: name }));
-    svg.appendChild(svgEl('text', { class: 'histogram-key', x: 8, y: 31, 'font-size': 10.5, fill: '#555', text:
-      (unit ? 'in ' + unit + '; ' : 'no unit; ') + values.length + ' Monte Carlo samples; count per bin' }));
-    if (values.length) {
-      let lo = Math.min.apply(null, values);
-      let hi = Math.max.apply(null, values);
-      if (unknown.value !== null && unknown.value !== undefined) {
-        lo = Math.min(lo, unknown.value);
-        hi = Math.max(hi, unknown.value);
-      }
-      if (hi - lo < 1e-9) { lo -= 0.5; hi += 0.5; }
-      const bins = Math.max(5, Math.min(30, Math.round(Math.sqrt(values.length) * 2)));
-      const counts = new Array(bins).fill(0);
-      for (const v of values) counts[Math.min(bins - 1, Math.floor((v - lo) / (hi - lo) * bins))] += 1;
-      const top = Math.max.apply(null, counts);
-      const X = (v) => m.left + (v - lo) / (hi - lo) * (width - m.left - m.right);
-      const Y = (c) => height - m.bottom - c / top * (height - m.top - m.bottom);
-      counts.forEach((c, b) => {
-        const x = X(lo + b * (hi - lo) / bins);
-        svg.appendChild(svgEl('rect', { class: 'bar', x: x + 0.5, y: Y(c),
-                                        width: Math.max(1, (width - m.left - m.right) / bins - 1),
-                                        height: height - m.bottom - Y(c), fill: '#7fa7d9' }));
-      });
-      const marks = [['best', unknown.value, '#c0392b'], ['p50', unknown.p50, '#111'], ['p05', unknown.p05, '#555'],
-                     ['p95', unknown.p95, '#555']].filter(([, v]) => v !== null && v !== undefined);
-      for (const [name, v, colour] of marks) {
-        svg.appendChild(svgEl('line', { x1: X(v), x2: X(v), y1: m.top, y2: height - m.bottom, stroke: colour,
-                                        'stroke-dasharray': name === 'best' ? '' : '4 3', 'stroke-width': 1.5 }));
-      }
-      for (const l of placeMarkLabels(marks, X, m.left, width - m.right, m.top)) {
-        svg.appendChild(svgEl('text', { class: 'mark-label', x: l.x, y: l.y, 'font-size': 10, fill: l.colour,
-                                        stroke: '#ffffff', 'stroke-width': 3, 'paint-order': 'stroke', text: l.name }));
-      }
-      const step = niceStep((hi - lo) / 5);
-      let lastRight = -Infinity;
-      for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-6; v += step) {
-        const label = tickLabel(v, step);
-        const half = textWidth(label, 10, false) / 2;
-        if (X(v) - half < lastRight + 4) continue;  // a tick label clear of the one before
-        lastRight = X(v) + half;
-        svg.appendChild(svgEl('text', { x: X(v), y: height - m.bottom + 14, 'font-size': 10,
-                                        'text-anchor': 'middle', fill: '#444', text: label }));
-      }
-      svg.appendChild(svgEl('text', { class: 'histogram-axis', x: (m.left + width - m.right) / 2, y: height - 8,
-                                      'font-size': 10.5, 'text-anchor': 'middle', fill: '#333',
-                                      text: name + (unit ? ' (' + unit + ')' : '') }));
-      svg.appendChild(svgEl('line', { x1: m.left, x2: width - m.right, y1: height - m.bottom,
-                                      y2: height - m.bottom, stroke: '#666' }));
-      svg.appendChild(svgEl('text', { x: m.left - 4, y: m.top + 8, 'font-size': 10, 'text-anchor': 'end',
-                                      fill: '#444', text: String(top) }));
-    }
-    container.appendChild(el('div', { class: 'chart' }, [svg]));
-  }
-
-  // Pairs of text elements of the histograms whose drawn boxes overlap (the self-test's check).
-  function histogramTextOverlaps() {
-    const clashes = [];
-    const apart = (a, c) => a.x >= c.x + c.width || c.x >= a.x + a.width || a.y >= c.y + c.height || c.y >= a.y + a.height;
-    document.querySelectorAll('svg.histogram').forEach((svg) => {
-      const texts = Array.from(svg.querySelectorAll('text'));
-      texts.forEach((a, i) => texts.slice(i + 1).forEach((c) => {
-        if (!apart(a.getBBox(), c.getBBox())) clashes.push(a.textContent + ' / ' + c.textContent);
-      }));
-    });
-    return clashes;
-  }
-
   // ---- notes, contacts and run record --------------------------------------------------
   const notes = [].concat(data.notes || [], data.warnings || []);
   if ((data.contacts || []).length) {
@@ -777,9 +662,14 @@
     result.checks.constraint_form = formCell ? formCell.textContent : '';
     result.checks.chart_series = document.querySelectorAll('.chart polyline.series').length;
     result.checks.histograms = document.querySelectorAll('svg.histogram').length;
-    result.checks.histogram_text_overlaps = histogramTextOverlaps();
+    result.checks.histogram_text_overlaps = plots.textOverlaps('svg.histogram, svg.posterior-histogram, svg.corner');
     result.checks.histogram_titles = Array.from(document.querySelectorAll('svg.histogram')).map((h) =>
       h.querySelector('.histogram-title').textContent + ' | ' + h.querySelector('.histogram-key').textContent);
+    result.checks.posterior_histograms = Array.from(document.querySelectorAll('svg.posterior-histogram')).map((h) =>
+      h.querySelector('.histogram-title').textContent + ' | ' + h.querySelector('.histogram-key').textContent +
+      ' | ' + h.querySelectorAll('text.mark-label').length + ' marks');
+    result.checks.corner_titles = Array.from(document.querySelectorAll('svg.corner text.corner-title')).map((t) => t.textContent);
+    result.checks.corner_points = document.querySelectorAll('svg.corner circle.draw').length;
     result.checks.residual_rows = document.querySelectorAll('tr.residual').length;
     playButton.click();
     const playingAfterClick = playing;
