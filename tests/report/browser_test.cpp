@@ -227,6 +227,43 @@ TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   EXPECT_NE(dom_.find("id=\"unknowns\""), std::string::npos);
 }
 
+// A short posterior (exit 3, not converged, outputs written): a histogram per impact speed with
+// its median, 16/84 % and 5/95 % marks, and the corner plot with one point per draw for the one
+// pair of speeds; every text of them clear of every other as drawn (getBBox). A case with one
+// speed has its histogram and no corner plot.
+TEST_F(BrowserTest, PosteriorHistogramsAndCornerPlotRenderWithoutOverlaps) {
+  const std::string data = std::string(SMACFIT_SOURCE_DIR) + "/tests/data/";
+  const int status = smacfit("fit " + data + "two-cars-braking.yaml --posterior 400 --json " +
+                             path("fit.json") + " --html " + path("fit.html"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  const json saved = json::parse(read_file(path("fit.json")));
+  const int count = saved["posterior_draws"]["count"].get<int>();
+  ASSERT_GT(count, 0);
+  const json result = selftest(path("fit.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump(1);
+  const json& checks = result["checks"];
+  ASSERT_TRUE(checks["histogram_text_overlaps"].is_array()) << checks.dump(1);
+  EXPECT_TRUE(checks["histogram_text_overlaps"].empty())
+      << checks["histogram_text_overlaps"].dump(1);
+  const std::string key =
+      " | in m/s; " + std::to_string(count) + " posterior draws; count per bin | 5 marks";
+  EXPECT_EQ(checks["posterior_histograms"], json::array({"V1.speed" + key, "V2.speed" + key}));
+  EXPECT_EQ(checks["corner_titles"], json::array({"V1.speed (m/s)", "V2.speed (m/s)"}));
+  EXPECT_EQ(checks["corner_points"], count);  // one pair of speeds
+  EXPECT_EQ(checks["histograms"], 0);         // no Monte Carlo
+
+  const int one = smacfit("fit " + data + "braking-two-unknowns.yaml --posterior 300 --html " +
+                          path("one.html"));
+  ASSERT_TRUE(one == 0 || one == 3) << err();
+  const json single = selftest(path("one.html"));
+  ASSERT_TRUE(single.is_object()) << dom_.substr(0, 2000);
+  EXPECT_EQ(single["checks"]["posterior_histograms"].size(), 1u);
+  EXPECT_EQ(single["checks"]["corner_points"], 0);
+  EXPECT_TRUE(single["checks"]["histogram_text_overlaps"].empty())
+      << single["checks"]["histogram_text_overlaps"].dump(1);
+}
+
 // The page printed to PDF as a browser's "print to PDF" does: every page names the case and
 // carries the input's SHA-256 and its number ("page N of M"); the controls are not printed.
 // The PDF's pages are counted in the file; its text is read with pdftotext (poppler-utils).
