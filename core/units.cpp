@@ -44,6 +44,7 @@ constexpr std::array kUnits = {
     UnitEntry{Dimension::Mass, "g", 0.001},
     UnitEntry{Dimension::Mass, "lb", kPoundMass},
     UnitEntry{Dimension::Mass, "lbm", kPoundMass},
+    UnitEntry{Dimension::Mass, "lbs", kPoundMass},  // the plural as US reports write it
 
     UnitEntry{Dimension::Time, "s", 1.0},
     UnitEntry{Dimension::Time, "ms", 0.001},
@@ -52,6 +53,7 @@ constexpr std::array kUnits = {
     UnitEntry{Dimension::Speed, "km/h", 1000.0 / kHour},
     UnitEntry{Dimension::Speed, "kph", 1000.0 / kHour},
     UnitEntry{Dimension::Speed, "mph", kMile / kHour},
+    UnitEntry{Dimension::Speed, "mi/h", kMile / kHour},
     UnitEntry{Dimension::Speed, "ft/s", kFoot},
     UnitEntry{Dimension::Speed, "in/s", kInch},
 
@@ -59,6 +61,7 @@ constexpr std::array kUnits = {
     UnitEntry{Dimension::Force, "kN", 1000.0},
     UnitEntry{Dimension::Force, "lbf", kPoundForce},
     UnitEntry{Dimension::Force, "lb", kPoundForce},
+    UnitEntry{Dimension::Force, "lbs", kPoundForce},
 
     UnitEntry{Dimension::Angle, "rad", 1.0},
     UnitEntry{Dimension::Angle, "deg", kDegree},
@@ -327,6 +330,46 @@ double si_to_display(Dimension dimension, double value) {
     return value / kDegree;
   }
   return value;
+}
+
+std::optional<UnitSystem> unit_system_named(std::string_view name) {
+  if (name == "si") return UnitSystem::Si;
+  if (name == "us") return UnitSystem::Us;
+  return std::nullopt;
+}
+
+std::string_view unit_system_name(UnitSystem system) {
+  return system == UnitSystem::Us ? "us" : "si";
+}
+
+ShownUnit shown_unit(Dimension dimension, UnitSystem system) {
+  if (system == UnitSystem::Us) {
+    // The units a US reconstruction report uses (SAE J224, EDCRASH): ft, mph, lb, lbf, lbf/in,
+    // lbf/in^2; the factor is 1 / (SI value of one unit).
+    switch (dimension) {
+      case Dimension::Length:
+        return {"ft", 1.0 / kFoot};
+      case Dimension::Speed:
+        return {"mph", kHour / kMile};
+      case Dimension::Mass:
+        return {"lb", 1.0 / kPoundMass};
+      case Dimension::Force:
+        return {"lbf", 1.0 / kPoundForce};
+      case Dimension::ForcePerLength:
+        return {"lbf/in", kInch / kPoundForce};
+      case Dimension::ForcePerArea:
+        return {"lbf/in^2", kInch * kInch / kPoundForce};
+      case Dimension::Impulse:
+        return {"lbf s", 1.0 / kPoundForce};
+      default:
+        break;
+    }
+  }
+  return {display_unit(dimension), si_to_display(dimension, 1.0)};
+}
+
+ShownUnit shown_crush_unit(UnitSystem system) {
+  return system == UnitSystem::Us ? ShownUnit{"in", 1.0 / kInch} : ShownUnit{"m", 1.0};
 }
 
 QuantityResult parse_quantity(std::string_view text, Dimension dimension) {

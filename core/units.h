@@ -63,6 +63,27 @@ double plain_to_si(Dimension dimension, double value);
 // which come out in degrees and deg/s.
 double si_to_display(Dimension dimension, double value);
 
+// The system of units the text outputs are written in (JSON is always SI): SI (m, m/s, kg, N) or
+// US customary (ft, mph, lb, lbf). Angles are in degrees in both.
+enum class UnitSystem { Si, Us };
+
+// "si" -> Si, "us" -> Us, anything else nullopt (the case key `units` and `--units`).
+std::optional<UnitSystem> unit_system_named(std::string_view name);
+std::string_view unit_system_name(UnitSystem system);
+
+// A unit a value is shown in: its symbol and the factor from the SI value to the number shown.
+struct ShownUnit {
+  std::string_view name;  // "" for a dimensionless number
+  double per_si = 1.0;
+};
+
+// The unit a dimension is shown in: SI as display_unit (deg for angles); US: ft, mph, lb, lbf,
+// lbf/in, lbf/in^2, lbf s; the other dimensions as in SI.
+ShownUnit shown_unit(Dimension dimension, UnitSystem system);
+
+// A crush depth's unit: m in SI, in (inches, as crush is measured) in US.
+ShownUnit shown_crush_unit(UnitSystem system);
+
 struct QuantityResult {
   std::optional<double> value_si;  // set on success
   std::string error;               // set on failure, e.g. "unit 'kg' is not a speed (m/s)..."

@@ -39,6 +39,7 @@ TEST(Units, Mass) {
   expect_si("2096 kg", Dimension::Mass, 2096.0);
   expect_si("4621 lb", Dimension::Mass, 2096.05034177);
   expect_si("1 lb", Dimension::Mass, 0.45359237);
+  expect_si("3500 lbs", Dimension::Mass, 1587.573295);
 }
 
 TEST(Units, Speed) {
@@ -47,6 +48,8 @@ TEST(Units, Speed) {
   expect_si("35 mph", Dimension::Speed, 15.6464);
   expect_si("10 ft/s", Dimension::Speed, 3.048);
   expect_si("100 in/s", Dimension::Speed, 2.54);
+  expect_si("35 mi/h", Dimension::Speed, 15.6464);
+  expect_si("36 kph", Dimension::Speed, 10.0);
 }
 
 TEST(Units, Force) {
@@ -54,6 +57,7 @@ TEST(Units, Force) {
   expect_si("2.5 kN", Dimension::Force, 2500.0);
   expect_si("1 lbf", Dimension::Force, 4.4482216152605);
   expect_si("10 lb", Dimension::Force, 44.482216152605);  // lb is lbf where a force is expected
+  expect_si("10 lbs", Dimension::Force, 44.482216152605);
 }
 
 TEST(Units, AngleAndAngularRate) {
@@ -271,6 +275,28 @@ TEST(Units, LookupHelpers) {
     EXPECT_NE(std::find(torque_units.begin(), torque_units.end(), unit), torque_units.end())
         << unit;
   }
+}
+
+TEST(Units, ShownUnitsOfEachSystem) {
+  EXPECT_FALSE(unit_system_named("US").has_value());
+  EXPECT_EQ(unit_system_named("us"), UnitSystem::Us);
+  EXPECT_EQ(unit_system_name(UnitSystem::Si), "si");
+  const ShownUnit mph = shown_unit(Dimension::Speed, UnitSystem::Us);
+  EXPECT_EQ(mph.name, "mph");
+  EXPECT_NEAR(15.6464 * mph.per_si, 35.0, 1e-12);
+  EXPECT_EQ(shown_unit(Dimension::Length, UnitSystem::Us).name, "ft");
+  EXPECT_NEAR(4.63296 * shown_unit(Dimension::Length, UnitSystem::Us).per_si, 15.2, 1e-12);
+  EXPECT_NEAR(0.45359237 * shown_unit(Dimension::Mass, UnitSystem::Us).per_si, 1.0, 1e-12);
+  EXPECT_NEAR(44.482216152605 * shown_unit(Dimension::Force, UnitSystem::Us).per_si, 10.0, 1e-12);
+  const ShownUnit a = shown_unit(Dimension::ForcePerLength, UnitSystem::Us);
+  EXPECT_EQ(a.name, "lbf/in");
+  EXPECT_NEAR(175.12683524647636 * a.per_si, 1.0, 1e-12);
+  EXPECT_EQ(shown_unit(Dimension::ForcePerArea, UnitSystem::Us).name, "lbf/in^2");
+  EXPECT_EQ(shown_unit(Dimension::Angle, UnitSystem::Us).name, "deg");
+  EXPECT_EQ(shown_unit(Dimension::Speed, UnitSystem::Si).name, "m/s");
+  EXPECT_EQ(shown_unit(Dimension::Speed, UnitSystem::Si).per_si, 1.0);
+  EXPECT_EQ(shown_crush_unit(UnitSystem::Us).name, "in");
+  EXPECT_NEAR(0.254 * shown_crush_unit(UnitSystem::Us).per_si, 10.0, 1e-12);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ add_library(smacfit_case
   case_rules.cpp
   case_summary.cpp
   input_text.cpp
+  unit_system.cpp
 )
 add_library(smacfit::case ALIAS smacfit_case)
 target_link_libraries(smacfit_case

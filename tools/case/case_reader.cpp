@@ -361,6 +361,11 @@ class CaseParser {
     }
     if (const auto name = map.required("name")) scenario_.name = read_text(*name).value_or("");
     if (const auto notes = map.optional("notes")) scenario_.notes = read_text(*notes).value_or("");
+    if (const auto units = map.optional("units")) {  // the text outputs' system (smacfit)
+      if (const auto text = read_text(*units); text && !unit_system_named(*text)) {
+        error(*units, "must be \"si\" or \"us\", got \"" + *text + "\"");
+      }
+    }
     if (const auto surface = map.optional("surface")) read_surface(*surface);
     if (const auto vehicles = map.required("vehicles")) read_vehicles(*vehicles);
     scenario_.start.assign(scenario_.vehicles.size(), StartState{});
@@ -2424,6 +2429,7 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
                      "the case is empty; expected a map with format, name, vehicles and start");
     } else {
       result.case_file.has_fit_section = root.IsMap() && root.find("fit").IsDefined();
+      if (root.IsMap()) result.case_file.units = unit_system_named(root.find("units").Scalar());
       CaseParser parser(reporter, result.case_file);
       parser.read_root(Field{root, "", mark_of(root, start_mark)});
       // The stiffness matched once, from the evidence as read (core/structure.h).

@@ -6,11 +6,13 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/problem.h"
 #include "core/scenario.h"
+#include "core/units.h"
 #include "fit/fit_spec.h"
 
 namespace smacfit {
@@ -36,6 +38,8 @@ struct CaseFile {
   Scenario scenario;
   FitSpec fit;
   bool has_fit_section = false;  // the case has a `fit` section: it is meant to be fitted
+  // The top-level `units` (the text outputs' system); unset: tools/case/unit_system.h guesses.
+  std::optional<UnitSystem> units;
   // The file's values and where each is, so that problems found after reading
   // (tools/case/case_rules.h) are located like the reader's own.
   std::shared_ptr<const CaseDocument> document;
