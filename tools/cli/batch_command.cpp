@@ -166,6 +166,7 @@ SummaryEntry run_case(const BatchCase& batch_case, const BatchCommandOptions& op
   run_options.optimizer = batch_case.optimizer;
   if (batch_case.random_seed) run_options.random_seed = *batch_case.random_seed;
   run_options.max_wall_seconds = options.timeout_seconds;
+  run_options.units = unit_system_named(options.units);
   FitRun run = run_fit(case_file, run_options, started);
   if (run.exit_status == kExitBadInput || run.exit_status == kExitNumericalFailure) {
     return failed_case(batch_case, files, run.exit_status, std::move(run.errors), std::move(notes));

@@ -21,7 +21,8 @@ struct BatchCommandOptions {
   int monte_carlo = 0;                            // --monte-carlo N: the default of every case
   std::string optimizer;                          // --optimizer: the default of every case
   std::optional<unsigned long long> random_seed;  // --seed: every case's fit.random_seed
-  bool rerun = false;                             // --rerun: fit every case, even one with a result
+  std::string units;   // --units si|us: every case's report.md; empty: each case's own
+  bool rerun = false;  // --rerun: fit every case, even one with a result
   // --timeout SECONDS: each case's wall-clock limit (FitRunOptions::max_wall_seconds); a case
   // that reaches it is recorded as not converged, its results written saying so. 0 is none.
   double timeout_seconds = 0;

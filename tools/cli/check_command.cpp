@@ -6,6 +6,7 @@
 #include "tools/case/case_rules.h"
 #include "tools/case/case_summary.h"
 #include "tools/case/input_text.h"
+#include "tools/case/unit_system.h"
 #include "tools/cli/cli_support.h"
 #include "tools/cli/output_files.h"
 #include "tools/report/case_json.h"
@@ -14,7 +15,8 @@ namespace smacfit {
 
 // The case must pass every rule of `simulate`, and of `fit` when it has a fit section (it is
 // meant to be fitted); what would stop `crash` (or `fit`, without a fit section) is listed.
-int run_check_command(const std::string& path, const std::string& json_path) {
+int run_check_command(const std::string& path, const std::string& json_path,
+                      const std::string& units) {
   CaseFile case_file;
   if (!load_case(path, &case_file, std::cerr)) return kExitBadInput;
   const CaseCommand required = case_file.has_fit_section ? CaseCommand::Fit : CaseCommand::Simulate;
@@ -25,6 +27,14 @@ int run_check_command(const std::string& path, const std::string& json_path) {
                                                    : case_problems(case_file, CaseCommand::Fit);
   std::ostringstream out;
   out << describe_case(case_file);
+  // The echo itself is SI (each value as read); this names the system the other commands'
+  // text outputs will use, and why.
+  const std::optional<UnitSystem> chosen = unit_system_named(units);
+  out << "Display units: " << unit_system_name(display_unit_system(case_file, chosen))
+      << (chosen            ? " (--units)"
+          : case_file.units ? " (the case's units)"
+                            : " (the system the case's lengths are written in)")
+      << "\n";
   const auto list = [&](const char* command, const std::vector<Diagnostic>& problems) {
     if (problems.empty()) return;
     out << "\n`smacfit " << command << "` would not run on this case:\n";

@@ -8,6 +8,8 @@ namespace smacfit {
 
 // Exit status 0, or 2 when the case has problems (each on stderr, located; nothing written).
 // `json_path` empty: no JSON file.
-int run_check_command(const std::string& path, const std::string& json_path = "");
+// `units`: --units (si, us; empty: the case's), the system of the echo's SI values.
+int run_check_command(const std::string& path, const std::string& json_path = "",
+                      const std::string& units = "");
 
 }  // namespace smacfit

@@ -12,6 +12,7 @@ struct CrashCommandOptions {
   std::string json_path;     // empty: no JSON file
   std::string html_path;     // empty: no HTML page
   double restitution = 0.0;  // e, 0 = classic CRASH3 (common velocity at maximum engagement)
+  std::string units;         // --units si|us: the text report's system; empty: the case's
 };
 
 // `smacfit crash CASE [--json OUT] [--html OUT]`: exit status 0, or 2 for bad input (messages on

@@ -40,6 +40,7 @@ int run_fit_command(const FitCommandOptions& options) {
   run_options.optimizer = options.optimizer;
   run_options.posterior = options.posterior;
   run_options.random_seed = options.random_seed;
+  run_options.units = unit_system_named(options.units);
   // Only the files drawn from the result object need its report data; the printed report and
   // --report do not.
   run_options.report_data =

@@ -20,6 +20,7 @@ struct FitCommandOptions {
   int posterior = 0;        // --posterior N: kept samples (0: fit.posterior's, or none)
   std::optional<std::uint64_t> random_seed;  // --seed: replaces fit.random_seed
   std::string chain_path;                    // --chain FILE: the kept posterior samples (CSV)
+  std::string units;  // --units si|us: the report's system; empty: the case's
 };
 
 // Runs the command; returns the exit status (0 converged, 3 not converged, 2 bad input, 4

@@ -9,6 +9,7 @@
 #include "tools/case/case_rules.h"
 #include "tools/case/case_summary.h"
 #include "tools/case/input_text.h"
+#include "tools/case/unit_system.h"
 #include "tools/cli/cli_support.h"
 #include "tools/report/fit_report.h"
 #include "tools/report/posterior_report.h"
@@ -91,6 +92,7 @@ FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options) {
   }
   plan.monte_carlo = options.monte_carlo;
   plan.threads = options.threads;
+  plan.units = display_unit_system(case_file, options.units);
   plan.crash3 = crash3_seed(scenario, plan.parameters);
   add_crash3_seed(plan.crash3, &fit_options);
   plan.crash3_case = analyze_case_crash3(scenario, 0.0);
@@ -131,7 +133,8 @@ FitRun finish_fit(const CaseFile& case_file, const FitPlan& plan, const FitSumma
     run["posterior_evaluations"] = posterior->evaluations;
   }
   const FitReportInput report_input{
-      case_file, plan.parameters, summary, plan.crash3_case, plan.crash3, mc, run, posterior};
+      case_file, plan.parameters, summary,   plan.crash3_case, plan.crash3, mc,
+      run,       posterior,       plan.units};
   run_result.report = markdown_report(report_input);
   run_result.result = fit_json(report_input);
   if (posterior && posterior->ok) {

@@ -43,6 +43,8 @@ struct FitRunOptions {
   // Set by the caller to stop the run (the Python module's Ctrl-C): FitOptions::cancel and
   // PosteriorOptions::cancel.
   const std::atomic<bool>* cancel = nullptr;
+  // The report's system of units (--units); unset: the case's (tools/case/unit_system.h).
+  std::optional<UnitSystem> units;
 };
 
 // A fit of a case, checked and set up: the unknowns, the search's options with the CRASH3
@@ -60,6 +62,7 @@ struct FitPlan {
   int monte_carlo = 0;
   int threads = 1;
   std::optional<PosteriorOptions> posterior;  // sampled after the fit when set
+  UnitSystem units = UnitSystem::Si;          // the Markdown report's system of units
 };
 FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options);
 

@@ -55,13 +55,24 @@ bool command_is_known(int argc, char** argv, const std::vector<std::string>& com
   return false;
 }
 
-void add_check(CLI::App& app, std::string* case_path, std::string* json_path) {
+// --units si|us: the system of units of what the command prints and its text reports
+// (cases/case-format.md, "Display units"); without it the case's.
+void add_units_option(CLI::App* command, std::string* units) {
+  command
+      ->add_option("--units", *units,
+                   "Units of the printed and text outputs: si or us (ft, in, mph, lb, lbf); "
+                   "default: the case's `units`, else the system the case mostly writes")
+      ->check(CLI::IsMember({"si", "us"}));
+}
+
+void add_check(CLI::App& app, std::string* case_path, std::string* json_path, std::string* units) {
   CLI::App* command = app.add_subcommand(
       "check", "Validate a case file and print what was read, with units (exit 2 on problems)");
   command->add_option("CASE", *case_path, "Case file (.yaml or .json)")->required();
   command->add_option("--json", *json_path,
                       "Write the case as read (SI, angles in degrees) with what would stop "
                       "`crash` and `fit` (format smacfit-result/1) to this file");
+  add_units_option(command, units);
 }
 
 void add_simulate(CLI::App& app, SimulateCommandOptions* options) {
@@ -84,6 +95,7 @@ void add_simulate(CLI::App& app, SimulateCommandOptions* options) {
   command->add_option("--html", options->html_path,
                       "Write the report (one self-contained HTML page: scene with a time "
                       "slider, time histories, results) to this file");
+  add_units_option(command, &options->units);
 }
 
 void add_fit(CLI::App& app, FitCommandOptions* options) {
@@ -104,6 +116,7 @@ void add_fit(CLI::App& app, FitCommandOptions* options) {
   command->add_option("--html", options->html_path,
                       "Write the report (one self-contained HTML page: scene with a time slider, "
                       "time histories, unknowns, residuals, CRASH3) to this file");
+  add_units_option(command, &options->units);
   command
       ->add_option("--monte-carlo", options->monte_carlo,
                    "Re-fit N times with the evidence perturbed by its sigmas (and "
@@ -143,6 +156,7 @@ void add_crash(CLI::App& app, std::string* case_path, CrashCommandOptions* optio
                       "Write the result object (format smacfit-result/1) to this file");
   command->add_option("--html", options->html_path,
                       "Write the report as one self-contained HTML page to this file");
+  add_units_option(command, &options->units);
   command->add_option("--restitution", options->restitution,
                       "Coefficient of restitution e (0 <= e < 1) applied to the damage "
                       "delta-V as (1 + e) (default 0: classic CRASH3, common velocity)");
@@ -200,6 +214,7 @@ void add_batch(CLI::App& app, BatchCommandOptions* options) {
   command->add_option("--timeout", options->timeout_seconds,
                       "Wall-clock limit of each case's fit (s); a case that reaches it is "
                       "recorded as not converged, its results written, and the batch goes on");
+  add_units_option(command, &options->units);
   command->add_option("--seed", options->random_seed,
                       "Replace every case's fit.random_seed (a manifest line's seed= wins)");
   command->add_flag("--rerun", options->rerun,
@@ -221,6 +236,7 @@ void add_report(CLI::App& app, ReportCommandOptions* options) {
 struct CommandLine {
   std::string case_path;  // check, crash
   std::string check_json_path;
+  std::string check_units;
   SimulateCommandOptions simulate;
   FitCommandOptions fit;
   CrashCommandOptions crash;
@@ -236,7 +252,7 @@ int dispatch(const CLI::App& app, const CommandLine& c) {
     if (!outputs_are_safe({{"CASE", c.case_path}}, {{"--json", c.check_json_path}})) {
       return kExitBadInput;
     }
-    return run_check_command(c.case_path, c.check_json_path);
+    return run_check_command(c.case_path, c.check_json_path, c.check_units);
   }
   if (parsed("crash")) {
     if (!outputs_are_safe({{"CASE", c.case_path}},
@@ -288,7 +304,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", program_version());
   CommandLine c;
-  add_check(app, &c.case_path, &c.check_json_path);
+  add_check(app, &c.case_path, &c.check_json_path, &c.check_units);
   add_simulate(app, &c.simulate);
   add_fit(app, &c.fit);
   add_crash(app, &c.case_path, &c.crash);

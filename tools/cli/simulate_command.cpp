@@ -5,6 +5,7 @@
 #include "core/simulate.h"
 #include "tools/case/case_rules.h"
 #include "tools/case/input_text.h"
+#include "tools/case/unit_system.h"
 #include "tools/cli/cli_support.h"
 #include "tools/cli/output_files.h"
 #include "tools/cli/report_command.h"
@@ -63,7 +64,8 @@ int run_simulate_command(const SimulateCommandOptions& options) {
   if (!trace_path.empty()) outputs.add(trace_path, trace.text());
   if (!options.outline_path.empty())
     outputs.add_json(options.outline_path, outline_json(result), 1);
-  outputs.set_stdout(simulation_summary(case_file, result));
+  outputs.set_stdout(simulation_summary(
+      case_file, result, display_unit_system(case_file, unit_system_named(options.units))));
   return outputs.commit(std::cout, std::cerr);
 }
 

@@ -13,6 +13,7 @@ struct SimulateCommandOptions {
   std::string outline_path;  // --outline: deformed outlines (JSON)
   std::string svg_path;      // --svg: the scene diagram
   std::string html_path;     // --html: the report page
+  std::string units;         // --units si|us: the printed summary's system; empty: the case's
 };
 
 // Exit status 0, 2 for bad input, 4 for a numerical failure (nothing written).

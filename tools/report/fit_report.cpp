@@ -38,31 +38,33 @@ std::optional<double> sd_of(const FitSummary& summary, int i) {
 int unknown_decimals(const FitReportInput& in, int i) {
   const Unknown& u = in.parameters.unknowns[static_cast<std::size_t>(i)];
   const std::optional<double> sd = sd_of(in.summary, i);
-  return sd ? decimals_for(*sd * unknown_unit(u).scale) : 3;
+  return sd ? decimals_for(*sd * unknown_unit(u, in.units).scale) : 3;
 }
 
 // An SI value of unknown i as the report prints it, with its unit.
 std::string unknown_text(const FitReportInput& in, int i, double si) {
-  const ReportUnit unit = unknown_unit(in.parameters.unknowns[static_cast<std::size_t>(i)]);
+  const ReportUnit unit =
+      unknown_unit(in.parameters.unknowns[static_cast<std::size_t>(i)], in.units);
   return with_unit(si * unit.scale, unit, unknown_decimals(in, i));
 }
 
 // A given number (a bound) of unknown i, as written: one decimal beyond the value's at most,
 // no trailing zeros.
 std::string bound_text(const FitReportInput& in, int i, double si) {
-  const ReportUnit unit = unknown_unit(in.parameters.unknowns[static_cast<std::size_t>(i)]);
+  const ReportUnit unit =
+      unknown_unit(in.parameters.unknowns[static_cast<std::size_t>(i)], in.units);
   return trimmed(si * unit.scale, unknown_decimals(in, i) + 1) +
          (unit.name.empty() ? "" : " " + unit.name);
 }
 
-std::string prior_text(const Unknown& u) {
+std::string prior_text(const Unknown& u, UnitSystem system) {
   if (!u.prior) return "none";
   std::string text;
   if (u.prior->log_normal) {
     text =
         "log-normal, median " + trimmed(u.prior->mean, 4) + ", sd of ln " + trimmed(u.prior->sd, 4);
   } else {
-    const ReportUnit unit = unknown_unit(u);
+    const ReportUnit unit = unknown_unit(u, system);
     const int decimals = decimals_for(u.prior->sd * unit.scale);
     text = "normal, " + with_unit(u.prior->mean * unit.scale, unit, decimals) + " ± " +
            with_unit(u.prior->sd * unit.scale, unit, decimals);
@@ -70,14 +72,24 @@ std::string prior_text(const Unknown& u) {
   return u.nuisance ? text + " (nuisance)" : text;
 }
 
-// A separation state as the report prints it: direction, speed, yaw rate.
-std::string separation_text(const SeparationState& s) {
-  return clean_fixed(s.direction() * kRadToDeg, 1) + " deg, " + clean_fixed(s.speed(), 2) +
-         " m/s, " + clean_fixed(s.state.yaw_rate * kRadToDeg, 1) + " deg/s";
+// An SI value of `dimension` with two decimals, in `system`'s unit ("7.60 m/s", "17.00 mph").
+std::string si_text(double si, Dimension dimension, UnitSystem system) {
+  const ReportUnit unit = report_unit(dimension, system);
+  return with_unit(si * unit.scale, unit, 2);
 }
 
-std::string speed_or_na(const std::optional<double>& speed) {
-  return speed ? clean_fixed(*speed, 2) + " m/s" : std::string("n/a");
+std::string speed_text(double speed, UnitSystem system) {
+  return si_text(speed, Dimension::Speed, system);
+}
+
+// A separation state as the report prints it: direction, speed, yaw rate.
+std::string separation_text(const SeparationState& s, UnitSystem system) {
+  return clean_fixed(s.direction() * kRadToDeg, 1) + " deg, " + speed_text(s.speed(), system) +
+         ", " + clean_fixed(s.state.yaw_rate * kRadToDeg, 1) + " deg/s";
+}
+
+std::string speed_or_na(const std::optional<double>& speed, UnitSystem system) {
+  return speed ? speed_text(*speed, system) : std::string("n/a");
 }
 
 std::string p_value_text(const FitSummary& summary) {
@@ -149,9 +161,11 @@ std::string headline_speeds(const FitReportInput& in) {
     speeds += (speeds.empty() ? "" : ", ") + u.name + " ";
     const std::optional<double> sd = sd_of(summary, i);
     const int decimals = unknown_decimals(in, i);
-    speeds += sd ? clean_fixed(summary.values[static_cast<std::size_t>(i)], decimals) + " ± " +
-                       clean_fixed(*sd, decimals) + " m/s"
-                 : clean_fixed(summary.values[static_cast<std::size_t>(i)], 2) + " m/s (no sd)";
+    const ReportUnit unit = unknown_unit(u, in.units);
+    const double value = summary.values[static_cast<std::size_t>(i)] * unit.scale;
+    speeds +=
+        sd ? clean_fixed(value, decimals) + " ± " + with_unit(*sd * unit.scale, unit, decimals)
+           : with_unit(value, unit, 2) + " (no sd)";
   }
   if (speeds.empty()) return "";
   const std::string method =
@@ -254,7 +268,7 @@ void unknowns_section(const FitReportInput& in, std::ostream& out) {
     out << "| " << u.name << " | " << unknown_text(in, i, in.summary.values[k]) << " | "
         << (sd ? unknown_text(in, i, *sd) : std::string("n/a")) << " | "
         << bound_text(in, i, u.lower) << " | " << bound_text(in, i, u.upper) << " | "
-        << prior_text(u) << " | " << unknown_note(in, i) << " |\n";
+        << prior_text(u, in.units) << " | " << unknown_note(in, i) << " |\n";
   }
 }
 
@@ -264,20 +278,22 @@ void vehicle_row(const FitReportInput& in, const Scenario& fitted, std::size_t v
                  std::ostream& out) {
   const VehicleOutcome& o = in.summary.best.simulation.vehicles[v];
   const int index = in.parameters.find(UnknownKind::Speed, static_cast<int>(v));
-  out << "| " << o.id << " | " << clean_fixed(fitted.start[v].speed, 2) << " m/s"
-      << (index >= 0 ? " (fitted)" : " (given)") << " | " << clean_fixed(o.delta_v, 2) << " m/s";
+  const ReportUnit speed = report_unit(Dimension::Speed, in.units);
+  const ReportUnit length = report_unit(Dimension::Length, in.units);
+  out << "| " << o.id << " | " << speed_text(fitted.start[v].speed, in.units)
+      << (index >= 0 ? " (fitted)" : " (given)") << " | " << speed_text(o.delta_v, in.units);
   if (in.mc && v < in.mc->delta_v.size()) {
-    out << " (MC " << clean_fixed(in.mc->delta_v[v].p05, 2) << "-"
-        << clean_fixed(in.mc->delta_v[v].p95, 2) << ")";
+    out << " (MC " << clean_fixed(in.mc->delta_v[v].p05 * speed.scale, 2) << "-"
+        << clean_fixed(in.mc->delta_v[v].p95 * speed.scale, 2) << ")";
   }
   out << " | " << clean_fixed(o.pdof * kRadToDeg, 1) << " deg | ";
   if (o.primary_separation.valid) {
-    out << separation_text(o.primary_separation);
+    out << separation_text(o.primary_separation, in.units);
   } else {
     out << (o.contact ? "not in the primary collision" : "no contact");
   }
-  out << " | " << clean_fixed(o.final_state.position.x(), 2) << ", "
-      << clean_fixed(o.final_state.position.y(), 2) << " m, "
+  out << " | " << clean_fixed(o.final_state.position.x() * length.scale, 2) << ", "
+      << clean_fixed(o.final_state.position.y() * length.scale, 2) << " " << length.name << ", "
       << clean_fixed(o.final_state.heading * kRadToDeg, 1) << " deg"
       << (o.at_rest ? "" : " (still moving)") << " |\n";
 }
@@ -299,7 +315,7 @@ void vehicles_section(const FitReportInput& in, const Scenario& fitted, std::ost
       later_contacts = true;
     }
     out << "- " << o.id << ": last contact ends at " << fixed(o.last_contact.time, 3)
-        << " s: " << separation_text(o.last_contact) << " (dir, speed, yaw rate)\n";
+        << " s: " << separation_text(o.last_contact, in.units) << " (dir, speed, yaw rate)\n";
   }
 }
 
@@ -311,14 +327,17 @@ void residuals_section(const FitReportInput& in, std::ostream& out) {
          "common offset, a departure's direction and speed net of the collision's impulse error, "
          "each shown in its own rows; a factor's prior ln(simulated / measured) / sigma); "
          "|normalized| > 2 is a poor match, > 3 a clear misfit. Each row in its unit, to the "
-         "decimal its sigma supports; an EDR's delta-V and speeds in km/h, as the EDR plot and "
-         "the recorder's own printout give them.\n\n"
+         "decimal its sigma supports; "
+      << (in.units == UnitSystem::Us
+              ? "crush stations in inches.\n\n"
+              : "an EDR's delta-V and speeds in km/h, as the EDR plot and the recorder's own "
+                "printout give them.\n\n")
       << markdown_table_head({"evidence", "component", "unit", "measured", "simulated", "sigma",
                               "normalized", "share of cost"});
   const double cost = in.summary.cost;
   for (const ResidualBlock& block : in.summary.best.blocks) {
     for (std::size_t c = 0; c < block.components.size(); ++c) {
-      const ReportUnit unit = residual_unit(block, block.components[c], in.parameters);
+      const ReportUnit unit = residual_unit(block, block.components[c], in.parameters, in.units);
       const int decimals = decimals_for(block.sigma[c] * unit.scale);
       const double r = block.normalized[c];
       const double share = cost > 0 ? 100.0 * r * r / cost : 0.0;
@@ -370,7 +389,7 @@ std::string seed_words(const FitReportInput& in) {
   for (const Crash3VehicleResult& v : in.crash3.crash3.vehicles) {
     const std::optional<double> s = seed_speed(seed, v.id);
     same = same && s.has_value() == v.impact_speed.has_value() && (!s || *s == *v.impact_speed);
-    if (s) speeds += (speeds.empty() ? "" : ", ") + v.id + " " + speed_or_na(s);
+    if (s) speeds += (speeds.empty() ? "" : ", ") + v.id + " " + speed_or_na(s, in.units);
   }
   if (same) return "";
   std::string text =
@@ -392,11 +411,12 @@ void crash3_table(const FitReportInput& in, const Scenario& fitted, std::ostream
     const std::size_t k = static_cast<std::size_t>(a.case_vehicle[v]);
     const VehicleOutcome& o = in.summary.best.simulation.vehicles[k];
     const double fit_speed = fitted.start[k].speed;
-    out << "| " << c.id << " | " << speed_or_na(c.delta_v) << " | " << clean_fixed(o.delta_v, 2)
-        << " m/s | " << speed_or_na(c.impact_speed)
+    const UnitSystem units = in.units;
+    out << "| " << c.id << " | " << speed_or_na(c.delta_v, units) << " | "
+        << speed_text(o.delta_v, units) << " | " << speed_or_na(c.impact_speed, units)
         << (c.impact_speed ? " (" + impact_speed_method(a.crash3, c) + ")" : "") << " | "
-        << clean_fixed(fit_speed, 2) << " m/s | "
-        << (c.impact_speed ? clean_fixed(fit_speed - *c.impact_speed, 2) + " m/s" : "") << " |\n";
+        << speed_text(fit_speed, units) << " | "
+        << (c.impact_speed ? speed_text(fit_speed - *c.impact_speed, units) : "") << " |\n";
   }
 }
 

@@ -28,6 +28,8 @@ struct FitReportInput {
   const std::optional<MonteCarloSummary>& mc;
   const nlohmann::json& run;  // the run record
   const std::optional<PosteriorSummary>& posterior;
+  // The system the Markdown report writes its quantities in (the JSON is SI).
+  UnitSystem units = UnitSystem::Si;
 };
 
 // Above this p-value a fit is "suspiciously good": a chi-square that small happens by chance

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "core/units.h"
 #include "fit/parameters.h"
 #include "fit/residuals.h"
 
@@ -18,15 +19,19 @@ struct ReportUnit {
   double scale = 1.0;
 };
 
-// An unknown's unit: its dimension's display unit (deg, deg/s, m, m/s, s), but an EDR's time
-// zero in ms and a braking deceleration (kept in g) in g.
-ReportUnit unknown_unit(const Unknown& u);
+// A dimension's unit in `system` (core/units.h shown_unit): m, m/s, kg, N ... or ft, mph, lb, lbf.
+ReportUnit report_unit(Dimension dimension, UnitSystem system);
+
+// An unknown's unit: its dimension's unit in `system` (deg, deg/s, m or ft, m/s or mph, s), but
+// an EDR's time zero in ms and a braking deceleration (kept in g) in g.
+ReportUnit unknown_unit(const Unknown& u, UnitSystem system = UnitSystem::Si);
 
 // The unit of one residual component of `block` (fit/residuals.h names them): m, deg, deg/s,
 // m/s, N s for the impulse error; an EDR's delta-V and speeds in km/h, the unit of the EDR plot
 // and of the recorder's own printout; a prior's row in its unknown's unit (a factor's none).
+// In US units: ft (a crush station in in), mph (an EDR's too), lbf s.
 ReportUnit residual_unit(const ResidualBlock& block, const std::string& component,
-                         const ParameterSet& parameters);
+                         const ParameterSet& parameters, UnitSystem system = UnitSystem::Si);
 
 // The decimals that show `sigma` to two significant digits (0 to 6; 3 without a usable sigma).
 int decimals_for(double sigma);

@@ -9,6 +9,8 @@
 
 namespace smacfit {
 
-std::string simulation_summary(const CaseFile& case_file, const SimulationResult& result);
+// Lengths, speeds and crush in `units` (SI: m, m/s, m; US: ft, mph, in); angles in degrees.
+std::string simulation_summary(const CaseFile& case_file, const SimulationResult& result,
+                               UnitSystem units = UnitSystem::Si);
 
 }  // namespace smacfit
