@@ -15,6 +15,7 @@
 #include "core/stiffness.h"
 #include "core/units.h"
 #include "tools/case/input_text.h"
+#include "tools/case/unit_system.h"
 #include "tools/cli/cli_support.h"
 #include "tools/cli/output_files.h"
 #include "tools/report/crash_page.h"
@@ -51,7 +52,8 @@ int run_crash_command(const std::string& case_path, const CrashCommandOptions& o
     outputs.add_json(options.json_path, crash_result_json(case_file, analysis), 2);
   }
   if (!options.html_path.empty()) outputs.add(options.html_path, crash_html(case_file, analysis));
-  outputs.set_stdout(crash_report(case_file, analysis));
+  outputs.set_stdout(crash_report(
+      case_file, analysis, display_unit_system(case_file, unit_system_named(options.units))));
   return outputs.commit(out, err);
 }
 

@@ -17,6 +17,18 @@ namespace {
 
 // ---- Formatting ---------------------------------------------------------------------------
 
+// The system the report being written leads with (crash_report sets it for its own thread): SI
+// with inch-pound in brackets, or US with SI in brackets. A thread's, so that reports written at
+// once on several threads (batch, Python) do not mix.
+thread_local UnitSystem t_units = UnitSystem::Si;
+
+bool us() { return t_units == UnitSystem::Us; }
+
+// "a [b]": the leading system's text first.
+std::string both(const std::string& si, const std::string& us_text) {
+  return us() ? us_text + " [" + si + "]" : si + " [" + us_text + "]";
+}
+
 std::string signed_fixed(double value, int decimals) {
   return (value >= 0 ? "+" : "") + fixed(value, decimals);
 }
@@ -34,33 +46,47 @@ std::string deg_per_s(double radians_per_second, int decimals = 1) {
   return fixed(radians_per_second * kRadToDeg, decimals) + " deg/s";
 }
 
-// "8.95 m/s (32.2 km/h, 20.0 mph)"
+// "8.95 m/s (32.2 km/h, 20.0 mph)"; US: "20.0 mph (8.95 m/s, 32.2 km/h)"
 std::string speed_text(double meters_per_second) {
+  if (us()) {
+    return fixed(in_unit(meters_per_second, Dimension::Speed, "mph"), 1) + " mph (" +
+           fixed(meters_per_second, 2) + " m/s, " +
+           fixed(in_unit(meters_per_second, Dimension::Speed, "km/h"), 1) + " km/h)";
+  }
   return fixed(meters_per_second, 2) + " m/s (" +
          fixed(in_unit(meters_per_second, Dimension::Speed, "km/h"), 1) + " km/h, " +
          fixed(in_unit(meters_per_second, Dimension::Speed, "mph"), 1) + " mph)";
 }
 
+// A crush depth or width: m [in].
 std::string length_text(double meters, int decimals = 3) {
-  return fixed(meters, decimals) + " m [" + fixed(in_unit(meters, Dimension::Length, "in"), 1) +
-         " in]";
+  return both(fixed(meters, decimals) + " m",
+              fixed(in_unit(meters, Dimension::Length, "in"), 1) + " in");
 }
 
 std::string energy_text(double joules) {
-  return fixed(joules / 1000.0, 2) + " kJ [" + fixed(foot_pounds(joules), 0) + " ft-lb]";
+  return both(fixed(joules / 1000.0, 2) + " kJ", fixed(foot_pounds(joules), 0) + " ft-lb");
 }
 
 std::string force_text(double newtons) {
-  return fixed(newtons / 1000.0, 2) + " kN [" +
-         fixed(in_unit(newtons, Dimension::Force, "lbf"), 0) + " lb]";
+  return both(fixed(newtons / 1000.0, 2) + " kN",
+              fixed(in_unit(newtons, Dimension::Force, "lbf"), 0) + " lb");
+}
+
+std::string mass_text(double kilograms) {
+  return both(fixed(kilograms, 1) + " kg",
+              fixed(in_unit(kilograms, Dimension::Mass, "lb"), 0) + " lb");
 }
 
 std::string stiffness_text(const Crash3Stiffness& s) {
-  return "A " + fixed(s.A, 0) + " N/m [" +
-         fixed(in_unit(s.A, Dimension::ForcePerLength, "lb/in"), 2) + " lb/in], B " +
-         fixed(s.B, 0) + " N/m^2 [" + fixed(in_unit(s.B, Dimension::ForcePerArea, "lb/in^2"), 3) +
-         " lb/in^2], G " + fixed(s.G(), 1) + " N [" +
-         fixed(in_unit(s.G(), Dimension::Force, "lbf"), 1) + " lb]";
+  return "A " +
+         both(fixed(s.A, 0) + " N/m",
+              fixed(in_unit(s.A, Dimension::ForcePerLength, "lb/in"), 2) + " lb/in") +
+         ", B " +
+         both(fixed(s.B, 0) + " N/m^2",
+              fixed(in_unit(s.B, Dimension::ForcePerArea, "lb/in^2"), 3) + " lb/in^2") +
+         ", G " +
+         both(fixed(s.G(), 1) + " N", fixed(in_unit(s.G(), Dimension::Force, "lbf"), 1) + " lb");
 }
 
 nlohmann::json optional_number(const std::optional<double>& value, double scale = 1.0) {
@@ -326,10 +352,8 @@ void report_inputs(std::ostringstream& out, const Crash3CaseAnalysis& a) {
     const Geometry& g = car.geometry;
     out << "  Vehicle " << car.id << (car.description.empty() ? "" : ": " + car.description)
         << "\n";
-    out << "    mass " << fixed(car.mass, 1) << " kg ["
-        << fixed(in_unit(car.mass, Dimension::Mass, "lb"), 0) << " lb], yaw inertia "
-        << fixed(car.yaw_inertia, 1) << " kg m^2, k^2 = Iz/m "
-        << fixed(car.yaw_inertia / car.mass, 3) << " m^2\n";
+    out << "    mass " << mass_text(car.mass) << ", yaw inertia " << fixed(car.yaw_inertia, 1)
+        << " kg m^2, k^2 = Iz/m " << fixed(car.yaw_inertia / car.mass, 3) << " m^2\n";
     out << "    length " << fixed(g.length, 3) << " m, width " << fixed(g.width, 3)
         << " m, CG to front " << fixed(g.cg_to_front, 3) << " m, CG to rear "
         << fixed(g.cg_to_rear(), 3) << " m, wheelbase " << fixed(g.wheelbase, 3)
@@ -514,11 +538,13 @@ void report_impact(std::ostringstream& out, const Crash3CaseAnalysis& a) {
 void report_summary(std::ostringstream& out, const Crash3CaseAnalysis& a) {
   const Crash3Result& r = a.crash3;
   out << "\nRESULT (method: " << crash3_method_name(r.method) << ")\n";
-  out << "  vehicle   crush energy(kJ)  delta-V(m/s)  PDOF(deg)  impact speed\n";
+  out << "  vehicle   crush energy(kJ)  delta-V" << (us() ? "(mph)" : "(m/s)")
+      << "  PDOF(deg)  impact speed\n";
+  const double speed_scale = us() ? in_unit(1.0, Dimension::Speed, "mph") : 1.0;
   for (const Crash3VehicleResult& vr : r.vehicles) {
     out << "  " << std::left << std::setw(10) << vr.id << std::right << std::setw(16)
         << fixed(vr.crush_energy / 1000.0, 2) << std::setw(14)
-        << (vr.delta_v ? fixed(*vr.delta_v, 2) : std::string("-")) << std::setw(11)
+        << (vr.delta_v ? fixed(*vr.delta_v * speed_scale, 2) : std::string("-")) << std::setw(11)
         << (vr.pdof ? fixed(*vr.pdof * kRadToDeg, 1) : std::string("-")) << "  "
         << (vr.impact_speed ? speed_text(*vr.impact_speed) : std::string("unknown")) << "\n";
   }
@@ -545,12 +571,23 @@ void report_checks_and_notes(std::ostringstream& out, const Crash3CaseAnalysis& 
 
 }  // namespace
 
-std::string crash_report(const CaseFile& case_file, const Crash3CaseAnalysis& a) {
+std::string crash_report(const CaseFile& case_file, const Crash3CaseAnalysis& a, UnitSystem units) {
+  // The helpers above read the system from t_units; restored on the way out.
+  struct UnitsScope {
+    UnitSystem saved;
+    explicit UnitsScope(UnitSystem system) : saved(t_units) { t_units = system; }
+    ~UnitsScope() { t_units = saved; }
+    UnitsScope(const UnitsScope&) = delete;
+    UnitsScope& operator=(const UnitsScope&) = delete;
+  } scope(units);
   std::ostringstream out;
   out << "smacfit crash: " << a.scenario.name << " (" << printable(case_file.path) << ")\n";
   out << "CRASH3 closed-form reconstruction: damage (crush energy), linear momentum, "
          "trajectory analysis\n";
-  out << "SI units, inch-pound in brackets; angles in deg; SAE frame (headings clockwise from "
+  out << (us() ? "US customary units (speeds, masses, crush, energy, forces, stiffness), SI in "
+                 "brackets; positions, dimensions and the zone tables in m"
+               : "SI units, inch-pound in brackets")
+      << "; angles in deg; SAE frame (headings clockwise from "
          "+X, vehicle x forward, y right); PDOF = direction the force comes from\n\n";
   report_inputs(out, a);
   report_damage(out, a);

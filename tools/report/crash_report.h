@@ -15,6 +15,8 @@ namespace smacfit {
 nlohmann::json crash_result_json(const CaseFile& case_file, const Crash3CaseAnalysis& analysis);
 
 // The EDCRASH-style text report.
-std::string crash_report(const CaseFile& case_file, const Crash3CaseAnalysis& analysis);
+// `units`: the system that leads (US: US units first, SI in brackets; SI the other way round).
+std::string crash_report(const CaseFile& case_file, const Crash3CaseAnalysis& analysis,
+                         UnitSystem units = UnitSystem::Si);
 
 }  // namespace smacfit
