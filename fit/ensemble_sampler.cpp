@@ -375,12 +375,35 @@ double split_rhat(const std::vector<double>& series, int walkers, int groups) {
 bool ChainDiagnostics::converged(double min_ess, double max_rhat, double min_steps_per_tau) const {
   for (std::size_t i = 0; i < tau.size(); ++i) {
     if (!(ess[i] >= min_ess) || !(split_rhat[i] <= max_rhat) ||
-        !(kept_steps >= min_steps_per_tau * tau[i])) {
+        !(kept_steps >= min_steps_per_tau * tau[i]) ||
+        (i < tau_not_estimated.size() && !tau_not_estimated[i].empty())) {
       return false;
     }
   }
   return !tau.empty();
 }
+
+namespace {
+
+// Why `tau` over `kept_steps` is no estimate, empty when it is one (ChainDiagnostics).
+std::string tau_problem(double tau, int kept_steps) {
+  if (std::isinf(tau)) {
+    return "chain too short: a walker did not move in the " + std::to_string(kept_steps) +
+           " kept steps";
+  }
+  if (!(tau > 0.0)) return "the autocorrelation sum is not a positive number";
+  return "";
+}
+
+std::string split_rhat_problem(double rhat, int kept_steps) {
+  if (std::isinf(rhat)) {
+    return "chain too short: no walker moved in the " + std::to_string(kept_steps) + " kept steps";
+  }
+  if (std::isnan(rhat)) return "not a number";
+  return "";
+}
+
+}  // namespace
 
 ChainDiagnostics diagnose(const EnsembleChain& chain, int discard) {
   if (discard < 0 || chain.steps - discard < 4) {
@@ -397,6 +420,9 @@ ChainDiagnostics diagnose(const EnsembleChain& chain, int discard) {
     diagnostics.ess.push_back(static_cast<double>(chain.walkers) * diagnostics.kept_steps / tau);
     diagnostics.split_rhat.push_back(
         split_rhat(series, chain.walkers, std::min(kRhatGroups, chain.walkers)));
+    diagnostics.tau_not_estimated.push_back(tau_problem(tau, diagnostics.kept_steps));
+    diagnostics.split_rhat_not_estimated.push_back(
+        split_rhat_problem(diagnostics.split_rhat.back(), diagnostics.kept_steps));
   }
   return diagnostics;
 }

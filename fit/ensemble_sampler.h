@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace smacfit {
@@ -100,6 +101,13 @@ struct ChainDiagnostics {
   std::vector<double> tau;         // per coordinate, in steps
   std::vector<double> ess;         // walkers x kept_steps / tau
   std::vector<double> split_rhat;  // per coordinate
+  // Per coordinate, why its tau (and so its ESS) could not be estimated, empty where it was: a
+  // walker that never moved in the kept steps (tau +inf, a chain too short for its acceptance)
+  // or a series that is not a number. Reports show such a tau as not estimated, never as a
+  // number, and the chain has not converged.
+  std::vector<std::string> tau_not_estimated;
+  // The same for split-R-hat (+inf when no chain varies).
+  std::vector<std::string> split_rhat_not_estimated;
   // Every coordinate with ess >= min_ess, split-R-hat <= max_rhat, and a chain of at least
   // min_steps_per_tau autocorrelation times (a shorter chain's tau is itself unreliable; emcee
   // asks 50 of one walker's chain, here the walkers' autocorrelation functions are averaged).

@@ -176,17 +176,38 @@ std::vector<CoordinateSummary> delta_v_summaries(const EnsembleChain& chain, int
 // What keeps a chain from counting as converged: the worst unknown's figures.
 std::string convergence_message(const ParameterSet& set, const ChainDiagnostics& d) {
   std::ostringstream text;
+  // A figure that could not be estimated is the worst of all.
+  const double infinity = std::numeric_limits<double>::infinity();
+  const auto ess_rank = [&](int i) {
+    return d.tau_not_estimated[i].empty() ? d.ess[i] : -infinity;
+  };
+  const auto rhat_rank = [&](int i) {
+    return d.split_rhat_not_estimated[i].empty() ? d.split_rhat[i] : infinity;
+  };
   int worst_ess = 0;
   int worst_rhat = 0;
   for (int i = 1; i < set.size(); ++i) {
-    if (d.ess[i] < d.ess[worst_ess]) worst_ess = i;
-    if (d.split_rhat[i] > d.split_rhat[worst_rhat]) worst_rhat = i;
+    if (ess_rank(i) < ess_rank(worst_ess)) worst_ess = i;
+    if (rhat_rank(i) > rhat_rank(worst_rhat)) worst_rhat = i;
   }
   text.precision(4);
-  text << "lowest effective sample size " << d.ess[worst_ess] << " ("
-       << set.unknowns[worst_ess].name << ", autocorrelation time " << d.tau[worst_ess]
-       << " steps), highest split-R-hat " << d.split_rhat[worst_rhat] << " ("
-       << set.unknowns[worst_rhat].name << "), over " << d.kept_steps << " kept steps";
+  const std::string& no_tau = d.tau_not_estimated[worst_ess];
+  const std::string& no_rhat = d.split_rhat_not_estimated[worst_rhat];
+  text << "lowest effective sample size ";
+  if (no_tau.empty()) {
+    text << d.ess[worst_ess] << " (" << set.unknowns[worst_ess].name << ", autocorrelation time "
+         << d.tau[worst_ess] << " steps)";
+  } else {
+    text << "not estimated (" << set.unknowns[worst_ess].name << ", autocorrelation time not "
+         << "estimated: " << no_tau << ")";
+  }
+  text << ", highest split-R-hat ";
+  if (no_rhat.empty()) {
+    text << d.split_rhat[worst_rhat];
+  } else {
+    text << "not estimated: " << no_rhat;
+  }
+  text << " (" << set.unknowns[worst_rhat].name << "), over " << d.kept_steps << " kept steps";
   // The kept steps that would meet every criterion, as the figures scale: the ESS with the
   // steps, split-R-hat - 1 inversely with them.
   double needed = 0;

@@ -336,9 +336,9 @@ TEST_F(FitCliTest, NotConvergedExitsThreeAndStillWritesTheResults) {
 
 // The worked example, as the README runs it: the synthetic intersection case is fitted from its
 // rest positions, tire marks and crush profiles with a point of impact under priors, and the
-// truth it was made from (tools/scripts/make_synthetic_intersection.py: 15.6 and 9.4 m/s) lies within
-// 2 sd of each fitted speed; the fit is called good and every default nuisance parameter is in
-// the result with its prior. `check` lists the priors the fit will use.
+// truth it was made from (tools/scripts/make_synthetic_intersection.py: 15.6 and 9.4 m/s) lies
+// within 2 sd of each fitted speed; the fit is called good and every default nuisance parameter is
+// in the result with its prior. `check` lists the priors the fit will use.
 TEST_F(FitCliTest, IntersectionWorkedExampleRecoversItsTruth) {
   const std::string case_path = smacfit::testing::bundled_case("intersection-synthetic.yaml");
   const CommandResult check = smacfit("check " + case_path);
@@ -500,6 +500,29 @@ TEST_F(PosteriorCliTest, AShortChainSaysItHasNotConvergedAndExitsThree) {
   const std::string csv = read_file(chain);
   EXPECT_TRUE(csv.starts_with("step,walker,V1.speed,V1.heading,log_density\n")) << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 16 * 20);
+}
+
+// 64 samples of 16 walkers keep 4 steps, in which some walker does not move: its
+// autocorrelation time cannot be estimated. That is a chain too short (exit 3, JSON null with
+// the reason, the text says so), not a numerical failure (exit 4, nothing written).
+TEST_F(PosteriorCliTest, ATauThatCannotBeEstimatedIsNotConvergedNotANumericalFailure) {
+  const fs::path json = dir_ / "fit.json";
+  const CommandResult result =
+      smacfit("fit " + near_linear_case() + " --posterior 64 --json " + json.string());
+  EXPECT_EQ(result.exit_status, 3) << result.err;
+  EXPECT_NE(result.out.find("not estimated: chain too short"), std::string::npos) << result.out;
+  const nlohmann::json posterior = nlohmann::json::parse(read_file(json))["posterior"];
+  EXPECT_FALSE(posterior["converged"].get<bool>());
+  bool some_not_estimated = false;
+  for (const nlohmann::json& unknown : posterior["unknowns"]) {
+    if (!unknown["tau"].is_null()) continue;
+    some_not_estimated = true;
+    EXPECT_TRUE(unknown["ess"].is_null());
+    EXPECT_NE(unknown["tau_not_estimated"].get<std::string>().find("chain too short"),
+              std::string::npos);
+  }
+  EXPECT_TRUE(some_not_estimated) << posterior.dump(1);
+  EXPECT_NE(posterior["message"].get<std::string>().find("not estimated"), std::string::npos);
 }
 
 TEST_F(PosteriorCliTest, AChainWithoutAPosteriorIsABadCommandLine) {

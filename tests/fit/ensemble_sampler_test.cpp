@@ -339,6 +339,32 @@ TEST(ChainDiagnostics, AutocorrelationTimeOfAnAutoregressiveSeries) {
   }
 }
 
+// A chain too short for its acceptance (a walker that never moved in the kept steps, no walker
+// that moved at all): its tau and split-R-hat are not estimated, with the reason, and the chain
+// has not converged; the other coordinate keeps its figures.
+TEST(ChainDiagnostics, ATauOfAWalkerThatNeverMovedIsNotEstimated) {
+  EnsembleChain chain;
+  chain.walkers = 4;
+  chain.steps = 6;
+  chain.dimension = 2;
+  for (int t = 0; t < chain.steps; ++t) {
+    for (int w = 0; w < chain.walkers; ++w) {
+      const double moving = std::sin(1.7 * t + w);
+      chain.positions.push_back(w == 0 ? 1.0 : moving);  // walker 0 never moves in x
+      chain.positions.push_back(3.0);                    // no walker moves in y
+      chain.log_density.push_back(0.0);
+    }
+  }
+  const ChainDiagnostics d = diagnose(chain, 0);
+  ASSERT_EQ(d.tau_not_estimated.size(), 2u);
+  EXPECT_NE(d.tau_not_estimated[0].find("chain too short"), std::string::npos);
+  EXPECT_NE(d.tau_not_estimated[1].find("chain too short"), std::string::npos);
+  EXPECT_TRUE(d.split_rhat_not_estimated[0].empty()) << d.split_rhat_not_estimated[0];
+  EXPECT_TRUE(std::isfinite(d.split_rhat[0]));
+  EXPECT_NE(d.split_rhat_not_estimated[1].find("no walker moved"), std::string::npos);
+  EXPECT_FALSE(d.converged());
+}
+
 TEST(ChainDiagnostics, SplitRHatSeesWalkersStuckApartAndAWalkerThatDrifts) {
   std::mt19937_64 generator(9);
   std::normal_distribution<double> noise(0.0, 1.0);

@@ -39,6 +39,18 @@ std::string status_words(const PosteriorSummary& posterior) {
   return text.str();
 }
 
+// A diagnostic figure, or null and its reason where it could not be estimated (a chain too
+// short for its acceptance: ChainDiagnostics::tau_not_estimated).
+void add_diagnostic(const std::string& key, double value, const std::string& not_estimated,
+                    nlohmann::json* entry) {
+  (*entry)[key] = not_estimated.empty() ? nlohmann::json(value) : nlohmann::json(nullptr);
+  if (!not_estimated.empty()) (*entry)[key + "_not_estimated"] = not_estimated;
+}
+
+std::string diagnostic_text(double value, int decimals, const std::string& not_estimated) {
+  return not_estimated.empty() ? fixed(value, decimals) : "not estimated: chain too short";
+}
+
 }  // namespace
 
 nlohmann::json posterior_json(const ParameterSet& parameters, const Scenario& scenario,
@@ -49,9 +61,10 @@ nlohmann::json posterior_json(const ParameterSet& parameters, const Scenario& sc
     nlohmann::json entry = quantiles_json(posterior.unknowns[i], &u);
     entry["name"] = u.name;
     entry["unit"] = std::string(display_unit(u.dimension));
-    entry["tau"] = posterior.diagnostics.tau[i];
-    entry["ess"] = posterior.diagnostics.ess[i];
-    entry["split_rhat"] = posterior.diagnostics.split_rhat[i];
+    const ChainDiagnostics& d = posterior.diagnostics;
+    add_diagnostic("tau", d.tau[i], d.tau_not_estimated[i], &entry);
+    add_diagnostic("ess", d.ess[i], d.tau_not_estimated[i], &entry);
+    add_diagnostic("split_rhat", d.split_rhat[i], d.split_rhat_not_estimated[i], &entry);
     unknowns.push_back(entry);
   }
   nlohmann::json delta_v = nlohmann::json::array();
@@ -91,13 +104,15 @@ std::string posterior_markdown(const ParameterSet& parameters, const Scenario& s
   for (int i = 0; i < parameters.size() && i < static_cast<int>(posterior.unknowns.size()); ++i) {
     const Unknown& u = parameters.unknowns[i];
     const CoordinateSummary& s = posterior.unknowns[i];
+    const ChainDiagnostics& d = posterior.diagnostics;
+    const std::string& no_tau = d.tau_not_estimated[i];
     const std::string unit = unit_suffix(u.dimension);
     out << "| " << u.name << " | " << fixed(shown(u, s.median), 3) << unit << " | "
         << fixed(shown(u, s.q16), 3) << " .. " << fixed(shown(u, s.q84), 3) << " | "
         << fixed(shown(u, s.q05), 3) << " .. " << fixed(shown(u, s.q95), 3) << " | "
-        << fixed(shown(u, s.mean), 3) << " | " << fixed(posterior.diagnostics.ess[i], 0) << " | "
-        << fixed(posterior.diagnostics.split_rhat[i], 4) << " | "
-        << fixed(posterior.diagnostics.tau[i], 1) << " |\n";
+        << fixed(shown(u, s.mean), 3) << " | " << diagnostic_text(d.ess[i], 0, no_tau) << " | "
+        << diagnostic_text(d.split_rhat[i], 4, d.split_rhat_not_estimated[i]) << " | "
+        << diagnostic_text(d.tau[i], 1, no_tau) << " |\n";
   }
   out << "\n" << markdown_table_head({"vehicle", "delta-V median", "16-84 %", "5-95 %"});
   for (std::size_t v = 0; v < posterior.delta_v.size() && v < scenario.vehicles.size(); ++v) {
