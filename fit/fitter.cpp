@@ -153,8 +153,13 @@ std::optional<LocalMinimum> polish_and_measure(CostMemory* memory, const FitOpti
     if (polished.cost <= best->cost) {
       best->values = polished.values;
       best->cost = polished.cost;
-      best->converged = best->converged || polished.converged;
     }
+    // Ceres' verdict is on the point it started from, also where its own point is not taken: a
+    // polish that ends because no step lowers the cost (or by its tolerances) leaves `best` a
+    // minimum, even when the point it hands back, `best` through its units (x / scale x scale,
+    // a rounding away), costs a trifle more. Found by a synthetic study: 13 of 96 fits reported
+    // "not converged" after a polish that converged without a move.
+    best->converged = best->converged || polished.converged;
   }
   // The covariance at the polished point, also where the polish did not lower the cost.
   *covariance = fitting::covariance_at_minimum(memory, polished, options.threads);

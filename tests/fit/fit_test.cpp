@@ -741,4 +741,40 @@ TEST(FitStatus, BudgetExhaustedIsNotConverged) {
   EXPECT_TRUE(s.best.ok);
 }
 
+// A search whose stages stop at their budgets, ending at the minimum (noise-free evidence, the
+// true values as the case's start: chi-square 0), and a final Levenberg-Marquardt polish that
+// finds no step that lowers the cost: the fit has converged; exit 3 is for a search stopped
+// while still moving. The polish hands back its start in its own units, x / scale x scale,
+// which for V2.x = 3.3 m (scale 0.1 m) is 3.2999999999999994 m, a point whose chi-square is
+// not exactly 0: a polish that did not lower the cost, whose verdict was dropped with its point.
+TEST(FitStatus, APolishThatFindsNoLowerCostAtTheBestHasConverged) {
+  RoundTrip c;
+  c.name = "front-to-side, V2.x unknown";
+  Vehicle v1 = crash3_car("V1");
+  Vehicle v2 = crash3_car("V2");
+  testing::brake_all(&v1, 0.6);
+  testing::brake_all(&v2, 0.6);
+  c.truth = collision(v1, 11.0, v2, 3.3, -0.4, 90, 8.0, 5.0);
+  UnknownSpec x;
+  x.name = "V2.x";
+  x.kind = UnknownKind::X;
+  x.vehicle = 1;
+  x.within = 0.5;
+  c.unknowns = {speed_of(0, "V1"), speed_of(1, "V2"), x};
+  c.start = {11.0, 8.0, 3.3};
+  fill_evidence(&c, [&](const SimulationResult& r, const TraceRecorder&, Evidence* e) {
+    e->rest = {rest_from(r, 0), rest_from(r, 1)};
+    e->crush = {crush_from(c.truth, r, 0, Side::Front), crush_from(c.truth, r, 1, Side::Right)};
+  });
+  Prepared p = prepare(c, c.truth.evidence);
+  p.options.starts = 0;
+  p.options.global_evaluations_per_unknown = 1;
+  p.options.refine_evaluations_per_unknown = 1;
+  const ResidualModel model(p.base, p.parameters);
+  const FitSummary s = fit(model, p.options);
+  for (const std::string& note : s.notes) std::printf("  %s\n", note.c_str());
+  EXPECT_EQ(s.status, FitStatus::Converged) << s.message;
+  EXPECT_TRUE(s.best.ok);
+}
+
 }  // namespace smacfit
