@@ -10,20 +10,28 @@ namespace smacfit {
 
 namespace {
 
-// Does the case have evidence a collision alone explains (crush, departure, delta-V), or of
-// the motion after it (rest, positions, marks)?
-bool has_collision_evidence(const Evidence& e) {
-  return !e.crush.empty() || !e.departure.empty() || !e.delta_v.empty() || !e.edr.empty();
-}
-bool has_trajectory_evidence(const Evidence& e) {
-  return !e.rest.empty() || !e.positions.empty() || !e.marks.empty();
+// The kinds of evidence the case has (EvidenceMoved bits).
+unsigned evidence_present(const Evidence& e) {
+  unsigned present = kMovesNoEvidence;
+  if (!e.crush.empty()) present |= kMovesCrush;
+  if (!e.departure.empty() || !e.delta_v.empty() || !e.edr.empty()) present |= kMovesImpact;
+  if (!e.rest.empty() || !e.positions.empty() || !e.marks.empty()) present |= kMovesRunOut;
+  return present;
 }
 
-// The default nuisance parameters of a case, with their default priors (fit/fit.md):
-//   <vehicle>.stiffness for every movable vehicle with a structure, when there is crush evidence
-//     (a generic CRASH3 A, B is known to tens of percent, and it sets the simulated crush);
-//   restitution and inter_vehicle_friction, when a collision of two vehicles has evidence;
-//   surface.friction, when there is evidence of the motion after the collision.
+// The model inputs that are default nuisance parameters, in the order they are listed.
+constexpr UnknownKind kDefaultNuisanceKinds[] = {
+    UnknownKind::StiffnessScale, UnknownKind::RestitutionScale, UnknownKind::InterVehicleFriction,
+    UnknownKind::SurfaceFriction};
+
+// The default nuisance parameters of a case, with their default priors (fit/fit.md, "Priors
+// and nuisance parameters"): each model input of kDefaultNuisanceKinds where the case has
+// evidence it moves (the table's `moves`), the collision's inputs where a collision can be
+// simulated (two bodies, one with a structure), a stiffness factor for every movable vehicle
+// with a structure:
+//   stiffness, restitution and inter_vehicle_friction set the collision, so the crush, the
+//     departures, delta-V and EDR records, and the rest positions, positions and marks after it;
+//   surface.friction the motion on the road: rest, positions, marks.
 std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
   std::vector<UnknownSpec> out;
   const Evidence& e = scenario.evidence;
@@ -38,19 +46,21 @@ std::vector<UnknownSpec> default_nuisance(const Scenario& scenario) {
   };
   int structures = 0;
   for (const Vehicle& v : scenario.vehicles) structures += v.structure ? 1 : 0;
-  if (!e.crush.empty()) {
+  const bool collision = scenario.vehicles.size() >= 2 && structures >= 1;
+  const unsigned present = evidence_present(e);
+  for (const UnknownKind kind : kDefaultNuisanceKinds) {
+    const UnknownKindInfo& info = unknown_kind(kind);
+    if ((info.moves & present) == 0) continue;
+    if (info.model_part == ModelPart::Collisions && !collision) continue;
+    if (!info.per_vehicle) {
+      add(std::string(info.name), kind, -1);
+      continue;
+    }
     for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
       const Vehicle& v = scenario.vehicles[i];
       if (v.fixed || !v.structure) continue;
-      add(v.id + ".stiffness", UnknownKind::StiffnessScale, static_cast<int>(i));
+      add(v.id + "." + std::string(info.name), kind, static_cast<int>(i));
     }
-  }
-  if (has_collision_evidence(e) && scenario.vehicles.size() >= 2 && structures >= 1) {
-    add("restitution", UnknownKind::RestitutionScale, -1);
-    add("inter_vehicle_friction", UnknownKind::InterVehicleFriction, -1);
-  }
-  if (has_trajectory_evidence(e)) {
-    add("surface.friction", UnknownKind::SurfaceFriction, -1);
   }
   // Every event data recorder (fit/fit.md, "EDR evidence"): with a delta-V pulse, its time
   // zero within the record's window (no prior: uniform over it; a window of no width is a time

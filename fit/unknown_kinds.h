@@ -61,6 +61,16 @@ enum class ModelPart {
   Collisions      // structures, restitution, the inter-vehicle friction
 };
 
+// The evidence (core/scenario.h, Evidence) whose simulated values a model input moves, as a set
+// of these bits: a model input with a default prior is a default nuisance parameter of every
+// case with evidence it moves (fit/fit.md, "Priors and nuisance parameters").
+enum EvidenceMoved : unsigned {
+  kMovesNoEvidence = 0,
+  kMovesCrush = 1u << 0,   // the residual crush profiles
+  kMovesImpact = 1u << 1,  // departures, delta-V, EDR records: the collision's impulse and pulse
+  kMovesRunOut = 1u << 2,  // rest, positions, marks: the motion after the collision to rest
+};
+
 struct UnknownKindInfo {
   UnknownKind kind;
   // In the case file: the field after "<vehicle>." for a per-vehicle kind, else the whole name.
@@ -87,6 +97,8 @@ struct UnknownKindInfo {
   // It changes only the comparison with an EDR record, not the simulation.
   bool edr_nuisance = false;
   ModelPart model_part = ModelPart::None;
+  // The evidence it moves, as a default nuisance parameter (EvidenceMoved bits).
+  unsigned moves = kMovesNoEvidence;
   // The case's own value (the start of the search, the default mean of a prior), SI.
   double (*case_value)(const Scenario& scenario, int vehicle) = nullptr;
   // The sd of its default prior as a default nuisance parameter (fit/fit.md, "Priors and

@@ -68,10 +68,11 @@ ParameterSet parameters(const Scenario& s, const FitSpec& spec) {
 
 }  // namespace
 
-// The default nuisance parameters follow the evidence: crush evidence brings a stiffness factor
-// for each vehicle with a structure, a collision with evidence brings restitution and
-// inter-vehicle friction, trajectory evidence brings the road friction; each with its default
-// prior, and bounds of mean +- 4 sd within the natural limits.
+// The default nuisance parameters follow what the evidence depends on: in a collision, every
+// piece of evidence (crush, departure, rest) brings the collision's inputs, a stiffness factor
+// for each vehicle with a structure, restitution and inter-vehicle friction; trajectory evidence
+// brings the road friction; each with its default prior, and bounds of mean +- 4 sd within the
+// natural limits.
 TEST(NuisanceParameters, DefaultsFollowTheEvidence) {
   Scenario s = front_to_side_with_evidence();
   const ParameterSet all = parameters(s, FitSpec{});
@@ -96,17 +97,43 @@ TEST(NuisanceParameters, DefaultsFollowTheEvidence) {
   EXPECT_DOUBLE_EQ(inter.lower, 0.0);  // mean - 4 sd is below the natural limit 0
   EXPECT_NEAR(inter.upper, 1.0, 1e-12);
 
-  // Without trajectory evidence there is no road friction; without crush no stiffness.
+  // Without trajectory evidence there is no road friction; the departures alone depend on the
+  // collision's inputs, the stiffness among them.
   Scenario no_rest = s;
   no_rest.evidence.rest.clear();
   EXPECT_EQ(names(parameters(no_rest, FitSpec{})),
             (std::vector<std::string>{"V1.speed", "V2.speed", "V1.stiffness", "V2.stiffness",
                                       "restitution", "inter_vehicle_friction"}));
-  Scenario no_crush = s;
-  no_crush.evidence.crush.clear();
-  EXPECT_EQ(names(parameters(no_crush, FitSpec{})),
-            (std::vector<std::string>{"V1.speed", "V2.speed", "restitution",
-                                      "inter_vehicle_friction", "surface.friction"}));
+  Scenario departures_only = no_rest;
+  departures_only.evidence.crush.clear();
+  EXPECT_EQ(names(parameters(departures_only, FitSpec{})),
+            (std::vector<std::string>{"V1.speed", "V2.speed", "V1.stiffness", "V2.stiffness",
+                                      "restitution", "inter_vehicle_friction"}));
+}
+
+// Rest positions only, after a collision: the run-out from the collision to rest depends on how
+// the collision shares the impulse (stiffness, restitution, inter-vehicle friction) as well as
+// on the road friction, so all four are nuisance parameters at their default priors (they were
+// the road friction alone: a synthetic study of rest-only fits found 75 % of true speeds within
+// 2 sd, z up to 6.3, and 100 % with these added). Without a collision, the road friction alone.
+TEST(NuisanceParameters, RestPositionsAfterACollisionBringTheCollisionsInputs) {
+  Scenario rest_only = front_to_side_with_evidence();
+  rest_only.evidence.crush.clear();
+  rest_only.evidence.departure.clear();
+  const ParameterSet p = parameters(rest_only, FitSpec{});
+  EXPECT_EQ(names(p), (std::vector<std::string>{"V1.speed", "V2.speed", "V1.stiffness",
+                                                "V2.stiffness", "restitution",
+                                                "inter_vehicle_friction", "surface.friction"}));
+  for (const Unknown& u : p.unknowns) {
+    if (u.kind == UnknownKind::Speed) continue;
+    ASSERT_TRUE(u.prior) << u.name;
+    const int vehicle =
+        u.kind == UnknownKind::StiffnessScale ? (u.name == "V1.stiffness" ? 0 : 1) : -1;
+    EXPECT_DOUBLE_EQ(u.prior->sd, unknown_kind(u.kind).default_prior_sd(rest_only, vehicle))
+        << u.name;
+  }
+  EXPECT_EQ(names(parameters(straight_braking_to_rest(), FitSpec{})),
+            (std::vector<std::string>{"V1.speed", "surface.friction"}));
 }
 
 // The table of unknown kinds: every kind's case-file name parses back to it, the message of a
