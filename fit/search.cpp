@@ -39,6 +39,16 @@ std::vector<std::vector<double>> quasi_random_points(int count, int dimension, s
   return points;
 }
 
+// The unknowns with a prior that decide the collision's regime (UnknownKindInfo::decides_regime).
+std::vector<int> regime_unknowns(const ParameterSet& set) {
+  std::vector<int> out;
+  for (int i = 0; i < set.size(); ++i) {
+    const Unknown& u = set.unknowns[i];
+    if (u.prior && unknown_kind(u.kind).decides_regime) out.push_back(i);
+  }
+  return out;
+}
+
 struct NloptContext {
   CostMemory* memory;
   const UnknownBox* box;
@@ -194,8 +204,15 @@ std::vector<LocalMinimum> global_search_and_refinement(CostMemory* memory, const
   std::ostringstream note;
   note << "NLopt Subplex from " << start_count << " starts";
   if (searched < n) {
+    const bool drawn = std::any_of(starts.begin(), starts.end(), [](const LocalMinimum& s) {
+      return s.origin.find("drawn from their priors") != std::string::npos;
+    });
     note << " over the " << searched << " unknowns without a prior (the " << n - searched
-         << " with a prior at their prior means)";
+         << " with a prior at their prior means"
+         << (drawn ? ", the collision's regime drawn from its priors in every second quasi-random "
+                     "start"
+                   : "")
+         << ")";
   }
   note << ", " << refine << " distinct basins refined over all " << n << " unknowns";
   notes->push_back(note.str());
@@ -222,6 +239,26 @@ Subspace event_subspace(const ParameterSet& set) {
   return search;
 }
 
+namespace {
+
+// `x` with the unknowns `drawn` set to a draw from their priors (normal, or log-normal for a
+// factor), within their bounds.
+void draw_from_priors(const ParameterSet& set, const std::vector<int>& drawn, std::mt19937_64* rng,
+                      std::vector<double>* x) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (const int i : drawn) {
+    const Prior& prior = *set.unknowns[i].prior;
+    const double g = normal(*rng);
+    (*x)[i] = prior.log_normal ? prior.mean * std::exp(prior.sd * g) : prior.mean + prior.sd * g;
+  }
+  *x = set.clip(*x);
+}
+
+// The stream of the prior draws of the starts: apart from the quasi-random points' own.
+constexpr std::uint64_t kRegimeDrawStream = 0x5eed'd0'a11ULL;
+
+}  // namespace
+
 std::vector<LocalMinimum> start_points(const ParameterSet& set, const UnknownBox& box,
                                        const Subspace& space, const FitOptions& options) {
   const int searched = static_cast<int>(space.free.size());
@@ -230,8 +267,19 @@ std::vector<LocalMinimum> start_points(const ParameterSet& set, const UnknownBox
     starts.push_back({set.clip(options.seeds[i]), 0, false, options.seed_names[i]});
   }
   starts.push_back({space.base, 0, false, "case start values"});
+  // Every second quasi-random start draws the inputs that decide the collision's regime from
+  // their priors: held at the prior means, every start of a sideswipe began with the cars
+  // locked together, and the search never saw the sliding contact of the truth.
+  const std::vector<int> regime = regime_unknowns(set);
+  std::mt19937_64 rng(options.random_seed ^ kRegimeDrawStream);
+  int k = 0;
   for (const auto& z : quasi_random_points(options.starts, searched, options.random_seed)) {
-    starts.push_back({space.full(box, z), 0, false, "quasi-random start"});
+    LocalMinimum start{space.full(box, z), 0, false, "quasi-random start"};
+    if (k++ % 2 == 1 && !regime.empty()) {
+      draw_from_priors(set, regime, &rng, &start.values);
+      start.origin = "quasi-random start, collision inputs drawn from their priors";
+    }
+    starts.push_back(std::move(start));
   }
   return starts;
 }

@@ -36,14 +36,17 @@ inline Subspace whole_space(const std::vector<double>& x) {
 }
 
 // The subspace of the global stage: the unknowns without a prior; those with one (the nuisance
-// parameters, a configuration known to within its prior) stay at their prior means there, and
-// are fitted from the refinement on. Its base is the search's nominal point: the case's start
-// values with every unknown with a prior at its prior mean. All unknowns where every one has a
-// prior.
+// parameters, a configuration known to within its prior) stay where each start puts them there
+// (their prior means; start_points draws the collision's regime in every second quasi-random
+// start), and are fitted from the refinement on. Its base is the search's nominal point: the case's
+// start values with every unknown with a prior at its prior mean. All unknowns where every one has
+// a prior.
 Subspace event_subspace(const ParameterSet& set);
 
 // Stage 1, the start points: the seeds, the case's own values (`space.base`), then
-// FitOptions::starts quasi-random points over the unknowns of `space`.
+// FitOptions::starts quasi-random points over the unknowns of `space`, every second of them with
+// the unknowns that decide the collision's regime (UnknownKindInfo::decides_regime) drawn from
+// their priors.
 std::vector<LocalMinimum> start_points(const ParameterSet& set, const UnknownBox& box,
                                        const Subspace& space, const FitOptions& options);
 

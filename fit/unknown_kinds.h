@@ -99,6 +99,10 @@ struct UnknownKindInfo {
   ModelPart model_part = ModelPart::None;
   // The evidence it moves, as a default nuisance parameter (EvidenceMoved bits).
   unsigned moves = kMovesNoEvidence;
+  // It decides the collision's regime (the structures locked together or sliding along each
+  // other, as in a sideswipe): with a prior, half of the global stage's quasi-random starts draw
+  // it from its prior instead of holding it at the prior's mean (fit/fit.md, the search).
+  bool decides_regime = false;
   // The case's own value (the start of the search, the default mean of a prior), SI.
   double (*case_value)(const Scenario& scenario, int vehicle) = nullptr;
   // The sd of its default prior as a default nuisance parameter (fit/fit.md, "Priors and

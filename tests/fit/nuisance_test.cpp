@@ -576,4 +576,70 @@ TEST(StiffnessMatching, IsFixedWhenTheCaseIsReadAndNotMovedByTheEvidence) {
   EXPECT_GT(std::abs(rematched.kv[right] / as_read.kv[right] - 1.0), 0.01);
 }
 
+namespace {
+
+// A sideswipe: V1 along +X, V2 oncoming 1.6 m to its left (their left sides overlap by 0.2 m)
+// at `angle_deg` off the opposite course, both braked at 0.5. The truth's collision inputs are
+// `friction` and `restitution` (a factor), away from the priors' means; the evidence: both
+// crush profiles of the left sides and both rests, noise-free. The nominal model keeps the
+// case's own values, as `smacfit fit` would.
+struct Sideswipe {
+  Scenario nominal;
+  std::vector<double> truth;  // in the order of the fit's unknowns
+};
+
+Sideswipe sideswipe(double speed1, double speed2, double angle_deg, double friction,
+                    double restitution) {
+  Vehicle v1 = testing::crash3_car("V1");
+  Vehicle v2 = testing::crash3_car("V2");
+  testing::brake_all(&v1, 0.5);
+  testing::brake_all(&v2, 0.5);
+  Scenario nominal =
+      testing::two_body(v1, testing::start_at(0, 0, 0, speed1), v2,
+                        testing::start_at(4.8, 1.6, (180.0 + angle_deg) * kDegToRad, speed2));
+  nominal.simulation.max_time = 8.0;
+  Scenario truth = nominal;
+  truth.simulation.inter_vehicle_friction = friction;
+  for (Vehicle& v : truth.vehicles) scale_restitution(&*v.structure, restitution);
+  const SimulationResult r = simulate(truth);
+  EXPECT_EQ(r.status, RunStatus::Completed);
+  EXPECT_TRUE(r.contact);
+  for (int v = 0; v < 2; ++v) {
+    for (const Side side : {Side::Front, Side::Left}) {
+      if (r.vehicles[v].crush[static_cast<int>(side)].damaged) {
+        nominal.evidence.crush.push_back(testing::crush_from(truth, r, v, side));
+      }
+    }
+  }
+  nominal.evidence.rest = {testing::rest_from(r, 0), testing::rest_from(r, 1)};
+  // V1.speed, V2.speed, V1.stiffness, V2.stiffness, restitution, inter_vehicle_friction,
+  // surface.friction.
+  return {nominal, {speed1, speed2, 1.0, 1.0, restitution, friction, nominal.surface.friction}};
+}
+
+}  // namespace
+
+// The global stage explores the inputs that decide the collision's regime: on a sideswipe whose
+// truth slides (inter-vehicle friction 0.15, restitution factor 0.7, against prior means of
+// 0.55 and 1), starts that hold them at their prior means begin with the structures locked,
+// and the fit ended at chi-square 8.09 where the truth costs 7.62; with every second
+// quasi-random start drawing them from their priors it finds 6.47. Measured on three such
+// sideswipes (fit/fit.md, the search, step 1): chi-square 7.99 / 3.13 / 8.09 before against
+// truths of 8.22 / 6.10 / 7.62, and 6.35 / 3.15 / 6.47 with the draws.
+TEST(NuisanceParameters, ASideswipeThatSlidesIsFoundAtTheTruthsCost) {
+  const Sideswipe c = sideswipe(18.0, 15.0, 5.0, 0.15, 0.7);
+  const ParameterSet p = parameters(c.nominal, FitSpec{});
+  ASSERT_EQ(p.size(), 7);
+  const ResidualModel model(c.nominal, p);
+  const double truth_cost = model.evaluate(c.truth).cost;
+  FitOptions options;
+  options.threads = 2;
+  const FitSummary f = fit(model, options);
+  std::printf("[ measured ] sideswipe: truth chi-square %.3f, fit %.3f (%s)\n", truth_cost, f.cost,
+              fit_status_name(f.status));
+  EXPECT_LE(f.cost, truth_cost);
+  EXPECT_NEAR(f.values[0], 18.0, 1.0);
+  EXPECT_NEAR(f.values[1], 15.0, 1.0);
+}
+
 }  // namespace smacfit
