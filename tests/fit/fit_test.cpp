@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -683,6 +684,43 @@ TEST(FitResiduals, RearProfileStationsFollowTheC1End) {
   }
 }
 
+// Two braked cars meet head on at the same speed with a plastic structure: they stop together
+// and never separate, so a departure measured at the scene has nothing to be compared with.
+// Its direction is a large finite penalty named "no separation", never a direction of 0 deg
+// (the heading of a velocity of zero), which would score a measured 0 deg as a perfect match.
+TEST(FitResiduals, ADepartureWithoutASeparationIsAPenaltyNotADirectionOfZero) {
+  Vehicle first = testing::crash_car("V1", 7.0e5, Restitution::plastic());
+  Vehicle second = testing::crash_car("V2", 7.0e5, Restitution::plastic());
+  testing::brake_all(&first, 1.0);
+  testing::brake_all(&second, 1.0);
+  Scenario base = testing::two_body(first, testing::start_at(0, 0, 0, 8.0), second,
+                                    testing::start_at(4.9, 0, std::numbers::pi, 8.0));
+  base.simulation.max_time = 4.0;
+  const SimulationResult run = simulate(base);
+  ASSERT_EQ(run.status, RunStatus::Completed) << run.message;
+  ASSERT_TRUE(run.contact);
+  for (const double direction_deg : {0.0, 90.0}) {
+    DepartureEvidence departure;
+    departure.vehicle = 0;
+    departure.direction = direction_deg * kDegToRad;
+    base.evidence.departure = {departure};
+    const ParameterSet p = parameters_of(base, {speed_of(0, "V1")});
+    const ResidualModel model(base, p);
+    const Evaluation e = model.evaluate({8.0});
+    ASSERT_TRUE(e.ok) << e.failure;
+    const auto block = std::find_if(e.blocks.begin(), e.blocks.end(), [](const ResidualBlock& b) {
+      return b.evidence.starts_with("departure V1");
+    });
+    ASSERT_NE(block, e.blocks.end());
+    report("departure V1 at " + std::to_string(direction_deg) + " deg: residual",
+           block->normalized[0]);
+    EXPECT_NE(block->components[0].find("no separation"), std::string::npos)
+        << block->components[0];
+    EXPECT_TRUE(std::isfinite(block->normalized[0]));
+    EXPECT_GE(std::abs(block->normalized[0]), 10.0);
+  }
+}
+
 // A search cut off by its budget says so: one evaluation per unknown for each stage and one
 // Levenberg-Marquardt iteration from a start that misses gives status NotConverged (what the
 // command maps to exit 3), with results still filled in.
@@ -700,6 +738,42 @@ TEST(FitStatus, BudgetExhaustedIsNotConverged) {
   EXPECT_EQ(s.status, FitStatus::NotConverged) << s.message;
   EXPECT_STREQ(fit_status_name(s.status), "not_converged");
   EXPECT_EQ(s.values.size(), 2u);
+  EXPECT_TRUE(s.best.ok);
+}
+
+// A search whose stages stop at their budgets, ending at the minimum (noise-free evidence, the
+// true values as the case's start: chi-square 0), and a final Levenberg-Marquardt polish that
+// finds no step that lowers the cost: the fit has converged; exit 3 is for a search stopped
+// while still moving. The polish hands back its start in its own units, x / scale x scale,
+// which for V2.x = 3.3 m (scale 0.1 m) is 3.2999999999999994 m, a point whose chi-square is
+// not exactly 0: a polish that did not lower the cost, whose verdict was dropped with its point.
+TEST(FitStatus, APolishThatFindsNoLowerCostAtTheBestHasConverged) {
+  RoundTrip c;
+  c.name = "front-to-side, V2.x unknown";
+  Vehicle v1 = crash3_car("V1");
+  Vehicle v2 = crash3_car("V2");
+  testing::brake_all(&v1, 0.6);
+  testing::brake_all(&v2, 0.6);
+  c.truth = collision(v1, 11.0, v2, 3.3, -0.4, 90, 8.0, 5.0);
+  UnknownSpec x;
+  x.name = "V2.x";
+  x.kind = UnknownKind::X;
+  x.vehicle = 1;
+  x.within = 0.5;
+  c.unknowns = {speed_of(0, "V1"), speed_of(1, "V2"), x};
+  c.start = {11.0, 8.0, 3.3};
+  fill_evidence(&c, [&](const SimulationResult& r, const TraceRecorder&, Evidence* e) {
+    e->rest = {rest_from(r, 0), rest_from(r, 1)};
+    e->crush = {crush_from(c.truth, r, 0, Side::Front), crush_from(c.truth, r, 1, Side::Right)};
+  });
+  Prepared p = prepare(c, c.truth.evidence);
+  p.options.starts = 0;
+  p.options.global_evaluations_per_unknown = 1;
+  p.options.refine_evaluations_per_unknown = 1;
+  const ResidualModel model(p.base, p.parameters);
+  const FitSummary s = fit(model, p.options);
+  for (const std::string& note : s.notes) std::printf("  %s\n", note.c_str());
+  EXPECT_EQ(s.status, FitStatus::Converged) << s.message;
   EXPECT_TRUE(s.best.ok);
 }
 

@@ -41,6 +41,18 @@ std::string status_words(const PosteriorSummary& posterior) {
   return text.str();
 }
 
+// A diagnostic figure, or null and its reason where it could not be estimated (a chain too
+// short for its acceptance: ChainDiagnostics::tau_not_estimated).
+void add_diagnostic(const std::string& key, double value, const std::string& not_estimated,
+                    nlohmann::json* entry) {
+  (*entry)[key] = not_estimated.empty() ? nlohmann::json(value) : nlohmann::json(nullptr);
+  if (!not_estimated.empty()) (*entry)[key + "_not_estimated"] = not_estimated;
+}
+
+std::string diagnostic_text(double value, int decimals, const std::string& not_estimated) {
+  return not_estimated.empty() ? fixed(value, decimals) : "not estimated: chain too short";
+}
+
 }  // namespace
 
 nlohmann::json posterior_json(const ParameterSet& parameters, const Scenario& scenario,
@@ -51,9 +63,10 @@ nlohmann::json posterior_json(const ParameterSet& parameters, const Scenario& sc
     nlohmann::json entry = quantiles_json(posterior.unknowns[i], &u);
     entry["name"] = u.name;
     entry["unit"] = std::string(display_unit(u.dimension));
-    entry["tau"] = posterior.diagnostics.tau[i];
-    entry["ess"] = posterior.diagnostics.ess[i];
-    entry["split_rhat"] = posterior.diagnostics.split_rhat[i];
+    const ChainDiagnostics& d = posterior.diagnostics;
+    add_diagnostic("tau", d.tau[i], d.tau_not_estimated[i], &entry);
+    add_diagnostic("ess", d.ess[i], d.tau_not_estimated[i], &entry);
+    add_diagnostic("split_rhat", d.split_rhat[i], d.split_rhat_not_estimated[i], &entry);
     unknowns.push_back(entry);
   }
   nlohmann::json delta_v = nlohmann::json::array();
@@ -121,14 +134,17 @@ std::string posterior_markdown(const ParameterSet& parameters, const Scenario& s
     const CoordinateSummary& s = posterior.unknowns[i];
     // In the report's unit of the unknown (ms, g, deg), to two significant digits of the
     // 68 % half-width.
+    const ChainDiagnostics& d = posterior.diagnostics;
+    const std::string& no_tau = d.tau_not_estimated[i];
     const ReportUnit unit = unknown_unit(u);
     const int decimals = decimals_for(0.5 * (s.q84 - s.q16) * unit.scale);
     const auto text = [&](double si) { return clean_fixed(si * unit.scale, decimals); };
     out << "| " << u.name << " | " << with_unit(s.median * unit.scale, unit, decimals) << " | "
         << text(s.q16) << " .. " << text(s.q84) << " | " << text(s.q05) << " .. " << text(s.q95)
-        << " | " << text(s.mean) << " | " << fixed(posterior.diagnostics.ess[i], 0) << " | "
-        << fixed(posterior.diagnostics.split_rhat[i], 4) << " | "
-        << fixed(posterior.diagnostics.tau[i], 1) << " |\n";
+        << " | " << text(s.mean) << " | " << diagnostic_text(d.ess[i], 0, no_tau) << " | "
+        << diagnostic_text(d.split_rhat[i], 4, d.split_rhat_not_estimated[i]) << " | "
+        << diagnostic_text(d.tau[i], 1, no_tau) << " |
+";
   }
   out << "\n" << markdown_table_head({"vehicle", "delta-V median", "16-84 %", "5-95 %"});
   for (std::size_t v = 0; v < posterior.delta_v.size() && v < scenario.vehicles.size(); ++v) {
