@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -355,11 +356,18 @@ TEST_F(ExtensionsCliTest, FitOnAnArticulatedCaseRecoversTheSpeeds) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
   EXPECT_EQ(j["status"], "converged");
-  // The two speeds; the road friction is a default nuisance parameter of the rest evidence.
+  // The two speeds; the default nuisance parameters of rest evidence after a collision: the road
+  // friction and the collision's inputs (each car's stiffness, restitution, inter-vehicle
+  // friction), fit/fit.md "Priors and nuisance parameters".
   ASSERT_EQ(j["unknowns"].size(), 2u);
-  ASSERT_EQ(j["nuisance_parameters"].size(), 1u);
-  EXPECT_EQ(j["nuisance_parameters"][0]["name"], "surface.friction");
-  EXPECT_TRUE(j["nuisance_parameters"][0]["nuisance"].get<bool>());
+  std::set<std::string> nuisance;
+  for (const nlohmann::json& u : j["nuisance_parameters"]) {
+    EXPECT_TRUE(u["nuisance"].get<bool>()) << u["name"];
+    nuisance.insert(u["name"].get<std::string>());
+  }
+  EXPECT_EQ(nuisance,
+            (std::set<std::string>{"surface.friction", "restitution", "inter_vehicle_friction",
+                                   "T1.stiffness", "V2.stiffness"}));
   const double truck = j["unknowns"][0]["value"].get<double>();
   const double car = j["unknowns"][1]["value"].get<double>();
   EXPECT_EQ(j["unknowns"][0]["name"], "T1.speed");
@@ -408,9 +416,10 @@ TEST_F(ExtensionsCliTest, FitJsonCarriesTheConstraints) {
                                   " --report " + report_path.string());
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_file(json_path));
-  // The speed; the road friction is a default nuisance parameter of the rest evidence.
+  // The speed; the road friction and the collision's inputs are the rest evidence's default
+  // nuisance parameters.
   ASSERT_EQ(j["unknowns"].size(), 1u);
-  EXPECT_EQ(j["nuisance_parameters"].size(), 1u);
+  EXPECT_EQ(j["nuisance_parameters"].size(), 5u);
   EXPECT_NEAR(j["unknowns"][0]["value"].get<double>(), 12.0, 0.02 * 12.0);
   ASSERT_TRUE(j.contains("constraints")) << j.dump(1);
   ASSERT_EQ(j["constraints"].size(), 1u);

@@ -461,13 +461,17 @@ TEST_F(FitCliTest, EdrWorkedExampleRecoversItsTruthAndPlotsTheRecord) {
       << r.out;
   EXPECT_EQ(r.out.find("(converged)"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("-0.00 "), std::string::npos) << r.out;
-  // The restitution factor stays at its prior (0.97 +- 0.47 against median 1, sd of ln 0.5).
-  for (const nlohmann::json& u : j["nuisance_parameters"]) {
-    EXPECT_EQ(u["set_by_prior"], u["name"] == "restitution") << u["name"];
+  // Every unknown says whether its prior set it; the speeds and the time zero have no prior, so
+  // the evidence alone sets them (the rule itself: fit_report_test, SetByPrior).
+  for (const char* list : {"unknowns", "nuisance_parameters"}) {
+    for (const nlohmann::json& u : j[list]) {
+      ASSERT_TRUE(u["set_by_prior"].is_boolean()) << u["name"];
+      const std::string name = u["name"].get<std::string>();
+      if (name.ends_with(".speed") || name.ends_with(".edr_time_zero")) {
+        EXPECT_FALSE(u["set_by_prior"].get<bool>()) << name;
+      }
+    }
   }
-  EXPECT_TRUE(
-      has_line(r.out, R"(\| restitution \| 0\.\d\d \| 0\.\d\d \| .*\*\*set by its prior.*)"))
-      << r.out;
   for (const nlohmann::json& u : j["unknowns"]) {
     const double truth = u["name"] == "V1.speed" ? 17.0 : 8.5;
     ASSERT_TRUE(u["sd"].is_number()) << u["name"];

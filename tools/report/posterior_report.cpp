@@ -143,8 +143,7 @@ std::string posterior_markdown(const ParameterSet& parameters, const Scenario& s
         << text(s.q16) << " .. " << text(s.q84) << " | " << text(s.q05) << " .. " << text(s.q95)
         << " | " << text(s.mean) << " | " << diagnostic_text(d.ess[i], 0, no_tau) << " | "
         << diagnostic_text(d.split_rhat[i], 4, d.split_rhat_not_estimated[i]) << " | "
-        << diagnostic_text(d.tau[i], 1, no_tau) << " |
-";
+        << diagnostic_text(d.tau[i], 1, no_tau) << " |\n";
   }
   out << "\n" << markdown_table_head({"vehicle", "delta-V median", "16-84 %", "5-95 %"});
   for (std::size_t v = 0; v < posterior.delta_v.size() && v < scenario.vehicles.size(); ++v) {
