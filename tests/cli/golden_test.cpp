@@ -2,8 +2,8 @@
 // print with --json (or, where a command refuses the case, its exit status and message), compared
 // with the results checked into tests/golden/. The comparison is exact: smacfit promises the same
 // output bit for bit for the same input and build, so any moved number is a change of behaviour.
-// Run with SMACFIT_UPDATE_GOLDEN=1 (tools/scripts/regenerate_golden.sh) to rewrite the files; a change of
-// a golden file is a commit of its own that says why (README, "Regression tests").
+// Run with SMACFIT_UPDATE_GOLDEN=1 (tools/scripts/regenerate_golden.sh) to rewrite the files; a
+// change of a golden file is a commit of its own that says why (README, "Regression tests").
 //
 // Left out of the comparison: the wall time of a fit. The outlines (every radial vector's free
 // surface, 100-200 kB per result) are kept as the SHA-256 of their JSON text, so that they are
@@ -161,10 +161,11 @@ TEST_P(GoldenTest, ResultIsTheGoldenOne) {
   differences(expected, actual, "", &found, 20);
   std::string listing;
   for (const std::string& line : found) listing += "  " + line + "\n";
-  EXPECT_TRUE(found.empty()) << path.filename().string() << " differs (first 20 differences):\n"
-                             << listing
-                             << "A meant change of results is a commit of its own that regenerates "
-                                "the golden files (tools/scripts/regenerate_golden.sh) and says why.";
+  EXPECT_TRUE(found.empty())
+      << path.filename().string() << " differs (first 20 differences):\n"
+      << listing
+      << "A meant change of results is a commit of its own that regenerates "
+         "the golden files (tools/scripts/regenerate_golden.sh) and says why.";
 }
 
 std::string run_name(const ::testing::TestParamInfo<GoldenRun>& info) {

@@ -568,8 +568,8 @@ TEST(EdrFit, BrakingRecordRecoversSpeedAndDeceleration) {
   EXPECT_LT(std::abs(braking - kBrakingG), 2.0 * sd_braking);
 }
 
-// The bundled synthetic case, made by tools/scripts/make_synthetic_edr.py from the engine's trace with
-// its own implementation of the recorder: at the truth its notes give, the fitter's pulse
+// The bundled synthetic case, made by tools/scripts/make_synthetic_edr.py from the engine's trace
+// with its own implementation of the recorder: at the truth its notes give, the fitter's pulse
 // agrees with the generator's to the recorder's rounding (1 km/h), and its pre-crash model with
 // the generator's to the pre-crash noise. The result's edr array and the report's plots.
 TEST(EdrBundledCase, AgreesWithItsGeneratorAndIsReported) {

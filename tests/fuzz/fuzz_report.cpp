@@ -1,6 +1,6 @@
 // libFuzzer target: what `smacfit report RESULT --svg --html` does with any file given as a
-// saved result: read it as hostile input (tools/report/result_checks.h) and, when it passes, draw the
-// scene diagram and the report page. Seeds: results of the bundled cases (tests/fuzz/corpus/
+// saved result: read it as hostile input (tools/report/result_checks.h) and, when it passes, draw
+// the scene diagram and the report page. Seeds: results of the bundled cases (tests/fuzz/corpus/
 // report/) and the hostile results of the CLI suite.
 #include <cstddef>
 #include <cstdint>

@@ -16,10 +16,10 @@
 #include "tools/case/case_reader.h"
 #include "tools/case/case_text_checks.h"
 #include "tools/case/input_text.h"
-#include "tools/report/text_format.h"
 #include "tools/cli/cli_support.h"
-#include "tools/report/finite_guard.h"
 #include "tools/cli/output_files.h"
+#include "tools/report/finite_guard.h"
+#include "tools/report/text_format.h"
 
 namespace smacfit {
 namespace {

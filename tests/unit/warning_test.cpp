@@ -1,6 +1,6 @@
 // The engine's warnings as counted kinds (core/warning.h) and their text at the edge
-// (tools/report/warning_text.h): what a run records, how repeats are counted, and that the text is the
-// one the engine used to write itself.
+// (tools/report/warning_text.h): what a run records, how repeats are counted, and that the text is
+// the one the engine used to write itself.
 #include "core/warning.h"
 
 #include <gtest/gtest.h>
