@@ -183,18 +183,11 @@ double station_position(const CrushEvidence& crush, const Geometry& geometry, st
 // for the crush profile's common offset. So the direction and speed rows are replaced by their
 // residuals net of dJ_hat, and `exchange` lists dJ_hat / sd per axis (estimated from the rows:
 // not counted as degrees of freedom). The sensitivities use the measured direction and speed,
-// so the covariance is that of the evidence, the same at every trial. Where the cars never
-// separate (`separated` false) no impulse error is estimated (0): none would turn cars that stay
-// together into a departure, and the direction rows keep their no-separation penalty.
+// so the covariance is that of the evidence, the same at every trial.
 void add_exchange_residuals(const std::array<ResidualBlock*, 2>& blocks,
                             const std::array<const DepartureEvidence*, 2>& departures,
-                            const std::array<double, 2>& masses, double impulse_sd, bool separated,
+                            const std::array<double, 2>& masses, double impulse_sd,
                             ResidualBlock* exchange) {
-  if (!separated) {
-    add(exchange, "impulse error x", 0.0, 0.0, impulse_sd, false);
-    add(exchange, "impulse error y", 0.0, 0.0, impulse_sd, false);
-    return;
-  }
   struct Row {
     ResidualBlock* block;
     std::size_t component;
@@ -339,19 +332,6 @@ void add_crush_blocks(const std::vector<CrushEvidence>& crush, const Scenario& s
   }
 }
 
-// The vehicle never separated: its primary separation is the end of the run with a contact still
-// open (core/simulate.cpp, end_run), the cars at rest together or still in contact at max_time.
-bool never_separated(const SimulationResult& simulation, int vehicle) {
-  const SeparationState& separation = simulation.vehicles[vehicle].primary_separation;
-  return separation.valid && separation.time >= simulation.end_time;
-}
-
-// A departure direction where the simulated cars never separate: no direction to compare, so
-// the largest miss a direction can have, 180 deg at the evidence's sigma. Large but finite (a
-// trial that does separate can only do better), and never the heading of a velocity of zero
-// (0 deg), which would match a departure measured at 0 deg exactly.
-constexpr double kNoSeparationMiss = 180.0;  // deg
-
 // The departure blocks: direction, speed and yaw rate of the primary separation state.
 void add_departure_blocks(const std::vector<DepartureEvidence>& departures,
                           const Scenario& scenario, const SimulationResult& simulation,
@@ -370,13 +350,8 @@ void add_departure_blocks(const std::vector<DepartureEvidence>& departures,
                    : vehicles[d.vehicle].final_state);
     const double direction = std::atan2(state.velocity.y(), state.velocity.x()) * kRadToDeg;
     const double measured = d.direction * kRadToDeg;
-    if (never_separated(simulation, d.vehicle)) {
-      add(&block, "direction (no separation)", measured, measured + kNoSeparationMiss,
-          d.sigma_direction * kRadToDeg);
-    } else {
-      add(&block, "direction", measured, measured + wrap_degrees(direction - measured),
-          d.sigma_direction * kRadToDeg);
-    }
+    add(&block, "direction", measured, measured + wrap_degrees(direction - measured),
+        d.sigma_direction * kRadToDeg);
     if (d.speed) add(&block, "speed", *d.speed, state.speed(), d.sigma_speed);
     if (d.yaw_rate) {
       add(&block, "yaw rate", *d.yaw_rate * kRadToDeg, state.yaw_rate * kRadToDeg,
@@ -613,10 +588,7 @@ Evaluation ResidualModel::evaluate_with(const Scenario& evidence_source,
     add_exchange_residuals(
         {&out.blocks[first_departure_block + first], &out.blocks[first_departure_block + second]},
         {&evidence.departure[first], &evidence.departure[second]},
-        {scenario.vehicles[0].mass, scenario.vehicles[1].mass}, exchange_impulse_sd_,
-        !never_separated(out.simulation, evidence.departure[first].vehicle) &&
-            !never_separated(out.simulation, evidence.departure[second].vehicle),
-        &exchange);
+        {scenario.vehicles[0].mass, scenario.vehicles[1].mass}, exchange_impulse_sd_, &exchange);
     out.blocks.push_back(exchange);
   }
   add_scalar_blocks(evidence, scenario, out.simulation, &out.blocks);

@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -681,43 +680,6 @@ TEST(FitResiduals, RearProfileStationsFollowTheC1End) {
     }
     EXPECT_NEAR(y.normalized[n], x.normalized[n], 1e-9);
     EXPECT_NEAR(b.cost, a.cost, 1e-9 * std::max(1.0, a.cost));
-  }
-}
-
-// Two braked cars meet head on at the same speed with a plastic structure: they stop together
-// and never separate, so a departure measured at the scene has nothing to be compared with.
-// Its direction is a large finite penalty named "no separation", never a direction of 0 deg
-// (the heading of a velocity of zero), which would score a measured 0 deg as a perfect match.
-TEST(FitResiduals, ADepartureWithoutASeparationIsAPenaltyNotADirectionOfZero) {
-  Vehicle first = testing::crash_car("V1", 7.0e5, Restitution::plastic());
-  Vehicle second = testing::crash_car("V2", 7.0e5, Restitution::plastic());
-  testing::brake_all(&first, 1.0);
-  testing::brake_all(&second, 1.0);
-  Scenario base = testing::two_body(first, testing::start_at(0, 0, 0, 8.0), second,
-                                    testing::start_at(4.9, 0, std::numbers::pi, 8.0));
-  base.simulation.max_time = 4.0;
-  const SimulationResult run = simulate(base);
-  ASSERT_EQ(run.status, RunStatus::Completed) << run.message;
-  ASSERT_TRUE(run.contact);
-  for (const double direction_deg : {0.0, 90.0}) {
-    DepartureEvidence departure;
-    departure.vehicle = 0;
-    departure.direction = direction_deg * kDegToRad;
-    base.evidence.departure = {departure};
-    const ParameterSet p = parameters_of(base, {speed_of(0, "V1")});
-    const ResidualModel model(base, p);
-    const Evaluation e = model.evaluate({8.0});
-    ASSERT_TRUE(e.ok) << e.failure;
-    const auto block = std::find_if(e.blocks.begin(), e.blocks.end(), [](const ResidualBlock& b) {
-      return b.evidence.starts_with("departure V1");
-    });
-    ASSERT_NE(block, e.blocks.end());
-    report("departure V1 at " + std::to_string(direction_deg) + " deg: residual",
-           block->normalized[0]);
-    EXPECT_NE(block->components[0].find("no separation"), std::string::npos)
-        << block->components[0];
-    EXPECT_TRUE(std::isfinite(block->normalized[0]));
-    EXPECT_GE(std::abs(block->normalized[0]), 10.0);
   }
 }
 
