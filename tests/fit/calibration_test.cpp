@@ -24,13 +24,13 @@
 // fits called good, and in every family at least 80 % within 2 sd. The truth is drawn from the
 // fit's own priors: this checks that the error bars are what they claim under the model's stated
 // uncertainty, not the model's fidelity to real crashes (tests/validation.md does that). It is
-// the project's longest test (label `long`): 88 fits, about 6 minutes of CPU time (measured:
-// 353 s user), so at most that on 2 threads.
+// the project's longest test (label `long`): 88 fits, about 7 minutes of CPU time (measured:
+// 429 s on an otherwise busy machine), so at most that on 2 threads.
 //
-// Measured (the fitter of this commit): overall 69.9 % within 1 sd, 94.9 % within 2 sd, median
-// error 5.2 %, 96.6 % of the fits good; within 2 sd per family: front-to-side 90 100 %, 60
-// 85 %, rear-end 100 %, head-on 100 %, sideswipe 81 % (13 of 16), mass ratio 100 %, rest only
-// 100 %, heading unknown 94 %, EDR cruising 100 %, EDR braking 88 %.
+// Measured (the fitter of this commit): overall 71.0 % within 1 sd, 95.5 % within 2 sd, median
+// error 5.1 %, 98.9 % of the fits good; within 2 sd per family: front-to-side 90 100 %, 60
+// 85 %, rear-end 100 %, head-on 100 %, sideswipe 88 % (14 of 16), mass ratio 100 %, rest only
+// 100 %, heading unknown 94 %, EDR cruising 100 %, EDR braking 88 % (fit/fit.md, Calibration).
 #include <gtest/gtest.h>
 
 #include <algorithm>
