@@ -51,7 +51,9 @@ add_test(NAME calibration_test.FitCalibration.ErrorBarsCoverTheTruthOnSyntheticC
          COMMAND calibration_test)
 set_tests_properties(
   calibration_test.FitCalibration.ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare
-  PROPERTIES LABELS "fit;long")
+  PROPERTIES LABELS "fit;long"
+             # Started first (ctest -j2 schedules by cost): the rest of the suite runs beside it.
+             COST 100000)
 
 # Scene diagrams and HTML reports: the SVG parsed with expat, the screenshots read with libpng;
 # the browser test drives headless Chromium (tests/report/browser_test.cpp).
