@@ -1,26 +1,18 @@
 #include "core/crash3_case.h"
 
 #include <cmath>
-#include <iomanip>
 #include <optional>
 #include <regex>
-#include <sstream>
+
+#include "core/crash3_text.h"
 
 namespace smacfit {
 
 namespace {
 
-std::string fixed_decimals(double value, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
-}
-
-std::string deg(double radians, int decimals = 1) {
-  return fixed_decimals(radians * kRadToDeg, decimals) + " deg";
-}
-
-std::string crush_label(int index) { return "evidence.crush[" + std::to_string(index) + "]"; }
+using crash3_text::crush_label;
+using crash3_text::degrees;
+using crash3_text::fixed;
 
 // Per item of the analysed scenario, its index in the case.
 struct IndexMaps {
@@ -56,15 +48,20 @@ void relabel_all(std::vector<std::string>* texts, const IndexMaps& maps) {
 
 // Evidence items of `list` whose vehicle moves, renumbered to the analysed vehicles; `kept`
 // receives each kept item's index in the case.
+// Whether case vehicle `vehicle` is analysed (moves): `reduced` maps each to its analysed index,
+// -1 for a fixed object.
+bool moves(int vehicle, const std::vector<int>& reduced) {
+  return vehicle >= 0 && vehicle < static_cast<int>(reduced.size()) &&
+         reduced[static_cast<std::size_t>(vehicle)] >= 0;
+}
+
 template <typename Item>
 std::vector<Item> moving_items(const std::vector<Item>& list, const std::vector<int>& reduced,
                                std::vector<int>* kept) {
   std::vector<Item> items;
   for (std::size_t k = 0; k < list.size(); ++k) {
     Item item = list[k];
-    const bool moves = item.vehicle >= 0 && item.vehicle < static_cast<int>(reduced.size()) &&
-                       reduced[static_cast<std::size_t>(item.vehicle)] >= 0;
-    if (!moves) continue;
+    if (!moves(item.vehicle, reduced)) continue;
     item.vehicle = reduced[static_cast<std::size_t>(item.vehicle)];
     kept->push_back(static_cast<int>(k));
     items.push_back(item);
@@ -94,10 +91,7 @@ IndexMaps reduce_to_moving_vehicles(const Scenario& source, Crash3CaseAnalysis* 
   IndexMaps maps;
   for (std::size_t k = 0; k < source.evidence.crush.size(); ++k) {
     const CrushEvidence& item = source.evidence.crush[k];
-    const bool moves = item.vehicle >= 0 &&
-                       item.vehicle < static_cast<int>(reduced_vehicle.size()) &&
-                       reduced_vehicle[static_cast<std::size_t>(item.vehicle)] >= 0;
-    if (!moves) {
+    if (!moves(item.vehicle, reduced_vehicle)) {
       out->notes.push_back(crush_label(static_cast<int>(k)) + ": crush of the fixed object " +
                            source.vehicles[static_cast<std::size_t>(item.vehicle)].id +
                            " not used (CRASH3 takes a barrier as rigid)");
@@ -132,12 +126,12 @@ void check_crush_item(const CrushEvidence& item, int case_index, int case_vehicl
   const double alpha = wrap_angle(*item.pdof - normal);
   if (std::abs(alpha) < 0.5 * kPi) return;
   problems->push_back({crush_label(case_index) + ".pdof",
-                       "PDOF " + deg(*item.pdof) + " is " + deg(std::abs(alpha)) +
-                           " from the inward normal of the " + side + " (" + deg(normal, 0) +
+                       "PDOF " + degrees(*item.pdof) + " is " + degrees(std::abs(alpha)) +
+                           " from the inward normal of the " + side + " (" + degrees(normal, 0) +
                            "); a force can crush this side only from within 90 deg of its "
                            "normal, i.e. a PDOF strictly between " +
-                           deg(wrap_angle(normal - 0.5 * kPi), 0) + " and " +
-                           deg(wrap_angle(normal + 0.5 * kPi), 0)});
+                           degrees(wrap_angle(normal - 0.5 * kPi), 0) + " and " +
+                           degrees(wrap_angle(normal + 0.5 * kPi), 0)});
 }
 
 // What CRASH3 needs of the case: one or two moving vehicles, crush evidence on a moving one,
@@ -192,7 +186,7 @@ void add_assumption_notes(double restitution, bool have_separations, Crash3CaseA
       "impact course angles = start heading + sideslip of each vehicle; the case's start speeds "
       "are not used by this command");
   out->notes.push_back(
-      "restitution e = " + fixed_decimals(restitution, 2) +
+      "restitution e = " + fixed(restitution, 2) +
       (restitution == 0.0
            ? " (classic CRASH3: the damage delta-V is the approach phase, common velocity)"
            : ", convention: A and B fitted with E = m V^2 / 2, dV_total = (1 + e) dV (D5)"));
