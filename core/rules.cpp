@@ -111,6 +111,29 @@ class Rules {
     }
   }
 
+  // Finite and > 0 ("must be > 0 m", or "must be finite" for a value that is no finite number).
+  void positive_finite(std::string_view field, double value, Dimension dimension) {
+    if (!(value > 0 && std::isfinite(value))) {
+      finite_and(value > 0, field, "must be > " + value_text(0, dimension), value, dimension);
+    }
+  }
+
+  // Finite and >= 0, told as positive_finite is.
+  void non_negative_finite(std::string_view field, double value, Dimension dimension) {
+    if (!(value >= 0 && std::isfinite(value))) {
+      finite_and(value >= 0, field, "must be >= " + value_text(0, dimension), value, dimension);
+    }
+  }
+
+  // A case's value finite and >= 0; a run's finite (a measurement with its noise may be below 0).
+  void case_non_negative(std::string_view field, double value, Dimension dimension) {
+    if (of_a_case()) {
+      non_negative_finite(field, value, dimension);
+    } else {
+      finite(field, value, dimension);
+    }
+  }
+
   // > 0, and a case's within [low, high] (core/limits.h): a value outside is not any real
   // vehicle's, and would take the arithmetic out of the finite range.
   void positive_within(std::string_view field, double value, double low, double high,
@@ -209,6 +232,18 @@ void stiffness_value(Rules& rules, std::string_view field, double value) {
   } else if (!(value > 0 && std::isfinite(value))) {
     rules.finite_positive(field, value, kPerArea);
   }
+}
+
+// CRASH3 A, B of a side or a zone: A finite and >= 0, B as stiffness_value; at "A", "B".
+std::vector<Problem> crash3_values(RuleSet set, const Crash3Stiffness& stiffness) {
+  Rules rules(set);
+  if (!(stiffness.A >= 0 && std::isfinite(stiffness.A))) {
+    rules.finite_and(stiffness.A >= 0, "A",
+                     "must be >= " + value_text(0, Dimension::ForcePerLength), stiffness.A,
+                     Dimension::ForcePerLength);
+  }
+  stiffness_value(rules, "B", stiffness.B);
+  return rules.take();
 }
 
 void check_rolling_resistance(Rules& rules, double value) {
@@ -341,12 +376,9 @@ std::vector<Problem> Structure::validate(RuleSet set) const {
       stiffness_value(rules, wheel_field("kv", name), *value);
     }
     if (const std::optional<Crash3Stiffness>& stiffness = crash3[side]) {
-      if (!(stiffness->A >= 0 && std::isfinite(stiffness->A))) {
-        rules.finite_and(stiffness->A >= 0, wheel_field("crash3", name) + ".A",
-                         "must be >= " + value_text(0, Dimension::ForcePerLength), stiffness->A,
-                         Dimension::ForcePerLength);
+      if (std::vector<Problem> inner = crash3_values(set, *stiffness); !inner.empty()) {
+        rules.part(wheel_field("crash3", name), std::move(inner));
       }
-      stiffness_value(rules, wheel_field("crash3", name) + ".B", stiffness->B);
     }
     if (const std::optional<double>& depth = matching_depth[side];
         depth && !(*depth > 0 && std::isfinite(*depth))) {
@@ -792,10 +824,125 @@ void validate_edr(Rules& rules, const std::vector<Vehicle>& vehicles,
   }
 }
 
+// Each item's own rules, at its index in `list`.
+template <class Item>
+void items_own(Rules& rules, std::string_view list, const std::vector<Item>& items, RuleSet set) {
+  for (std::size_t k = 0; k < items.size(); ++k) rules.part_at(list, k, items[k].validate(set));
+}
+
 }  // namespace
 
-std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) const {
-  Rules rules;
+std::vector<Problem> RestEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.positive_finite("sigma.position", sigma_position, Dimension::Length);
+  rules.positive_finite("sigma.heading", sigma_heading, Dimension::Angle);
+  return rules.take();
+}
+
+std::vector<Problem> MarkEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.positive_finite("sigma", sigma, Dimension::Length);
+  return rules.take();
+}
+
+std::vector<Problem> CrushEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  if (rules.of_a_case()) {
+    rules.positive_within("width", width, limits::kMinBodyLength, limits::kMaxCrushWidth, kLength);
+  } else {
+    rules.finite("width", width, kLength);
+  }
+  // A run's depths finite (a measurement with its noise may be below 0); a case's 0 to 10 m.
+  for (std::size_t i = 0; i < depths.size(); ++i) {
+    const double depth = depths[i];
+    if (!std::isfinite(depth)) {
+      rules.finite(indexed("depths", i), depth, kLength);
+    } else if (rules.of_a_case() && !(depth >= 0)) {
+      rules.require(false, indexed("depths", i), "must be >= 0 m", depth, kLength);
+    } else if (rules.of_a_case() && !(depth <= limits::kMaxCrushDepth)) {
+      rules.require(false, indexed("depths", i),
+                    "must be <= " + value_text(limits::kMaxCrushDepth, kLength), depth, kLength);
+    }
+  }
+  for (std::size_t i = 0; i < zone_stiffness.size(); ++i) {
+    rules.part_at("stiffness", i, crash3_values(set, zone_stiffness[i]));
+  }
+  rules.positive_finite("sigma", sigma, kLength);
+  return rules.take();
+}
+
+std::vector<Problem> DepartureEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  if (speed) rules.case_non_negative("speed", *speed, Dimension::Speed);
+  rules.positive_finite("sigma.direction", sigma_direction, Dimension::Angle);
+  rules.positive_finite("sigma.speed", sigma_speed, Dimension::Speed);
+  rules.positive_finite("sigma.yaw_rate", sigma_yaw_rate, Dimension::AngularRate);
+  return rules.take();
+}
+
+std::vector<Problem> ScalarEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.case_non_negative("value", value, Dimension::Speed);
+  rules.positive_finite("sigma", sigma, Dimension::Speed);
+  return rules.take();
+}
+
+namespace {
+
+// A pre-crash record's rows: each time <= 0 (before the recorder's time zero) and not before
+// the one before it (among the rows whose times are valid), each speed >= 0, an accelerator a
+// fraction of full pedal.
+void pre_crash_rows(Rules& rules, const std::vector<EdrPreCrashSample>& rows) {
+  const bool of_a_case = rules.of_a_case();
+  const EdrPreCrashSample* previous = nullptr;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const EdrPreCrashSample& row = rows[k];
+    if (!(std::isfinite(row.time) && (row.time <= 0 || !of_a_case))) {
+      rules.finite_and(row.time <= 0, indexed("pre_crash", k) + "[0]",
+                       "must be <= 0 s (before time zero)", row.time, Dimension::Time);
+    } else if (of_a_case) {
+      if (previous != nullptr && row.time < previous->time) {
+        rules.add(indexed("pre_crash", k),
+                  "times must not decrease: t = " + value_text(row.time, Dimension::Time) +
+                      " comes after t = " + value_text(previous->time, Dimension::Time));
+      }
+      previous = &row;
+    }
+    if (!(std::isfinite(row.speed) && (row.speed >= 0 || !of_a_case))) {
+      rules.case_non_negative(indexed("pre_crash", k) + "[1]", row.speed, Dimension::Speed);
+    }
+    const std::optional<double>& pedal = row.accelerator;
+    if (pedal && !(std::isfinite(*pedal) && ((*pedal >= 0 && *pedal <= 1) || !of_a_case))) {
+      rules.finite_and(false, indexed("pre_crash", k) + "[3]",
+                       "must be a fraction 0 .. 1 of full pedal", *pedal, Dimension::Dimensionless);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Problem> EdrEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.positive_finite("sigma.speed", speed_sigma, Dimension::Speed);
+  rules.positive_finite("sigma.speed_scale", speed_scale_sd, Dimension::Dimensionless);
+  rules.finite("time_zero.max", time_zero_max, Dimension::Time);
+  if (rules.of_a_case() && std::isfinite(time_zero_max) && !(time_zero_min <= time_zero_max)) {
+    rules.finite_and(false, "time_zero.min",
+                     "must be <= max (" + value_text(time_zero_max, Dimension::Time) + ")",
+                     time_zero_min, Dimension::Time);
+  } else {
+    rules.finite("time_zero.min", time_zero_min, Dimension::Time);
+  }
+  // 0 allowed: the pulse's +-10 % is carried by the recorder's gain (fit/fit.md).
+  rules.case_non_negative("delta_v.sigma.fraction", delta_v_sigma_fraction,
+                          Dimension::Dimensionless);
+  rules.positive_finite("delta_v.sigma.floor", delta_v_sigma_floor, Dimension::Speed);
+  pre_crash_rows(rules, pre_crash);
+  return rules.take();
+}
+
+std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles, RuleSet set) const {
+  Rules rules(set);
   validate_located(rules, vehicles, "rest", rest);
   validate_located(rules, vehicles, "positions", positions);
   validate_marks(rules, vehicles, marks);
@@ -812,6 +959,14 @@ std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles) co
     moving_vehicle_of(rules, vehicles, "speed", k, speed[k].vehicle);
   }
   validate_edr(rules, vehicles, edr);
+  items_own(rules, "rest", rest, set);
+  items_own(rules, "positions", positions, set);
+  items_own(rules, "marks", marks, set);
+  items_own(rules, "crush", crush, set);
+  items_own(rules, "departure", departure, set);
+  items_own(rules, "delta_v", delta_v, set);
+  items_own(rules, "speed", speed, set);
+  items_own(rules, "edr", edr, set);
   return rules.take();
 }
 
@@ -868,7 +1023,7 @@ std::vector<Problem> Scenario::validate(RuleSet set) const {
     rules.part_at("constraints", k, c.validate(set));
   }
   rules.part("surface", surface.validate());
-  rules.part("evidence", evidence.validate(vehicles));
+  rules.part("evidence", evidence.validate(vehicles, set));
   return rules.take();
 }
 

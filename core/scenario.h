@@ -382,6 +382,10 @@ struct RestEvidence {
   std::optional<double> heading;  // rad, cumulative
   double sigma_position = 0.3;    // m
   double sigma_heading = 5.0 * kDegToRad;
+
+  // Sigmas finite and > 0 ("sigma.position", "sigma.heading"). (That its vehicle exists, moves and
+  // has the trailer it names is the evidence's rule.)
+  std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 
 using PositionEvidence = RestEvidence;  // a point the vehicle passed through (heading optional)
@@ -391,6 +395,9 @@ struct MarkEvidence {
   int wheel = -1;  // wheel index, kTrailerWheelLT/RT for a trailer's wheel, or -1 for the CG
   std::vector<Vec2> points;  // m
   double sigma = 0.2;        // m
+
+  // A sigma finite and > 0.
+  std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 
 // The end of a damaged side at which C1 of a crush profile lies: the vehicle's left or right
@@ -418,6 +425,10 @@ struct CrushEvidence {
 
   // Where C1 lies: the case's c1_end, else the field convention for the side.
   CrushEnd c1() const { return c1_end.value_or(default_c1_end(side)); }
+
+  // A width > 0, depths >= 0, zone stiffnesses as a structure's CRASH3 A, B ("stiffness[1].B"),
+  // a sigma > 0, all finite; a case's width and depths within the limits of core/limits.h.
+  std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 
 // Position along a damaged side, in vehicle axes from the CG (front and rear: y, + right; left
@@ -437,12 +448,18 @@ struct DepartureEvidence {
   double sigma_direction = 5.0 * kDegToRad;
   double sigma_speed = 1.5;  // m/s
   double sigma_yaw_rate = 30.0 * kDegToRad;
+
+  // A speed >= 0 (when given), sigmas > 0, all finite.
+  std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 
 struct ScalarEvidence {  // delta_v, speed
   int vehicle = 0;
   double value = 0;    // m/s
   double sigma = 1.5;  // m/s
+
+  // A value >= 0 and a sigma > 0, both finite.
+  std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 
 // An event data recorder's download (49 CFR Part 563 and its equivalents; cases/case-format.md,
@@ -480,6 +497,13 @@ struct EdrEvidence {
   double speed_scale_sd = 0.02;
   double time_zero_min = -0.02;  // s, recorder time zero minus first contact
   double time_zero_max = 0.02;   // s
+
+  // Sigmas > 0 ("sigma.speed", "sigma.speed_scale", "delta_v.sigma.floor"), the delta-V's
+  // fraction >= 0, a window min <= max ("time_zero.min"); pre-crash rows ("pre_crash[k][0]",
+  // "[1]", "[3]") with times <= 0 that do not decrease, speeds >= 0 and an accelerator a
+  // fraction 0 .. 1; all finite. (That one of a moving vehicle, inside its outline, is the
+  // evidence's rule.)
+  std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 
 struct Evidence {
@@ -494,8 +518,10 @@ struct Evidence {
 
   // Every item refers to one of `vehicles`; a trailer item or a trailer wheel's mark to a
   // vehicle with a trailer, a mark to a wheel LF .. RT or the CG; at most one EDR item per
-  // vehicle, none of a fixed object. Paths as "rest[0].vehicle", "marks[2].wheel".
-  std::vector<Problem> validate(const std::vector<Vehicle>& vehicles) const;
+  // vehicle, none of a fixed object; each item's own rules. Paths as "rest[0].vehicle",
+  // "marks[2].wheel", "crush[1].depths[3]".
+  std::vector<Problem> validate(const std::vector<Vehicle>& vehicles,
+                                RuleSet set = RuleSet::Run) const;
 };
 
 struct Scenario {

@@ -56,6 +56,13 @@ const Fixture kFixtures[] = {
     {"constraint_without_a_window", "simulation:\n",
      "constraints:\n  - {between: [V1, V2], point: [2.5, 0], duration: 0,\n"
      "     linear: {stiffness: 5000, max_impulse: 0}}\nsimulation:\n"},
+    // The evidence's (the items' validate(), core/rules.cpp); an item with a problem of the
+    // reader's own keeps its index, and its range problem is listed with it.
+    {"crush_wider_than_its_limit", "width: 1.17", "width: 150"},
+    {"departure_sigma_of_zero", "yaw_rate: 90}", "yaw_rate: 90, sigma: {speed: 0}}"},
+    {"crush_of_an_unknown_vehicle_with_a_negative_depth",
+     "{vehicle: V1, side: front, width: 1.17, offset: 0.36,\n       depths: [0.10",
+     "{vehicle: V9, side: front, width: 1.17, offset: 0.36,\n       depths: [-0.10"},
     // A problem of the reader's own and a range problem, listed together.
     {"a_type_and_a_range_together", "geometry: {length: 5.41, width: 1.96",
      "geometry: {length: long, width: -1.96"},

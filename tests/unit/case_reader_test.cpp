@@ -1879,6 +1879,34 @@ TEST(CaseReaderErrors, AnUnreadLengthIsNotComparedWithTheOthers) {
                          "'long' does not start with a number");
 }
 
+// A recorder's values, each at its field, quoted as written; a row the reader cannot read keeps
+// the indices of the rows after it.
+TEST(CaseReaderErrors, ARecordersRangesAtTheirFields) {
+  const std::string text = kMinimal + R"(evidence:
+  edr:
+    - vehicle: V1
+      time_zero: {min: 30 ms, max: 10 ms}
+      sigma: {speed: 0}
+      pre_crash: [[-1, 10, off], [oops], [0.5, -3, on, 1.5], [-2, 9, off]]
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 7u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.edr[0].time_zero.min", position_of(text, "30 ms"),
+                    "must be <= max (0.01 s), got 30 ms");
+  expect_diagnostic(result, "evidence.edr[0].sigma.speed", after(text, "sigma: {speed: "),
+                    "must be > 0 m/s, got 0");
+  expect_diagnostic(result, "evidence.edr[0].pre_crash[1]", position_of(text, "[oops]"),
+                    "each row must be [t, speed, brake]");
+  expect_diagnostic(result, "evidence.edr[0].pre_crash[2][0]", position_of(text, "0.5, -3"),
+                    "must be <= 0 s (before time zero), got 0.5");
+  expect_diagnostic(result, "evidence.edr[0].pre_crash[2][1]", position_of(text, "-3"),
+                    "must be >= 0 m/s, got -3");
+  expect_diagnostic(result, "evidence.edr[0].pre_crash[2][3]", position_of(text, "1.5]"),
+                    "must be a fraction 0 .. 1 of full pedal, got 1.5");
+  expect_diagnostic(result, "evidence.edr[0].pre_crash[3]", position_of(text, "[-2, 9"),
+                    "times must not decrease: t = -2 s comes after t = -1 s");
+}
+
 TEST(CaseReader, TrailerWheelValuesAsAllOrPerWheel) {
   std::string text = kArticulated;
   replace_once(text, "cornering_stiffness: \"8000 lb/rad\"",

@@ -59,11 +59,12 @@ void CaseParser::read_edr(const Field& field) {
     read_pre_crash(*pre_crash, &item.pre_crash);
     has_record = true;
   }
+  // The ranges of every value: EdrEvidence::validate (core/rules.cpp).
   if (const auto sigma = map.optional("sigma")) {
     if (expect_map(*sigma, "a map {speed, speed_scale}")) {
       MapFields sigmas(reporter_, *sigma);
-      read_positive(sigmas, "speed", Dimension::Speed, &item.speed_sigma);
-      read_positive(sigmas, "speed_scale", Dimension::Dimensionless, &item.speed_scale_sd);
+      read_value(sigmas, "speed", Dimension::Speed, &item.speed_sigma);
+      read_value(sigmas, "speed_scale", Dimension::Dimensionless, &item.speed_scale_sd);
       sigmas.finish();
     }
   }
@@ -75,20 +76,8 @@ void CaseParser::read_edr(const Field& field) {
 void CaseParser::read_edr_time_zero(const Field& window, EdrEvidence& item) {
   if (expect_map(window, "a map {min, max}")) {
     MapFields bounds(reporter_, window);
-    const auto low = optional_quantity(bounds, "min", Dimension::Time);
-    const auto high = optional_quantity(bounds, "max", Dimension::Time);
-    if (low) item.time_zero_min = low->value;
-    if (high) item.time_zero_max = high->value;
-    if (low && high) {
-      require(*low, low->value <= high->value,
-              "must be <= max (" + si_text(high->value, Dimension::Time) + ")");
-    } else if (low) {
-      require(*low, low->value <= item.time_zero_max,
-              "must be <= the default max " + si_text(item.time_zero_max, Dimension::Time));
-    } else if (high) {
-      require(*high, high->value >= item.time_zero_min,
-              "must be >= the default min " + si_text(item.time_zero_min, Dimension::Time));
-    }
+    read_value(bounds, "min", Dimension::Time, &item.time_zero_min);
+    read_value(bounds, "max", Dimension::Time, &item.time_zero_max);
     bounds.finish();
   }
 }
@@ -109,12 +98,8 @@ bool CaseParser::read_edr_delta_v(const Field& delta_v, EdrEvidence& item) {
     if (const auto sigma = channels.optional("sigma")) {
       if (expect_map(*sigma, "a map {fraction, floor}")) {
         MapFields sigmas(reporter_, *sigma);
-        // 0 allowed: the pulse's +-10 % is carried by the recorder's gain.
-        if (const auto fraction = optional_quantity(sigmas, "fraction", Dimension::Dimensionless)) {
-          require_non_negative(*fraction, Dimension::Dimensionless);
-          item.delta_v_sigma_fraction = fraction->value;
-        }
-        read_positive(sigmas, "floor", Dimension::Speed, &item.delta_v_sigma_floor);
+        read_value(sigmas, "fraction", Dimension::Dimensionless, &item.delta_v_sigma_fraction);
+        read_value(sigmas, "floor", Dimension::Speed, &item.delta_v_sigma_floor);
         sigmas.finish();
       }
     }
@@ -138,36 +123,34 @@ std::optional<bool> CaseParser::read_on_off(const Field& field) {
 }
 
 // Pre-crash rows [t, speed, brake] with optional accelerator (fraction 0..1; null when not
-// recorded) and steering (steering-wheel angle) columns; t <= 0, not decreasing.
+// recorded) and steering (steering-wheel angle) columns (their ranges, and the order of the
+// times: EdrEvidence::validate, core/rules.cpp). Every row is kept, a time or speed not read as
+// kUnread, so that the rows keep the file's indices.
 void CaseParser::read_pre_crash(const Field& field, std::vector<EdrPreCrashSample>* samples) {
   if (!expect_sequence(field, "a list of rows [t, speed, brake, accelerator, steering]")) return;
   if (!within_count(field, limits::kMaxTableRows, "rows")) return;
   if (field.node.size() == 0) error(field, "needs at least 1 row [t, speed, brake]");
-  std::optional<Quantity> previous_time;
   for (std::size_t i = 0; i < field.node.size(); ++i) {
     const Field row = element(field, i);
+    EdrPreCrashSample& sample = samples->emplace_back();
+    sample.time = kUnread;
+    sample.speed = kUnread;
     if (!row.node.IsSequence() || row.node.size() < 3 || row.node.size() > 5) {
       error(row,
             "each row must be [t, speed, brake] with optional accelerator and steering, "
             "got " +
                 node_kind(row.node));
+      reporter_.unread(row.path);
       continue;
     }
-    EdrPreCrashSample sample;
     const auto time = read_quantity(element(row, 0), Dimension::Time);
     const auto speed = read_quantity(element(row, 1), Dimension::Speed);
-    const auto brake = read_on_off(element(row, 2));
-    bool ok = time && speed && brake;
-    if (time && !require(*time, time->value <= 0.0, "must be <= 0 s (before time zero)")) {
-      ok = false;
-    }
-    if (speed && !require_non_negative(*speed, Dimension::Speed)) ok = false;
+    sample.time = time ? time->value : kUnread;
+    sample.speed = speed ? speed->value : kUnread;
+    sample.brake = read_on_off(element(row, 2)).value_or(false);
     if (row.node.size() >= 4 && !row.node[3].IsNull()) {
       if (const auto accelerator = read_quantity(element(row, 3), Dimension::Dimensionless)) {
-        if (require(*accelerator, accelerator->value >= 0.0 && accelerator->value <= 1.0,
-                    "must be a fraction 0 .. 1 of full pedal")) {
-          sample.accelerator = accelerator->value;
-        }
+        sample.accelerator = accelerator->value;
       }
     }
     if (row.node.size() == 5 && !row.node[4].IsNull()) {
@@ -175,16 +158,6 @@ void CaseParser::read_pre_crash(const Field& field, std::vector<EdrPreCrashSampl
         sample.steering = steering->value;
       }
     }
-    if (!ok) continue;
-    if (previous_time && time->value < previous_time->value) {
-      error(row, "times must not decrease: t = " + time->written +
-                     " comes after t = " + previous_time->written);
-    }
-    previous_time = time;
-    sample.time = time->value;
-    sample.speed = speed->value;
-    sample.brake = *brake;
-    samples->push_back(sample);
   }
 }
 
@@ -226,11 +199,12 @@ void CaseParser::read_rest(const Field& field, std::vector<RestEvidence>& items)
       }
     }
   }
+  // The sigmas' ranges: RestEvidence::validate (core/rules.cpp).
   if (const auto sigma = map.optional("sigma")) {
     if (expect_map(*sigma, "a map {position, heading}")) {
       MapFields sigmas(reporter_, *sigma);
-      read_positive(sigmas, "position", Dimension::Length, &item.sigma_position);
-      read_positive(sigmas, "heading", Dimension::Angle, &item.sigma_heading);
+      read_value(sigmas, "position", Dimension::Length, &item.sigma_position);
+      read_value(sigmas, "heading", Dimension::Angle, &item.sigma_heading);
       sigmas.finish();
     }
   }
@@ -270,7 +244,7 @@ void CaseParser::read_mark(const Field& field) {
       error(*points, "needs at least 1 point");
     }
   }
-  read_positive(map, "sigma", Dimension::Length, &item.sigma);
+  read_value(map, "sigma", Dimension::Length, &item.sigma);  // > 0: MarkEvidence::validate
   map.finish();
 }
 
@@ -293,11 +267,8 @@ void CaseParser::read_crush(const Field& field) {
       }
     }
   }
-  if (const auto width = required_quantity(map, "width", Dimension::Length)) {
-    require_positive_within(*width, limits::kMinBodyLength, limits::kMaxCrushWidth,
-                            Dimension::Length);
-    item.width = width->value;
-  }
+  // The ranges of every value: CrushEvidence::validate (core/rules.cpp).
+  read_required_value(map, "width", Dimension::Length, &item.width);
   if (const auto offset = optional_quantity(map, "offset", Dimension::Length)) {
     item.offset = offset->value;
   }
@@ -306,14 +277,10 @@ void CaseParser::read_crush(const Field& field) {
     if (expect_sequence(*depths, "a list of crush depths [C1, ..., Cn]") &&
         within_count(*depths, limits::kMaxListEntries, "depths")) {
       depth_count = depths->node.size();
+      // Each depth kept, one not read as kUnread, so that the depths keep the file's indices.
       for (std::size_t i = 0; i < depths->node.size(); ++i) {
-        if (const auto depth = read_quantity(element(*depths, i), Dimension::Length)) {
-          if (require_non_negative(*depth, Dimension::Length)) {
-            require(*depth, depth->value <= limits::kMaxCrushDepth,
-                    "must be <= " + si_text(limits::kMaxCrushDepth, Dimension::Length));
-          }
-          item.depths.push_back(depth->value);
-        }
+        const auto depth = read_quantity(element(*depths, i), Dimension::Length);
+        item.depths.push_back(depth ? depth->value : kUnread);
       }
       if (*depth_count < 2) {
         error(*depths, "needs at least 2 depths (C1..Cn), got " + std::to_string(*depth_count));
@@ -326,9 +293,7 @@ void CaseParser::read_crush(const Field& field) {
     if (expect_sequence(*stiffness, "a list of zone stiffnesses [{A, B}, ...]") &&
         within_count(*stiffness, limits::kMaxListEntries, "zone stiffnesses")) {
       for (std::size_t i = 0; i < stiffness->node.size(); ++i) {
-        if (const auto zone = read_crash3_stiffness(element(*stiffness, i))) {
-          item.zone_stiffness.push_back(*zone);
-        }
+        item.zone_stiffness.push_back(read_crash3_stiffness(element(*stiffness, i)));
       }
       const std::size_t count = stiffness->node.size();
       if (depth_count && *depth_count >= 2 && count != *depth_count - 1) {
@@ -338,7 +303,7 @@ void CaseParser::read_crush(const Field& field) {
       }
     }
   }
-  read_positive(map, "sigma", Dimension::Length, &item.sigma);
+  read_value(map, "sigma", Dimension::Length, &item.sigma);
   map.finish();
 }
 
@@ -371,9 +336,10 @@ void CaseParser::read_departure(const Field& field) {
   if (const auto direction = required_quantity(map, "direction", Dimension::Angle)) {
     item.direction = direction->value;
   }
-  if (const auto speed = optional_quantity(map, "speed", Dimension::Speed)) {
-    require_non_negative(*speed, Dimension::Speed);
-    item.speed = speed->value;
+  // The ranges: DepartureEvidence::validate (core/rules.cpp).
+  if (const auto speed = map.optional("speed")) {
+    const auto value = read_quantity(*speed, Dimension::Speed);
+    item.speed = value ? value->value : kUnread;
   }
   if (const auto yaw_rate = optional_quantity(map, "yaw_rate", Dimension::AngularRate)) {
     item.yaw_rate = yaw_rate->value;
@@ -381,9 +347,9 @@ void CaseParser::read_departure(const Field& field) {
   if (const auto sigma = map.optional("sigma")) {
     if (expect_map(*sigma, "a map {direction, speed, yaw_rate}")) {
       MapFields sigmas(reporter_, *sigma);
-      read_positive(sigmas, "direction", Dimension::Angle, &item.sigma_direction);
-      read_positive(sigmas, "speed", Dimension::Speed, &item.sigma_speed);
-      read_positive(sigmas, "yaw_rate", Dimension::AngularRate, &item.sigma_yaw_rate);
+      read_value(sigmas, "direction", Dimension::Angle, &item.sigma_direction);
+      read_value(sigmas, "speed", Dimension::Speed, &item.sigma_speed);
+      read_value(sigmas, "yaw_rate", Dimension::AngularRate, &item.sigma_yaw_rate);
       sigmas.finish();
     }
   }
@@ -397,12 +363,9 @@ void CaseParser::read_scalar(const Field& field, std::vector<ScalarEvidence>& it
   MapFields map(reporter_, field);
   const auto vehicle = read_vehicle_reference(map);
   if (vehicle) item.vehicle = *vehicle;
-  const auto value = required_quantity(map, "value", Dimension::Speed);
-  if (value) {
-    require_non_negative(*value, Dimension::Speed);
-    item.value = value->value;
-  }
-  read_positive(map, "sigma", Dimension::Speed, &item.sigma);
+  // The ranges: ScalarEvidence::validate (core/rules.cpp).
+  read_required_value(map, "value", Dimension::Speed, &item.value);
+  read_value(map, "sigma", Dimension::Speed, &item.sigma);
   map.finish();
 }
 

@@ -108,7 +108,7 @@ class CaseParser {
   void read_tracks(MapFields& map, const Field& field, Geometry& geometry);
   void read_tires(const Field& field, TireProperties& tires);
   std::optional<Structure> read_structure(const Field& field);
-  std::optional<Crash3Stiffness> read_crash3_stiffness(const Field& field);
+  Crash3Stiffness read_crash3_stiffness(const Field& field);
   void read_restitution(const Field& field, Restitution& restitution);
   void read_controls(const Field& field, Controls& controls);
   template <std::size_t N>

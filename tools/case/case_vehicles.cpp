@@ -281,16 +281,15 @@ std::optional<Structure> CaseParser::read_structure(const Field& field) {
   return structure;
 }
 
-std::optional<Crash3Stiffness> CaseParser::read_crash3_stiffness(const Field& field) {
-  if (!expect_map(field, "a map {A, B}")) return std::nullopt;
+// CRASH3 {A, B}, a value not read as kUnread (their ranges: Structure::validate and
+// CrushEvidence::validate, core/rules.cpp).
+Crash3Stiffness CaseParser::read_crash3_stiffness(const Field& field) {
+  Crash3Stiffness stiffness{kUnread, kUnread};
+  if (!expect_map(field, "a map {A, B}")) return stiffness;
   MapFields map(reporter_, field);
-  Crash3Stiffness stiffness;
-  const auto a = required_quantity(map, "A", Dimension::ForcePerLength);
-  const auto b = required_quantity(map, "B", Dimension::ForcePerArea);
-  if (a) stiffness.A = a->value;
-  if (b) stiffness.B = b->value;
+  read_required_value(map, "A", Dimension::ForcePerLength, &stiffness.A);
+  read_required_value(map, "B", Dimension::ForcePerArea, &stiffness.B);
   map.finish();
-  if (!a || !b) return std::nullopt;
   return stiffness;
 }
 
