@@ -91,11 +91,15 @@ inline constexpr double kMaxSteps = 1.0e6;
 inline constexpr std::int64_t kMaxStarts = 1000;
 inline constexpr int kMaxMonteCarloSamples = 10000;
 // Posterior samples: each is a simulation (about 2 ms), so a million is about half an hour on
-// one core.
+// one core; the sampler's walkers, at least a pair (each moves against another), and at most as
+// many as a step can evaluate in a reasonable time.
 inline constexpr int kMaxPosteriorSamples = 1000000;
+inline constexpr int kMinPosteriorWalkers = 2;
+inline constexpr int kMaxPosteriorWalkers = 10000;
 inline constexpr int kMaxThreads = 256;
 // The guards of one fit's run (fit.max_wall_seconds, fit.max_evaluations): a week of wall-clock
 // time, and ten million evaluations (about six hours at 2 ms each).
+inline constexpr double kMinFitWallSeconds = 1.0e-3;    // s
 inline constexpr double kMaxFitWallSeconds = 604800.0;  // s
 inline constexpr std::int64_t kMaxFitEvaluations = 10000000;
 

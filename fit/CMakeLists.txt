@@ -5,6 +5,7 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED CONFIG)
 
 add_library(smacfit_fit
+  fit_spec.cpp
   unknown_kinds.cpp
   parameters.cpp
   residuals.cpp

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/problem.h"
 #include "core/units.h"
 #include "fit/unknown_kinds.h"
 
@@ -60,10 +61,10 @@ struct ModelUncertaintySpec {
 // fit.posterior (project extension, fit/fit.md "Posterior sampling"): the posterior sampled
 // after the fit.
 struct PosteriorSpec {
-  int samples = 0;  // kept samples; 0: not sampled (unless --posterior asks)
+  std::optional<int> samples;  // kept samples; unset: not sampled (unless --posterior asks)
   // `samples: auto`: run until converged, at most limits::kMaxPosteriorSamples kept samples.
   bool until_converged = false;
-  int walkers = 0;                    // 0: the default
+  std::optional<int> walkers;         // unset: the default
   std::optional<std::uint64_t> seed;  // default: fit.random_seed
 };
 
@@ -75,10 +76,19 @@ struct FitSpec {
   int starts = 16;
   std::uint64_t random_seed = 1;
   std::vector<UncertainInput> uncertain;  // fit.uncertain (project extension)
-  // Guards on the run (FitOptions, fit/fit.md "Limits of a run"); 0 is none.
-  double max_wall_seconds = 0;  // s
-  long max_evaluations = 0;
+  // Guards on the run (FitOptions, fit/fit.md "Limits of a run"); unset is none.
+  std::optional<double> max_wall_seconds;  // s
+  std::optional<long> max_evaluations;
   PosteriorSpec posterior;
+
+  // The fit block's own rules, at the case format's paths ("fit.starts",
+  // "fit.unknowns[1].prior.sd", "fit.uncertain[0].max"): starts, the guards of a run and the
+  // posterior's samples and walkers within their limits (core/limits.h); each unknown's min <=
+  // max, a within > 0, a prior's sd > 0 (and a factor's mean > 0; a speed's prior with a mean);
+  // each uncertain input over 0 <= min < max; the model uncertainty's sds >= 0. Every value is
+  // finite. (The unknowns' names, vehicles and what they need of the case are the reader's; the
+  // ranges build_parameters makes of them are its own.)
+  std::vector<Problem> validate() const;
 };
 
 }  // namespace smacfit

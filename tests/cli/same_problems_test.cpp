@@ -63,6 +63,13 @@ const Fixture kFixtures[] = {
     {"crush_of_an_unknown_vehicle_with_a_negative_depth",
      "{vehicle: V1, side: front, width: 1.17, offset: 0.36,\n       depths: [0.10",
      "{vehicle: V9, side: front, width: 1.17, offset: 0.36,\n       depths: [-0.10"},
+    // The fit block's (FitSpec::validate, fit/fit_spec.cpp).
+    {"unknown_range_upside_down", "{name: V1.speed, min: 0, max: 30}",
+     "{name: V1.speed, min: 40, max: 30}"},
+    {"prior_without_a_spread", "{name: V2.speed, min: 0, max: 30}",
+     "{name: V2.speed, min: 0, max: 30, prior: {mean: 8, sd: 0}}"},
+    {"no_start_at_all", "starts: 16", "starts: 0"},
+    {"posterior_of_no_samples", "random_seed: 1", "random_seed: 1\n  posterior: {samples: 0}"},
     // A problem of the reader's own and a range problem, listed together.
     {"a_type_and_a_range_together", "geometry: {length: 5.41, width: 1.96",
      "geometry: {length: long, width: -1.96"},

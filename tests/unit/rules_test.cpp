@@ -802,5 +802,55 @@ TEST(FitOptionsRules, SameShapeAsTheModels) {
   EXPECT_TRUE(only(o.validate(), "seeds", "one name per seed"));
 }
 
+// The fit block's rules (fit/fit_spec.cpp), in the same shape, at the case format's paths.
+TEST(FitSpecRules, SettingsUnknownsAndUncertainInputs) {
+  FitSpec valid;
+  UnknownSpec speed;
+  speed.name = "V1.speed";
+  speed.min = 0.0;
+  speed.max = 30.0;
+  speed.prior = PriorSpec{10.0, 2.0};
+  UnknownSpec stiffness;
+  stiffness.name = "V1.stiffness";
+  stiffness.kind = UnknownKind::StiffnessScale;
+  stiffness.prior = PriorSpec{1.0, 0.3};
+  valid.unknowns = {speed, stiffness};
+  valid.uncertain = {
+      UncertainInput{"surface.friction", UnknownKind::SurfaceFriction, -1, 0.6, 0.8}};
+  EXPECT_TRUE(none(valid.validate()));
+  const auto broken = [&valid](auto edit) {
+    FitSpec s = valid;
+    edit(s);
+    return s.validate();
+  };
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.starts = 0; }), "fit.starts", "must be >= 1, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.starts = 1001; }), "fit.starts",
+                   "must be at most 1000 (each start is a local search), got 1001"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.max_evaluations = 0; }), "fit.max_evaluations",
+                   "must be between 1 and 10000000, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.max_wall_seconds = 1e-4; }), "fit.max_wall_seconds",
+                   "must be between 0.001 s and 604800 s, got 0.0001 s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.posterior.samples = 0; }), "fit.posterior.samples",
+                   "must be between 1 and 1000000, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.posterior.walkers = 1; }), "fit.posterior.walkers",
+                   "must be between 2 and 10000, got 1"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].min = 40.0; }), "fit.unknowns[0].min",
+                   "must be <= max (30 m/s), got 40 m/s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].within = 0.0; }), "fit.unknowns[0].within",
+                   "must be > 0 m/s, got 0 m/s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].prior->sd = -1.0; }),
+                   "fit.unknowns[0].prior.sd", "must be > 0 m/s, got -1 m/s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].prior->mean.reset(); }),
+                   "fit.unknowns[0].prior", "a prior on a speed needs its mean"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[1].prior->mean = 0.0; }),
+                   "fit.unknowns[1].prior.mean", "must be > 0, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.uncertain[0].max = 0.5; }), "fit.uncertain[0].max",
+                   "must be > min (0.6), got 0.5"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.uncertain[0].min = kNaN; }), "fit.uncertain[0].min",
+                   "must be finite, got nan"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.model_uncertainty.crush_offset_sd = -0.01; }),
+                   "fit.model_uncertainty.crush_offset", "must be >= 0 m, got -0.01 m"));
+}
+
 }  // namespace
 }  // namespace smacfit

@@ -270,34 +270,6 @@ void CaseParser::error(const Quantity& quantity, const std::string& message) {
   reporter_.error(quantity.mark, quantity.path, message);
 }
 
-// Reports `requirement` (e.g. "must be > 0 kg") with the value as written, unless `holds`.
-bool CaseParser::require(const Quantity& quantity, bool holds, const std::string& requirement) {
-  if (!holds) error(quantity, requirement + ", got " + quantity.written);
-  return holds;
-}
-
-bool CaseParser::require_positive(const Quantity& quantity, Dimension dimension) {
-  return require(quantity, quantity.value > 0, "must be > " + si_text(0, dimension));
-}
-
-bool CaseParser::require_non_negative(const Quantity& quantity, Dimension dimension) {
-  return require(quantity, quantity.value >= 0, "must be >= " + si_text(0, dimension));
-}
-
-// > 0, and within [low, high] (core/limits.h): a value outside is not any real vehicle's,
-// and would take the arithmetic out of the finite range.
-bool CaseParser::require_positive_within(const Quantity& quantity, double low, double high,
-                                         Dimension dimension) {
-  if (!require_positive(quantity, dimension)) return false;
-  return require(quantity, quantity.value >= low && quantity.value <= high,
-                 "must be between " + si_text(low, dimension) + " and " + si_text(high, dimension));
-}
-
-bool CaseParser::require_body_length(const Quantity& quantity) {
-  return require_positive_within(quantity, limits::kMinBodyLength, limits::kMaxBodyLength,
-                                 Dimension::Length);
-}
-
 bool CaseParser::expect_map(const Field& field, std::string_view what) {
   if (field.node.IsMap()) return true;
   error(field, "expected " + std::string(what) + ", got " + node_kind(field.node));
@@ -405,15 +377,6 @@ void CaseParser::read_required_value(MapFields& map, std::string_view key, Dimen
   *target = quantity ? quantity->value : kUnread;
 }
 
-// Optional quantity that must be > 0; stores the SI value in `target` when given.
-void CaseParser::read_positive(MapFields& map, std::string_view key, Dimension dimension,
-                               double* target) {
-  if (const auto quantity = optional_quantity(map, key, dimension)) {
-    require_positive(*quantity, dimension);
-    *target = quantity->value;
-  }
-}
-
 std::optional<Vec2> CaseParser::read_point(const Field& field) {
   if (!field.node.IsSequence() || field.node.size() != 2) {
     error(field, "expected a point [x, y], got " + node_kind(field.node));
@@ -514,17 +477,22 @@ std::optional<bool> CaseParser::read_bool(const Field& field) {
   return std::nullopt;
 }
 
-// A whole number within [low, high] at `field`, or nullopt (reported).
-std::optional<std::int64_t> CaseParser::read_count(const Field& field, std::int64_t low,
-                                                   std::int64_t high) {
-  const auto count = read_integer(field);
-  if (!count) return std::nullopt;
-  if (*count < low || *count > high) {
-    error(field, "must be between " + std::to_string(low) + " and " + std::to_string(high) +
-                     ", got " + std::to_string(*count));
+// A seed at `field`: a whole number >= 0 (its type is unsigned), or nullopt (reported).
+std::optional<std::uint64_t> CaseParser::read_seed(const Field& field) {
+  const auto value = read_integer(field);
+  if (!value) return std::nullopt;
+  if (*value < 0) {
+    error(field, "must be >= 0, got " + field.node.Scalar());
     return std::nullopt;
   }
-  return count;
+  return static_cast<std::uint64_t>(*value);
+}
+
+// A whole number as an int: one beyond an int's range as the nearest it holds, which is beyond
+// any limit of the rules too (they quote the file's text, not this).
+int saturated_int(std::int64_t value) {
+  return static_cast<int>(std::clamp<std::int64_t>(value, std::numeric_limits<int>::min(),
+                                                   std::numeric_limits<int>::max()));
 }
 
 }  // namespace smacfit::case_reading

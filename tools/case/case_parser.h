@@ -30,6 +30,8 @@ namespace smacfit::case_reading {
 // reported): no number, so that no rule compares another value with it.
 inline constexpr double kUnread = std::numeric_limits<double>::quiet_NaN();
 
+int saturated_int(std::int64_t value);
+
 class CaseParser {
  public:
   CaseParser(Reporter& reporter, CaseFile& case_file, UnitLog& units_written)
@@ -61,12 +63,6 @@ class CaseParser {
 
   void error(const Field& field, const std::string& message);
   void error(const Quantity& quantity, const std::string& message);
-  bool require(const Quantity& quantity, bool holds, const std::string& requirement);
-  bool require_positive(const Quantity& quantity, Dimension dimension);
-  bool require_non_negative(const Quantity& quantity, Dimension dimension);
-  bool require_positive_within(const Quantity& quantity, double low, double high,
-                               Dimension dimension);
-  bool require_body_length(const Quantity& quantity);
   bool expect_map(const Field& field, std::string_view what);
   bool expect_sequence(const Field& field, std::string_view what);
   std::optional<std::string> read_text(const Field& field);
@@ -80,7 +76,6 @@ class CaseParser {
   void read_value(MapFields& map, std::string_view key, Dimension dimension, double* target);
   void read_required_value(MapFields& map, std::string_view key, Dimension dimension,
                            double* target);
-  void read_positive(MapFields& map, std::string_view key, Dimension dimension, double* target);
   std::optional<Vec2> read_point(const Field& field);
   bool within_count(const Field& list, std::size_t limit, std::string_view what);
   std::vector<Vec2> read_points(const Field& field, std::size_t limit = limits::kMaxPoints);
@@ -88,7 +83,7 @@ class CaseParser {
   std::optional<int> read_vehicle_reference(MapFields& map);
   std::string defined_vehicles() const;
   std::optional<bool> read_bool(const Field& field);
-  std::optional<std::int64_t> read_count(const Field& field, std::int64_t low, std::int64_t high);
+  std::optional<std::uint64_t> read_seed(const Field& field);
 
   // ---- vehicles: geometry, tires, structure, controls, steering, trailer (case_vehicles.cpp)
 
@@ -179,10 +174,10 @@ class CaseParser {
   void read_run_guards(MapFields& map);
   void read_model_uncertainty(const Field& field);
   std::optional<PriorSpec> read_prior(const Field& field, UnknownKind kind);
-  bool read_unknown_vehicle(const Field& name_field, const std::string& vehicle_id,
+  void read_unknown_vehicle(const Field& name_field, const std::string& vehicle_id,
                             UnknownKind kind, UnknownSpec& unknown);
-  std::optional<UnknownSpec> read_unknown(const Field& field,
-                                          std::map<std::string, std::string>& seen);
+  void read_unknown(const Field& field, std::map<std::string, std::string>& seen,
+                    UnknownSpec& unknown);
 
   Reporter& reporter_;
   const CaseFile& case_file_;  // for the locations of the fields

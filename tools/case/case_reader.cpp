@@ -125,8 +125,11 @@ std::string CaseParser::file_path(const std::string& model_path) const {
 // only add to a count: they are not applied.
 void CaseParser::add_rule_problems() {
   if (reporter_.count() >= limits::kMaxProblems) return;
+  std::vector<Problem> problems = scenario_.validate(RuleSet::Case);
+  // The fit block's own (fit/fit_spec.cpp); the rest of what a fit needs is the fit command's.
+  for (Problem& problem : fit_.validate()) problems.push_back(std::move(problem));
   std::set<std::pair<std::string, std::string>> told;
-  for (Problem& problem : scenario_.validate(RuleSet::Case)) {
+  for (Problem& problem : problems) {
     problem.field = file_path(problem.field);
     if (reporter_.settled(problem.field)) continue;
     if (!told.emplace(problem.field, problem.message).second) continue;

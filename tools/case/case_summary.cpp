@@ -720,11 +720,11 @@ void describe_fit(std::ostringstream& out, const Echo& e, const Scenario& scenar
                   const FitSpec& fit) {
   out << "Fit: optimizer " << fit.optimizer << ", " << fit.starts << " start"
       << (fit.starts == 1 ? "" : "s") << ", random seed " << fit.random_seed << "\n";
-  if (fit.max_wall_seconds > 0) {
-    out << "  the run stops after " << number(fit.max_wall_seconds) << " s of wall-clock time\n";
+  if (fit.max_wall_seconds) {
+    out << "  the run stops after " << number(*fit.max_wall_seconds) << " s of wall-clock time\n";
   }
-  if (fit.max_evaluations > 0) {
-    out << "  the run stops after " << fit.max_evaluations << " evaluations\n";
+  if (fit.max_evaluations) {
+    out << "  the run stops after " << *fit.max_evaluations << " evaluations\n";
   }
   describe_unknowns(out, e, fit);
   // What the fit will vary, with the default nuisance parameters and every prior as it will

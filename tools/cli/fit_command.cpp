@@ -20,7 +20,7 @@ int run_fit_command(const FitCommandOptions& options) {
   if (!report_case_problems(read, options.case_path, std::cerr)) return kExitBadInput;
   const CaseFile& case_file = read.case_file;
   if (!options.chain_path.empty() && options.posterior == 0 && !options.posterior_until_converged &&
-      case_file.fit.posterior.samples == 0) {
+      !case_file.fit.posterior.samples) {
     std::cerr << "smacfit: --chain: no posterior to write; give --posterior N (or fit.posterior "
                  "in the case); nothing was run or written\n";
     return kExitBadInput;

@@ -34,11 +34,12 @@ std::optional<PosteriorOptions> posterior_options(const FitSpec& spec, const Fit
   } else if (run.posterior > 0) {
     options.samples = run.posterior;
   } else {
-    options.samples = spec.posterior.samples;
+    options.samples = spec.posterior.samples.value_or(0);
     options.until_converged = spec.posterior.until_converged;
   }
   if (options.samples <= 0) return std::nullopt;
-  options.walkers = run.posterior_walkers > 0 ? run.posterior_walkers : spec.posterior.walkers;
+  options.walkers =
+      run.posterior_walkers > 0 ? run.posterior_walkers : spec.posterior.walkers.value_or(0);
   options.seed = spec.posterior.seed.value_or(fit_seed);
   options.threads = run.threads;
   options.cancel = run.cancel;
@@ -88,9 +89,9 @@ FitPlan plan_fit(const CaseFile& case_file, const FitRunOptions& options) {
   fit_options.starts = case_file.fit.starts;
   fit_options.random_seed = options.random_seed.value_or(case_file.fit.random_seed);
   fit_options.threads = options.threads;
-  fit_options.max_evaluations = case_file.fit.max_evaluations;
+  fit_options.max_evaluations = case_file.fit.max_evaluations.value_or(0);
   fit_options.cancel = options.cancel;
-  fit_options.max_wall_seconds = case_file.fit.max_wall_seconds;
+  fit_options.max_wall_seconds = case_file.fit.max_wall_seconds.value_or(0.0);
   if (options.max_wall_seconds > 0 && (fit_options.max_wall_seconds == 0 ||
                                        options.max_wall_seconds < fit_options.max_wall_seconds)) {
     fit_options.max_wall_seconds = options.max_wall_seconds;
