@@ -627,6 +627,12 @@ std::vector<Problem> Vehicle::validate(RuleSet set) const {
 std::vector<Problem> FrictionZone::validate() const {
   Rules rules;
   rules.finite_non_negative("friction", friction, Dimension::Dimensionless);
+  // A half plane's line needs a direction (a point that is no number is its own problem).
+  if (kind == Kind::HalfPlane && line_from == line_to) {
+    rules.add("half_plane.through", "the two points must differ, got (" +
+                                        number_text(line_from.x()) + ", " +
+                                        number_text(line_from.y()) + ") twice");
+  }
   return rules.take();
 }
 
@@ -1006,6 +1012,15 @@ std::vector<Problem> Scenario::validate(RuleSet set) const {
   for (std::size_t i = 0; i < start.size() && i < vehicles.size(); ++i) {
     std::vector<Problem> problems = start[i].validate(set);
     if (!problems.empty()) rules.part("start." + vehicles[i].id, std::move(problems));
+    // A case's fixed object does not move (a run ignores its start's speed and yaw rate).
+    const StartState& s = start[i];
+    const bool moving = (std::isfinite(s.speed) && s.speed != 0.0) ||
+                        (std::isfinite(s.yaw_rate) && s.yaw_rate != 0.0);
+    if (rules.of_a_case() && vehicles[i].fixed && moving) {
+      rules.add("start." + vehicles[i].id, "vehicle '" + vehicles[i].id +
+                                               "' is a fixed object: its speed and yaw_rate "
+                                               "must be 0");
+    }
   }
   const int vehicle_count = static_cast<int>(vehicles.size());
   // Each constraint's own rules, whichever vehicles it joins.

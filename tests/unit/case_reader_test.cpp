@@ -1907,6 +1907,17 @@ TEST(CaseReaderErrors, ARecordersRangesAtTheirFields) {
                     "times must not decrease: t = -2 s comes after t = -1 s");
 }
 
+// A fixed object never moves: a start that gives it a speed is refused, at its start entry.
+TEST(CaseReaderErrors, AFixedObjectsStartHasNoSpeed) {
+  std::string text = kMinimal;
+  text.replace(text.find("start:"), 0,
+               "  - id: wall\n    fixed: true\n    geometry: {length: 1, width: 4}\n");
+  text += "  wall: {x: 30, speed: 5}\n";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "start.wall", position_of(text, "{x: 30"),
+                         "vehicle 'wall' is a fixed object: its speed and yaw_rate must be 0");
+}
+
 TEST(CaseReader, TrailerWheelValuesAsAllOrPerWheel) {
   std::string text = kArticulated;
   replace_once(text, "cornering_stiffness: \"8000 lb/rad\"",

@@ -503,6 +503,10 @@ TEST(SurfaceRules, FrictionDecrementAndZones) {
   s = valid;
   s.zones[1].friction = -0.2;
   EXPECT_TRUE(only(s.validate(), "zones[1].friction", "got -0.2"));
+  s = valid;
+  s.zones[0].line_to = s.zones[0].line_from;  // a half plane's line needs a direction
+  EXPECT_TRUE(only(s.validate(), "zones[0].half_plane.through",
+                   "the two points must differ, got (0, 0) twice"));
 }
 
 TEST(ConstraintRules, ItsPartsAndWindow) {
@@ -718,6 +722,15 @@ TEST(ScenarioRules, EveryPartAtItsCaseFormatPath) {
   EXPECT_TRUE(only(broken([](Scenario& s) { s.start[1].speed = kNaN; }), "start.V2.speed",
                    "must be finite, got nan"));
   EXPECT_TRUE(only(broken([](Scenario& s) { s.start[0].yaw_rate = kInf; }), "start.V1.yaw_rate"));
+  // A case's fixed object does not move.
+  Scenario moving_wall = valid;
+  moving_wall.vehicles[1] = testing::fixed_barrier("wall", 1.0, 6.0);
+  moving_wall.start[1].yaw_rate = 0.1;
+  EXPECT_TRUE(none(moving_wall.validate()));
+  EXPECT_TRUE(only(moving_wall.validate(RuleSet::Case), "start.wall",
+                   "vehicle 'wall' is a fixed object: its speed and yaw_rate must be 0"));
+  moving_wall.start[1].yaw_rate = 0;
+  EXPECT_TRUE(none(moving_wall.validate(RuleSet::Case)));
   // A case's start speed >= 0; a run (a fit exploring a speed's range) takes one below.
   Scenario backwards = valid;
   backwards.start[1].speed = -1;

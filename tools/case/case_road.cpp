@@ -60,18 +60,13 @@ void CaseParser::read_half_plane(const Field& field, FrictionZone& zone) {
   MapFields map(reporter_, field);
   if (const auto through = map.required("through")) {
     if (through->node.IsSequence() && through->node.size() == 2) {
-      const auto from = read_point(element(*through, 0));
-      const auto to = read_point(element(*through, 1));
-      if (from && to) {
-        zone.line_from = *from;
-        zone.line_to = *to;
-        if (*from == *to) {
-          error(*through, "the two points must differ, got (" + number_text(from->x()) + ", " +
-                              number_text(from->y()) + ") twice");
-        }
-      }
+      // Two distinct points: FrictionZone::validate (core/rules.cpp); one not read is kUnread.
+      const Vec2 unread(kUnread, kUnread);
+      zone.line_from = read_point(element(*through, 0)).value_or(unread);
+      zone.line_to = read_point(element(*through, 1)).value_or(unread);
     } else {
       error(*through, "expected two points [[x, y], [x, y]], got " + node_kind(through->node));
+      reporter_.unread(through->path);
     }
   }
   if (const auto side = map.required("side")) {
@@ -93,11 +88,8 @@ void CaseParser::read_start(const Field& field) {
     const std::string& id = scenario_.vehicles[i].id;
     if (id.empty()) continue;
     if (const auto state = map.optional(id)) {
+      // A fixed object's speed and yaw rate 0: Scenario::validate (core/rules.cpp).
       read_start_state(*state, scenario_.vehicles[i], scenario_.start[i]);
-      const StartState& start = scenario_.start[i];
-      if (scenario_.vehicles[i].fixed && (start.speed != 0.0 || start.yaw_rate != 0.0)) {
-        error(*state, "vehicle '" + id + "' is a fixed object: its speed and yaw_rate must be 0");
-      }
     } else {
       reporter_.error(field.mark, join_path(field.path, id),
                       "no start state for vehicle '" + id + "'; every vehicle needs one");
