@@ -305,6 +305,10 @@ BROKEN_FIELDS = [
     ("heading_not_a_number", "heading: 0, speed: 8.8", "heading: north, speed: 8.8"),
     ("crush_of_an_unknown_vehicle", "{vehicle: V1, side: front", "{vehicle: V9, side: front"),
     ("crush_deeper_than_a_car", "depths: [0.10, 0.14", "depths: [12.10, 0.14"),
+    ("unknown_range_upside_down", "{name: V1.speed, min: 0, max: 30}",
+     "{name: V1.speed, min: 40, max: 30}"),
+    ("a_type_and_a_range_together", "geometry: {length: 5.41, width: 1.96",
+     "geometry: {length: long, width: -1.96"),
 ]
 
 
