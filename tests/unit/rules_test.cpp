@@ -503,6 +503,10 @@ TEST(SurfaceRules, FrictionDecrementAndZones) {
   s = valid;
   s.zones[1].friction = -0.2;
   EXPECT_TRUE(only(s.validate(), "zones[1].friction", "got -0.2"));
+  s = valid;
+  s.zones[0].line_to = s.zones[0].line_from;  // a half plane's line needs a direction
+  EXPECT_TRUE(only(s.validate(), "zones[0].half_plane.through",
+                   "the two points must differ, got (0, 0) twice"));
 }
 
 TEST(ConstraintRules, ItsPartsAndWindow) {
@@ -596,7 +600,10 @@ TEST(EvidenceRules, EveryItemRefersToAVehicleItHas) {
   Evidence valid;
   valid.rest = {RestEvidence{}};
   valid.marks = {MarkEvidence{0, static_cast<int>(Wheel::RR), {Vec2(0, 0)}, 0.2}};
-  valid.crush = {CrushEvidence{}};
+  CrushEvidence profile;  // a valid profile of V1's front: its references are what is judged
+  profile.width = 1.2;
+  profile.depths = {0.1, 0.2};
+  valid.crush = {profile};
   EdrEvidence edr;
   edr.vehicle = 0;
   valid.edr = {edr};
@@ -636,6 +643,62 @@ TEST(EvidenceRules, EveryItemRefersToAVehicleItHas) {
   EXPECT_TRUE(only(e.validate(vehicles), "edr[0].vehicle", "is a fixed object"));
 }
 
+// Each item's own values, at its index: a run's sigmas > 0 and every value finite (a measurement
+// with its noise may be below 0); a case's speeds and depths >= 0, a recorder's window and rows in
+// order, its crush within the limits of core/limits.h.
+TEST(EvidenceRules, EachItemsOwnValuesAtItsIndex) {
+  const std::vector<Vehicle> vehicles = {testing::crash_car("V1")};
+  Evidence valid;
+  valid.rest = {RestEvidence{}};
+  CrushEvidence profile;
+  profile.width = 1.2;
+  profile.depths = {0.1, 0.2, 0.15};
+  profile.zone_stiffness = {Crash3Stiffness{3.0e4, 1.0e6}, Crash3Stiffness{3.0e4, 1.0e6}};
+  valid.crush = {profile};
+  valid.departure = {DepartureEvidence{}};
+  valid.delta_v = {ScalarEvidence{0, 5.0, 1.0}};
+  EdrEvidence edr;
+  edr.pre_crash = {EdrPreCrashSample{-1.0, 12.0, false, 0.3, std::nullopt},
+                   EdrPreCrashSample{-0.5, 11.0, true, std::nullopt, std::nullopt}};
+  valid.edr = {edr};
+  EXPECT_TRUE(none(valid.validate(vehicles, RuleSet::Case)));
+  const auto broken = [&](auto edit, RuleSet set = RuleSet::Run) {
+    Evidence e = valid;
+    edit(e);
+    return e.validate(vehicles, set);
+  };
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.rest[0].sigma_heading = 0; }),
+                   "rest[0].sigma.heading", "must be > 0 deg, got 0 deg"));
+  constexpr RuleSet kCase = RuleSet::Case;
+  EXPECT_TRUE(none(broken([](Evidence& e) { e.crush[0].depths[1] = -0.1; })));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].depths[1] = -0.1; }, kCase),
+                   "crush[0].depths[1]", "must be >= 0 m, got -0.1 m"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].depths[1] = kInf; }), "crush[0].depths[1]",
+                   "must be finite"));
+  EXPECT_TRUE(none(broken([](Evidence& e) { e.crush[0].depths[2] = 11; })));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].depths[2] = 11; }, kCase),
+                   "crush[0].depths[2]", "must be <= 10 m, got 11 m"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].width = 150; }, kCase), "crush[0].width",
+                   "must be between 0.01 m and 100 m, got 150 m"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].zone_stiffness[1].B = 0; }),
+                   "crush[0].stiffness[1].B", "must be finite and > 0 N/m^2, got 0 N/m^2"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.departure[0].speed = -1.0; }, kCase),
+                   "departure[0].speed", "must be >= 0 m/s, got -1 m/s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.delta_v[0].sigma = kNaN; }), "delta_v[0].sigma",
+                   "must be finite, got nan"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].time_zero_min = 0.05; }, kCase),
+                   "edr[0].time_zero.min", "must be <= max (0.02 s), got 0.05 s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].pre_crash[1].time = 0.5; }, kCase),
+                   "edr[0].pre_crash[1][0]", "must be <= 0 s (before time zero), got 0.5 s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].pre_crash[1].time = -2.0; }, kCase),
+                   "edr[0].pre_crash[1]",
+                   "times must not decrease: t = -2 s comes after t = -1 s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].pre_crash[0].accelerator = 1.5; }, kCase),
+                   "edr[0].pre_crash[0][3]", "must be a fraction 0 .. 1 of full pedal, got 1.5"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].delta_v_sigma_floor = 0; }),
+                   "edr[0].delta_v.sigma.floor", "must be > 0 m/s"));
+}
+
 TEST(ScenarioRules, EveryPartAtItsCaseFormatPath) {
   const Scenario valid = testing::two_body(testing::crash_car("V1"), testing::start_at(0, 0, 0, 10),
                                            testing::crash_car("V2"), testing::start_at(6, 0, 0, 0));
@@ -659,6 +722,15 @@ TEST(ScenarioRules, EveryPartAtItsCaseFormatPath) {
   EXPECT_TRUE(only(broken([](Scenario& s) { s.start[1].speed = kNaN; }), "start.V2.speed",
                    "must be finite, got nan"));
   EXPECT_TRUE(only(broken([](Scenario& s) { s.start[0].yaw_rate = kInf; }), "start.V1.yaw_rate"));
+  // A case's fixed object does not move.
+  Scenario moving_wall = valid;
+  moving_wall.vehicles[1] = testing::fixed_barrier("wall", 1.0, 6.0);
+  moving_wall.start[1].yaw_rate = 0.1;
+  EXPECT_TRUE(none(moving_wall.validate()));
+  EXPECT_TRUE(only(moving_wall.validate(RuleSet::Case), "start.wall",
+                   "vehicle 'wall' is a fixed object: its speed and yaw_rate must be 0"));
+  moving_wall.start[1].yaw_rate = 0;
+  EXPECT_TRUE(none(moving_wall.validate(RuleSet::Case)));
   // A case's start speed >= 0; a run (a fit exploring a speed's range) takes one below.
   Scenario backwards = valid;
   backwards.start[1].speed = -1;
@@ -741,6 +813,56 @@ TEST(FitOptionsRules, SameShapeAsTheModels) {
   o = valid;
   o.seeds = {{1.0}};
   EXPECT_TRUE(only(o.validate(), "seeds", "one name per seed"));
+}
+
+// The fit block's rules (fit/fit_spec.cpp), in the same shape, at the case format's paths.
+TEST(FitSpecRules, SettingsUnknownsAndUncertainInputs) {
+  FitSpec valid;
+  UnknownSpec speed;
+  speed.name = "V1.speed";
+  speed.min = 0.0;
+  speed.max = 30.0;
+  speed.prior = PriorSpec{10.0, 2.0};
+  UnknownSpec stiffness;
+  stiffness.name = "V1.stiffness";
+  stiffness.kind = UnknownKind::StiffnessScale;
+  stiffness.prior = PriorSpec{1.0, 0.3};
+  valid.unknowns = {speed, stiffness};
+  valid.uncertain = {
+      UncertainInput{"surface.friction", UnknownKind::SurfaceFriction, -1, 0.6, 0.8}};
+  EXPECT_TRUE(none(valid.validate()));
+  const auto broken = [&valid](auto edit) {
+    FitSpec s = valid;
+    edit(s);
+    return s.validate();
+  };
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.starts = 0; }), "fit.starts", "must be >= 1, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.starts = 1001; }), "fit.starts",
+                   "must be at most 1000 (each start is a local search), got 1001"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.max_evaluations = 0; }), "fit.max_evaluations",
+                   "must be between 1 and 10000000, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.max_wall_seconds = 1e-4; }), "fit.max_wall_seconds",
+                   "must be between 0.001 s and 604800 s, got 0.0001 s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.posterior.samples = 0; }), "fit.posterior.samples",
+                   "must be between 1 and 1000000, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.posterior.walkers = 1; }), "fit.posterior.walkers",
+                   "must be between 2 and 10000, got 1"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].min = 40.0; }), "fit.unknowns[0].min",
+                   "must be <= max (30 m/s), got 40 m/s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].within = 0.0; }), "fit.unknowns[0].within",
+                   "must be > 0 m/s, got 0 m/s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].prior->sd = -1.0; }),
+                   "fit.unknowns[0].prior.sd", "must be > 0 m/s, got -1 m/s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].prior->mean.reset(); }),
+                   "fit.unknowns[0].prior", "a prior on a speed needs its mean"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[1].prior->mean = 0.0; }),
+                   "fit.unknowns[1].prior.mean", "must be > 0, got 0"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.uncertain[0].max = 0.5; }), "fit.uncertain[0].max",
+                   "must be > min (0.6), got 0.5"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.uncertain[0].min = kNaN; }), "fit.uncertain[0].min",
+                   "must be finite, got nan"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.model_uncertainty.crush_offset_sd = -0.01; }),
+                   "fit.model_uncertainty.crush_offset", "must be >= 0 m, got -0.01 m"));
 }
 
 }  // namespace
