@@ -3,6 +3,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/tools/scripts/build.sh"
-ctest --test-dir "$root/build" --output-on-failure -j2
+# The posterior calibration study (label `study`, about an hour) is run by hand: fit/fit.md.
+ctest --test-dir "$root/build" --output-on-failure -j2 -LE study
 # The same code under AddressSanitizer and UndefinedBehaviorSanitizer, and a short fuzzing run.
 bash "$root/tools/scripts/sanitize.sh"

@@ -49,6 +49,7 @@
 #include "fit/edr.h"
 #include "fit/fitter.h"
 #include "fit/parameters.h"
+#include "fit/posterior.h"
 #include "fit/residuals.h"
 #include "tests/support/synthetic_evidence.h"
 #include "tests/support/test_scenarios.h"
@@ -461,6 +462,11 @@ struct Coverage {
   std::vector<double> relative_error;         // per true speed with truth > 1 m/s
   // Per true speed, with SMACFIT_CALIBRATION_MONTE_CARLO: inside the 5 .. 95 % Monte Carlo band.
   std::vector<double> monte_carlo_inside;
+  // Per true speed, with SMACFIT_CALIBRATION_POSTERIOR: inside the posterior's central 68 % and
+  // 95 % intervals (1 inside, 0 outside); and the posteriors run and those not converged.
+  std::vector<double> posterior_inside68, posterior_inside95;
+  int posteriors = 0;
+  int posteriors_not_converged = 0;
   int fits = 0;
   int good = 0;
   int short_searches = 0;  // fits whose best costs more than the truth
@@ -473,6 +479,10 @@ struct Coverage {
     append(&error_in_curvature_sd, other.error_in_curvature_sd);
     append(&relative_error, other.relative_error);
     append(&monte_carlo_inside, other.monte_carlo_inside);
+    append(&posterior_inside68, other.posterior_inside68);
+    append(&posterior_inside95, other.posterior_inside95);
+    posteriors += other.posteriors;
+    posteriors_not_converged += other.posteriors_not_converged;
     fits += other.fits;
     good += other.good;
     short_searches += other.short_searches;
@@ -483,6 +493,11 @@ double share_within(const std::vector<double>& errors, double sds) {
   if (errors.empty()) return 0.0;
   const auto n = std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= sds; });
   return static_cast<double>(n) / static_cast<double>(errors.size());
+}
+
+double mean_of(const std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
 }
 
 double median_of(std::vector<double> values) {
@@ -559,6 +574,52 @@ void add_monte_carlo(const ResidualModel& model, const FitSummary& fit, const Ca
   }
 }
 
+// SMACFIT_CALIBRATION_POSTERIOR=N also samples the posterior after every fit, N kept samples
+// (`auto`: until converged, fit/fit.md "The posterior of a fit"), and reports the share of true
+// speeds inside its central 68 % and 95 % intervals. Not by default: a posterior costs 10 000 to
+// 60 000 simulations a case; `ctest -L study` runs it (tests/CMakeLists.txt).
+std::optional<PosteriorOptions> calibration_posterior() {
+  const char* samples = std::getenv("SMACFIT_CALIBRATION_POSTERIOR");
+  if (!samples || !*samples) return std::nullopt;
+  PosteriorOptions options;
+  options.until_converged = std::string(samples) == "auto";
+  options.samples = options.until_converged ? 1000000 : std::max(1, std::atoi(samples));
+  options.threads = 2;
+  return options;
+}
+
+// The q-quantile of `values` (sorted in place), by the nearest rank.
+double quantile_of(std::vector<double>& values, double q) {
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
+  return values[rank];
+}
+
+// Whether each true speed lies inside the posterior's central 68 % and 95 % intervals.
+void add_posterior(const ResidualModel& model, const FitSummary& fit, const CalibrationCase& c,
+                   Coverage* out) {
+  const PosteriorSummary posterior = sample_posterior(model, fit, *calibration_posterior());
+  ASSERT_TRUE(posterior.ok) << c.name << ": " << posterior.message;
+  ++out->posteriors;
+  out->posteriors_not_converged += posterior.converged ? 0 : 1;
+  const ParameterSet& parameters = model.parameters();
+  for (int v = 0; v < 2; ++v) {
+    const int i = parameters.find(UnknownKind::Speed, v);
+    std::vector<double> speeds = posterior.chain.coordinate(i, posterior.burn_in);
+    const double q025 = quantile_of(speeds, 0.025), q16 = quantile_of(speeds, 0.16);
+    const double q84 = quantile_of(speeds, 0.84), q975 = quantile_of(speeds, 0.975);
+    const double truth = c.speeds[v];
+    out->posterior_inside68.push_back(q16 <= truth && truth <= q84 ? 1.0 : 0.0);
+    out->posterior_inside95.push_back(q025 <= truth && truth <= q975 ? 1.0 : 0.0);
+    std::printf(
+        "[ posterior ] %-44s V%d true %6.2f 68 %% %6.2f .. %6.2f 95 %% %6.2f .. %6.2f ess %.0f "
+        "rhat %.4f %s, %ld simulations\n",
+        c.name.c_str(), v + 1, truth, q16, q84, q025, q975, posterior.diagnostics.ess[i],
+        posterior.diagnostics.split_rhat[i], posterior.converged ? "converged" : "NOT converged",
+        posterior.evaluations);
+  }
+}
+
 // One case fitted as `smacfit fit` runs it (4 quasi-random starts besides the CRASH3 seed, on
 // 2 threads), its speeds' errors added to `out`.
 void fit_case(const CalibrationCase& c, Coverage* out) {
@@ -595,6 +656,7 @@ void fit_case(const CalibrationCase& c, Coverage* out) {
     if (c.speeds[v] > 1.0) out->relative_error.push_back(std::abs(error) / c.speeds[v]);
   }
   if (monte_carlo_samples() > 0) add_monte_carlo(model, s, c, options, out);
+  if (calibration_posterior()) add_posterior(model, s, c, out);
 }
 
 // The study's coverage per family (in the order the families come) and overall, fitted once
@@ -630,13 +692,19 @@ void print_tables(const Study& study) {
     std::printf("[ good ] %-18s %d of %d good, %d costing more than the truth\n", name.c_str(),
                 c.good, c.fits, c.short_searches);
   }
-  if (monte_carlo_samples() == 0) return;
-  for (const auto& [name, c] : study.families) {
-    const std::vector<double>& inside = c.monte_carlo_inside;
-    const double share = inside.empty() ? 0.0
-                                        : std::accumulate(inside.begin(), inside.end(), 0.0) /
-                                              static_cast<double>(inside.size());
-    std::printf("[ monte-carlo ] %-18s %3zu within90 %5.3f\n", name.c_str(), inside.size(), share);
+  if (monte_carlo_samples() > 0) {
+    for (const auto& [name, c] : study.families) {
+      std::printf("[ monte-carlo ] %-18s %3zu within90 %5.3f\n", name.c_str(),
+                  c.monte_carlo_inside.size(), mean_of(c.monte_carlo_inside));
+    }
+  }
+  if (!calibration_posterior()) return;
+  std::vector<std::pair<std::string, Coverage>> rows = study.families;
+  rows.emplace_back("overall", study.overall);
+  for (const auto& [name, c] : rows) {
+    std::printf("[ posterior ] %-18s %3zu within68 %5.3f within95 %5.3f, %d of %d not converged\n",
+                name.c_str(), c.posterior_inside68.size(), mean_of(c.posterior_inside68),
+                mean_of(c.posterior_inside95), c.posteriors_not_converged, c.posteriors);
   }
 }
 
@@ -690,6 +758,25 @@ TEST(FitCalibration, ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare) {
   EXPECT_LE(share_within(overall.error_in_sd, 1.0), 0.85);
   EXPECT_GE(share_within(overall.error_in_sd, 2.0), 0.90);
   EXPECT_GE(good_share(overall), 0.80);
+}
+
+// With SMACFIT_CALIBRATION_POSTERIOR (`ctest -L study`): the posterior's intervals hold what
+// they claim as the sd's must, 60 .. 80 % of the true speeds inside the central 68 % and at least
+// 90 % inside the 95 % overall, at least 80 % inside the 95 % in every family.
+TEST(FitCalibration, PosteriorIntervalsCoverTheTruthInEveryFamily) {
+  if (!calibration_posterior())
+    GTEST_SKIP() << "the posterior study: SMACFIT_CALIBRATION_POSTERIOR";
+  const Study& s = study();
+  if (!family_filter()) {
+    report("speeds inside the posterior's 68 %", mean_of(s.overall.posterior_inside68));
+    report("speeds inside the posterior's 95 %", mean_of(s.overall.posterior_inside95));
+    EXPECT_GE(mean_of(s.overall.posterior_inside68), 0.60);
+    EXPECT_LE(mean_of(s.overall.posterior_inside68), 0.80);
+    EXPECT_GE(mean_of(s.overall.posterior_inside95), 0.90);
+  }
+  for (const auto& [name, coverage] : s.families) {
+    EXPECT_GE(mean_of(coverage.posterior_inside95), 0.80) << name;
+  }
 }
 
 // In every family at least 80 % of the true speeds within 2 sd (95 % is the target; over a
