@@ -42,79 +42,86 @@ def speed_ok(fitted, measured):
     return abs(fitted - measured) <= MOVING_TOLERANCE * measured
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--smacfit", default=os.path.join(ROOT, "build", "tools", "smacfit"))
-    parser.add_argument("--threads", default="2")
-    parser.add_argument("--posterior", default="auto",
-                        help="posterior samples of each fit: N, or auto (until converged); 0: none")
-    parser.add_argument("--output", default=os.path.join(ROOT, "tests", "validation.md"))
-    args = parser.parse_args()
+class Tally:
+    """The sums over every vehicle of the page: errors, tolerances met, truths covered."""
 
+    def __init__(self):
+        self.fit_error_sum = 0.0
+        self.crash3_error_sum = 0.0
+        self.all_within = True
+        self.covered = 0
+        self.posterior_covered = 0
+        self.count = 0
+
+
+def fit_and_crash(args, case, tmp):
+    """`smacfit fit` (with the posterior asked for) and `smacfit crash` of one case: their JSON."""
+    case_path = os.path.join(ROOT, "cases", case)
+    fit_json = os.path.join(tmp, case + ".fit.json")
+    crash_json = os.path.join(tmp, case + ".crash.json")
+    posterior = ["--posterior", args.posterior] if args.posterior != "0" else []
+    run([args.smacfit, "fit", case_path, "--threads", args.threads, "--json", fit_json]
+        + posterior)
+    run([args.smacfit, "crash", case_path, "--json", crash_json])
+    return json.load(open(fit_json)), json.load(open(crash_json))
+
+
+def posterior_cell(p, truth, converged, tally):
+    """The posterior's median and 16-84 % interval of one speed, and whether 5-95 % holds the truth."""
+    if p is None:
+        return "n/a"
+    inside = p["p05"] <= truth <= p["p95"]
+    tally.posterior_covered += 1 if inside else 0
+    return (f"{p['median']:.2f} ({p['p16']:.2f} .. {p['p84']:.2f})"
+            + ("" if converged else ", **not converged**")
+            + ("" if inside else "; **outside 5–95 %**"))
+
+
+def case_rows(label, names, measured, fit, crash, tally):
+    """One table row per vehicle of a test: measured, CRASH3, fit ± sd, posterior, error."""
     rows = []
-    nuisance_rows = []
-    fit_error_sum = 0.0
-    crash3_error_sum = 0.0
-    all_within = True
-    covered = 0
-    posterior_covered = 0
-    count = 0
-    version = ""
-    with tempfile.TemporaryDirectory() as tmp:
-        for case, label, names, measured in TESTS:
-            case_path = os.path.join(ROOT, "cases", case)
-            fit_json = os.path.join(tmp, case + ".fit.json")
-            crash_json = os.path.join(tmp, case + ".crash.json")
-            posterior = ["--posterior", args.posterior] if args.posterior != "0" else []
-            run([args.smacfit, "fit", case_path, "--threads", args.threads, "--json", fit_json]
-                + posterior)
-            run([args.smacfit, "crash", case_path, "--json", crash_json])
-            fit = json.load(open(fit_json))
-            crash = json.load(open(crash_json))
-            version = fit["run"]["version"]
-            unknowns = {u["name"]: u for u in fit["unknowns"]}
-            sampled = {u["name"]: u for u in fit.get("posterior", {}).get("unknowns", [])}
-            posterior_converged = fit.get("posterior", {}).get("converged", False)
-            first = True
-            for v, (name, truth) in enumerate(zip(names, measured)):
-                vid = fit["vehicles"][v]["id"]
-                u = unknowns[f"{vid}.speed"]
-                c3 = crash["vehicles"][v]["impact_speed"]
-                error = u["value"] - truth
-                fit_error_sum += abs(error)
-                crash3_error_sum += abs(c3 - truth) if c3 is not None else float("nan")
-                ok = speed_ok(u["value"], truth)
-                all_within = all_within and ok
-                sd = u["sd"]
-                count += 1
-                covered += 1 if sd is not None and abs(error) <= 2 * sd else 0
-                relative = f" ({100 * error / truth:+.0f} %)" if truth > 0 else ""
-                p = sampled.get(f"{vid}.speed")
-                if p is not None:
-                    inside = p["p05"] <= truth <= p["p95"]
-                    posterior_covered += 1 if inside else 0
-                    posterior_text = (f"{p['median']:.2f} ({p['p16']:.2f} .. {p['p84']:.2f})"
-                                      + ("" if posterior_converged else ", **not converged**")
-                                      + ("" if inside else "; **outside 5–95 %**"))
-                else:
-                    posterior_text = "n/a"
-                rows.append(
-                    f"| {label if first else ''} | {vid} {name} | {truth:.1f} | "
-                    f"{'n/a' if c3 is None else f'{c3:.2f}'} | {u['value']:.2f} ± "
-                    f"{'n/a' if sd is None else f'{sd:.2f}'} | {posterior_text} | "
-                    f"{error:+.2f}{relative} | "
-                    f"{'yes' if ok else '**no**'} | "
-                    + (f"{fit['cost']:.1f} / {fit['degrees_of_freedom']}, p = {fit['p_value']:.3g}, "
-                       f"{fit['quality']}" if first else "")
-                    + " |")
-                first = False
-            nuisance = [f"{u['name']} {u['value']:.2f} ± {u['sd']:.2f}" if u["sd"] is not None
-                        else f"{u['name']} {u['value']:.2f}"
-                        for u in fit.get("nuisance_parameters", [])]
-            nuisance_rows.append(f"| {label} | {'; '.join(nuisance)} | {fit['run']['evaluations']} |")
+    unknowns = {u["name"]: u for u in fit["unknowns"]}
+    sampled = {u["name"]: u for u in fit.get("posterior", {}).get("unknowns", [])}
+    posterior_converged = fit.get("posterior", {}).get("converged", False)
+    for v, (name, truth) in enumerate(zip(names, measured)):
+        vid = fit["vehicles"][v]["id"]
+        u = unknowns[f"{vid}.speed"]
+        c3 = crash["vehicles"][v]["impact_speed"]
+        error = u["value"] - truth
+        tally.fit_error_sum += abs(error)
+        tally.crash3_error_sum += abs(c3 - truth) if c3 is not None else float("nan")
+        ok = speed_ok(u["value"], truth)
+        tally.all_within = tally.all_within and ok
+        sd = u["sd"]
+        tally.count += 1
+        tally.covered += 1 if sd is not None and abs(error) <= 2 * sd else 0
+        relative = f" ({100 * error / truth:+.0f} %)" if truth > 0 else ""
+        posterior_text = posterior_cell(sampled.get(f"{vid}.speed"), truth, posterior_converged,
+                                        tally)
+        first = v == 0
+        rows.append(
+            f"| {label if first else ''} | {vid} {name} | {truth:.1f} | "
+            f"{'n/a' if c3 is None else f'{c3:.2f}'} | {u['value']:.2f} ± "
+            f"{'n/a' if sd is None else f'{sd:.2f}'} | {posterior_text} | "
+            f"{error:+.2f}{relative} | "
+            f"{'yes' if ok else '**no**'} | "
+            + (f"{fit['cost']:.1f} / {fit['degrees_of_freedom']}, p = {fit['p_value']:.3g}, "
+               f"{fit['quality']}" if first else "")
+            + " |")
+    return rows
 
-    sum_ok = fit_error_sum <= crash3_error_sum
-    lines = [
+
+def nuisance_row(label, fit):
+    """The nuisance parameters of a test at its best fit, and the evaluations it took."""
+    nuisance = [f"{u['name']} {u['value']:.2f} ± {u['sd']:.2f}" if u["sd"] is not None
+                else f"{u['name']} {u['value']:.2f}"
+                for u in fit.get("nuisance_parameters", [])]
+    return f"| {label} | {'; '.join(nuisance)} | {fit['run']['evaluations']} |"
+
+
+def given_lines(args, version):
+    """The page's title and what each fit is given."""
+    return [
         "# Validation of `smacfit fit` against RICSAC 1, 3 and 8",
         "",
         "Generated by `python3 tools/scripts/validate.py` from the bundled cases (`cases/ricsac-01.yaml`,",
@@ -138,6 +145,19 @@ def main():
         "- **Search**: `optimizer: auto`, 16 quasi-random starts plus the CRASH3 seed and the case's",
         f"  start values, `random_seed: 1`, {args.threads} threads.",
         "",
+    ]
+
+
+def results_lines(args, rows, tally):
+    """The results table and its sums: the fit against CRASH3, tolerances, coverage."""
+    fit_error_sum = tally.fit_error_sum
+    crash3_error_sum = tally.crash3_error_sum
+    all_within = tally.all_within
+    covered = tally.covered
+    posterior_covered = tally.posterior_covered
+    count = tally.count
+    sum_ok = fit_error_sum <= crash3_error_sum
+    return [
         "## Results",
         "",
         "Speeds in m/s. CRASH3: the `smacfit crash` estimate. Error = fit − measured; sd from the",
@@ -157,6 +177,12 @@ def main():
         f"- Measured speeds within 2 sd of the fit: {covered} of {count}; within the posterior's "
         f"5–95 % interval: {posterior_covered} of {count}.",
         "",
+    ]
+
+
+def reading_lines():
+    """How to read the table: what each figure is and why the tests differ."""
+    return [
         "## Reading the table",
         "",
         "- **Error bars.** The sd is the marginal sd with the nuisance parameters free, widened where",
@@ -200,13 +226,43 @@ def main():
         "8.92 ± 1.20 m/s: three of six measured speeds outside 2 sd (RICSAC 1's Chevelle 14 sd off),",
         "and RICSAC 1 called good at chi-square/dof 2.97.",
         "",
+    ]
+
+
+def page_lines(args, version, rows, nuisance_rows, tally):
+    """The whole page: what each fit is given, the results, how to read them."""
+    return (given_lines(args, version) + results_lines(args, rows, tally) + reading_lines()
+            + [
         "## Nuisance parameters at the best fit",
         "",
         "| test | fitted value ± sd | evaluations |",
         "|---|---|---|",
         *nuisance_rows,
         "",
-    ]
+            ])
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--smacfit", default=os.path.join(ROOT, "build", "tools", "smacfit"))
+    parser.add_argument("--threads", default="2")
+    parser.add_argument("--posterior", default="auto",
+                        help="posterior samples of each fit: N, or auto (until converged); 0: none")
+    parser.add_argument("--output", default=os.path.join(ROOT, "tests", "validation.md"))
+    args = parser.parse_args()
+
+    rows = []
+    nuisance_rows = []
+    tally = Tally()
+    version = ""
+    with tempfile.TemporaryDirectory() as tmp:
+        for case, label, names, measured in TESTS:
+            fit, crash = fit_and_crash(args, case, tmp)
+            version = fit["run"]["version"]
+            rows += case_rows(label, names, measured, fit, crash, tally)
+            nuisance_rows.append(nuisance_row(label, fit))
+
+    lines = page_lines(args, version, rows, nuisance_rows, tally)
     with open(args.output, "w") as out:
         out.write("\n".join(lines))
     print("\n".join(lines))
