@@ -145,6 +145,60 @@ BENCHMARK(BM_PosteriorRicsac1SixUnknowns)
     ->Iterations(1)
     ->UseRealTime();
 
+// `--posterior auto` on each bundled fit case (issue target: converged, ESS >= 400 and split-R-hat
+// <= 1.01 for every unknown, in <= 90 s on 2 threads): the fit as the command runs it, then the
+// posterior sampled until converged, timed alone. Counters: the simulations and kept samples it
+// took, whether it converged, and the fit's own seconds.
+const std::vector<std::string>& bundled_fit_cases() {
+  static const std::vector<std::string> cases = {"ricsac-01", "ricsac-03", "ricsac-08",
+                                                 "intersection-synthetic", "edr-synthetic"};
+  return cases;
+}
+
+void BM_PosteriorUntilConverged(benchmark::State& state) {
+  const std::string& name = bundled_fit_cases()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(name);
+  CaseReadResult read =
+      read_case_file(std::string(SMACFIT_SOURCE_DIR) + "/cases/" + name + ".yaml");
+  if (!read.ok()) std::abort();
+  const CaseFile& case_file = read.case_file;
+  std::vector<Problem> problems;
+  const ParameterSet parameters = build_parameters(case_file.scenario, case_file.fit, &problems);
+  const ResidualModel model(case_file.scenario, parameters, residual_options(case_file.fit));
+  FitOptions options;
+  options.optimizer = case_file.fit.optimizer;
+  options.starts = case_file.fit.starts;
+  options.random_seed = case_file.fit.random_seed;
+  options.threads = 2;
+  add_crash3_seed(crash3_seed(case_file.scenario, parameters), &options);
+  const auto fit_start = std::chrono::steady_clock::now();
+  const FitSummary summary = fit(model, options);
+  const double fit_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
+  PosteriorOptions posterior_options;
+  posterior_options.until_converged = true;
+  posterior_options.samples = 1000000;
+  posterior_options.seed = case_file.fit.random_seed;
+  posterior_options.threads = 2;
+  PosteriorSummary posterior;
+  for (auto _ : state) {
+    posterior = sample_posterior(model, summary, posterior_options);
+    benchmark::ClobberMemory();
+  }
+  state.counters["simulations"] = static_cast<double>(posterior.evaluations);
+  state.counters["kept_samples"] =
+      static_cast<double>(posterior.walkers) * (posterior.steps - posterior.burn_in);
+  state.counters["converged"] = posterior.converged ? 1.0 : 0.0;
+  state.counters["lowest_ess"] =
+      *std::min_element(posterior.diagnostics.ess.begin(), posterior.diagnostics.ess.end());
+  state.counters["fit_seconds"] = fit_seconds;
+}
+BENCHMARK(BM_PosteriorUntilConverged)
+    ->DenseRange(0, 4)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
 // One evaluation of the RICSAC 1 residuals at the measured speeds (the unit the fit's cost is
 // made of).
 void BM_EvaluateRicsac1(benchmark::State& state) {
