@@ -19,15 +19,6 @@ using crash3_text::crush_label;
 using crash3_text::degrees;
 using crash3_text::fixed;
 
-std::string signed_percent(double fraction) {
-  return (fraction >= 0 ? "+" : "") + fixed(100.0 * fraction, 1) + " %";
-}
-
-std::string vehicle_name(const Scenario& scenario, int vehicle) {
-  const auto& id = scenario.vehicles[static_cast<std::size_t>(vehicle)].id;
-  return id.empty() ? "vehicle " + std::to_string(vehicle) : id;
-}
-
 }  // namespace
 
 // ---- Angles and PDOF --------------------------------------------------------------------
@@ -247,37 +238,31 @@ SpinOutEstimate estimate_spin_out(const SpinOutInput& input) {
 
 // ---- Consistency checks -----------------------------------------------------------------
 
-ConsistencyCheck check_delta_v(int vehicle, std::string_view vehicle_label, double damage_delta_v,
-                               double momentum_delta_v, double limit_fraction) {
+ConsistencyCheck check_delta_v(int vehicle, double damage_delta_v, double momentum_delta_v,
+                               double limit_fraction) {
   ConsistencyCheck check;
   check.name = "delta_v";
   check.vehicle = vehicle;
+  check.dimension = Dimension::Speed;
   check.value = damage_delta_v;
   check.reference = momentum_delta_v;
   check.deviation =
       momentum_delta_v > 0 ? (damage_delta_v - momentum_delta_v) / momentum_delta_v : 0.0;
   check.limit = limit_fraction;
   check.passed = std::abs(check.deviation) <= limit_fraction;
-  check.message = std::string(vehicle_label) + ": damage delta-V " + fixed(damage_delta_v, 2) +
-                  " m/s vs momentum " + fixed(momentum_delta_v, 2) +
-                  " m/s: " + signed_percent(check.deviation) + " (limit +-" +
-                  fixed(100 * limit_fraction, 0) + " %)";
   return check;
 }
 
-ConsistencyCheck check_pdof(int vehicle, std::string_view vehicle_label, double damage_pdof,
-                            double momentum_pdof, double limit) {
+ConsistencyCheck check_pdof(int vehicle, double damage_pdof, double momentum_pdof, double limit) {
   ConsistencyCheck check;
   check.name = "pdof";
   check.vehicle = vehicle;
+  check.dimension = Dimension::Angle;
   check.value = damage_pdof;
   check.reference = momentum_pdof;
   check.deviation = wrap_angle(damage_pdof - momentum_pdof);
   check.limit = limit;
   check.passed = std::abs(check.deviation) <= limit;
-  check.message = std::string(vehicle_label) + ": damage PDOF " + degrees(damage_pdof) +
-                  " vs momentum " + degrees(momentum_pdof) + ": " + degrees(check.deviation) +
-                  " (limit +-" + degrees(limit, 0) + ")";
   return check;
 }
 
@@ -285,6 +270,7 @@ ConsistencyCheck check_energy(double crush_energy, double kinetic_energy_loss,
                               double limit_fraction) {
   ConsistencyCheck check;
   check.name = "energy";
+  check.dimension = Dimension::Energy;
   check.value = crush_energy;
   check.reference = kinetic_energy_loss;
   check.limit = limit_fraction;
@@ -295,11 +281,6 @@ ConsistencyCheck check_energy(double crush_energy, double kinetic_energy_loss,
     check.deviation = 0;
     check.passed = false;  // the kinematics show no energy loss at all: not physical
   }
-  check.message =
-      "crush energy " + fixed(crush_energy / 1000.0, 1) + " kJ vs kinetic-energy loss " +
-      fixed(kinetic_energy_loss / 1000.0, 1) + " kJ: " +
-      (kinetic_energy_loss > 0 ? signed_percent(check.deviation) : std::string("no loss")) +
-      " (limit +-" + fixed(100 * limit_fraction, 0) + " %)";
   return check;
 }
 
@@ -308,16 +289,13 @@ ConsistencyCheck check_forces(double first_force, double second_force, double li
   // Deviation relative to the smaller force, so 100 % means one force is twice the other.
   ConsistencyCheck check;
   check.name = "force";
+  check.dimension = Dimension::Force;
   check.value = first_force;
   check.reference = second_force;
   const double smaller = std::min(first_force, second_force);
   check.deviation = smaller > 0 ? std::abs(first_force - second_force) / smaller : 0.0;
   check.limit = limit_fraction;
   check.passed = std::abs(check.deviation) <= limit_fraction;
-  check.message = "crush forces " + fixed(first_force / 1000.0, 1) + " kN and " +
-                  fixed(second_force / 1000.0, 1) + " kN differ by " +
-                  fixed(100 * check.deviation, 0) + " % of the smaller (limit " +
-                  fixed(100 * limit_fraction, 0) + " %)";
   return check;
 }
 
@@ -326,14 +304,12 @@ ConsistencyCheck check_pdof_relation(double first_pdof, double first_heading, do
   // Equal and opposite forces in the earth frame: PDOF1 + psi1 = PDOF2 + psi2 +- 180 deg (D3 [P]).
   ConsistencyCheck check;
   check.name = "pdof_relation";
+  check.dimension = Dimension::Angle;
   check.value = wrap_angle(first_pdof + first_heading);
   check.reference = wrap_angle(second_pdof + second_heading + kPi);
   check.deviation = wrap_angle(check.value - check.reference);
   check.limit = limit;
   check.passed = std::abs(check.deviation) <= limit;
-  check.message = "PDOF1 + heading1 = " + degrees(check.value) +
-                  ", PDOF2 + heading2 + 180 = " + degrees(check.reference) + ": " +
-                  degrees(check.deviation) + " (limit +-" + degrees(limit, 0) + ")";
   return check;
 }
 
@@ -660,10 +636,9 @@ void run_consistency_checks(const Scenario& scenario, const ConsistencyLimits& l
   if (result.damage_delta_v && result.momentum && !result.momentum->singular) {
     for (int v = 0; v < vehicle_count; ++v) {
       const Crash3VehicleResult& vr = result.vehicles[static_cast<std::size_t>(v)];
-      const std::string name = vehicle_name(scenario, v);
-      result.checks.push_back(check_delta_v(v, name, *vr.delta_v_damage, *vr.delta_v_momentum,
-                                            limits.delta_v_fraction));
-      result.checks.push_back(check_pdof(v, name, *vr.pdof_damage, *vr.pdof_momentum, limits.pdof));
+      result.checks.push_back(
+          check_delta_v(v, *vr.delta_v_damage, *vr.delta_v_momentum, limits.delta_v_fraction));
+      result.checks.push_back(check_pdof(v, *vr.pdof_damage, *vr.pdof_momentum, limits.pdof));
     }
   }
   const bool every_vehicle_damaged =

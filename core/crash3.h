@@ -26,6 +26,7 @@
 
 #include "core/problem.h"
 #include "core/scenario.h"
+#include "core/units.h"
 
 namespace smacfit {
 
@@ -278,22 +279,25 @@ struct ConsistencyLimits {
   double pdof_relation = 10.0 * kDegToRad;  // PDOF1 + psi1 = PDOF2 + psi2 +- 180 deg, rad
 };
 
+// A check as data, as core/warning.h keeps the engine's warnings: what was compared, in SI with
+// its dimension, and no text. tools/report/warning_text.h writes it in the report's units.
 struct ConsistencyCheck {
-  std::string name;      // delta_v | pdof | energy | force | pdof_relation
-  int vehicle = -1;      // vehicle index, or -1 for a check of the pair
+  std::string name;  // delta_v | pdof | energy | force | pdof_relation
+  int vehicle = -1;  // vehicle index, or -1 for a check of the pair
+  // Of value and reference: Speed (delta_v), Angle (pdof, pdof_relation), Energy (energy),
+  // Force (force).
+  Dimension dimension = Dimension::Dimensionless;
   double value = 0;      // the quantity tested (SI: m/s, rad, J, N)
   double reference = 0;  // what it is compared with
   double deviation = 0;  // fraction (delta_v, energy, force) or rad (pdof, pdof_relation)
   double limit = 0;      // same unit as deviation
   bool passed = true;
-  std::string message;  // with the numbers, in display units (m/s, deg, kJ, kN, %)
+  bool operator==(const ConsistencyCheck&) const = default;
 };
 
-// vehicle_label names the vehicle in the message (e.g. its id).
-ConsistencyCheck check_delta_v(int vehicle, std::string_view vehicle_label, double damage_delta_v,
-                               double momentum_delta_v, double limit_fraction);
-ConsistencyCheck check_pdof(int vehicle, std::string_view vehicle_label, double damage_pdof,
-                            double momentum_pdof, double limit);
+ConsistencyCheck check_delta_v(int vehicle, double damage_delta_v, double momentum_delta_v,
+                               double limit_fraction);
+ConsistencyCheck check_pdof(int vehicle, double damage_pdof, double momentum_pdof, double limit);
 ConsistencyCheck check_energy(double crush_energy, double kinetic_energy_loss,
                               double limit_fraction);
 ConsistencyCheck check_forces(double first_force, double second_force, double limit_fraction);

@@ -223,10 +223,6 @@ void relabel_to_case(const IndexMaps& maps, Crash3CaseAnalysis* out) {
     relabel_all(&damage.notes, maps);
     for (Problem& problem : damage.problems) problem = relabel(problem, maps);
   }
-  for (ConsistencyCheck& check : out->crash3.checks) check.message = relabel(check.message, maps);
-  for (ConsistencyCheck& check : out->crash3.warnings) {
-    check.message = relabel(check.message, maps);
-  }
   for (VehicleSeparation& s : out->separations) {
     s.reason = relabel(s.reason, maps);
     relabel_all(&s.notes, maps);

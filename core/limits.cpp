@@ -50,6 +50,8 @@ double quantity_limit(Dimension dimension) {
       return 1.0e10;  // N m s
     case Dimension::Frequency:
       return 1.0e3;  // Hz
+    case Dimension::Energy:
+      return 1.0e9;  // J; no case field is an energy
   }
   return 1.0e6;
 }

@@ -155,6 +155,11 @@ constexpr std::array kUnits = {
     UnitEntry{Dimension::AngularImpulse, "lbf ft s", kPoundForce* kFoot},
 
     UnitEntry{Dimension::Frequency, "Hz", 1.0},
+
+    UnitEntry{Dimension::Energy, "J", 1.0},
+    UnitEntry{Dimension::Energy, "kJ", 1000.0},
+    UnitEntry{Dimension::Energy, "ft-lb", kFoot* kPoundForce},  // as US crash reports write it
+    UnitEntry{Dimension::Energy, "ft lbf", kFoot* kPoundForce},
 };
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -273,6 +278,8 @@ std::string dimension_name(Dimension dimension) {
       return "angular impulse (N m s)";
     case Dimension::Frequency:
       return "frequency (Hz)";
+    case Dimension::Energy:
+      return "energy (J)";
   }
   return "unknown dimension";
 }
@@ -362,6 +369,8 @@ ShownUnit shown_unit(Dimension dimension, UnitSystem system) {
         return {"lbf/in^2", kInch * kInch / kPoundForce};
       case Dimension::Impulse:
         return {"lbf s", 1.0 / kPoundForce};
+      case Dimension::Energy:
+        return {"ft-lb", 1.0 / (kFoot * kPoundForce)};
       default:
         break;
     }

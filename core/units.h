@@ -36,6 +36,7 @@ enum class Dimension {
   Impulse,              // N s (linear capacity of a constraint)
   AngularImpulse,       // N m s (angular capacity of a constraint)
   Frequency,            // Hz (pitch natural frequency of the weight transfer)
+  Energy,               // J (CRASH3 crush energy, kinetic-energy loss; no case field has one)
 };
 
 // Human-readable name of the dimension with its SI unit, e.g. "length (m)".
@@ -80,7 +81,7 @@ struct ShownUnit {
 };
 
 // The unit a dimension is shown in: SI as display_unit (deg for angles); US: ft, mph, lb, lbf,
-// lbf/in, lbf/in^2, lbf s; the other dimensions as in SI.
+// lbf/in, lbf/in^2, lbf s, ft-lb; the other dimensions as in SI.
 ShownUnit shown_unit(Dimension dimension, UnitSystem system);
 
 // A crush depth's unit: m in SI, in (inches, as crush is measured) in US.

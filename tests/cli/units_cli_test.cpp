@@ -41,11 +41,20 @@ TEST_F(UnitsCliTest, FitReportOfAUsCaseIsInUsUnitsAndSiOnRequest) {
   EXPECT_TRUE(has(us.out, "| in | 2.8 |")) << us.out;  // crush station C1 as measured
   EXPECT_TRUE(has(us.out, "| departure V1 | speed | mph | 10.1 |")) << us.out;
   EXPECT_FALSE(has(us.out, " m/s |")) << us.out;  // no table cell in m/s
+  // The CRASH3 section's consistency warnings: mph, SI beside.
+  EXPECT_TRUE(has(us.out,
+                  "- CRASH3 warning: V1: damage delta-V 10.08 mph [4.50 m/s] vs momentum "
+                  "12.05 mph [5.38 m/s]: -16.3 % (limit +-10 %)"))
+      << us.out;
   const CommandResult si = smacfit("fit " + us_case() + " --units si");
   ASSERT_EQ(si.exit_status, 0) << si.err;
   EXPECT_TRUE(has(si.out, "| 0 m/s | 29.95 m/s |")) << si.out;
   EXPECT_TRUE(has(si.out, "| crush V1 front | C1 | m | 0.071 |")) << si.out;
   EXPECT_FALSE(has(si.out, " mph |")) << si.out;
+  EXPECT_TRUE(has(si.out,
+                  "- CRASH3 warning: V1: damage delta-V 4.50 m/s vs momentum 5.38 m/s: "
+                  "-16.3 % (limit +-10 %)"))
+      << si.out;
 }
 
 TEST_F(UnitsCliTest, CrashReportLeadsWithUsUnitsThenSi) {
@@ -59,6 +68,53 @@ TEST_F(UnitsCliTest, CrashReportLeadsWithUsUnitsThenSi) {
   ASSERT_EQ(si.exit_status, 0) << si.err;
   EXPECT_TRUE(has(si.out, "SI units, inch-pound in brackets")) << si.out;
   EXPECT_TRUE(has(si.out, "mass 2031.2 kg [4478 lb]")) << si.out;
+}
+
+// The CRASH3 consistency checks (RICSAC 1 fails four kinds of them) in the report's system: a US
+// case's in mph, ft-lb and lbf with SI beside, in the printed report and in `--html`'s copy of it;
+// the JSON's messages and warnings stay SI, and a SI case's text is what it was.
+TEST_F(UnitsCliTest, CrashConsistencyWarningsAreInTheReportsUnits) {
+  const std::string si_case = smacfit::testing::bundled_case("ricsac-01.yaml");
+  write_file(dir_ / "us.yaml",
+             replaced(read_file(si_case), "format: smacfit/1\n", "format: smacfit/1\nunits: us\n"));
+  const CommandResult us = smacfit("crash " + path("us.yaml") + " --html " + path("us.html") +
+                                   " --json " + path("us.json"));
+  ASSERT_EQ(us.exit_status, 0) << us.err;
+  const char* const us_warnings[] = {
+      "WARNING  V1: damage delta-V 14.49 mph [6.48 m/s] vs momentum 9.80 mph [4.38 m/s]: "
+      "+47.9 % (limit +-10 %)",
+      "WARNING  crush energy 117818 ft-lb [159.7 kJ] vs kinetic-energy loss 53744 ft-lb "
+      "[72.9 kJ]: +119.2 % (limit +-50 %)",
+      "WARNING  crush forces 34739 lbf [154.5 kN] and 169451 lbf [753.8 kN] differ by 388 % of "
+      "the smaller (limit 100 %)",
+      // Angles are degrees in both systems.
+      "WARNING  V1: damage PDOF -30.0 deg vs momentum -17.4 deg: -12.6 deg (limit +-10 deg)"};
+  const std::string page = read_file(path("us.html"));
+  for (const char* warning : us_warnings) {
+    EXPECT_TRUE(has(us.out, warning)) << warning << "\n" << us.out;
+    EXPECT_TRUE(has(page, warning)) << warning;
+  }
+  EXPECT_FALSE(has(us.out, "WARNING  V2: damage delta-V 9.71 m/s")) << us.out;
+  const nlohmann::json json = nlohmann::json::parse(read_file(path("us.json")));
+  EXPECT_EQ(json["warnings"][0],
+            "V1: damage delta-V 6.48 m/s vs momentum 4.38 m/s: +47.9 % (limit +-10 %)");
+  EXPECT_EQ(json["checks"][0]["message"], json["warnings"][0]);
+
+  const CommandResult si = smacfit("crash " + si_case);
+  ASSERT_EQ(si.exit_status, 0) << si.err;
+  EXPECT_TRUE(has(si.out,
+                  "WARNING  V1: damage delta-V 6.48 m/s vs momentum 4.38 m/s: +47.9 % (limit "
+                  "+-10 %)\n"))
+      << si.out;
+  EXPECT_TRUE(has(si.out,
+                  "WARNING  crush energy 159.7 kJ vs kinetic-energy loss 72.9 kJ: +119.2 % "
+                  "(limit +-50 %)\n"))
+      << si.out;
+  EXPECT_TRUE(has(si.out,
+                  "WARNING  crush forces 154.5 kN and 753.8 kN differ by 388 % of the smaller "
+                  "(limit 100 %)\n"))
+      << si.out;
+  EXPECT_FALSE(has(si.out, " mph [")) << si.out;
 }
 
 TEST_F(UnitsCliTest, SimulateSummaryOfAUsCaseIsInUsUnits) {

@@ -594,19 +594,35 @@ TEST(Crash3SpinOut, RotatingSkidDepartsUpstream) {
 
 // ---- Consistency checks (EDCRASH ranges) ----------------------------------------------------
 
-TEST(Crash3Consistency, RangesAndMessages) {
-  EXPECT_TRUE(check_delta_v(0, "V1", 5.4, 5.0, 0.10).passed);
-  const ConsistencyCheck dv = check_delta_v(1, "V2", 6.0, 5.0, 0.10);
+// The checks are data: their numbers in SI with their dimension (the text is made at the edge:
+// tests/unit/warning_test.cpp, TheTextOfEachConsistencyCheck).
+TEST(Crash3Consistency, RangesAndTheirNumbers) {
+  EXPECT_TRUE(check_delta_v(0, 5.4, 5.0, 0.10).passed);
+  const ConsistencyCheck dv = check_delta_v(1, 6.0, 5.0, 0.10);
   EXPECT_FALSE(dv.passed);
+  EXPECT_EQ(dv.name, "delta_v");
+  EXPECT_EQ(dv.vehicle, 1);
+  EXPECT_EQ(dv.dimension, Dimension::Speed);
+  EXPECT_EQ(dv.value, 6.0);
+  EXPECT_EQ(dv.reference, 5.0);
   EXPECT_NEAR(dv.deviation, 0.2, 1e-12);
-  EXPECT_NE(dv.message.find("6.00"), std::string::npos) << dv.message;
-  EXPECT_NE(dv.message.find("+20.0 %"), std::string::npos) << dv.message;
-  EXPECT_TRUE(check_pdof(0, "V1", 175 * kDegToRad, -178 * kDegToRad, 10 * kDegToRad).passed);
-  EXPECT_FALSE(check_pdof(0, "V1", 20 * kDegToRad, 5 * kDegToRad, 10 * kDegToRad).passed);
+  EXPECT_EQ(dv.limit, 0.10);
+  EXPECT_TRUE(check_pdof(0, 175 * kDegToRad, -178 * kDegToRad, 10 * kDegToRad).passed);
+  const ConsistencyCheck pdof = check_pdof(0, 20 * kDegToRad, 5 * kDegToRad, 10 * kDegToRad);
+  EXPECT_FALSE(pdof.passed);
+  EXPECT_EQ(pdof.dimension, Dimension::Angle);
+  EXPECT_NEAR(pdof.deviation, 15 * kDegToRad, 1e-12);
   EXPECT_TRUE(check_energy(120e3, 90e3, 0.5).passed);
-  EXPECT_FALSE(check_energy(150e3, 90e3, 0.5).passed);
+  const ConsistencyCheck energy = check_energy(150e3, 90e3, 0.5);
+  EXPECT_FALSE(energy.passed);
+  EXPECT_EQ(energy.dimension, Dimension::Energy);
+  EXPECT_EQ(energy.vehicle, -1);
+  EXPECT_FALSE(check_energy(150e3, 0.0, 0.5).passed);  // no loss at all: not physical
   EXPECT_TRUE(check_forces(100e3, 190e3, 1.0).passed);
-  EXPECT_FALSE(check_forces(300e3, 100e3, 1.0).passed);
+  const ConsistencyCheck force = check_forces(300e3, 100e3, 1.0);
+  EXPECT_FALSE(force.passed);
+  EXPECT_EQ(force.dimension, Dimension::Force);
+  EXPECT_NEAR(force.deviation, 2.0, 1e-12);
   // PDOF1 + psi1 = PDOF2 + psi2 + 180: -30 + 180 = 150 and 30 - 60 + 180 = 150.
   EXPECT_TRUE(
       check_pdof_relation(-30 * kDegToRad, kPi, 30 * kDegToRad, -60 * kDegToRad, 10 * kDegToRad)
@@ -768,7 +784,7 @@ TEST(Crash3Ricsac, Test1DamageOnlyDeltaVMatchesPublishedCrash) {
   for (const auto& c : r.checks) {
     if (c.name == "pdof_relation") {
       relation_checked = true;
-      EXPECT_TRUE(c.passed) << c.message;
+      EXPECT_TRUE(c.passed) << c.deviation * kRadToDeg << " deg";
     }
   }
   EXPECT_TRUE(relation_checked);
@@ -791,7 +807,10 @@ TEST(Crash3Ricsac, Test1MomentumFromMeasuredSeparation) {
   EXPECT_EQ(delta_v_checks, 2);
   ASSERT_TRUE(r.kinetic_energy_loss.has_value());
   EXPECT_GT(*r.kinetic_energy_loss, 0.0);
-  for (const auto& w : r.warnings) EXPECT_FALSE(w.message.empty());
+  for (const auto& w : r.warnings) {
+    EXPECT_FALSE(w.passed) << w.name;
+    EXPECT_NE(w.dimension, Dimension::Dimensionless) << w.name;
+  }
 }
 
 TEST(Crash3Ricsac, Tests3And8DamageOnlyMatchPublishedCrash) {
@@ -808,7 +827,7 @@ TEST(Crash3Ricsac, Tests3And8DamageOnlyMatchPublishedCrash) {
   for (const auto& c : r3.checks) {
     if (c.name != "force") continue;
     force_checked = true;
-    EXPECT_NEAR(c.deviation, 0.47, 0.01) << c.message;
+    EXPECT_NEAR(c.deviation, 0.47, 0.01) << c.value << " N vs " << c.reference << " N";
     EXPECT_TRUE(c.passed);
   }
   EXPECT_TRUE(force_checked);

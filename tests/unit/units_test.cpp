@@ -183,6 +183,20 @@ TEST(Units, Frequency) {
   expect_si("1.2Hz", Dimension::Frequency, 1.2);
 }
 
+// An energy is no case field's dimension; the CRASH3 checks carry one (crush energy, kinetic-energy
+// loss), shown in kJ or ft-lb.
+TEST(Units, Energy) {
+  expect_si("52 kJ", Dimension::Energy, 52000.0);
+  expect_si("1 ft-lb", Dimension::Energy, 1.3558179483314003);
+  expect_si("1 ft lbf", Dimension::Energy, 1.3558179483314003);
+  EXPECT_EQ(display_unit(Dimension::Energy), "J");
+  EXPECT_EQ(dimension_name(Dimension::Energy), "energy (J)");
+  const ShownUnit ft_lb = shown_unit(Dimension::Energy, UnitSystem::Us);
+  EXPECT_EQ(ft_lb.name, "ft-lb");
+  EXPECT_NEAR(1.3558179483314003 * ft_lb.per_si, 1.0, 1e-12);
+  EXPECT_EQ(shown_unit(Dimension::Energy, UnitSystem::Si).name, "J");
+}
+
 TEST(Units, DimensionlessTakesNoUnit) {
   expect_si("0.75", Dimension::Dimensionless, 0.75);
   const std::string error = expect_error("0.75 m", Dimension::Dimensionless);

@@ -1,6 +1,7 @@
 // The engine's warnings as counted kinds (core/warning.h) and their text at the edge
 // (tools/report/warning_text.h): what a run records, how repeats are counted, and that the text is
-// the one the engine used to write itself.
+// the one the engine used to write itself. The same for the CRASH3 consistency checks
+// (core/crash3.h): in SI the text core/crash3.cpp wrote, in US units mph, ft-lb and lbf, SI beside.
 #include "core/warning.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/simulate.h"
 #include "tests/support/physics_test_support.h"
@@ -89,6 +91,61 @@ TEST(Warnings, TheTextOfEachKind) {
   contact_at_end.time = 5.0;
   EXPECT_EQ(warning_text(contact_at_end, scenario),
             "the vehicles were still in contact at the end of the run");
+}
+
+// Two vehicles named as a CRASH3 analysis names them.
+Scenario two_vehicles() {
+  Scenario scenario;
+  scenario.vehicles.resize(2);
+  scenario.vehicles[0].id = "V1";
+  scenario.vehicles[1].id = "V2";
+  return scenario;
+}
+
+TEST(Warnings, TheTextOfEachConsistencyCheckInSi) {
+  const Scenario scenario = two_vehicles();
+  // The texts core/crash3.cpp wrote before the checks were data (tests/golden/ keeps them too).
+  EXPECT_EQ(consistency_check_text(check_delta_v(1, 6.0, 5.0, 0.10), scenario),
+            "V2: damage delta-V 6.00 m/s vs momentum 5.00 m/s: +20.0 % (limit +-10 %)");
+  EXPECT_EQ(consistency_check_text(
+                check_pdof(0, -30 * kDegToRad, -17.4 * kDegToRad, 10 * kDegToRad), scenario),
+            "V1: damage PDOF -30.0 deg vs momentum -17.4 deg: -12.6 deg (limit +-10 deg)");
+  EXPECT_EQ(consistency_check_text(check_energy(150e3, 90e3, 0.5), scenario),
+            "crush energy 150.0 kJ vs kinetic-energy loss 90.0 kJ: +66.7 % (limit +-50 %)");
+  EXPECT_EQ(consistency_check_text(check_energy(150e3, 0.0, 0.5), scenario),
+            "crush energy 150.0 kJ vs kinetic-energy loss 0.0 kJ: no loss (limit +-50 %)");
+  EXPECT_EQ(consistency_check_text(check_forces(300e3, 100e3, 1.0), scenario),
+            "crush forces 300.0 kN and 100.0 kN differ by 200 % of the smaller (limit 100 %)");
+  EXPECT_EQ(consistency_check_text(check_pdof_relation(-30 * kDegToRad, kPi, 50 * kDegToRad,
+                                                       -60 * kDegToRad, 10 * kDegToRad),
+                                   scenario),
+            "PDOF1 + heading1 = 150.0 deg, PDOF2 + heading2 + 180 = 170.0 deg: -20.0 deg "
+            "(limit +-10 deg)");
+}
+
+TEST(Warnings, TheTextOfEachConsistencyCheckInUsUnits) {
+  const Scenario scenario = two_vehicles();
+  const UnitSystem us = UnitSystem::Us;
+  EXPECT_EQ(consistency_check_text(check_delta_v(1, 6.0, 5.0, 0.10), scenario, us),
+            "V2: damage delta-V 13.42 mph [6.00 m/s] vs momentum 11.18 mph [5.00 m/s]: +20.0 % "
+            "(limit +-10 %)");
+  EXPECT_EQ(consistency_check_text(check_energy(150e3, 90e3, 0.5), scenario, us),
+            "crush energy 110634 ft-lb [150.0 kJ] vs kinetic-energy loss 66381 ft-lb [90.0 kJ]: "
+            "+66.7 % (limit +-50 %)");
+  EXPECT_EQ(consistency_check_text(check_forces(300e3, 100e3, 1.0), scenario, us),
+            "crush forces 67443 lbf [300.0 kN] and 22481 lbf [100.0 kN] differ by 200 % of the "
+            "smaller (limit 100 %)");
+  // Angles are degrees in both systems.
+  const ConsistencyCheck pdof = check_pdof(0, -30 * kDegToRad, -17.4 * kDegToRad, 10 * kDegToRad);
+  EXPECT_EQ(consistency_check_text(pdof, scenario, us), consistency_check_text(pdof, scenario));
+
+  // The failed ones, in order, as the reports list them.
+  Crash3Result result;
+  result.warnings = {check_delta_v(0, 6.0, 5.0, 0.10), check_forces(300e3, 100e3, 1.0)};
+  const std::vector<std::string> texts = consistency_warning_texts(result, scenario, us);
+  ASSERT_EQ(texts.size(), 2u);
+  EXPECT_EQ(texts[0].rfind("V1: damage delta-V 13.42 mph [6.00 m/s]", 0), 0u) << texts[0];
+  EXPECT_EQ(texts[1].rfind("crush forces 67443 lbf", 0), 0u) << texts[1];
 }
 
 // Repeats of a kind beyond kWarningsKeptPerKind are counted, not kept: memory stays bounded

@@ -10,6 +10,7 @@
 #include "tools/case/input_text.h"
 #include "tools/report/results_json.h"
 #include "tools/report/text_format.h"
+#include "tools/report/warning_text.h"
 
 namespace smacfit {
 
@@ -279,8 +280,8 @@ nlohmann::json momentum_json(const Crash3Result& r) {
                                       : nlohmann::json(r.momentum->kinetic_energy_loss)}};
 }
 
-// A consistency check, its angles in degrees.
-nlohmann::json check_json(const ConsistencyCheck& c) {
+// A consistency check, its angles in degrees, its message in SI.
+nlohmann::json check_json(const ConsistencyCheck& c, const Scenario& scenario) {
   const bool angle = c.name == "pdof" || c.name == "pdof_relation";
   const double scale = angle ? kRadToDeg : 1.0;
   return nlohmann::json{{"name", c.name},
@@ -290,7 +291,7 @@ nlohmann::json check_json(const ConsistencyCheck& c) {
                         {"deviation", c.deviation * scale},
                         {"limit", c.limit * scale},
                         {"passed", c.passed},
-                        {"message", c.message}};
+                        {"message", consistency_check_text(c, scenario)}};
 }
 
 }  // namespace
@@ -308,9 +309,8 @@ nlohmann::json crash_result_json(const CaseFile& case_file, const Crash3CaseAnal
   const nlohmann::json damage_solution = damage_solution_json(r);
   const nlohmann::json momentum = momentum_json(r);
   nlohmann::json checks = nlohmann::json::array();
-  for (const ConsistencyCheck& c : r.checks) checks.push_back(check_json(c));
-  nlohmann::json warnings = nlohmann::json::array();
-  for (const ConsistencyCheck& c : r.warnings) warnings.push_back(c.message);
+  for (const ConsistencyCheck& c : r.checks) checks.push_back(check_json(c, scenario));
+  const nlohmann::json warnings = consistency_warning_texts(r, scenario);
   std::vector<std::string> notes = a.notes;
   for (const std::string& note : r.notes) notes.push_back(note);
   for (const VehicleSeparation& s : a.separations) {
@@ -556,7 +556,8 @@ void report_checks_and_notes(std::ostringstream& out, const Crash3CaseAnalysis& 
          "force +-100 %)\n";
   if (r.checks.empty()) out << "  none could be made\n";
   for (const ConsistencyCheck& c : r.checks) {
-    out << "  " << (c.passed ? "ok       " : "WARNING  ") << c.message << "\n";
+    out << "  " << (c.passed ? "ok       " : "WARNING  ")
+        << consistency_check_text(c, a.scenario, t_units) << "\n";
   }
   out << "\nNOTES AND ASSUMPTIONS\n";
   for (const std::string& note : a.notes) out << "  - " << note << "\n";

@@ -442,7 +442,9 @@ void crash3_section(const FitReportInput& in, const Scenario& fitted, std::ostre
   out << ".\n\n";
   crash3_table(in, fitted, out);
   for (const Problem& p : a.crash3.problems) out << "\n- CRASH3: " << p.to_string();
-  for (const ConsistencyCheck& w : a.crash3.warnings) out << "\n- CRASH3 warning: " << w.message;
+  for (const std::string& w : consistency_warning_texts(a.crash3, a.scenario, in.units)) {
+    out << "\n- CRASH3 warning: " << w;
+  }
   out << "\n" << seed_words(in);
 }
 
