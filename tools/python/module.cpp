@@ -32,6 +32,7 @@
 #include "tools/cli/fit_run.h"
 #include "tools/cli/output_files.h"
 #include "tools/cli/report_command.h"
+#include "tools/report/case_json.h"
 #include "tools/report/crash_report.h"
 #include "tools/report/report_data.h"
 #include "tools/report/result_checks.h"
@@ -164,6 +165,11 @@ py::dict check_case(const Case& loaded) {
   out["has_fit_section"] = case_file.has_fit_section;
   out["summary"] = describe_case(case_file);
   out["would_not_run"] = would_not_run;
+  // What reads but may not be what was meant (a number without its unit among values in one):
+  // `check --json`'s `warnings`, each {file, line, column, field, message}.
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const Diagnostic& d : case_file.warnings()) warnings.push_back(diagnostic_json(d));
+  out["warnings"] = to_python(warnings);
   return out;
 }
 

@@ -164,7 +164,10 @@ def load_case(path_or_dict, label=None):
 def check(case):
     """What ``smacfit check`` finds: raises CaseError when the case would not simulate (or
     fit, when it has a fit section); otherwise a dict with the description of what was read
-    (``summary``, as printed) and what would stop ``crash`` and ``fit`` (``would_not_run``)."""
+    (``summary``, as printed), what would stop ``crash`` and ``fit`` (``would_not_run``) and
+    what reads but may not be what was meant (``warnings``: a number without its unit among
+    values in one, ...), as ``check --json``'s ``warnings``: a list of dicts ``{file, line,
+    column, field, message}``."""
     return _smacfit.check(load_case(case))
 
 

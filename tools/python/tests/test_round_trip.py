@@ -1,6 +1,7 @@
 """The Python module gives what the command line writes: fit(), simulate() and crash() equal
 `smacfit fit --json`, `simulate --json` and `crash --json` bit for bit (a fit apart from its
-wall time), and a bad case raises with the lines the command prints."""
+wall time), check()'s warnings are `check --json`'s, and a bad case raises with the lines the
+command prints."""
 
 import json
 import os
@@ -12,6 +13,25 @@ sys.path.insert(0, os.path.dirname(__file__))
 import support  # noqa: E402
 
 import smacfit  # noqa: E402
+
+
+# A car with a measured front crush profile whose fourth station (line 14, column 41) has no unit
+# among stations in inches (as tests/cli/unit_hints_test.cpp writes it).
+CRUSH_WITHOUT_A_UNIT = """format: smacfit/1
+name: hint
+vehicles:
+  - id: V1
+    mass: 1500
+    yaw_inertia: 2500
+    geometry: {length: 4.5, width: 1.8, cg_to_front: 2.2, wheelbase: 2.7, cg_to_front_axle: 1.2, track: 1.5}
+    structure: {kv: 1.0e6}
+start:
+  V1: {speed: 10}
+evidence:
+  crush:
+    - {vehicle: V1, side: front, width: "70 in", offset: 0,
+       depths: ["0 in", "3 in", "8 in", 1, "5 in", "1 in"]}
+"""
 
 
 class RoundTripTest(unittest.TestCase):
@@ -49,6 +69,27 @@ class RoundTripTest(unittest.TestCase):
                              self.command_json("simulate", path))
         path = support.bundled_case("ricsac-08.yaml")
         self.assertEqual(smacfit.crash(path), self.command_json("crash", path))
+
+    def test_check_gives_the_warnings_of_the_command(self):
+        # The fourth crush station written `1` among stations in inches: read as 1 m, within
+        # the range, so the case passes and `check` warns of it (tools/case/unit_hints.h).
+        path = support.write(self.directory.name, "hint.yaml", CRUSH_WITHOUT_A_UNIT)
+        from_command = self.command_json("check", path)["warnings"]
+        from_python = smacfit.check(path)["warnings"]
+        self.assertEqual(from_python, from_command)
+        self.assertEqual(len(from_python), 1, from_python)
+        warning = from_python[0]
+        self.assertEqual(set(warning), {"file", "line", "column", "field", "message"})
+        self.assertEqual(warning["file"], path)
+        self.assertEqual(warning["field"], "evidence.crush[0].depths[3]")
+        self.assertEqual((warning["line"], warning["column"]), (14, 41))
+        self.assertIn("did you mean 1 in?", warning["message"])
+        # The printed warning is the same one, located.
+        status, out, err = support.run_smacfit("check", path)
+        self.assertEqual(status, 0, err)
+        self.assertIn(f"{path}:14:41: evidence.crush[0].depths[3]: {warning['message']}", out)
+        # A case without one has none.
+        self.assertEqual(smacfit.check(support.bundled_case("ricsac-08.yaml"))["warnings"], [])
 
     def test_a_bad_case_raises_with_the_lines_the_command_prints(self):
         with open(support.bundled_case("ricsac-01.yaml"), encoding="utf-8") as text:
