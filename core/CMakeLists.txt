@@ -3,6 +3,8 @@
 add_library(smacfit_core
   scenario.cpp
   rules.cpp
+  rules_vehicle.cpp
+  rules_evidence.cpp
   units.cpp
   limits.cpp
   tire.cpp

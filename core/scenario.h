@@ -9,7 +9,8 @@
 //
 // The rules the data must satisfy are the structs' own: each `validate()` returns the problems
 // of its struct (core/problem.h), its fields named by their path relative to the struct as the
-// case format spells it; the rules are written once, in core/rules.cpp. Scenario::validate()
+// case format spells it; the rules are written once, in core/rules.cpp (a vehicle's in
+// core/rules_vehicle.cpp, the evidence's in core/rules_evidence.cpp). Scenario::validate()
 // gathers them all, simulate() refuses a scenario that has any, and the case reader locates
 // each in the file.
 #pragma once

@@ -1,0 +1,267 @@
+// The rules of the evidence: the `validate()` of each evidence item (RestEvidence,
+// MarkEvidence, CrushEvidence, DepartureEvidence, ScalarEvidence, EdrEvidence) and of Evidence,
+// which checks the vehicle each item refers to (core/scenario.h). The conventions of every rule
+// (paths, NaN) are told in core/rules.cpp.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/limits.h"
+#include "core/rule_checks.h"
+#include "core/scenario.h"
+#include "core/units.h"
+
+namespace smacfit {
+
+using rule_checks::crash3_values;
+using rule_checks::indexed;
+using rule_checks::kLength;
+using rule_checks::Rules;
+using rule_checks::value_text;
+
+namespace {
+
+// The vehicle an evidence item refers to, or nullptr (reported) when there is none of that
+// index.
+const Vehicle* vehicle_of(Rules& rules, const std::vector<Vehicle>& vehicles, std::string_view list,
+                          std::size_t k, int vehicle) {
+  const std::size_t count = vehicles.size();
+  if (vehicle >= 0 && static_cast<std::size_t>(vehicle) < count) return &vehicles[vehicle];
+  rules.add(indexed(list, k) + ".vehicle", "refers to vehicle " + std::to_string(vehicle) +
+                                               "; the vehicles are 0 .. " +
+                                               std::to_string(static_cast<long>(count) - 1));
+  return nullptr;
+}
+
+// A fixed object never moves and has no mass to change speed: no evidence of where it came
+// to rest, of its marks, its departure, its delta-V or its speed; nor of its crush, which
+// CRASH3 could not turn into a delta-V (a barrier's crush is the vehicle's). The moving vehicle
+// an item refers to, or nullptr (reported).
+const Vehicle* moving_vehicle_of(Rules& rules, const std::vector<Vehicle>& vehicles,
+                                 std::string_view list, std::size_t k, int index) {
+  const Vehicle* vehicle = vehicle_of(rules, vehicles, list, k, index);
+  if (vehicle && vehicle->fixed) {
+    rules.add(indexed(list, k) + ".vehicle",
+              "'" + vehicle->id +
+                  "' is a fixed object, which never moves; evidence of this kind "
+                  "belongs to a moving vehicle");
+    return nullptr;
+  }
+  return vehicle;
+}
+
+// Rest positions and intermediate positions: of a moving vehicle, a trailer's only when the
+// vehicle has one.
+void validate_located(Rules& rules, const std::vector<Vehicle>& vehicles, std::string_view list,
+                      const std::vector<RestEvidence>& items) {
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const Vehicle* vehicle = moving_vehicle_of(rules, vehicles, list, k, items[k].vehicle);
+    if (vehicle && items[k].trailer && !vehicle->trailer) {
+      rules.add(indexed(list, k) + ".trailer", "vehicle " + vehicle->id + " has no trailer");
+    }
+  }
+}
+
+// Tire marks: of a moving vehicle, by one of its wheels (a trailer's only when it has one) or
+// its CG.
+void validate_marks(Rules& rules, const std::vector<Vehicle>& vehicles,
+                    const std::vector<MarkEvidence>& marks) {
+  for (std::size_t k = 0; k < marks.size(); ++k) {
+    const Vehicle* vehicle = moving_vehicle_of(rules, vehicles, "marks", k, marks[k].vehicle);
+    const int wheel = marks[k].wheel;
+    if (wheel < -1 || wheel > kTrailerWheelRT) {
+      rules.add(indexed("marks", k) + ".wheel",
+                "must be a wheel LF, RF, LR, RR, LT, RT or the CG (index 0 .. 5, or -1), got " +
+                    std::to_string(wheel));
+    } else if (vehicle && wheel >= kTrailerWheelLT && !vehicle->trailer) {
+      rules.add(indexed("marks", k) + ".wheel", "wheel '" + std::string(mark_wheel_name(wheel)) +
+                                                    "' is a trailer's; vehicle " + vehicle->id +
+                                                    " has no trailer");
+    }
+  }
+}
+
+// Event data recorders: one per moving vehicle, the module inside the vehicle's outline.
+void validate_edr(Rules& rules, const std::vector<Vehicle>& vehicles,
+                  const std::vector<EdrEvidence>& edr) {
+  for (std::size_t k = 0; k < edr.size(); ++k) {
+    const Vehicle* vehicle = vehicle_of(rules, vehicles, "edr", k, edr[k].vehicle);
+    if (!vehicle) continue;
+    if (vehicle->fixed) {
+      rules.add(indexed("edr", k) + ".vehicle",
+                "vehicle '" + vehicle->id + "' is a fixed object; it has no event data recorder");
+    }
+    // The recorder sits inside the vehicle: its offset from the CG within the outline (judged
+    // against a valid outline only; else the outline's own problems say so).
+    const Geometry& body = vehicle->geometry;
+    const Vec2 module = edr[k].module;
+    const bool outlined = body.width > 0 && body.cg_to_front > 0 && body.cg_to_rear() > 0;
+    const bool inside = module.x() <= body.cg_to_front && module.x() >= -body.cg_to_rear() &&
+                        std::abs(module.y()) <= 0.5 * body.width;
+    if (!vehicle->fixed && outlined && !inside) {
+      rules.add(indexed("edr", k) + ".module",
+                "the module at (" + value_text(module.x(), Dimension::Length) + ", " +
+                    value_text(module.y(), Dimension::Length) + ") from the CG lies outside " +
+                    vehicle->id + "'s outline (x from -" +
+                    value_text(body.cg_to_rear(), Dimension::Length) + " to " +
+                    value_text(body.cg_to_front, Dimension::Length) + ", |y| up to " +
+                    value_text(0.5 * body.width, Dimension::Length) + ")");
+    }
+    const auto same = [&](const EdrEvidence& earlier) { return earlier.vehicle == edr[k].vehicle; };
+    if (std::any_of(edr.begin(), edr.begin() + static_cast<long>(k), same)) {
+      rules.add(indexed("edr", k) + ".vehicle",
+                "vehicle '" + vehicle->id + "' already has an edr item; give one per vehicle");
+    }
+  }
+}
+
+// Each item's own rules, at its index in `list`.
+template <class Item>
+void items_own(Rules& rules, std::string_view list, const std::vector<Item>& items, RuleSet set) {
+  for (std::size_t k = 0; k < items.size(); ++k) rules.part_at(list, k, items[k].validate(set));
+}
+
+}  // namespace
+
+std::vector<Problem> RestEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.positive_finite("sigma.position", sigma_position, Dimension::Length);
+  rules.positive_finite("sigma.heading", sigma_heading, Dimension::Angle);
+  return rules.take();
+}
+
+std::vector<Problem> MarkEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.positive_finite("sigma", sigma, Dimension::Length);
+  return rules.take();
+}
+
+std::vector<Problem> CrushEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  if (rules.of_a_case()) {
+    rules.positive_within("width", width, limits::kMinBodyLength, limits::kMaxCrushWidth, kLength);
+  } else {
+    rules.finite("width", width, kLength);
+  }
+  // A run's depths finite (a measurement with its noise may be below 0); a case's 0 to 10 m.
+  for (std::size_t i = 0; i < depths.size(); ++i) {
+    const double depth = depths[i];
+    if (!std::isfinite(depth)) {
+      rules.finite(indexed("depths", i), depth, kLength);
+    } else if (rules.of_a_case() && !(depth >= 0)) {
+      rules.require(false, indexed("depths", i), "must be >= 0 m", depth, kLength);
+    } else if (rules.of_a_case() && !(depth <= limits::kMaxCrushDepth)) {
+      rules.require(false, indexed("depths", i),
+                    "must be <= " + value_text(limits::kMaxCrushDepth, kLength), depth, kLength);
+    }
+  }
+  for (std::size_t i = 0; i < zone_stiffness.size(); ++i) {
+    rules.part_at("stiffness", i, crash3_values(set, zone_stiffness[i]));
+  }
+  rules.positive_finite("sigma", sigma, kLength);
+  return rules.take();
+}
+
+std::vector<Problem> DepartureEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  if (speed) rules.case_non_negative("speed", *speed, Dimension::Speed);
+  rules.positive_finite("sigma.direction", sigma_direction, Dimension::Angle);
+  rules.positive_finite("sigma.speed", sigma_speed, Dimension::Speed);
+  rules.positive_finite("sigma.yaw_rate", sigma_yaw_rate, Dimension::AngularRate);
+  return rules.take();
+}
+
+std::vector<Problem> ScalarEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.case_non_negative("value", value, Dimension::Speed);
+  rules.positive_finite("sigma", sigma, Dimension::Speed);
+  return rules.take();
+}
+
+namespace {
+
+// A pre-crash record's rows: each time <= 0 (before the recorder's time zero) and not before
+// the one before it (among the rows whose times are valid), each speed >= 0, an accelerator a
+// fraction of full pedal.
+void pre_crash_rows(Rules& rules, const std::vector<EdrPreCrashSample>& rows) {
+  const bool of_a_case = rules.of_a_case();
+  const EdrPreCrashSample* previous = nullptr;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const EdrPreCrashSample& row = rows[k];
+    if (!(std::isfinite(row.time) && (row.time <= 0 || !of_a_case))) {
+      rules.finite_and(row.time <= 0, indexed("pre_crash", k) + "[0]",
+                       "must be <= 0 s (before time zero)", row.time, Dimension::Time);
+    } else if (of_a_case) {
+      if (previous != nullptr && row.time < previous->time) {
+        rules.add(indexed("pre_crash", k),
+                  "times must not decrease: t = " + value_text(row.time, Dimension::Time) +
+                      " comes after t = " + value_text(previous->time, Dimension::Time));
+      }
+      previous = &row;
+    }
+    if (!(std::isfinite(row.speed) && (row.speed >= 0 || !of_a_case))) {
+      rules.case_non_negative(indexed("pre_crash", k) + "[1]", row.speed, Dimension::Speed);
+    }
+    const std::optional<double>& pedal = row.accelerator;
+    if (pedal && !(std::isfinite(*pedal) && ((*pedal >= 0 && *pedal <= 1) || !of_a_case))) {
+      rules.finite_and(false, indexed("pre_crash", k) + "[3]",
+                       "must be a fraction 0 .. 1 of full pedal", *pedal, Dimension::Dimensionless);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Problem> EdrEvidence::validate(RuleSet set) const {
+  Rules rules(set);
+  rules.positive_finite("sigma.speed", speed_sigma, Dimension::Speed);
+  rules.positive_finite("sigma.speed_scale", speed_scale_sd, Dimension::Dimensionless);
+  rules.finite("time_zero.max", time_zero_max, Dimension::Time);
+  if (rules.of_a_case() && std::isfinite(time_zero_max) && !(time_zero_min <= time_zero_max)) {
+    rules.finite_and(false, "time_zero.min",
+                     "must be <= max (" + value_text(time_zero_max, Dimension::Time) + ")",
+                     time_zero_min, Dimension::Time);
+  } else {
+    rules.finite("time_zero.min", time_zero_min, Dimension::Time);
+  }
+  // 0 allowed: the pulse's +-10 % is carried by the recorder's gain (fit/fit.md).
+  rules.case_non_negative("delta_v.sigma.fraction", delta_v_sigma_fraction,
+                          Dimension::Dimensionless);
+  rules.positive_finite("delta_v.sigma.floor", delta_v_sigma_floor, Dimension::Speed);
+  pre_crash_rows(rules, pre_crash);
+  return rules.take();
+}
+
+std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles, RuleSet set) const {
+  Rules rules(set);
+  validate_located(rules, vehicles, "rest", rest);
+  validate_located(rules, vehicles, "positions", positions);
+  validate_marks(rules, vehicles, marks);
+  for (std::size_t k = 0; k < crush.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "crush", k, crush[k].vehicle);
+  }
+  for (std::size_t k = 0; k < departure.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "departure", k, departure[k].vehicle);
+  }
+  for (std::size_t k = 0; k < delta_v.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "delta_v", k, delta_v[k].vehicle);
+  }
+  for (std::size_t k = 0; k < speed.size(); ++k) {
+    moving_vehicle_of(rules, vehicles, "speed", k, speed[k].vehicle);
+  }
+  validate_edr(rules, vehicles, edr);
+  items_own(rules, "rest", rest, set);
+  items_own(rules, "positions", positions, set);
+  items_own(rules, "marks", marks, set);
+  items_own(rules, "crush", crush, set);
+  items_own(rules, "departure", departure, set);
+  items_own(rules, "delta_v", delta_v, set);
+  items_own(rules, "speed", speed, set);
+  items_own(rules, "edr", edr, set);
+  return rules.take();
+}
+
+}  // namespace smacfit
