@@ -12,6 +12,10 @@ add_library(smacfit_case
   case_text_checks.cpp
   case_rules.cpp
   case_summary.cpp
+  case_summary_echo.cpp
+  case_summary_vehicles.cpp
+  case_summary_evidence.cpp
+  case_summary_fit.cpp
   input_text.cpp
   unit_system.cpp
   unit_hints.cpp
