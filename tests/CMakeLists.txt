@@ -19,7 +19,11 @@ function(smacfit_test name)
 endfunction()
 
 smacfit_test(units_test unit/units_test.cpp LABELS unit)
-smacfit_test(case_reader_test unit/case_reader_test.cpp LABELS unit)
+# The case reader, one file per block of the case (tests/support/case_reader_support.h shared).
+smacfit_test(case_reader_test unit/case_reader_test.cpp unit/case_reader_syntax_test.cpp
+             unit/case_reader_vehicles_test.cpp unit/case_reader_extensions_test.cpp
+             unit/case_reader_road_test.cpp unit/case_reader_evidence_test.cpp
+             unit/case_reader_fit_test.cpp unit/case_reader_rules_test.cpp LABELS unit)
 smacfit_test(case_site_test unit/case_site_test.cpp LABELS unit)
 smacfit_test(rules_test unit/rules_test.cpp LABELS unit)
 smacfit_test(warning_test unit/warning_test.cpp LABELS unit)

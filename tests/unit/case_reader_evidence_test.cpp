@@ -1,0 +1,162 @@
+// The case reader against the case-format contract, the evidence block: the vehicles the items
+// refer to, crush profiles and their C1 end, the sigmas; each problem checked with the field
+// path and the line:column it points at.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "tests/support/case_reader_support.h"
+#include "tools/case/case_reader.h"
+#include "tools/case/case_summary.h"
+
+namespace smacfit {
+namespace {
+
+using testing::all_diagnostics;
+using testing::expect_diagnostic;
+using testing::expect_only_diagnostic;
+using testing::kMinimal;
+using testing::position_of;
+using testing::read;
+
+TEST(CaseReaderErrors, VehicleIdUsedButNotDefined) {
+  const std::string text = kMinimal + R"(evidence:
+  rest:
+    - {vehicle: V2, x: 18.3, y: 3.35}
+  delta_v:
+    - {vehicle: V9, value: 5}
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 2u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.rest[0].vehicle", position_of(text, "V2"),
+                    "no vehicle 'V2' in vehicles (defined: V1)");
+  expect_diagnostic(result, "evidence.delta_v[0].vehicle", position_of(text, "V9"),
+                    "no vehicle 'V9'");
+  // Kept, of no vehicle, so that the items keep the file's indices.
+  ASSERT_EQ(result.case_file.scenario.evidence.rest.size(), 1u);
+  EXPECT_EQ(result.case_file.scenario.evidence.rest[0].vehicle, -1);
+}
+
+TEST(CaseReaderErrors, CrushDepthsTooFewOrNegative) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - {vehicle: V1, side: front, width: 1.0, depths: [0.1]}
+    - {vehicle: V1, side: front, width: 1.0, depths: [0.1, -0.02, 0.3]}
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 2u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.crush[0].depths", position_of(text, "[0.1]"),
+                    "needs at least 2 depths (C1..Cn), got 1");
+  expect_diagnostic(result, "evidence.crush[1].depths[1]", position_of(text, "-0.02"),
+                    "must be >= 0 m, got -0.02");
+}
+
+// c1_end: left or right for a front or rear profile, rear or front for a side; the default is
+// the field convention (C1 at the left end of a front AND a rear, at the rear end of a side).
+TEST(CaseReader, CrushC1EndIsReadPerSide) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - {vehicle: V1, side: rear, width: 1.0, depths: [0.1, 0.2]}
+    - {vehicle: V1, side: rear, width: 1.0, depths: [0.1, 0.2], c1_end: right}
+    - {vehicle: V1, side: front, width: 1.0, depths: [0.1, 0.2], c1_end: left}
+    - {vehicle: V1, side: left, width: 1.0, depths: [0.1, 0.2], c1_end: front}
+    - {vehicle: V1, side: right, width: 1.0, depths: [0.1, 0.2], c1_end: rear}
+)";
+  const CaseReadResult result = read(text);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
+  const std::vector<CrushEvidence>& crush = result.case_file.scenario.evidence.crush;
+  ASSERT_EQ(crush.size(), 5u);
+  EXPECT_FALSE(crush[0].c1_end.has_value());
+  EXPECT_EQ(crush[0].c1(), CrushEnd::Left);
+  EXPECT_EQ(crush[1].c1(), CrushEnd::Right);
+  EXPECT_EQ(crush[2].c1(), CrushEnd::Left);
+  EXPECT_EQ(crush[3].c1(), CrushEnd::Front);
+  EXPECT_EQ(crush[4].c1(), CrushEnd::Rear);
+  // `check` says where C1 lies, and whether the case said so.
+  const std::string summary = describe_case(result.case_file);
+  EXPECT_NE(summary.find("crush V1 rear: width 1 m, offset 0 m, depths 0.1, 0.2 m, C1 at the left "
+                         "end (the default)"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("depths 0.1, 0.2 m, C1 at the right end (sigma"), std::string::npos)
+      << summary;
+}
+
+TEST(CaseReaderErrors, CrushC1EndMustBeAnEndOfTheSide) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - {vehicle: V1, side: rear, width: 1.0, depths: [0.1, 0.2], c1_end: front}
+    - {vehicle: V1, side: left, width: 1.0, depths: [0.1, 0.2], c1_end: right}
+    - {vehicle: V1, side: front, width: 1.0, depths: [0.1, 0.2], c1_end: middle}
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 3u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.crush[0].c1_end", position_of(text, "front}"),
+                    "'front' is not an end of the rear; expected left or right for a rear profile");
+  expect_diagnostic(result, "evidence.crush[1].c1_end", position_of(text, "right}"),
+                    "'right' is not an end of the left; expected rear or front for a left profile");
+  expect_diagnostic(result, "evidence.crush[2].c1_end", position_of(text, "middle"),
+                    "unknown end 'middle'; expected left or right for a front profile");
+}
+
+TEST(CaseReaderErrors, CrushWidthMustBePositive) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - {vehicle: V1, side: front, width: -1.0, depths: [0.1, 0.2]}
+)";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "evidence.crush[0].width", position_of(text, "-1.0"),
+                         "must be > 0 m, got -1.0");
+}
+
+TEST(CaseReaderErrors, ZoneStiffnessCountMustBeDepthsMinusOne) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - vehicle: V1
+      side: front
+      width: 1.0
+      depths: [0.1, 0.2, 0.3]
+      stiffness: [{A: "980 N/cm", B: "200 N/cm^2"}]
+)";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "evidence.crush[0].stiffness", position_of(text, "[{A"),
+                         "needs 2 entries (one per zone between the 3 depths), got 1");
+}
+
+TEST(CaseReaderErrors, SigmaMustBePositive) {
+  const std::string text = kMinimal + R"(evidence:
+  rest:
+    - {vehicle: V1, x: 1, y: 2, sigma: {position: 0, heading: 5}}
+  marks:
+    - {vehicle: V1, wheel: RF, points: [[0, 0]], sigma: -0.2}
+  departure:
+    - {vehicle: V1, direction: 10, sigma: {speed: "0 mph"}}
+  speed:
+    - {vehicle: V1, value: 10, sigma: "-1 mph"}
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 4u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.rest[0].sigma.position", position_of(text, "0, heading"),
+                    "must be > 0 m, got 0");
+  expect_diagnostic(result, "evidence.marks[0].sigma", position_of(text, "-0.2"),
+                    "must be > 0 m, got -0.2");
+  expect_diagnostic(result, "evidence.departure[0].sigma.speed", position_of(text, "\"0 mph"),
+                    "must be > 0 m/s, got 0 mph");
+  expect_diagnostic(result, "evidence.speed[0].sigma", position_of(text, "\"-1 mph"),
+                    "must be > 0 m/s, got -1 mph");
+}
+
+// A rest or position item of a trailer needs a vehicle with a trailer.
+TEST(CaseReaderErrors, TrailerRestWithoutATrailer) {
+  const std::string text = kMinimal + R"(evidence:
+  rest:
+    - {vehicle: V1, trailer: true, x: 10, y: 1}
+)";
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "evidence.rest[0].trailer", position_of(text, "true"),
+                         "vehicle V1 has no trailer");
+}
+
+}  // namespace
+}  // namespace smacfit
