@@ -48,7 +48,10 @@ smacfit_test(broad_phase_test physics/broad_phase_test.cpp LABELS physics)
 # Oblique impacts: the contact's tangential impulse against planar impact mechanics.
 smacfit_test(oblique_impact_test physics/oblique_impact_test.cpp LABELS physics)
 smacfit_test(extensions_test physics/extensions_test.cpp LABELS physics)
-smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp LABELS physics)
+# Free steering, impulsive constraints and weight transfer (tests/support/smac87_test_support.h).
+smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp
+             physics/extensions_constraint_test.cpp physics/extensions_weight_transfer_test.cpp
+             LABELS physics)
 smacfit_test(fit_test fit/fit_test.cpp LABELS fit)
 smacfit_test(nuisance_test fit/nuisance_test.cpp LABELS fit)
 smacfit_test(edr_test fit/edr_test.cpp LABELS fit)
