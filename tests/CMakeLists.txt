@@ -28,7 +28,9 @@ smacfit_test(case_site_test unit/case_site_test.cpp LABELS unit)
 smacfit_test(rules_test unit/rules_test.cpp LABELS unit)
 smacfit_test(warning_test unit/warning_test.cpp LABELS unit)
 smacfit_test(tire_test unit/tire_test.cpp LABELS unit)
-smacfit_test(trajectory_test physics/trajectory_test.cpp LABELS physics)
+# Braking and friction, handling, the run itself (tests/support/trajectory_test_support.h).
+smacfit_test(trajectory_test physics/trajectory_test.cpp physics/trajectory_handling_test.cpp
+             physics/trajectory_run_test.cpp LABELS physics)
 smacfit_test(crash3_test unit/crash3_test.cpp LABELS unit)
 smacfit_test(cli_test cli/cli_test.cpp LABELS cli)
 add_dependencies(cli_test smacfit)
