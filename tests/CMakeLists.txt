@@ -45,7 +45,9 @@ add_dependencies(unit_hints_test smacfit)
 # The progress line of a long run on a terminal, the stages a fit reports, silence off one.
 smacfit_test(progress_test cli/progress_test.cpp LABELS cli)
 add_dependencies(progress_test smacfit)
-smacfit_test(collision_test physics/collision_test.cpp LABELS physics)
+# Conservation laws, the contact itself, the run (tests/support/collision_test_support.h).
+smacfit_test(collision_test physics/collision_test.cpp physics/collision_contact_test.cpp
+             physics/collision_run_test.cpp LABELS physics)
 smacfit_test(broad_phase_test physics/broad_phase_test.cpp LABELS physics)
 # Oblique impacts: the contact's tangential impulse against planar impact mechanics.
 smacfit_test(oblique_impact_test physics/oblique_impact_test.cpp LABELS physics)
