@@ -87,7 +87,10 @@ set_tests_properties(
 # the browser test drives headless Chromium (tests/report/browser_test.cpp).
 find_package(EXPAT REQUIRED)
 find_package(PNG REQUIRED)
-smacfit_test(report_test report/report_test.cpp LABELS report)
+# A run's diagram and report, an articulated run's outputs, the posterior's draws
+# (tests/report/report_test_checks.h).
+smacfit_test(report_test report/report_test.cpp report/report_articulated_test.cpp
+             report/report_posterior_test.cpp LABELS report)
 target_link_libraries(report_test PRIVATE EXPAT::EXPAT)
 add_dependencies(report_test smacfit)
 smacfit_test(fit_report_test report/fit_report_test.cpp LABELS report)
