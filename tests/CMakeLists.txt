@@ -31,7 +31,9 @@ smacfit_test(tire_test unit/tire_test.cpp LABELS unit)
 # Braking and friction, handling, the run itself (tests/support/trajectory_test_support.h).
 smacfit_test(trajectory_test physics/trajectory_test.cpp physics/trajectory_handling_test.cpp
              physics/trajectory_run_test.cpp LABELS physics)
-smacfit_test(crash3_test unit/crash3_test.cpp LABELS unit)
+# The damage analysis, the speeds, the RICSAC tests (tests/support/crash3_test_support.h).
+smacfit_test(crash3_test unit/crash3_test.cpp unit/crash3_momentum_test.cpp
+             unit/crash3_ricsac_test.cpp LABELS unit)
 smacfit_test(cli_test cli/cli_test.cpp LABELS cli)
 add_dependencies(cli_test smacfit)
 smacfit_test(trajectory_analysis_test unit/trajectory_analysis_test.cpp LABELS unit)
