@@ -25,7 +25,10 @@ smacfit_test(case_reader_test unit/case_reader_test.cpp unit/case_reader_syntax_
              unit/case_reader_road_test.cpp unit/case_reader_evidence_test.cpp
              unit/case_reader_fit_test.cpp unit/case_reader_rules_test.cpp LABELS unit)
 smacfit_test(case_site_test unit/case_site_test.cpp LABELS unit)
-smacfit_test(rules_test unit/rules_test.cpp LABELS unit)
+# The model's rules as core/ splits them: the rest, a vehicle's, the evidence's
+# (tests/support/rules_test_support.h).
+smacfit_test(rules_test unit/rules_test.cpp unit/rules_vehicle_test.cpp unit/rules_evidence_test.cpp
+             LABELS unit)
 smacfit_test(warning_test unit/warning_test.cpp LABELS unit)
 smacfit_test(tire_test unit/tire_test.cpp LABELS unit)
 # Braking and friction, handling, the run itself (tests/support/trajectory_test_support.h).

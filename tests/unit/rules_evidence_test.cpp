@@ -1,0 +1,131 @@
+// The rules of the evidence (core/rules_evidence.cpp): every item refers to a vehicle the case
+// has (a moving one where it must), and each item's own values at its index; in the executable
+// of rules_test.cpp.
+// Each rule, broken alone, gives one problem naming its field by the case format's path relative
+// to the struct; a valid value passes. The checks the three files share:
+// tests/support/rules_test_support.h.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/problem.h"
+#include "core/scenario.h"
+#include "tests/support/rules_test_support.h"
+#include "tests/support/test_scenarios.h"
+
+namespace smacfit {
+namespace {
+
+using testing::has;
+using testing::kInf;
+using testing::kNaN;
+using testing::none;
+using testing::only;
+
+TEST(EvidenceRules, EveryItemRefersToAVehicleItHas) {
+  const std::vector<Vehicle> vehicles = {testing::crash_car("V1"),
+                                         testing::fixed_barrier("wall", 1.0, 6.0)};
+  Evidence valid;
+  valid.rest = {RestEvidence{}};
+  valid.marks = {MarkEvidence{0, static_cast<int>(Wheel::RR), {Vec2(0, 0)}, 0.2}};
+  CrushEvidence profile;  // a valid profile of V1's front: its references are what is judged
+  profile.width = 1.2;
+  profile.depths = {0.1, 0.2};
+  valid.crush = {profile};
+  EdrEvidence edr;
+  edr.vehicle = 0;
+  valid.edr = {edr};
+  EXPECT_TRUE(none(valid.validate(vehicles)));
+
+  Evidence e = valid;
+  e.rest[0].vehicle = 2;
+  EXPECT_TRUE(only(e.validate(vehicles), "rest[0].vehicle", "refers to vehicle 2"));
+  e = valid;
+  e.positions = {RestEvidence{}};
+  e.positions[0].trailer = true;
+  EXPECT_TRUE(only(e.validate(vehicles), "positions[0].trailer", "V1 has no trailer"));
+  e = valid;
+  e.marks[0].wheel = 7;
+  EXPECT_TRUE(only(e.validate(vehicles), "marks[0].wheel", "got 7"));
+  e = valid;
+  e.marks[0].wheel = kTrailerWheelLT;
+  EXPECT_TRUE(only(e.validate(vehicles), "marks[0].wheel", "wheel 'LT' is a trailer's"));
+  e = valid;
+  e.crush[0].vehicle = -1;
+  EXPECT_TRUE(only(e.validate(vehicles), "crush[0].vehicle"));
+  e = valid;
+  e.departure = {DepartureEvidence{}};
+  e.departure[0].vehicle = 5;
+  EXPECT_TRUE(only(e.validate(vehicles), "departure[0].vehicle"));
+  e = valid;
+  e.delta_v = {ScalarEvidence{3, 5.0, 1.0}};
+  EXPECT_TRUE(only(e.validate(vehicles), "delta_v[0].vehicle"));
+  e = valid;
+  e.speed = {ScalarEvidence{-2, 5.0, 1.0}};
+  EXPECT_TRUE(only(e.validate(vehicles), "speed[0].vehicle"));
+  e = valid;
+  e.edr.push_back(edr);
+  EXPECT_TRUE(only(e.validate(vehicles), "edr[1].vehicle", "already has an edr item"));
+  e = valid;
+  e.edr[0].vehicle = 1;
+  EXPECT_TRUE(only(e.validate(vehicles), "edr[0].vehicle", "is a fixed object"));
+}
+
+// Each item's own values, at its index: a run's sigmas > 0 and every value finite (a measurement
+// with its noise may be below 0); a case's speeds and depths >= 0, a recorder's window and rows in
+// order, its crush within the limits of core/limits.h.
+TEST(EvidenceRules, EachItemsOwnValuesAtItsIndex) {
+  const std::vector<Vehicle> vehicles = {testing::crash_car("V1")};
+  Evidence valid;
+  valid.rest = {RestEvidence{}};
+  CrushEvidence profile;
+  profile.width = 1.2;
+  profile.depths = {0.1, 0.2, 0.15};
+  profile.zone_stiffness = {Crash3Stiffness{3.0e4, 1.0e6}, Crash3Stiffness{3.0e4, 1.0e6}};
+  valid.crush = {profile};
+  valid.departure = {DepartureEvidence{}};
+  valid.delta_v = {ScalarEvidence{0, 5.0, 1.0}};
+  EdrEvidence edr;
+  edr.pre_crash = {EdrPreCrashSample{-1.0, 12.0, false, 0.3, std::nullopt},
+                   EdrPreCrashSample{-0.5, 11.0, true, std::nullopt, std::nullopt}};
+  valid.edr = {edr};
+  EXPECT_TRUE(none(valid.validate(vehicles, RuleSet::Case)));
+  const auto broken = [&](auto edit, RuleSet set = RuleSet::Run) {
+    Evidence e = valid;
+    edit(e);
+    return e.validate(vehicles, set);
+  };
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.rest[0].sigma_heading = 0; }),
+                   "rest[0].sigma.heading", "must be > 0 deg, got 0 deg"));
+  constexpr RuleSet kCase = RuleSet::Case;
+  EXPECT_TRUE(none(broken([](Evidence& e) { e.crush[0].depths[1] = -0.1; })));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].depths[1] = -0.1; }, kCase),
+                   "crush[0].depths[1]", "must be >= 0 m, got -0.1 m"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].depths[1] = kInf; }), "crush[0].depths[1]",
+                   "must be finite"));
+  EXPECT_TRUE(none(broken([](Evidence& e) { e.crush[0].depths[2] = 11; })));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].depths[2] = 11; }, kCase),
+                   "crush[0].depths[2]", "must be <= 10 m, got 11 m"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].width = 150; }, kCase), "crush[0].width",
+                   "must be between 0.01 m and 100 m, got 150 m"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.crush[0].zone_stiffness[1].B = 0; }),
+                   "crush[0].stiffness[1].B", "must be finite and > 0 N/m^2, got 0 N/m^2"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.departure[0].speed = -1.0; }, kCase),
+                   "departure[0].speed", "must be >= 0 m/s, got -1 m/s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.delta_v[0].sigma = kNaN; }), "delta_v[0].sigma",
+                   "must be finite, got nan"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].time_zero_min = 0.05; }, kCase),
+                   "edr[0].time_zero.min", "must be <= max (0.02 s), got 0.05 s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].pre_crash[1].time = 0.5; }, kCase),
+                   "edr[0].pre_crash[1][0]", "must be <= 0 s (before time zero), got 0.5 s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].pre_crash[1].time = -2.0; }, kCase),
+                   "edr[0].pre_crash[1]",
+                   "times must not decrease: t = -2 s comes after t = -1 s"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].pre_crash[0].accelerator = 1.5; }, kCase),
+                   "edr[0].pre_crash[0][3]", "must be a fraction 0 .. 1 of full pedal, got 1.5"));
+  EXPECT_TRUE(only(broken([](Evidence& e) { e.edr[0].delta_v_sigma_floor = 0; }),
+                   "edr[0].delta_v.sigma.floor", "must be > 0 m/s"));
+}
+
+}  // namespace
+}  // namespace smacfit
