@@ -41,7 +41,8 @@ const Fixture kFixtures[] = {
     {"crush_of_an_unknown_vehicle", "{vehicle: V1, side: front", "{vehicle: V9, side: front"},
     {"crush_deeper_than_a_car", "depths: [0.10, 0.14", "depths: [12.10, 0.14"},
     {"misspelt_key", "yaw_inertia: 5054", "yaw_inertia: 5054\n    yaw_inertai: 5054"},
-    // The vehicles' ranges, decided by the model's rules (Vehicle::validate, core/rules.cpp).
+    // The vehicles' ranges, decided by the model's rules (Vehicle::validate,
+    // core/rules_vehicle.cpp).
     {"mass_below_its_limit", "mass: 2096", "mass: 0.5"},
     {"wheelbase_longer_than_the_car", "wheelbase: \"116 in\"", "wheelbase: \"300 in\""},
     {"front_axle_ahead_of_the_bumper", "cg_to_front_axle: 1.33", "cg_to_front_axle: 2.6"},
@@ -56,8 +57,8 @@ const Fixture kFixtures[] = {
     {"constraint_without_a_window", "simulation:\n",
      "constraints:\n  - {between: [V1, V2], point: [2.5, 0], duration: 0,\n"
      "     linear: {stiffness: 5000, max_impulse: 0}}\nsimulation:\n"},
-    // The evidence's (the items' validate(), core/rules.cpp); an item with a problem of the
-    // reader's own keeps its index, and its range problem is listed with it.
+    // The evidence's (the items' validate(), core/rules_evidence.cpp); an item with a problem of
+    // the reader's own keeps its index, and its range problem is listed with it.
     {"crush_wider_than_its_limit", "width: 1.17", "width: 150"},
     {"departure_sigma_of_zero", "yaw_rate: 90}", "yaw_rate: 90, sigma: {speed: 0}}"},
     {"crush_of_an_unknown_vehicle_with_a_negative_depth",

@@ -59,7 +59,7 @@ void CaseParser::read_edr(const Field& field) {
     read_pre_crash(*pre_crash, &item.pre_crash);
     has_record = true;
   }
-  // The ranges of every value: EdrEvidence::validate (core/rules.cpp).
+  // The ranges of every value: EdrEvidence::validate (core/rules_evidence.cpp).
   if (const auto sigma = map.optional("sigma")) {
     if (expect_map(*sigma, "a map {speed, speed_scale}")) {
       MapFields sigmas(reporter_, *sigma);
@@ -124,8 +124,8 @@ std::optional<bool> CaseParser::read_on_off(const Field& field) {
 
 // Pre-crash rows [t, speed, brake] with optional accelerator (fraction 0..1; null when not
 // recorded) and steering (steering-wheel angle) columns (their ranges, and the order of the
-// times: EdrEvidence::validate, core/rules.cpp). Every row is kept, a time or speed not read as
-// kUnread, so that the rows keep the file's indices.
+// times: EdrEvidence::validate, core/rules_evidence.cpp). Every row is kept, a time or speed not
+// read as kUnread, so that the rows keep the file's indices.
 void CaseParser::read_pre_crash(const Field& field, std::vector<EdrPreCrashSample>* samples) {
   if (!expect_sequence(field, "a list of rows [t, speed, brake, accelerator, steering]")) return;
   if (!within_count(field, limits::kMaxTableRows, "rows")) return;
@@ -199,7 +199,7 @@ void CaseParser::read_rest(const Field& field, std::vector<RestEvidence>& items)
       }
     }
   }
-  // The sigmas' ranges: RestEvidence::validate (core/rules.cpp).
+  // The sigmas' ranges: RestEvidence::validate (core/rules_evidence.cpp).
   if (const auto sigma = map.optional("sigma")) {
     if (expect_map(*sigma, "a map {position, heading}")) {
       MapFields sigmas(reporter_, *sigma);
@@ -267,7 +267,7 @@ void CaseParser::read_crush(const Field& field) {
       }
     }
   }
-  // The ranges of every value: CrushEvidence::validate (core/rules.cpp).
+  // The ranges of every value: CrushEvidence::validate (core/rules_evidence.cpp).
   read_required_value(map, "width", Dimension::Length, &item.width);
   if (const auto offset = optional_quantity(map, "offset", Dimension::Length)) {
     item.offset = offset->value;
@@ -336,7 +336,7 @@ void CaseParser::read_departure(const Field& field) {
   if (const auto direction = required_quantity(map, "direction", Dimension::Angle)) {
     item.direction = direction->value;
   }
-  // The ranges: DepartureEvidence::validate (core/rules.cpp).
+  // The ranges: DepartureEvidence::validate (core/rules_evidence.cpp).
   if (const auto speed = map.optional("speed")) {
     const auto value = read_quantity(*speed, Dimension::Speed);
     item.speed = value ? value->value : kUnread;
@@ -363,7 +363,7 @@ void CaseParser::read_scalar(const Field& field, std::vector<ScalarEvidence>& it
   MapFields map(reporter_, field);
   const auto vehicle = read_vehicle_reference(map);
   if (vehicle) item.vehicle = *vehicle;
-  // The ranges: ScalarEvidence::validate (core/rules.cpp).
+  // The ranges: ScalarEvidence::validate (core/rules_evidence.cpp).
   read_required_value(map, "value", Dimension::Speed, &item.value);
   read_value(map, "sigma", Dimension::Speed, &item.sigma);
   map.finish();

@@ -117,12 +117,12 @@ std::string CaseParser::file_path(const std::string& model_path) const {
   return replaced_prefix(replaced_prefix(model_path, reordered_), aliases_);
 }
 
-// The ranges of the model's values are decided by the structs' validate() (core/rules.cpp),
-// once, whether or not the file has problems of the reader's own, so that every problem is
-// listed at once. Each problem is located at the field of the file its path leads to (a wheel's
-// value read from `front`: there), and told once; not at all where the reader has already told
-// it. Past the listing limit the reader's problems are not all remembered, and the rules would
-// only add to a count: they are not applied.
+// The ranges of the model's values are decided by the structs' validate() (core/rules.cpp,
+// rules_vehicle.cpp, rules_evidence.cpp), once, whether or not the file has problems of the
+// reader's own, so that every problem is listed at once. Each problem is located at the field of
+// the file its path leads to (a wheel's value read from `front`: there), and told once; not at all
+// where the reader has already told it. Past the listing limit the reader's problems are not all
+// remembered, and the rules would only add to a count: they are not applied.
 void CaseParser::add_rule_problems() {
   if (reporter_.count() >= limits::kMaxProblems) return;
   std::vector<Problem> problems = scenario_.validate(RuleSet::Case);

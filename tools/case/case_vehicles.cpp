@@ -113,7 +113,7 @@ void CaseParser::read_vehicle(const Field& field, Vehicle& vehicle) {
     read_fixed_object(map, vehicle);
     return;
   }
-  // The ranges of every value: Vehicle::validate and its parts' (core/rules.cpp).
+  // The ranges of every value: Vehicle::validate and its parts' (core/rules_vehicle.cpp).
   read_required_value(map, "mass", Dimension::Mass, &vehicle.mass);
   read_required_value(map, "yaw_inertia", Dimension::YawInertia, &vehicle.yaw_inertia);
   if (const auto geometry = map.required("geometry")) read_geometry(*geometry, vehicle.geometry);
@@ -143,7 +143,7 @@ void CaseParser::read_fixed_object(MapFields& map, Vehicle& vehicle) {
   }
   if (const auto geometry = map.required("geometry")) {
     if (expect_map(*geometry, "a map {length, width, cg_to_front}")) {
-      // The ranges: Geometry::validate_outline (core/rules.cpp).
+      // The ranges: Geometry::validate_outline (core/rules_vehicle.cpp).
       MapFields fields(reporter_, *geometry);
       Geometry& outline = vehicle.geometry;
       read_required_value(fields, "length", Dimension::Length, &outline.length);
@@ -161,7 +161,8 @@ void CaseParser::read_fixed_object(MapFields& map, Vehicle& vehicle) {
   map.finish();
 }
 
-// The ranges, of each value and of each against the others: Geometry::validate (core/rules.cpp).
+// The ranges, of each value and of each against the others: Geometry::validate
+// (core/rules_vehicle.cpp).
 void CaseParser::read_geometry(const Field& field, Geometry& geometry) {
   if (!expect_map(field,
                   "a map {length, width, cg_to_front, wheelbase, cg_to_front_axle, "
@@ -223,7 +224,7 @@ void CaseParser::read_tires(const Field& field, TireProperties& tires) {
     return;
   }
   MapFields map(reporter_, field);
-  // The ranges: TireProperties::validate (core/rules.cpp).
+  // The ranges: TireProperties::validate (core/rules_vehicle.cpp).
   if (const auto stiffness = map.optional("cornering_stiffness")) {
     tires.cornering_stiffness =
         read_wheel_quantities(*stiffness, WheelGroups::Axles, Dimension::CorneringStiffness);
@@ -246,7 +247,7 @@ std::optional<Structure> CaseParser::read_structure(const Field& field) {
   const auto kv = map.optional("kv");
   const auto crash3 = map.optional("crash3");
   if (!kv && !crash3) error(field, "needs kv or crash3 (or both)");
-  // The ranges: Structure::validate (core/rules.cpp).
+  // The ranges: Structure::validate (core/rules_vehicle.cpp).
   if (kv) {
     if (kv->node.IsMap()) {
       MapFields sides(reporter_, *kv);
@@ -281,8 +282,8 @@ std::optional<Structure> CaseParser::read_structure(const Field& field) {
   return structure;
 }
 
-// CRASH3 {A, B}, a value not read as kUnread (their ranges: Structure::validate and
-// CrushEvidence::validate, core/rules.cpp).
+// CRASH3 {A, B}, a value not read as kUnread (their ranges: Structure::validate,
+// core/rules_vehicle.cpp, and CrushEvidence::validate, core/rules_evidence.cpp).
 Crash3Stiffness CaseParser::read_crash3_stiffness(const Field& field) {
   Crash3Stiffness stiffness{kUnread, kUnread};
   if (!expect_map(field, "a map {A, B}")) return stiffness;
@@ -310,7 +311,7 @@ void CaseParser::read_restitution(const Field& field, Restitution& restitution) 
   if (!expect_map(field, "normal, plastic, elastic or a map {c0, c1, c2}")) return;
   MapFields map(reporter_, field);
   restitution = Restitution{};
-  // In [0, 1]: Structure::validate (core/rules.cpp).
+  // In [0, 1]: Structure::validate (core/rules_vehicle.cpp).
   read_required_value(map, "c0", Dimension::Dimensionless, &restitution.c0);
   if (const auto c1 = optional_quantity(map, "c1", Dimension::InverseLength)) {
     restitution.c1 = c1->value;
@@ -336,7 +337,7 @@ void CaseParser::read_controls(const Field& field, Controls& controls) {
 }
 
 // Brake tables [[t, fraction], ...] per wheel key or `all` (fractions in [0, 1]:
-// Controls::validate, core/rules.cpp).
+// Controls::validate, core/rules_vehicle.cpp).
 template <std::size_t N>
 std::array<std::optional<TimeTable>, N> CaseParser::read_brake_tables(
     const Field& field, const std::array<std::string_view, N>& wheels) {
@@ -358,7 +359,7 @@ void CaseParser::read_changes(const Field& field, std::vector<PropertyChange>& c
     if (!expect_map(item, "a change {time, tires}")) continue;
     MapFields map(reporter_, item);
     PropertyChange& change = listed[i];
-    // >= 0: PropertyChange::validate (core/rules.cpp).
+    // >= 0: PropertyChange::validate (core/rules_vehicle.cpp).
     if (const auto time = required_quantity(map, "time", Dimension::Time))
       change.time = time->value;
     if (const auto tires = map.optional("tires")) read_tire_change(*tires, change);
@@ -380,7 +381,7 @@ void CaseParser::read_tire_change(const Field& field, PropertyChange& change) {
     return;
   }
   MapFields map(reporter_, field);
-  // The ranges: PropertyChange::validate (core/rules.cpp).
+  // The ranges: PropertyChange::validate (core/rules_vehicle.cpp).
   if (const auto multiplier = map.optional("friction_multiplier")) {
     change.friction_multiplier =
         read_wheel_quantities(*multiplier, WheelGroups::None, Dimension::Dimensionless);
@@ -416,7 +417,7 @@ void CaseParser::read_steering(const Field& field, SteeringSystem& steering) {
       }
     }
   }
-  // The ranges: SteeringSystem::validate (core/rules.cpp).
+  // The ranges: SteeringSystem::validate (core/rules_vehicle.cpp).
   read_value(map, "inertia", Dimension::YawInertia, &steering.inertia);
   read_value(map, "friction_torque", Dimension::Torque, &steering.friction_torque);
   read_value(map, "max_angle", Dimension::Angle, &steering.max_angle);
@@ -432,8 +433,8 @@ void CaseParser::read_weight_transfer(const Field& field, WeightTransfer& transf
   if (const auto enabled = map.optional("enabled")) {
     transfer.enabled = read_bool(*enabled).value_or(true);
   }
-  // The ranges: WeightTransfer::validate (core/rules.cpp). A negative arm: the collision force
-  // acts above the CG (an underride), pitching the other way.
+  // The ranges: WeightTransfer::validate (core/rules_vehicle.cpp). A negative arm: the collision
+  // force acts above the CG (an underride), pitching the other way.
   read_value(map, "arm", Dimension::Length, &transfer.arm);
   read_value(map, "frequency", Dimension::Frequency, &transfer.frequency);
   read_value(map, "damping_ratio", Dimension::Dimensionless, &transfer.damping_ratio);
@@ -441,7 +442,7 @@ void CaseParser::read_weight_transfer(const Field& field, WeightTransfer& transf
 }
 
 // The ranges of every value, and the hitch on the towing vehicle: Trailer::validate and
-// Vehicle::validate (core/rules.cpp).
+// Vehicle::validate (core/rules_vehicle.cpp).
 std::optional<Trailer> CaseParser::read_trailer(const Field& field) {
   if (!expect_map(field,
                   "a trailer {mass, yaw_inertia, geometry, hitch, tires, controls, "
@@ -538,7 +539,7 @@ void CaseParser::read_trailer_controls(const Field& field, Trailer& trailer) {
   map.finish();
 }
 
-// The ranges, of the stops against each other too: Trailer::validate (core/rules.cpp).
+// The ranges, of the stops against each other too: Trailer::validate (core/rules_vehicle.cpp).
 void CaseParser::read_articulation(const Field& field, Trailer& trailer) {
   if (!expect_map(field, "a map {friction, stops, stop_moment, jackknife}")) return;
   MapFields map(reporter_, field);
