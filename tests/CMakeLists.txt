@@ -19,13 +19,24 @@ function(smacfit_test name)
 endfunction()
 
 smacfit_test(units_test unit/units_test.cpp LABELS unit)
-smacfit_test(case_reader_test unit/case_reader_test.cpp LABELS unit)
+# The case reader, one file per block of the case (tests/support/case_reader_support.h shared).
+smacfit_test(case_reader_test unit/case_reader_test.cpp unit/case_reader_syntax_test.cpp
+             unit/case_reader_vehicles_test.cpp unit/case_reader_extensions_test.cpp
+             unit/case_reader_road_test.cpp unit/case_reader_evidence_test.cpp
+             unit/case_reader_fit_test.cpp unit/case_reader_rules_test.cpp LABELS unit)
 smacfit_test(case_site_test unit/case_site_test.cpp LABELS unit)
-smacfit_test(rules_test unit/rules_test.cpp LABELS unit)
+# The model's rules as core/ splits them: the rest, a vehicle's, the evidence's
+# (tests/support/rules_test_support.h).
+smacfit_test(rules_test unit/rules_test.cpp unit/rules_vehicle_test.cpp unit/rules_evidence_test.cpp
+             LABELS unit)
 smacfit_test(warning_test unit/warning_test.cpp LABELS unit)
 smacfit_test(tire_test unit/tire_test.cpp LABELS unit)
-smacfit_test(trajectory_test physics/trajectory_test.cpp LABELS physics)
-smacfit_test(crash3_test unit/crash3_test.cpp LABELS unit)
+# Braking and friction, handling, the run itself (tests/support/trajectory_test_support.h).
+smacfit_test(trajectory_test physics/trajectory_test.cpp physics/trajectory_handling_test.cpp
+             physics/trajectory_run_test.cpp LABELS physics)
+# The damage analysis, the speeds, the RICSAC tests (tests/support/crash3_test_support.h).
+smacfit_test(crash3_test unit/crash3_test.cpp unit/crash3_momentum_test.cpp
+             unit/crash3_ricsac_test.cpp LABELS unit)
 smacfit_test(cli_test cli/cli_test.cpp LABELS cli)
 add_dependencies(cli_test smacfit)
 smacfit_test(trajectory_analysis_test unit/trajectory_analysis_test.cpp LABELS unit)
@@ -39,12 +50,17 @@ add_dependencies(unit_hints_test smacfit)
 # The progress line of a long run on a terminal, the stages a fit reports, silence off one.
 smacfit_test(progress_test cli/progress_test.cpp LABELS cli)
 add_dependencies(progress_test smacfit)
-smacfit_test(collision_test physics/collision_test.cpp LABELS physics)
+# Conservation laws, the contact itself, the run (tests/support/collision_test_support.h).
+smacfit_test(collision_test physics/collision_test.cpp physics/collision_contact_test.cpp
+             physics/collision_run_test.cpp LABELS physics)
 smacfit_test(broad_phase_test physics/broad_phase_test.cpp LABELS physics)
 # Oblique impacts: the contact's tangential impulse against planar impact mechanics.
 smacfit_test(oblique_impact_test physics/oblique_impact_test.cpp LABELS physics)
 smacfit_test(extensions_test physics/extensions_test.cpp LABELS physics)
-smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp LABELS physics)
+# Free steering, impulsive constraints and weight transfer (tests/support/smac87_test_support.h).
+smacfit_test(extensions_steer_test physics/extensions_steer_test.cpp
+             physics/extensions_constraint_test.cpp physics/extensions_weight_transfer_test.cpp
+             LABELS physics)
 smacfit_test(fit_test fit/fit_test.cpp LABELS fit)
 smacfit_test(nuisance_test fit/nuisance_test.cpp LABELS fit)
 smacfit_test(edr_test fit/edr_test.cpp LABELS fit)
@@ -76,7 +92,10 @@ set_tests_properties(
 # the browser test drives headless Chromium (tests/report/browser_test.cpp).
 find_package(EXPAT REQUIRED)
 find_package(PNG REQUIRED)
-smacfit_test(report_test report/report_test.cpp LABELS report)
+# A run's diagram and report, an articulated run's outputs, the posterior's draws
+# (tests/report/report_test_checks.h).
+smacfit_test(report_test report/report_test.cpp report/report_articulated_test.cpp
+             report/report_posterior_test.cpp LABELS report)
 target_link_libraries(report_test PRIVATE EXPAT::EXPAT)
 add_dependencies(report_test smacfit)
 smacfit_test(fit_report_test report/fit_report_test.cpp LABELS report)
