@@ -109,9 +109,9 @@ TEST_F(SiteDiagram, TheResultKeepsTheSiteAndItsSurveyAndReportRedrawsIt) {
 }
 
 // A case without a site has none in its result or its drawing: every other result is as it
-// was (the golden tier holds them).
+// was (the golden tier holds them). RICSAC 1 is a bundled case without one.
 TEST_F(SiteDiagram, ACaseWithoutASiteHasNone) {
-  ASSERT_EQ(smacfit("simulate '" + bundled_case("intersection-synthetic.yaml") + "' --json '" +
+  ASSERT_EQ(smacfit("simulate '" + bundled_case("ricsac-01.yaml") + "' --json '" +
                     path("result.json") + "' --svg '" + path("scene.svg") + "'"),
             0)
       << err();
