@@ -32,6 +32,24 @@ TRUE_FRICTION = 0.71
 CASE_FRICTION = 0.75
 SEED = 20261216
 
+# The road under the collision, for the scene diagram only (no result depends on it), in the
+# case's SAE earth axes (X east, Y south): two streets of two 3.5 m lanes, one each way with
+# right-hand traffic, crossing at right angles with 4 m kerb radii. V1's eastbound lane is
+# centred on Y = 0 and V2's southbound lane on X = 3.25, as the point of impact puts them; V2 comes
+# to rest beyond the kerb of the south-east corner, on its footway.
+SITE = """site:
+  lines:
+    - {name: NW kerb, points: [[-6, -5.25], [-2.5, -5.25], [-0.5, -5.79], [0.96, -7.25], [1.5, -9.25], [1.5, -12]]}
+    - {name: NE kerb, points: [[8.5, -12], [8.5, -9.25], [9.04, -7.25], [10.5, -5.79], [12.5, -5.25], [17, -5.25]]}
+    - {name: SW kerb, points: [[-6, 1.75], [-2.5, 1.75], [-0.5, 2.29], [0.96, 3.75], [1.5, 5.75], [1.5, 11]]}
+    - [[-6, -1.75], [-2.5, -1.75]]
+    - [[12.5, -1.75], [17, -1.75]]
+    - [[5, -12], [5, -9.25]]
+    - [[5, 5.75], [5, 11]]
+  polygons:
+    - {name: SE corner footway, points: [[8.5, 11], [8.5, 5.75], [9.04, 3.75], [10.5, 2.29], [12.5, 1.75], [17, 1.75], [17, 11]]}
+"""
+
 # Vehicles: a mid-size sedan striking, a compact struck in its right side. Kv per side and
 # CRASH3 A, B of the damaged sides (front like RICSAC 1's Chevelle, side like its Pinto).
 VEHICLES = {
@@ -148,13 +166,15 @@ def main():
   {TRUTH['V2']['speed']} m/s; V2 at ({TRUTH['V2']['x']}, {TRUTH['V2']['y']}) heading
   {TRUTH['V2']['heading']} deg; stiffness V1 x {TRUE_STIFFNESS['V1']}, V2 x
   {TRUE_STIFFNESS['V2']} of the values below; road friction {TRUE_FRICTION}; measurement noise
-  from seed {SEED}."""
+  from seed {SEED}. The site (drawn for the example, not surveyed): two streets of two 3.5 m
+  lanes, one each way with right-hand traffic, crossing at right angles with 4 m kerb radii; V2
+  comes to rest beyond the kerb of the south-east corner."""
     case = ("format: smacfit/1\nname: Right-angle intersection collision (synthetic worked example)\n"
             f"notes: >\n  {notes}\n"
             f"surface: {{friction: {CASE_FRICTION}}}\nvehicles:\n"
             + "".join(vehicle_yaml(v, 1.0) for v in VEHICLES)
             + "start:\n" + start_yaml({vid: dict(SCENE[vid], speed=10.0) for vid in SCENE})
-            + "simulation:\n  max_time: 10\n" + "\n".join(evidence) + "\n"
+            + "simulation:\n  max_time: 10\n" + "\n".join(evidence) + "\n" + SITE
             + "fit:\n  unknowns:\n    - {name: V1.speed, min: 0, max: 40}\n"
               "    - {name: V2.speed, min: 0, max: 40}\n"
               "    - {name: V2.x, prior: {sd: 0.15}}\n    - {name: V2.y, prior: {sd: 0.15}}\n"
