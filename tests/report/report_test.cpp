@@ -234,6 +234,12 @@ TEST_F(ReportTest, HtmlEmbedsExactlyTheJsonResultAndAWellFormedDiagram) {
   svg.root->collect([](const XmlElement& e) { return e.attribute("id") == "smacfit-moving"; },
                     &moving);
   EXPECT_EQ(moving.size(), 1u);
+  // The moving vehicles are drawn under the labels: at the slider's start (and in print) they
+  // sit on the start outlines, whose labels they hid.
+  const std::size_t moving_at = html.find("<g id=\"smacfit-moving\">");
+  ASSERT_NE(moving_at, std::string::npos);
+  EXPECT_LT(html.find("<g class=\"outlines\">"), moving_at);
+  EXPECT_LT(moving_at, html.find("<g class=\"labels\">"));
   EXPECT_NE(html.find("id=\"time-slider\""), std::string::npos);
   EXPECT_NE(html.find("@media print"), std::string::npos);
 }

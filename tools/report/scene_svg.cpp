@@ -52,8 +52,10 @@ std::string SceneWriter::write(const SceneSvgOptions& options) {
   paths(out);
   alternatives(out);
   outlines(out);
-  labels(out);
+  // The vehicles at the slider's time move over the outlines but under the labels, so that no
+  // position of the slider (the start, where a page is printed) hides a label.
   if (options.moving_layer) out << "<g id=\"smacfit-moving\"></g>\n";
+  labels(out);
   axes_glyph(out);
   scale_bar(out);
   legend(out);

@@ -23,8 +23,8 @@ namespace smacfit {
 struct SceneSvgOptions {
   // A standalone file (XML declaration) or an element for inlining into an HTML page.
   bool standalone = true;
-  // Adds an empty group `smacfit-moving` on top of the scene, which the HTML report fills with
-  // the vehicles at the time of its slider.
+  // Adds an empty group `smacfit-moving` over the outlines and under the labels, which the HTML
+  // report fills with the vehicles at the time of its slider.
   bool moving_layer = false;
   // The system the diagram is drawn and labelled in (`smacfit report --units`); unset: the
   // result's own (result_unit_system).
