@@ -5,12 +5,15 @@
 // centre lines come from its survey, tests/data/intersection-site-survey.csv.
 #include <gtest/gtest.h>
 
+#include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "tests/report/report_test_support.h"
 #include "tools/case/case_reader.h"
+#include "tools/report/label_placement.h"
 
 namespace smacfit::testing {
 namespace {
@@ -106,6 +109,73 @@ TEST_F(SiteDiagram, TheResultKeepsTheSiteAndItsSurveyAndReportRedrawsIt) {
   ASSERT_EQ(smacfit("report '" + path("result.json") + "' --svg '" + path("again.svg") + "'"), 0)
       << err();
   EXPECT_EQ(read_file(path("again.svg")), read_file(path("scene.svg")));
+}
+
+// The box of the points of a drawn element ("x,y x,y ..."), drawing units.
+LabelBox points_box(const std::string& points) {
+  std::istringstream in(points);
+  double x = 0, y = 0;
+  char comma = 0;
+  LabelBox box{1e300, 1e300, -1e300, -1e300};
+  while (in >> x >> comma >> y) {
+    box = {std::min(box.left, x), std::min(box.top, y), std::max(box.right, x),
+           std::max(box.bottom, y)};
+  }
+  return box;
+}
+
+// A road feature's label is clear of the vehicles and the tire marks: the skid case's car rests
+// at the centre of a named verge and at the middle point of a named kerb, where their labels
+// were drawn over it, and its tire mark runs along a named lane line. Each label lies clear of
+// every vehicle outline and mark segment (the boxes the drawing uses), the verge's inside it.
+TEST_F(SiteDiagram, RoadFeatureLabelsAreClearOfTheVehiclesAndMarks) {
+  std::string text = skid_case(false);
+  text =
+      replaced(text, "fit:\n",
+               "site:\n  lines:\n"
+               "    - {name: kerb, points: [[10, 1.5], [16.5, 1.5], [23, 1.5]]}\n"
+               "    - {name: lane line, points: [[2, -0.75], [8, -0.6], [14, 0.2]]}\n"
+               "  polygons:\n"
+               "    - {name: verge, points: [[9.5, -2.5], [23.5, -2.5], [23.5, 5.5], [9.5, 5.5]]}\n"
+               "fit:\n");
+  write_file(path("skid.yaml"), text);
+  ASSERT_EQ(smacfit("simulate '" + path("skid.yaml") + "' --svg '" + path("scene.svg") + "'"), 0)
+      << err();
+  const XmlDocument doc = parse_xml(read_file(path("scene.svg")));
+  ASSERT_EQ(doc.error, "");
+  std::vector<const XmlElement*> drawn, labels, verge;
+  doc.root->collect([](const XmlElement& e) { return e.has_class("outline"); }, &drawn);
+  ASSERT_GE(drawn.size(), 2u);  // start and rest
+  std::vector<LabelBox> obstacles;
+  for (const XmlElement* e : drawn) obstacles.push_back(points_box(e->attribute("points")));
+  std::vector<const XmlElement*> marks;
+  doc.root->collect([](const XmlElement& e) { return e.has_class("mark"); }, &marks);
+  ASSERT_EQ(marks.size(), 1u);
+  std::istringstream mark(marks[0]->attribute("points"));
+  std::vector<std::string> points{std::istream_iterator<std::string>(mark), {}};
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    obstacles.push_back(points_box(points[i - 1] + " " + points[i]));
+  }
+  doc.root->collect(
+      [](const XmlElement& e) {
+        return e.has_class("label") &&
+               (e.text == "kerb" || e.text == "lane line" || e.text == "verge");
+      },
+      &labels);
+  ASSERT_EQ(labels.size(), 3u);
+  doc.root->collect([](const XmlElement& e) { return e.attribute("data-name") == "verge"; },
+                    &verge);
+  ASSERT_EQ(verge.size(), 1u);
+  const LabelBox area = points_box(verge[0]->attribute("points"));
+  for (const XmlElement* l : labels) {
+    const LabelBox box =
+        text_box(std::stod(l->attribute("x")), std::stod(l->attribute("y")), l->text,
+                 std::stod(l->attribute("font-size")), l->attribute("text-anchor"), false);
+    for (const LabelBox& o : obstacles) EXPECT_FALSE(box.overlaps(o)) << l->text;
+    if (l->text == "verge") {
+      EXPECT_TRUE(box.inside(area));
+    }
+  }
 }
 
 // A case without a site has none in its result or its drawing: every other result is as it

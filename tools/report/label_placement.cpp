@@ -76,6 +76,15 @@ LabelBox text_box(double x, double baseline, std::string_view text, double font_
   return {left, baseline - kAscent * font_size, left + width, baseline + kDescent * font_size};
 }
 
+bool LabelPlacer::is_free(const LabelRequest& label) const {
+  const LabelBox box =
+      text_box(label.x, label.y, label.text, label.font_size, label.anchor, label.bold);
+  const double pad = kPadding * label.font_size;
+  const LabelBox padded{box.left - pad, box.top - pad, box.right + pad, box.bottom + pad};
+  return box.inside(area_) && std::none_of(taken_.begin(), taken_.end(),
+                                           [&](const LabelBox& t) { return t.overlaps(padded); });
+}
+
 PlacedLabel LabelPlacer::place(const LabelRequest& label) {
   const LabelBox preferred =
       text_box(label.x, label.y, label.text, label.font_size, label.anchor, label.bold);

@@ -54,6 +54,9 @@ class LabelPlacer {
   explicit LabelPlacer(const LabelBox& area) : area_(area) {}
   void add_obstacle(const LabelBox& box) { taken_.push_back(box); }
   PlacedLabel place(const LabelRequest& label);
+  // Whether `label` at its preferred position is inside the area and clear of every label and
+  // obstacle (by the margin place() keeps), so that place() would leave it there.
+  bool is_free(const LabelRequest& label) const;
 
  private:
   LabelBox area_;

@@ -54,7 +54,7 @@ void SceneWriter::zones(std::ostream& out) const {
 }
 
 // The case's road geometry (`scene.site`): polygons filled faintly, then lines; a feature the
-// case names is labelled, after everything else (priority 6).
+// case names is labelled, after everything else (priority 6) and clear of the vehicles and marks.
 void SceneWriter::site(std::ostream& out) const {
   if (s_.site_lines.empty() && s_.site_polygons.empty()) return;
   out << "<g class=\"site\">\n";
@@ -62,22 +62,13 @@ void SceneWriter::site(std::ostream& out) const {
     out << "<polygon class=\"site-polygon\" data-name=\"" << xml_escape(shape.name)
         << "\" points=\"" << pts(shape.points) << "\" fill=\"#d5d8dc\" fill-opacity=\"0.55\" "
         << "stroke=\"#6c7a89\" stroke-width=\"" << px(1.2) << "\"/>\n";
-    if (shape.labelled) {
-      std::vector<Pt> polygon;
-      for (const Pt& p : shape.points) polygon.push_back(u(p));
-      const Pt c = centroid(polygon);
-      label(6, c, c, shape.name, 10, "#4d5656");
-    }
+    if (shape.labelled) site_label(shape, true);
   }
   for (const SiteShape& shape : s_.site_lines) {
     out << "<polyline class=\"site-line\" data-name=\"" << xml_escape(shape.name) << "\" points=\""
         << pts(shape.points) << "\" fill=\"none\" stroke=\"#6c7a89\" "
         << "stroke-width=\"" << px(1.6) << "\" stroke-linejoin=\"round\"/>\n";
-    if (shape.labelled) {
-      // At the middle point of the line, just above it.
-      const Pt p = u(shape.points[shape.points.size() / 2]);
-      label(6, p, {p.x, p.y - 5 / scale_}, shape.name, 10, "#4d5656");
-    }
+    if (shape.labelled) site_label(shape, false);
   }
   out << "</g>\n";
 }

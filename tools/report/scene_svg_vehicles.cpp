@@ -16,6 +16,7 @@ void SceneWriter::evidence(std::ostream& out) const {
         << xml_escape(m.wheel) << "\" points=\"" << pts(m.points)
         << "\" fill=\"none\" stroke=\"#2b2b2b\" stroke-opacity=\"0.75\" stroke-width=\"" << px(3.5)
         << "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
+    for (std::size_t i = 1; i < m.points.size(); ++i) drawn({u(m.points[i - 1]), u(m.points[i])});
     if (!m.points.empty()) {
       const Pt p = u(m.points.front());
       label(3, p, {p.x, p.y - 6 / scale_}, v.id + " " + m.wheel + " mark", 9.5, "#2b2b2b");
@@ -39,6 +40,9 @@ void SceneWriter::evidence(std::ostream& out) const {
           << "\" data-state=\"measured-rest\" points=\"" << pts(rectangle(v, r.pose))
           << "\" fill=\"none\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(1.8)
           << "\" stroke-dasharray=\"" << px(7) << ' ' << px(4) << "\"/>\n";
+      std::vector<Pt> corners;
+      for (const Pt& p : rectangle(v, r.pose)) corners.push_back(u(p));
+      drawn(corners);
       out << "<polygon class=\"heading-mark measured\" points=\"" << pts(heading_mark(v, r.pose))
           << "\" fill=\"none\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(1)
           << "\" stroke-dasharray=\"" << px(3) << ' ' << px(2) << "\"/>\n";
@@ -48,6 +52,8 @@ void SceneWriter::evidence(std::ostream& out) const {
           << "\" cx=\"" << num(c.x) << "\" cy=\"" << num(c.y) << "\" r=\"" << num(r.sigma * s_.k)
           << "\" fill=\"none\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(1.5)
           << "\" stroke-dasharray=\"" << px(5) << ' ' << px(3) << "\"/>\n";
+      const double radius = r.sigma * s_.k;
+      drawn({{c.x - radius, c.y - radius}, {c.x + radius, c.y + radius}});
     }
     const Pt c = u({r.pose.x, r.pose.y});
     label(1, c, {c.x, c.y + 0.5 * v.width * s_.k + 14 / scale_},
@@ -187,6 +193,9 @@ void SceneWriter::outline(std::ostream& out, const VehicleInfo& v, const std::st
       << (v.fixed ? "#bbbbbb" : v.colour) << "\" fill-opacity=\"" << (v.fixed ? 0.6 : kFill[weight])
       << "\" stroke=\"" << v.colour << "\" stroke-width=\"" << px(kStroke[weight])
       << "\" stroke-linejoin=\"round\"/>\n";
+  std::vector<Pt> drawn_points;
+  for (const Pt& p : state.points) drawn_points.push_back(u(p));
+  drawn(drawn_points);
   if (!v.fixed && (weight == 0 || weight == 3)) {
     out << "<polygon class=\"heading-mark\" points=\"" << pts(heading_mark(v, state.pose))
         << "\" fill=\"" << v.colour << "\" fill-opacity=\"" << (weight >= 3 ? 0.8 : 0.35)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/report/label_placement.h"
 #include "tools/report/scene_svg.h"
 #include "tools/report/scene_svg_data.h"
 
@@ -71,6 +72,11 @@ class SceneWriter {
              const std::string& colour, const char* anchor = "middle",
              const char* weight = "normal") const;
   void labels(std::ostream& out) const;
+  // A road feature's label (`site`): queued with the places it may go, preferred first, each
+  // tried clear of the vehicles' outlines and the tire marks (a polygon's inside it).
+  void site_label(const SiteShape& shape, bool polygon) const;
+  // Records the box of something drawn that a road feature's label must not cover (user units).
+  void drawn(const std::vector<Pt>& user_points) const;
 
   SceneData s_;
 
@@ -90,9 +96,15 @@ class SceneWriter {
     std::string text;
     double size_px = 10;
     std::string colour, anchor, weight;
+    // A road feature's label: the positions tried in turn, each clear of `drawn_` and, for a
+    // polygon, inside `within`; where none is, it is placed from the first as any other.
+    std::vector<Pt> candidates;
+    std::vector<Pt> within;
   };
   // Filled while the layers are written (which are const: they only write), placed last.
   mutable std::vector<PendingLabel> labels_;
+  // The boxes of the vehicles' outlines and the tire marks' segments, as they are drawn.
+  mutable std::vector<LabelBox> drawn_;
 };
 
 }  // namespace smacfit::scene_svg_detail
