@@ -146,6 +146,24 @@ INSTANTIATE_TEST_SUITE_P(Cases, BundledCaseLabels, ::testing::ValuesIn(bundled_c
                            return name;
                          });
 
+// A vehicle's description too long for a column of the legend is drawn whole, on a row of its
+// own, clear of every other text: it was cut at 58 characters ("make not in the public record
+// (striki..." for RICSAC 8), losing which car struck and which was struck.
+class LegendText : public ReportTestDir {};
+
+TEST_F(LegendText, ALongVehicleDescriptionIsShownWholeOnARowOfItsOwn) {
+  const std::string description =
+      "intermediate car, make not in the public record (striking, front damage, towed from "
+      "the scene)";
+  write_file(path("case.yaml"),
+             replaced(skid_case(false), "description: test car", "description: " + description));
+  ASSERT_EQ(smacfit("simulate '" + path("case.yaml") + "' --svg '" + path("scene.svg") + "'"), 0)
+      << err();
+  const std::string svg = read_file(path("scene.svg"));
+  EXPECT_NE(svg.find(">V1: " + description + "</text>"), std::string::npos);
+  EXPECT_EQ(joined(overlapping_texts(svg)), "");
+}
+
 // The defect as reported: a parked car's rest label, the measured rest of the car that stopped
 // beside it and a tire mark's label all at one place ("CAMRY measured rest" over "CIVIC", a
 // mark's label under another label).

@@ -168,8 +168,8 @@ void SceneWriter::legend(std::ostream& out) const {
       << px(0.6) << "\"/>\n";
   for (std::size_t i = 0; i < legend_.size(); ++i) {
     const LegendEntry& e = legend_[i];
-    const double x = view_x_ + 16 / scale_ + static_cast<double>(i % 2) * column;
-    const double y = top + static_cast<double>(i / 2) * 20 / scale_;
+    const double x = view_x_ + 16 / scale_ + static_cast<double>(e.column) * column;
+    const double y = top + static_cast<double>(e.row) * 20 / scale_;
     legend_glyph(out, e, x, y - 8 / scale_);
     out << "<text x=\"" << num(x + 38 / scale_) << "\" y=\"" << num(y + 1 / scale_)
         << "\" font-size=\"" << px(11) << "\" fill=\"#222\">" << xml_escape(e.text) << "</text>\n";

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 
+#include "tools/report/label_placement.h"
 #include "tools/report/scene_svg_writer.h"
 #include "tools/report/text_format.h"
 
@@ -95,10 +96,7 @@ void SceneWriter::legend_entries() {
       articulated = true;
       text += " with trailer";
     }
-    if (!v.description.empty()) {
-      text +=
-          ": " + (v.description.size() > 58 ? v.description.substr(0, 55) + "..." : v.description);
-    }
+    if (!v.description.empty()) text += ": " + v.description;
     legend_.push_back({"swatch", v.colour, text});
   }
   bool moving = false;
@@ -177,17 +175,63 @@ void SceneWriter::layout() {
   if (!s_.t.empty()) duration = s_.t.back() - s_.t.front();
   tick_interval_ = nice_step(std::max(duration, 0.01) / 20.0);
 
-  legend_entries();
-  legend_rows_ = static_cast<int>((legend_.size() + 1) / 2);
-
   const double left = 64.0 / scale_;
   const double right = 24.0 / scale_;
   const double top = 78.0 / scale_;
-  const double bottom = (60.0 + 20.0 * legend_rows_ + 52.0) / scale_;
   view_x_ = x0_ - left;
   view_y_ = y0_ - top;
   view_w_ = std::max(w_ + left + right, 820.0 / scale_);
+
+  legend_entries();
+  legend_slots();
+  const double bottom = (60.0 + 20.0 * legend_rows_ + 52.0) / scale_;
   view_h_ = h_ + top + bottom;
+}
+
+namespace {
+
+// `text` as it is if it fits, else cut at a word (a character where it has no space) with
+// "..." so that it fits; a UTF-8 character is never split.
+template <typename Fits>
+std::string shortened(const std::string& text, const Fits& fits) {
+  if (fits(text)) return text;
+  std::string kept = text;
+  while (!kept.empty() && !fits(kept + "...")) {
+    const std::size_t space = kept.find_last_of(' ');
+    std::size_t end = space == std::string::npos || space == 0 ? kept.size() - 1 : space;
+    while (end > 0 && (static_cast<unsigned char>(kept[end]) & 0xC0) == 0x80) --end;
+    kept.resize(end);
+  }
+  return kept + "...";
+}
+
+}  // namespace
+
+void SceneWriter::legend_slots() {
+  // Pixels: the legend's frame is 8 px inside the drawing, a column's text 38 px after its start.
+  constexpr double kFontPx = 11;
+  const double column_px = (view_w_ * scale_ - 32) / 2;
+  const double text_px = column_px - 38 - 6;
+  const double full_px = 2 * column_px - 38 - 6;
+  const auto width_px = [&](const std::string& text) {
+    return text_width_em(text, false) * kFontPx;
+  };
+  int row = 0, column = 0;
+  for (LegendEntry& e : legend_) {
+    if (e.glyph == "swatch" && width_px(e.text) > text_px) {
+      if (column == 1) ++row;
+      e.text = shortened(e.text, [&](const std::string& t) { return width_px(t) <= full_px; });
+      e.row = row++;
+      e.column = 0;
+      column = 0;
+      continue;
+    }
+    e.row = row;
+    e.column = column;
+    column = 1 - column;
+    if (column == 0) ++row;
+  }
+  legend_rows_ = row + (column == 1 ? 1 : 0);
 }
 
 }  // namespace smacfit::scene_svg_detail

@@ -30,11 +30,15 @@ class SceneWriter {
     std::string glyph;
     std::string colour;
     std::string text;
+    int row = 0, column = 0;  // where it is drawn (legend_slots); column 0 of a full row if wide
   };
 
   void layout();
   Extent content_extent() const;
   void legend_entries();
+  // Lays the entries out in two columns, a vehicle whose text does not fit its column on a row
+  // of its own (shortened only past the legend's width); sets legend_rows_.
+  void legend_slots();
   Pt u(const Pt& metres) const { return {metres.x * s_.k, metres.y * s_.k}; }
   std::string pts(const std::vector<Pt>& metres) const;
   std::string px(double pixels) const { return num(pixels / scale_); }
