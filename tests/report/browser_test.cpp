@@ -63,6 +63,29 @@ class BrowserTest : public ReportTestDir {
                        " 2>" + path("browser-stderr.txt") + " </dev/null");
   }
 
+  // Prints `html` to `pdf` as a browser's "print to PDF" does, without its own header and footer.
+  int print(const std::string& html, const std::string& pdf) {
+    return run_browser("--no-pdf-header-footer --print-to-pdf=" + pdf + " \"file://" + html + "\"",
+                       "print.txt");
+  }
+
+  // Prints `html` to PDF and returns the text of each page (pdftotext -layout), none when
+  // pdftotext is not installed.
+  std::vector<std::string> printed_pages(const std::string& html, const std::string& pdf) {
+    EXPECT_EQ(print(html, pdf), 0) << read_file(path("browser-stderr.txt"));
+    std::vector<std::string> pages;
+    if (run_command("command -v pdftotext >/dev/null 2>&1") != 0) return pages;
+    for (int page = 1; page < 100; ++page) {
+      const std::string text_file = pdf + "." + std::to_string(page) + ".txt";
+      if (run_command("pdftotext -layout -f " + std::to_string(page) + " -l " +
+                      std::to_string(page) + " " + pdf + " " + text_file + " 2>/dev/null") != 0) {
+        break;
+      }
+      pages.push_back(read_file(text_file));
+    }
+    return pages;
+  }
+
   // Loads the page with #selftest and returns what its self-test wrote.
   json selftest(const std::string& html) {
     EXPECT_EQ(run_browser("--dump-dom \"file://" + html + "#selftest\"", "dom.html"), 0)
@@ -347,6 +370,30 @@ TEST_F(BrowserTest, PrintedToPdfEveryPageCarriesTheCaseTheInputShaAndItsNumber) 
         << text;
     EXPECT_EQ(text.find("Play"), std::string::npos) << page;  // no controls
   }
+}
+
+// The page of `pages` (from 0) that holds `text`, or -1.
+int page_of(const std::vector<std::string>& pages, const std::string& text) {
+  for (std::size_t i = 0; i < pages.size(); ++i) {
+    if (pages[i].find(text) != std::string::npos) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+// A table longer than a page (the intersection example's 43 residual rows) breaks between its
+// rows under its title: it was pushed whole to the next page, which left a page holding its
+// title alone.
+TEST_F(BrowserTest, PrintedLongTableStartsOnThePageOfItsTitle) {
+  std::string text = read_file(bundled_case("intersection-synthetic.yaml"));
+  write_file(path("case.yaml"), replaced(text, "  starts: 16\n", "  starts: 2\n"));
+  const int status = smacfit("fit " + path("case.yaml") + " --threads 2 --html " + path("r.html"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  const std::vector<std::string> pages = printed_pages(path("r.html"), path("r.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  const int title = page_of(pages, "Residuals: what fits and what does not");
+  ASSERT_GE(title, 0);
+  EXPECT_NE(pages[title].find("rest V1"), std::string::npos) << pages[title];
+  EXPECT_NE(pages[title].find("normalized"), std::string::npos) << pages[title];
 }
 
 TEST_F(BrowserTest, ScreenshotsOfThePageAndTheDiagramShowTheScene) {

@@ -36,9 +36,14 @@
   function cell(text, cls) {
     return el('td', { class: cls || 'num', text: text });
   }
+  // A table of more than kLongTableRows rows may be taller than a printed page: it is marked
+  // `long`, which print may break between rows (its heading row repeated), instead of pushing it
+  // whole to the next page and leaving the page before it empty but for its title.
+  const kLongTableRows = 20;
   function table(headers, rows) {
     const head = el('tr', {}, headers.map((h, i) => el('th', { class: i === 0 ? 'text' : '', text: h })));
-    return el('table', {}, [el('thead', {}, [head]), el('tbody', {}, rows)]);
+    return el('table', rows.length > kLongTableRows ? { class: 'long' } : {},
+              [el('thead', {}, [head]), el('tbody', {}, rows)]);
   }
   function section(id, title) {
     const node = el('section', { id: id }, [el('h2', { text: title })]);
