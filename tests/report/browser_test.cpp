@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "tests/report/report_test_support.h"
 
@@ -394,6 +395,33 @@ TEST_F(BrowserTest, PrintedLongTableStartsOnThePageOfItsTitle) {
   ASSERT_GE(title, 0);
   EXPECT_NE(pages[title].find("rest V1"), std::string::npos) << pages[title];
   EXPECT_NE(pages[title].find("normalized"), std::string::npos) << pages[title];
+}
+
+// The batch's index printed: a case's problem (a long located message) wraps within its cell,
+// so that every column is on the page; unwrapped, it widened the table past the page and the
+// CRASH3, wall time and files columns were cut off.
+TEST_F(BrowserTest, PrintedBatchIndexKeepsEveryColumnOnThePage) {
+  fs::create_directories(path("cases"));
+  write_file(path("cases/skid.yaml"), skid_case(false));
+  write_file(path("cases/nothing.yaml"),
+             "format: smacfit/1\nname: nothing to fit\nsurface: {friction: 0.7}\nvehicles:\n"
+             "  - id: V1\n    mass: 1500\n    yaw_inertia: 2500\n"
+             "    geometry: {length: 4.6, width: 1.8, cg_to_front: 2.1, wheelbase: 2.7,\n"
+             "               cg_to_front_axle: 1.2, track: 1.5}\n"
+             "start:\n  V1: {x: 0, y: 0, heading: 0, speed: 10}\n");
+  const int status = smacfit("batch " + path("cases") + " --out " + path("out"));
+  ASSERT_EQ(status, 2) << err();  // one case is bad input
+  const std::vector<std::string> pages =
+      printed_pages(path("out") + "/index.html", path("index.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  ASSERT_EQ(pages.size(), 1u);
+  for (const char* text : {"CRASH3", "wall", "files", "report", "nothing to fit against",
+                           "for the fit to match"}) {
+    std::string page = pages[0];
+    // The wrapped message's lines joined with single blanks.
+    page = std::regex_replace(page, std::regex("\\s+"), " ");
+    EXPECT_NE(page.find(text), std::string::npos) << text << ":\n" << pages[0];
+  }
 }
 
 TEST_F(BrowserTest, ScreenshotsOfThePageAndTheDiagramShowTheScene) {

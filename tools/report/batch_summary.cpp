@@ -335,6 +335,10 @@ std::string index_html(const std::vector<SummaryEntry>& entries) {
          ".converged{background:#eef8ee}.not_converged{background:#fff6dd}"
          ".bad_input,.numerical_failure,.internal_error{background:#fde8e8}\n"
          "td.number{text-align:right;font-variant-numeric:tabular-nums}\n"
+         // A case's problems and its path wrap within the page: unwrapped, one long message
+         // widened the table past the window and past a printed page, whose right columns were
+         // cut off.
+         "td pre{margin:0;white-space:pre-wrap}td pre,td small{overflow-wrap:anywhere}\n"
          "</style>\n</head>\n<body>\n<h1>smacfit batch</h1>\n";
   out << "<p>" << entries.size() << " case" << (entries.size() == 1 ? "" : "s");
   for (const auto& [status, count] : status_counts(entries)) {
