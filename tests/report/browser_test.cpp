@@ -19,6 +19,7 @@
 #include <regex>
 
 #include "tests/report/report_test_support.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit::testing {
 namespace {
@@ -397,6 +398,35 @@ TEST_F(BrowserTest, PrintedLongTableStartsOnThePageOfItsTitle) {
   EXPECT_NE(pages[title].find("normalized"), std::string::npos) << pages[title];
 }
 
+// `crash --html` printed: each page names the case and carries the input's SHA-256 and its
+// number, as the fit's page does, and the text report's tables keep each row on one line (the
+// damage solution's header and rows wrapped, splitting their columns over two lines).
+TEST_F(BrowserTest, PrintedCrashPageKeepsItsTableRowsWholeAndNamesTheRunOnEveryPage) {
+  const std::string case_path = bundled_case("edr-synthetic.yaml");
+  ASSERT_EQ(smacfit("crash " + case_path + " --html " + path("crash.html")), 0) << err();
+  const std::vector<std::string> pages = printed_pages(path("crash.html"), path("crash.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  const std::string sha = sha256_hex(read_file(case_path));
+  for (std::size_t i = 0; i < pages.size(); ++i) {
+    EXPECT_NE(pages[i].find("Intersection collision with an EDR download"), std::string::npos) << i;
+    EXPECT_NE(pages[i].find("smacfit crash"), std::string::npos) << i;
+    EXPECT_NE(pages[i].find("case input SHA-256 " + sha), std::string::npos) << i;
+    EXPECT_NE(
+        pages[i].find("page " + std::to_string(i + 1) + " of " + std::to_string(pages.size())),
+        std::string::npos)
+        << i;
+  }
+  std::string all;
+  for (const std::string& page : pages) all += page;
+  // The damage solution's heading row and V1's row, each on one line of the page.
+  EXPECT_TRUE(std::regex_search(all, std::regex("dVx\\(m/s\\) +dVy\\(m/s\\) +PDOF\\(deg\\) +"
+                                                "yaw change\\(deg/s\\)")))
+      << all;
+  EXPECT_TRUE(std::regex_search(all, std::regex("V1 +47\\.36 +6\\.72 m/s \\([^)]*\\) +-6\\.72 +"
+                                                "-?0\\.00 +0\\.0 +-4\\.4")))
+      << all;
+}
+
 // The batch's index printed: a case's problem (a long located message) wraps within its cell,
 // so that every column is on the page; unwrapped, it widened the table past the page and the
 // CRASH3, wall time and files columns were cut off.
@@ -415,8 +445,8 @@ TEST_F(BrowserTest, PrintedBatchIndexKeepsEveryColumnOnThePage) {
       printed_pages(path("out") + "/index.html", path("index.pdf"));
   if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
   ASSERT_EQ(pages.size(), 1u);
-  for (const char* text : {"CRASH3", "wall", "files", "report", "nothing to fit against",
-                           "for the fit to match"}) {
+  for (const char* text :
+       {"CRASH3", "wall", "files", "report", "nothing to fit against", "for the fit to match"}) {
     std::string page = pages[0];
     // The wrapped message's lines joined with single blanks.
     page = std::regex_replace(page, std::regex("\\s+"), " ");

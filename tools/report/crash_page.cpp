@@ -7,6 +7,7 @@
 #include "tools/case/input_text.h"
 #include "tools/report/crash_report.h"
 #include "tools/report/html_report.h"
+#include "tools/report/results_json.h"
 #include "tools/report/text_format.h"
 
 namespace smacfit {
@@ -20,7 +21,17 @@ constexpr const char* kStyle =
     "text-align:left}th{background:#f0f0f0}td.number{text-align:right;"
     "font-variant-numeric:tabular-nums}\npre{background:#f8f8f8;padding:1em;overflow-x:auto;"
     "font-size:.85em}\n.meta{color:#555;font-size:.9em}\n"
-    "@media print{pre{white-space:pre-wrap;background:none}}\n";
+    // Printed on A4 as the fit's page is (report.css): its running head and foot, and the text
+    // report small enough that its tables (up to about 135 columns) keep their rows on one
+    // line; a longer line of prose wraps.
+    "@media print{@page{size:A4;margin:16mm 12mm;"
+    "@top-left{font:bold 9px Helvetica,Arial,sans-serif;color:#222}"
+    "@top-right{font:9px Helvetica,Arial,sans-serif;color:#555}"
+    "@bottom-left{font:8px monospace;color:#333}"
+    "@bottom-right{content:\"page \" counter(page) \" of \" counter(pages);"
+    "font:9px Helvetica,Arial,sans-serif;color:#555}}\n"
+    "body{margin:0;max-width:none}pre{white-space:pre-wrap;background:none;padding:0;"
+    "font-size:8.5px}table,tr{break-inside:avoid}}\n";
 
 std::string cell(const std::optional<double>& value, double scale, int decimals) {
   return value ? fixed(*value * scale, decimals) : std::string("-");
@@ -69,7 +80,9 @@ std::string crash_html(const CaseFile& case_file, const Crash3CaseAnalysis& a, U
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>smacfit "
          "crash: "
       << xml_escape(name) << "</title>\n<style>\n"
-      << kStyle << "</style>\n</head>\n<body>\n<h1>smacfit crash: " << xml_escape(name)
+      << kStyle << "</style>\n"
+      << print_page_style("crash", name, case_file.sha256, program_version())
+      << "</head>\n<body>\n<h1>smacfit crash: " << xml_escape(name)
       << "</h1>\n<p class=\"meta\">Case <code>" << xml_escape(printable(case_file.path))
       << "</code>, SHA-256 <code>" << xml_escape(case_file.sha256) << "</code></p>\n";
   out << "<h2>Result (method: " << xml_escape(std::string(crash3_method_name(a.crash3.method)))

@@ -63,9 +63,10 @@ std::string css_string(const std::string& text) {
   return out + "\"";
 }
 
-// The running head and foot of every printed page: the case name and the command at the top,
-// the SHA-256 of the case input at the bottom (beside report.css's page number), in the page's
-// margin boxes, so that each page of a printed exhibit names the run it shows.
+}  // namespace
+
+// Beside the page number of the page's style sheet, so that each page of a printed exhibit names
+// the run it shows.
 std::string print_page_style(const std::string& command, const std::string& name,
                              const std::string& sha, const std::string& version) {
   std::ostringstream out;
@@ -78,8 +79,6 @@ std::string print_page_style(const std::string& command, const std::string& name
       << "; }\n}\n</style>\n";
   return out.str();
 }
-
-}  // namespace
 
 std::string embedded_json(const nlohmann::json& result) {
   const std::string text = result.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -25,4 +25,11 @@ std::string html_report(const nlohmann::json& result,
 // can sit inside a <script> element; parses back to `result`.
 std::string embedded_json(const nlohmann::json& result);
 
+// The running head and foot of every printed page, as a `<style media="print">` element: the
+// case name and `smacfit COMMAND VERSION` at the top, the SHA-256 of the case input at the
+// bottom left, in the page's margin boxes; the case's text escaped so that it cannot end the
+// element.
+std::string print_page_style(const std::string& command, const std::string& name,
+                             const std::string& sha, const std::string& version);
+
 }  // namespace smacfit
