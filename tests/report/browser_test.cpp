@@ -248,6 +248,11 @@ TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   EXPECT_EQ(checks["histogram_titles"][0],
             "V1.speed | in m/s; 6 Monte Carlo samples; count per bin");
   EXPECT_GE(checks["residual_rows"].get<int>(), 4);  // rest x, y, heading and the mark
+  // The skid's sigmas are wide (p = 1.0): its verdict, "suspiciously good", is a warning, in the
+  // colour of "questionable" and with its paragraph; it was drawn green, as "good".
+  ASSERT_EQ(checks["badges"].size(), 2u) << checks.dump(1);
+  EXPECT_EQ(checks["badges"][1], "fit: suspiciously good | rgb(252, 243, 207)");
+  EXPECT_NE(dom_.find("Suspiciously good fit (p &gt; 0.999)"), std::string::npos);
   EXPECT_NE(dom_.find("id=\"crash3\""), std::string::npos);
   EXPECT_NE(dom_.find("id=\"unknowns\""), std::string::npos);
 }

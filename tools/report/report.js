@@ -287,9 +287,11 @@
     (isFit ? 'Automatic reconstruction (smacfit fit)' : 'Simulation (smacfit simulate)') +
     (scene.case ? ' of ' + scene.case : '') + '. '));
   if (isFit) {
-    lead.appendChild(el('span', { class: 'badge ' + data.status, text: 'status: ' + data.status }));
+    // A verdict of two words is one class ("suspiciously good" is not "good").
+    const badgeClass = (word) => 'badge ' + String(word).replace(/\s+/g, '_');
+    lead.appendChild(el('span', { class: badgeClass(data.status), text: 'status: ' + data.status }));
     lead.appendChild(document.createTextNode(' '));
-    lead.appendChild(el('span', { class: 'badge ' + data.quality, text: 'fit: ' + data.quality }));
+    lead.appendChild(el('span', { class: badgeClass(data.quality), text: 'fit: ' + data.quality }));
     lead.appendChild(document.createTextNode(
       ' chi-square ' + fmt(data.cost, 3) + ' over ' + data.degrees_of_freedom + ' degrees of freedom' +
       (data.degrees_of_freedom > 0 ? ' (per dof ' + fmt(data.cost / data.degrees_of_freedom, 2) + ')' : '') +
@@ -310,6 +312,13 @@
     header.appendChild(el('p', {
       class: 'warning', text: 'Questionable fit (p < 0.05): the misfit is larger than the stated ' +
         'uncertainties lead one to expect. Read the residual table before relying on the sd.',
+    }));
+  } else if (isFit && data.quality === 'suspiciously good') {
+    header.appendChild(el('p', {
+      class: 'warning', text: 'Suspiciously good fit (p > 0.999): a chi-square this small happens by ' +
+        'chance less than once in a thousand when the stated sigmas are right. The sigmas are likely ' +
+        'too wide (or the evidence items not independent): the unknowns\' sd then overstate the ' +
+        'uncertainty. Review the sigmas before relying on the sd.',
     }));
   }
   if (!history) {
@@ -768,6 +777,8 @@
     result.checks.corner_titles = Array.from(document.querySelectorAll('svg.corner text.corner-title')).map((t) => t.textContent);
     result.checks.corner_points = document.querySelectorAll('svg.corner circle.draw').length;
     result.checks.residual_rows = document.querySelectorAll('tr.residual').length;
+    result.checks.badges = Array.from(document.querySelectorAll('.badge')).map((b) =>
+      b.textContent + ' | ' + getComputedStyle(b).backgroundColor);
     playButton.click();
     const playingAfterClick = playing;
     frame(performance.now());
