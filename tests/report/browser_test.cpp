@@ -244,6 +244,8 @@ TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   ASSERT_TRUE(checks["histogram_text_overlaps"].is_array()) << checks.dump(1);
   EXPECT_TRUE(checks["histogram_text_overlaps"].empty())
       << checks["histogram_text_overlaps"].dump(1);
+  EXPECT_TRUE(checks["histogram_labels_over_bars"].empty())
+      << checks["histogram_labels_over_bars"].dump(1);
   ASSERT_EQ(checks["histogram_titles"].size(), 2u);
   EXPECT_EQ(checks["histogram_titles"][0],
             "V1.speed | in m/s; 6 Monte Carlo samples; count per bin");
@@ -334,6 +336,45 @@ TEST_F(BrowserTest, PosteriorHistogramsAndCornerPlotRenderWithoutOverlaps) {
   EXPECT_EQ(single["checks"]["corner_points"], 0);
   EXPECT_TRUE(single["checks"]["histogram_text_overlaps"].empty())
       << single["checks"]["histogram_text_overlaps"].dump(1);
+}
+
+// The marks' labels of a histogram sit above its bars: a posterior whose draws crowd at the
+// median (the tallest bars beside the median's line, where its label goes) is redrawn with
+// `report`; the labels were drawn over the bars that reached the plot's top (the intersection
+// example's V2.speed). The Monte Carlo histograms share the drawing.
+TEST_F(BrowserTest, HistogramMarkLabelsAreClearOfTheBars) {
+  const std::string data = std::string(SMACFIT_SOURCE_DIR) + "/tests/data/";
+  const int status =
+      smacfit("fit " + data + "two-cars-braking.yaml --posterior 400 --json " + path("fit.json"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  json saved = json::parse(read_file(path("fit.json")));
+  for (json& u : saved["posterior_draws"]["unknowns"]) {
+    json summary;
+    for (const json& s : saved["posterior"]["unknowns"]) {
+      if (s["name"] == u["name"]) summary = s;
+    }
+    ASSERT_TRUE(summary.is_object()) << u["name"];
+    const double median = summary["median"];
+    const double spread = summary["p84"].get<double>() - summary["p16"].get<double>();
+    json& values = u["values"];
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      values[k] = median + (static_cast<double>(k % 21) - 10.0) * 0.01 * spread;
+    }
+    values[0] = summary["p05"].get<double>() - spread;
+    values[1] = summary["p95"].get<double>() + spread;
+  }
+  write_file(path("crowded.json"), saved.dump());
+  ASSERT_EQ(smacfit("report " + path("crowded.json") + " --html " + path("crowded.html")), 0)
+      << err();
+  const json result = selftest(path("crowded.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  const json& checks = result["checks"];
+  ASSERT_EQ(checks["posterior_histograms"].size(), 2u) << checks.dump(1);
+  ASSERT_TRUE(checks["histogram_labels_over_bars"].is_array()) << checks.dump(1);
+  EXPECT_TRUE(checks["histogram_labels_over_bars"].empty())
+      << checks["histogram_labels_over_bars"].dump(1);
+  EXPECT_TRUE(checks["histogram_text_overlaps"].empty())
+      << checks["histogram_text_overlaps"].dump(1);
 }
 
 // The page printed to PDF as a browser's "print to PDF" does: every page names the case and

@@ -769,6 +769,7 @@
     result.checks.chart_series = document.querySelectorAll('.chart polyline.series').length;
     result.checks.histograms = document.querySelectorAll('svg.histogram').length;
     result.checks.histogram_text_overlaps = plots.textOverlaps('svg.histogram, svg.posterior-histogram, svg.corner');
+    result.checks.histogram_labels_over_bars = plots.labelBarOverlaps('svg.histogram, svg.posterior-histogram');
     result.checks.histogram_titles = Array.from(document.querySelectorAll('svg.histogram')).map((h) =>
       h.querySelector('.histogram-title').textContent + ' | ' + h.querySelector('.histogram-key').textContent);
     result.checks.posterior_histograms = Array.from(document.querySelectorAll('svg.posterior-histogram')).map((h) =>

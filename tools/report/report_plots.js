@@ -128,7 +128,11 @@ window.smacfitPlots = (function () {
       const counts = binCounts(values, lo, hi, bins);
       const top = Math.max.apply(null, counts);
       const X = (v) => m.left + (v - lo) / (hi - lo) * (width - m.left - m.right);
-      const Y = (c) => height - m.bottom - c / top * (height - m.top - m.bottom);
+      // The marks' labels take the rows below the plot's top; the tallest bar ends under the
+      // lowest row used (4 px below its baseline), so that no label is drawn over a bar.
+      const markLabels = placeMarkLabels(marks, X, m.left, width - m.right, m.top);
+      const barsTop = Math.max.apply(null, [m.top].concat(markLabels.map((l) => l.y + 4)));
+      const Y = (c) => height - m.bottom - c / top * (height - barsTop - m.bottom);
       counts.forEach((c, b) => {
         svg.appendChild(svgEl('rect', { class: 'bar', x: X(lo + b * (hi - lo) / bins) + 0.5, y: Y(c),
                                         width: Math.max(1, (width - m.left - m.right) / bins - 1),
@@ -138,7 +142,7 @@ window.smacfitPlots = (function () {
         svg.appendChild(svgEl('line', { x1: X(v), x2: X(v), y1: m.top, y2: height - m.bottom, stroke: colour,
                                         'stroke-dasharray': solid ? '' : '4 3', 'stroke-width': 1.5 }));
       }
-      for (const l of placeMarkLabels(marks, X, m.left, width - m.right, m.top)) {
+      for (const l of markLabels) {
         svg.appendChild(svgEl('text', { class: 'mark-label', x: l.x, y: l.y, 'font-size': 10, fill: l.colour,
                                         stroke: '#ffffff', 'stroke-width': 3, 'paint-order': 'stroke', text: l.name }));
       }
@@ -148,7 +152,7 @@ window.smacfitPlots = (function () {
                                       text: name + (unit ? ' (' + unit + ')' : '') }));
       svg.appendChild(svgEl('line', { x1: m.left, x2: width - m.right, y1: height - m.bottom,
                                       y2: height - m.bottom, stroke: '#666' }));
-      svg.appendChild(svgEl('text', { x: m.left - 4, y: m.top + 8, 'font-size': 10, 'text-anchor': 'end',
+      svg.appendChild(svgEl('text', { x: m.left - 4, y: barsTop + 8, 'font-size': 10, 'text-anchor': 'end',
                                       fill: '#444', text: String(top) }));
     }
     chartBox(container, svg);
@@ -280,6 +284,21 @@ window.smacfitPlots = (function () {
     return clashes;
   }
 
+  // The marker labels of the histograms `selector` finds that overlap one of their bars, as
+  // drawn (getBBox), each as "plot: label".
+  function labelBarOverlaps(selector) {
+    const clashes = [];
+    const apart = (a, c) => a.x >= c.x + c.width || c.x >= a.x + a.width || a.y >= c.y + c.height || c.y >= a.y + a.height;
+    document.querySelectorAll(selector).forEach((svg) => {
+      const bars = Array.from(svg.querySelectorAll('rect.bar')).map((b) => b.getBBox());
+      svg.querySelectorAll('text.mark-label').forEach((t) => {
+        const box = t.getBBox();
+        if (bars.some((b) => !apart(box, b))) clashes.push(svg.getAttribute('data-unknown') + ': ' + t.textContent);
+      });
+    });
+    return clashes;
+  }
+
   return { svgEl: svgEl, niceStep: niceStep, tickLabel: tickLabel, histogram: histogram, posterior: posterior,
-           textOverlaps: textOverlaps };
+           textOverlaps: textOverlaps, labelBarOverlaps: labelBarOverlaps };
 }());
