@@ -183,6 +183,23 @@ TEST_F(BrowserTest, SimulateReportRunsWithoutErrorsAndTheSliderMovesTheVehicles)
   EXPECT_NE(dom_.find("id=\"histories\""), std::string::npos);
 }
 
+// A run without a collision (the bundled spin-out onto a gravel shoulder) plots the speed and
+// the yaw rate only, and says why: the collision force and delta-V plots were drawn empty.
+TEST_F(BrowserTest, ARunWithoutACollisionHasNoEmptyForceOrDeltaVPlot) {
+  ASSERT_EQ(smacfit("simulate " + bundled_case("spin-out-gravel-shoulder.yaml") + " --html " +
+                    path("r.html")),
+            0)
+      << err();
+  const json result = selftest(path("r.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump(1);
+  const json& checks = result["checks"];
+  EXPECT_EQ(checks["history_charts"], 2) << checks.dump(1);
+  EXPECT_EQ(checks["chart_series"], 2);  // one car's speed and yaw rate
+  EXPECT_EQ(dom_.find("Collision force ("), std::string::npos);
+  EXPECT_NE(dom_.find("No collision in this run"), std::string::npos);
+}
+
 // SMAC-87 extensions: the trailer moves with the slider, and the page lists the trailer's
 // articulation, the free steering and the constraint.
 TEST_F(BrowserTest, ArticulatedReportMovesTheTrailerAndListsTheExtensions) {

@@ -508,8 +508,17 @@
     };
     chart(grid, 'Speed of the CG', unitOf('m/s'), withTrailers('speed'), factorOf('m/s'));
     chart(grid, 'Yaw rate, + clockwise', 'deg/s', withTrailers('yaw_rate'), 1);
-    chart(grid, 'Collision force', unitOf('kN'), withTrailers('collision_force'), 0.001 * factorOf('kN'));
-    chart(grid, 'Delta-V build-up', unitOf('m/s'), withTrailers('delta_v'), factorOf('m/s'));
+    // A run without a collision has no force and no delta-V: two flat plots of nothing would
+    // read as missing data, so the key says so instead.
+    const collided = moversData.some((hv) => (hv.collision_force || []).some((f) => f > 0) ||
+                                            (hv.trailer && hv.trailer.collision_force.some((f) => f > 0)));
+    if (collided) {
+      chart(grid, 'Collision force', unitOf('kN'), withTrailers('collision_force'), 0.001 * factorOf('kN'));
+      chart(grid, 'Delta-V build-up', unitOf('m/s'), withTrailers('delta_v'), factorOf('m/s'));
+    } else {
+      histories.insertBefore(el('p', { class: 'key no-collision', text: 'No collision in this run: no ' +
+        'collision force and no delta-V to plot.' }), grid);
+    }
     const articulations = moversData.filter((hv) => hv.trailer && hv.trailer.articulation).map((hv) => ({
       name: hv.id, colour: colourOf(vehicleIndex[hv.id]), values: hv.trailer.articulation }));
     if (articulations.length) {
@@ -767,6 +776,7 @@
     const formCell = document.querySelector('tr.constraint td:nth-child(2)');
     result.checks.constraint_form = formCell ? formCell.textContent : '';
     result.checks.chart_series = document.querySelectorAll('.chart polyline.series').length;
+    result.checks.history_charts = document.querySelectorAll('#histories .chart').length;
     result.checks.histograms = document.querySelectorAll('svg.histogram').length;
     result.checks.histogram_text_overlaps = plots.textOverlaps('svg.histogram, svg.posterior-histogram, svg.corner');
     result.checks.histogram_labels_over_bars = plots.labelBarOverlaps('svg.histogram, svg.posterior-histogram');
@@ -791,7 +801,8 @@
     const animated = movers.length > 0 && times.length > 1;
     result.checks.animated = animated;
     const ok = result.errors.length === 0 && (!animated || (result.checks.slider_moves_vehicles &&
-      result.checks.moving_outlines > 0 && result.checks.chart_series >= 4 && result.checks.play_pause));
+      result.checks.moving_outlines > 0 && result.checks.history_charts >= 2 &&
+      result.checks.chart_series >= result.checks.history_charts && result.checks.play_pause));
     const box = document.getElementById('selftest');
     box.setAttribute('data-status', ok ? 'pass' : 'fail');
     box.textContent = JSON.stringify(result);
