@@ -305,7 +305,9 @@ TEST_F(BrowserTest, PageOfAUsCaseShowsItsTablesAndPlotsInFeetAndMph) {
   char text[32];
   std::snprintf(text, sizeof text, ">%.2f<", speed * 3600.0 / 1609.344);
   EXPECT_NE(dom_.find(text), std::string::npos) << text;
-  EXPECT_NE(dom_.find(">C1</td><td class=\"num\">2.800<"), std::string::npos);  // 2.8 in
+  // A crush station in inches, to the decimal its sigma (2.0 in) supports, its unit in its row.
+  EXPECT_NE(dom_.find(">C1</td><td class=\"text\">in</td><td class=\"num\">2.8<"),
+            std::string::npos);
   // The same result in SI.
   ASSERT_EQ(smacfit("report " + path("us.json") + " --units si --html " + path("si.html")), 0)
       << err();
@@ -315,7 +317,28 @@ TEST_F(BrowserTest, PageOfAUsCaseShowsItsTablesAndPlotsInFeetAndMph) {
   EXPECT_NE(dom_.find(">impact speed (m/s)<"), std::string::npos);
   std::snprintf(text, sizeof text, ">%.2f<", speed);
   EXPECT_NE(dom_.find(text), std::string::npos) << text;
-  EXPECT_NE(dom_.find(">C1</td><td class=\"num\">0.071<"), std::string::npos);
+  EXPECT_NE(dom_.find(">C1</td><td class=\"text\">m</td><td class=\"num\">0.071<"),
+            std::string::npos);
+}
+
+// The residual table as the Markdown report gives it: each row's unit in a column of its own,
+// its values to the decimal its sigma supports, an EDR's delta-V and speeds in km/h (the unit of
+// the EDR plot and of the recorder's printout; they were in m/s, -1.111 for the -4 km/h
+// recorded), and no "-0.00".
+TEST_F(BrowserTest, ResidualRowsCarryTheirUnitAndTheEdrsInKmh) {
+  const std::string text = read_file(bundled_case("edr-synthetic.yaml"));
+  write_file(path("case.yaml"), replaced(text, "  starts: 8\n", "  starts: 2\n"));
+  const int status = smacfit("fit " + path("case.yaml") + " --threads 2 --html " + path("r.html"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  const json result = selftest(path("r.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  EXPECT_NE(dom_.find(">unit</th><th class=\"\">measured</th>"), std::string::npos);
+  EXPECT_NE(dom_.find(">t = +0.010 s</td><td class=\"text\">km/h</td><td class=\"num\">-4.0<"),
+            std::string::npos);
+  EXPECT_NE(dom_.find(">C1</td><td class=\"text\">m</td><td class=\"num\">0.240<"),
+            std::string::npos);
+  EXPECT_NE(dom_.find(">factor (sd of ln)</td><td class=\"text\">-</td>"), std::string::npos);
+  EXPECT_EQ(dom_.find(">-0.00<"), std::string::npos);
 }
 
 // A short posterior (exit 3, not converged, outputs written): a histogram per impact speed with

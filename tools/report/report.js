@@ -28,10 +28,12 @@
     for (const child of children || []) node.appendChild(child);
     return node;
   }
+  // A number with `digits` decimals; never "-0.00" (a value that rounds to zero has no sign).
   function fmt(value, digits) {
     if (value === null || value === undefined || Number.isNaN(value)) return 'n/a';
     if (typeof value !== 'number') return String(value);
-    return value.toFixed(digits === undefined ? 2 : digits);
+    const text = value.toFixed(digits === undefined ? 2 : digits);
+    return Number(text) === 0 ? text.replace('-', '') : text;
   }
   function cell(text, cls) {
     return el('td', { class: cls || 'num', text: text });
@@ -83,15 +85,19 @@
     'N m s/rad': ['lbf ft s/rad', 1 / (kPoundForce * kFoot)],
     'J': ['ft-lb', 1 / (kPoundForce * kFoot)],
     'm/s^2': ['g', 1 / 9.80665],
+    'edr m/s': ['mph', 3600 / 1609.344],  // an EDR's speed or delta-V
   };
+  // In SI, an EDR's speeds and delta-V are in km/h, as its plot and the recorder's printout.
+  const kSiUnits = { 'crush m': ['m', 1], 'edr m/s': ['km/h', 3.6] };
   // The unit a value of SI unit `si` is shown in ('crush m' is a crush depth in m).
   function unitOf(si) {
     if (usUnits && kUsUnits[si]) return kUsUnits[si][0];
-    return si === 'crush m' ? 'm' : si;
+    return kSiUnits[si] ? kSiUnits[si][0] : si;
   }
   // The factor from the SI value to the value shown.
   function factorOf(si) {
-    return usUnits && kUsUnits[si] ? kUsUnits[si][1] : 1;
+    if (usUnits && kUsUnits[si]) return kUsUnits[si][1];
+    return kSiUnits[si] ? kSiUnits[si][1] : 1;
   }
   function shown(value, si) {
     return typeof value === 'number' ? value * factorOf(si) : value;
@@ -109,14 +115,15 @@
   }
   // The SI unit of one residual component (fit/residuals.h names them; the unit rule of
   // tools/report/quantity_text.h residual_unit): a prior's row in its unknown's unit (angles in
-  // degrees), angles in deg, the impulse error in N s, speeds in m/s, crush stations in m (in
+  // degrees), an EDR's speeds and delta-V as its plot gives them ('edr m/s': km/h, mph in US
+  // units), angles in deg, the impulse error in N s, speeds in m/s, crush stations in m (in
   // inches in US units), every other component a length.
   function residualUnit(evidence, component, parameters) {
     if (evidence.startsWith('prior ')) {
       const u = parameters.find((p) => p.name === evidence.slice(6));
       return component === 'value' && u ? u.unit || '' : '';
     }
-    if (evidence.startsWith('edr ')) return 'm/s';
+    if (evidence.startsWith('edr ')) return 'edr m/s';
     if (component === 'heading' || component === 'direction') return 'deg';
     if (component === 'yaw rate') return 'deg/s';
     if (component.startsWith('impulse error')) return 'N s';
@@ -682,9 +689,13 @@
 
     const residuals = section('residuals', 'Residuals: what fits and what does not');
     residuals.appendChild(el('p', { class: 'key', text: 'Normalized = (simulated - measured) / sigma. ' +
-      'Colour by |normalized|: under 1, 1-2, 2-3, over 3 (a clear misfit). ' + (usUnits
-        ? 'Angles in degrees, lengths in ft (crush in in), speeds in mph, impulses in lbf s.'
-        : 'Angles in degrees, lengths in m, speeds in m/s.') }));
+      'Colour by |normalized|: under 1, 1-2, 2-3, over 3 (a clear misfit). Each row in its unit, ' +
+      'to the decimal its sigma supports (two significant digits); an EDR\'s delta-V and speeds in ' +
+      (usUnits ? 'mph' : 'km/h') + ', as the EDR plot and the recorder\'s own printout give them.' }));
+    // The decimals of a row: two significant digits of its sigma (tools/report/quantity_text.h,
+    // decimals_for), 3 for a sigma that is not a positive number.
+    const decimalsFor = (sigma) => (Number.isFinite(sigma) && Math.abs(sigma) > 0
+      ? Math.min(6, Math.max(0, 1 - Math.floor(Math.log10(Math.abs(sigma))))) : 3);
     const rows = [];
     for (const block of data.residuals || []) {
       block.components.forEach((component, c) => {
@@ -693,15 +704,16 @@
         const a = Math.abs(r);
         const cls = a < 1 ? 'r0' : a < 2 ? 'r1' : a < 3 ? 'r2' : 'r3';
         const si = residualUnit(block.evidence, component, parameters);
+        const d = decimalsFor(shown(block.sigma[c], si));
         rows.push(el('tr', { class: 'residual ' + cls, 'data-normalized': String(r) }, [
-          cell(block.evidence, 'text'), cell(component, 'text'), cell(q(block.measured[c], si, 3)),
-          cell(q(block.simulated[c], si, 3)), cell(q(block.sigma[c], si, 3)), cell(fmt(r, 2)),
-          cell(fmt(share, 1) + ' %'),
+          cell(block.evidence, 'text'), cell(component, 'text'), cell(unitOf(si) || '-', 'text'),
+          cell(fmt(shown(block.measured[c], si), d)), cell(fmt(shown(block.simulated[c], si), d)),
+          cell(fmt(shown(block.sigma[c], si), d)), cell(fmt(r, 2)), cell(fmt(share, 1) + ' %'),
         ]));
       });
     }
-    residuals.appendChild(table(['evidence', 'component', 'measured', 'simulated', 'sigma', 'normalized',
-                                 'share of cost'], rows));
+    residuals.appendChild(table(['evidence', 'component', 'unit', 'measured', 'simulated', 'sigma',
+                                 'normalized', 'share of cost'], rows));
 
     const crash = section('crash3', 'CRASH3 beside the fit');
     const c3 = data.crash3 || { vehicles: [] };
