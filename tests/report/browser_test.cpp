@@ -540,6 +540,39 @@ TEST_F(BrowserTest, PrintedBatchIndexKeepsEveryColumnOnThePage) {
   }
 }
 
+// A batch index longer than a page: no case's row is split across two pages (each page holds
+// as many ends of the bad cases' messages as beginnings).
+TEST_F(BrowserTest, PrintedBatchIndexKeepsEachCasesRowOnOnePage) {
+  fs::create_directories(path("cases"));
+  for (int i = 0; i < 14; ++i) {
+    write_file(path("cases/nothing-" + std::to_string(10 + i) + ".yaml"),
+               "format: smacfit/1\nname: nothing to fit\nsurface: {friction: 0.7}\nvehicles:\n"
+               "  - id: V1\n    mass: 1500\n    yaw_inertia: 2500\n"
+               "    geometry: {length: 4.6, width: 1.8, cg_to_front: 2.1, wheelbase: 2.7,\n"
+               "               cg_to_front_axle: 1.2, track: 1.5}\n"
+               "start:\n  V1: {x: 0, y: 0, heading: 0, speed: 10}\n");
+  }
+  ASSERT_EQ(smacfit("batch " + path("cases") + " --out " + path("out")), 2) << err();
+  const std::vector<std::string> pages =
+      printed_pages(path("out") + "/index.html", path("index.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  ASSERT_GE(pages.size(), 2u);
+  const auto count = [](const std::string& text, const std::string& what) {
+    const std::string flat = std::regex_replace(text, std::regex("\\s+"), " ");
+    int n = 0;
+    for (std::size_t at = flat.find(what); at != std::string::npos; at = flat.find(what, at + 1)) {
+      ++n;
+    }
+    return n;
+  };
+  int total = 0;
+  for (const std::string& page : pages) {
+    EXPECT_EQ(count(page, "nothing to fit against"), count(page, "the fit to match")) << page;
+    total += count(page, "the fit to match");
+  }
+  EXPECT_EQ(total, 14);
+}
+
 TEST_F(BrowserTest, ScreenshotsOfThePageAndTheDiagramShowTheScene) {
   ASSERT_EQ(smacfit("simulate " + bundled_case("ricsac-01.yaml") + " --svg " + path("r.svg") +
                     " --html " + path("r.html")),

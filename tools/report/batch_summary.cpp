@@ -339,6 +339,8 @@ std::string index_html(const std::vector<SummaryEntry>& entries) {
          // widened the table past the window and past a printed page, whose right columns were
          // cut off.
          "td pre{margin:0;white-space:pre-wrap}td pre,td small{overflow-wrap:anywhere}\n"
+         // Printed, a case's row stays on one page.
+         "@media print{tr{break-inside:avoid}}\n"
          "</style>\n</head>\n<body>\n<h1>smacfit batch</h1>\n";
   out << "<p>" << entries.size() << " case" << (entries.size() == 1 ? "" : "s");
   for (const auto& [status, count] : status_counts(entries)) {
