@@ -16,8 +16,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "tests/report/report_test_support.h"
+#include "tools/case/case_reader.h"
 
 namespace smacfit::testing {
 namespace {
@@ -61,6 +63,29 @@ class BrowserTest : public ReportTestDir {
     return run_command("timeout 180 " + chromium_ + " " + kChromiumFlags +
                        " --user-data-dir=" + profile + " " + arguments + " >" + path(out_name) +
                        " 2>" + path("browser-stderr.txt") + " </dev/null");
+  }
+
+  // Prints `html` to `pdf` as a browser's "print to PDF" does, without its own header and footer.
+  int print(const std::string& html, const std::string& pdf) {
+    return run_browser("--no-pdf-header-footer --print-to-pdf=" + pdf + " \"file://" + html + "\"",
+                       "print.txt");
+  }
+
+  // Prints `html` to PDF and returns the text of each page (pdftotext -layout), none when
+  // pdftotext is not installed.
+  std::vector<std::string> printed_pages(const std::string& html, const std::string& pdf) {
+    EXPECT_EQ(print(html, pdf), 0) << read_file(path("browser-stderr.txt"));
+    std::vector<std::string> pages;
+    if (run_command("command -v pdftotext >/dev/null 2>&1") != 0) return pages;
+    for (int page = 1; page < 100; ++page) {
+      const std::string text_file = pdf + "." + std::to_string(page) + ".txt";
+      if (run_command("pdftotext -layout -f " + std::to_string(page) + " -l " +
+                      std::to_string(page) + " " + pdf + " " + text_file + " 2>/dev/null") != 0) {
+        break;
+      }
+      pages.push_back(read_file(text_file));
+    }
+    return pages;
   }
 
   // Loads the page with #selftest and returns what its self-test wrote.
@@ -158,6 +183,23 @@ TEST_F(BrowserTest, SimulateReportRunsWithoutErrorsAndTheSliderMovesTheVehicles)
   EXPECT_NE(dom_.find("id=\"histories\""), std::string::npos);
 }
 
+// A run without a collision (the bundled spin-out onto a gravel shoulder) plots the speed and
+// the yaw rate only, and says why: the collision force and delta-V plots were drawn empty.
+TEST_F(BrowserTest, ARunWithoutACollisionHasNoEmptyForceOrDeltaVPlot) {
+  ASSERT_EQ(smacfit("simulate " + bundled_case("spin-out-gravel-shoulder.yaml") + " --html " +
+                    path("r.html")),
+            0)
+      << err();
+  const json result = selftest(path("r.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump(1);
+  const json& checks = result["checks"];
+  EXPECT_EQ(checks["history_charts"], 2) << checks.dump(1);
+  EXPECT_EQ(checks["chart_series"], 2);  // one car's speed and yaw rate
+  EXPECT_EQ(dom_.find("Collision force ("), std::string::npos);
+  EXPECT_NE(dom_.find("No collision in this run"), std::string::npos);
+}
+
 // SMAC-87 extensions: the trailer moves with the slider, and the page lists the trailer's
 // articulation, the free steering and the constraint.
 TEST_F(BrowserTest, ArticulatedReportMovesTheTrailerAndListsTheExtensions) {
@@ -219,10 +261,17 @@ TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   ASSERT_TRUE(checks["histogram_text_overlaps"].is_array()) << checks.dump(1);
   EXPECT_TRUE(checks["histogram_text_overlaps"].empty())
       << checks["histogram_text_overlaps"].dump(1);
+  EXPECT_TRUE(checks["histogram_labels_over_bars"].empty())
+      << checks["histogram_labels_over_bars"].dump(1);
   ASSERT_EQ(checks["histogram_titles"].size(), 2u);
   EXPECT_EQ(checks["histogram_titles"][0],
             "V1.speed | in m/s; 6 Monte Carlo samples; count per bin");
   EXPECT_GE(checks["residual_rows"].get<int>(), 4);  // rest x, y, heading and the mark
+  // The skid's sigmas are wide (p = 1.0): its verdict, "suspiciously good", is a warning, in the
+  // colour of "questionable" and with its paragraph; it was drawn green, as "good".
+  ASSERT_EQ(checks["badges"].size(), 2u) << checks.dump(1);
+  EXPECT_EQ(checks["badges"][1], "fit: suspiciously good | rgb(252, 243, 207)");
+  EXPECT_NE(dom_.find("Suspiciously good fit (p &gt; 0.999)"), std::string::npos);
   EXPECT_NE(dom_.find("id=\"crash3\""), std::string::npos);
   EXPECT_NE(dom_.find("id=\"unknowns\""), std::string::npos);
 }
@@ -256,7 +305,9 @@ TEST_F(BrowserTest, PageOfAUsCaseShowsItsTablesAndPlotsInFeetAndMph) {
   char text[32];
   std::snprintf(text, sizeof text, ">%.2f<", speed * 3600.0 / 1609.344);
   EXPECT_NE(dom_.find(text), std::string::npos) << text;
-  EXPECT_NE(dom_.find(">C1</td><td class=\"num\">2.800<"), std::string::npos);  // 2.8 in
+  // A crush station in inches, to the decimal its sigma (2.0 in) supports, its unit in its row.
+  EXPECT_NE(dom_.find(">C1</td><td class=\"text\">in</td><td class=\"num\">2.8<"),
+            std::string::npos);
   // The same result in SI.
   ASSERT_EQ(smacfit("report " + path("us.json") + " --units si --html " + path("si.html")), 0)
       << err();
@@ -266,7 +317,28 @@ TEST_F(BrowserTest, PageOfAUsCaseShowsItsTablesAndPlotsInFeetAndMph) {
   EXPECT_NE(dom_.find(">impact speed (m/s)<"), std::string::npos);
   std::snprintf(text, sizeof text, ">%.2f<", speed);
   EXPECT_NE(dom_.find(text), std::string::npos) << text;
-  EXPECT_NE(dom_.find(">C1</td><td class=\"num\">0.071<"), std::string::npos);
+  EXPECT_NE(dom_.find(">C1</td><td class=\"text\">m</td><td class=\"num\">0.071<"),
+            std::string::npos);
+}
+
+// The residual table as the Markdown report gives it: each row's unit in a column of its own,
+// its values to the decimal its sigma supports, an EDR's delta-V and speeds in km/h (the unit of
+// the EDR plot and of the recorder's printout; they were in m/s, -1.111 for the -4 km/h
+// recorded), and no "-0.00".
+TEST_F(BrowserTest, ResidualRowsCarryTheirUnitAndTheEdrsInKmh) {
+  const std::string text = read_file(bundled_case("edr-synthetic.yaml"));
+  write_file(path("case.yaml"), replaced(text, "  starts: 8\n", "  starts: 2\n"));
+  const int status = smacfit("fit " + path("case.yaml") + " --threads 2 --html " + path("r.html"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  const json result = selftest(path("r.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  EXPECT_NE(dom_.find(">unit</th><th class=\"\">measured</th>"), std::string::npos);
+  EXPECT_NE(dom_.find(">t = +0.010 s</td><td class=\"text\">km/h</td><td class=\"num\">-4.0<"),
+            std::string::npos);
+  EXPECT_NE(dom_.find(">C1</td><td class=\"text\">m</td><td class=\"num\">0.240<"),
+            std::string::npos);
+  EXPECT_NE(dom_.find(">factor (sd of ln)</td><td class=\"text\">-</td>"), std::string::npos);
+  EXPECT_EQ(dom_.find(">-0.00<"), std::string::npos);
 }
 
 // A short posterior (exit 3, not converged, outputs written): a histogram per impact speed with
@@ -304,6 +376,45 @@ TEST_F(BrowserTest, PosteriorHistogramsAndCornerPlotRenderWithoutOverlaps) {
   EXPECT_EQ(single["checks"]["corner_points"], 0);
   EXPECT_TRUE(single["checks"]["histogram_text_overlaps"].empty())
       << single["checks"]["histogram_text_overlaps"].dump(1);
+}
+
+// The marks' labels of a histogram sit above its bars: a posterior whose draws crowd at the
+// median (the tallest bars beside the median's line, where its label goes) is redrawn with
+// `report`; the labels were drawn over the bars that reached the plot's top (the intersection
+// example's V2.speed). The Monte Carlo histograms share the drawing.
+TEST_F(BrowserTest, HistogramMarkLabelsAreClearOfTheBars) {
+  const std::string data = std::string(SMACFIT_SOURCE_DIR) + "/tests/data/";
+  const int status =
+      smacfit("fit " + data + "two-cars-braking.yaml --posterior 400 --json " + path("fit.json"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  json saved = json::parse(read_file(path("fit.json")));
+  for (json& u : saved["posterior_draws"]["unknowns"]) {
+    json summary;
+    for (const json& s : saved["posterior"]["unknowns"]) {
+      if (s["name"] == u["name"]) summary = s;
+    }
+    ASSERT_TRUE(summary.is_object()) << u["name"];
+    const double median = summary["median"];
+    const double spread = summary["p84"].get<double>() - summary["p16"].get<double>();
+    json& values = u["values"];
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      values[k] = median + (static_cast<double>(k % 21) - 10.0) * 0.01 * spread;
+    }
+    values[0] = summary["p05"].get<double>() - spread;
+    values[1] = summary["p95"].get<double>() + spread;
+  }
+  write_file(path("crowded.json"), saved.dump());
+  ASSERT_EQ(smacfit("report " + path("crowded.json") + " --html " + path("crowded.html")), 0)
+      << err();
+  const json result = selftest(path("crowded.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  const json& checks = result["checks"];
+  ASSERT_EQ(checks["posterior_histograms"].size(), 2u) << checks.dump(1);
+  ASSERT_TRUE(checks["histogram_labels_over_bars"].is_array()) << checks.dump(1);
+  EXPECT_TRUE(checks["histogram_labels_over_bars"].empty())
+      << checks["histogram_labels_over_bars"].dump(1);
+  EXPECT_TRUE(checks["histogram_text_overlaps"].empty())
+      << checks["histogram_text_overlaps"].dump(1);
 }
 
 // The page printed to PDF as a browser's "print to PDF" does: every page names the case and
@@ -347,6 +458,119 @@ TEST_F(BrowserTest, PrintedToPdfEveryPageCarriesTheCaseTheInputShaAndItsNumber) 
         << text;
     EXPECT_EQ(text.find("Play"), std::string::npos) << page;  // no controls
   }
+}
+
+// The page of `pages` (from 0) that holds `text`, or -1.
+int page_of(const std::vector<std::string>& pages, const std::string& text) {
+  for (std::size_t i = 0; i < pages.size(); ++i) {
+    if (pages[i].find(text) != std::string::npos) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+// A table longer than a page (the intersection example's 43 residual rows) breaks between its
+// rows under its title: it was pushed whole to the next page, which left a page holding its
+// title alone.
+TEST_F(BrowserTest, PrintedLongTableStartsOnThePageOfItsTitle) {
+  std::string text = read_file(bundled_case("intersection-synthetic.yaml"));
+  write_file(path("case.yaml"), replaced(text, "  starts: 16\n", "  starts: 2\n"));
+  const int status = smacfit("fit " + path("case.yaml") + " --threads 2 --html " + path("r.html"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  const std::vector<std::string> pages = printed_pages(path("r.html"), path("r.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  const int title = page_of(pages, "Residuals: what fits and what does not");
+  ASSERT_GE(title, 0);
+  EXPECT_NE(pages[title].find("rest V1"), std::string::npos) << pages[title];
+  EXPECT_NE(pages[title].find("normalized"), std::string::npos) << pages[title];
+}
+
+// `crash --html` printed: each page names the case and carries the input's SHA-256 and its
+// number, as the fit's page does, and the text report's tables keep each row on one line (the
+// damage solution's header and rows wrapped, splitting their columns over two lines).
+TEST_F(BrowserTest, PrintedCrashPageKeepsItsTableRowsWholeAndNamesTheRunOnEveryPage) {
+  const std::string case_path = bundled_case("edr-synthetic.yaml");
+  ASSERT_EQ(smacfit("crash " + case_path + " --html " + path("crash.html")), 0) << err();
+  const std::vector<std::string> pages = printed_pages(path("crash.html"), path("crash.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  const std::string sha = sha256_hex(read_file(case_path));
+  for (std::size_t i = 0; i < pages.size(); ++i) {
+    EXPECT_NE(pages[i].find("Intersection collision with an EDR download"), std::string::npos) << i;
+    EXPECT_NE(pages[i].find("smacfit crash"), std::string::npos) << i;
+    EXPECT_NE(pages[i].find("case input SHA-256 " + sha), std::string::npos) << i;
+    EXPECT_NE(
+        pages[i].find("page " + std::to_string(i + 1) + " of " + std::to_string(pages.size())),
+        std::string::npos)
+        << i;
+  }
+  std::string all;
+  for (const std::string& page : pages) all += page;
+  // The damage solution's heading row and V1's row, each on one line of the page.
+  EXPECT_TRUE(std::regex_search(all, std::regex("dVx\\(m/s\\) +dVy\\(m/s\\) +PDOF\\(deg\\) +"
+                                                "yaw change\\(deg/s\\)")))
+      << all;
+  EXPECT_TRUE(std::regex_search(all, std::regex("V1 +47\\.36 +6\\.72 m/s \\([^)]*\\) +-6\\.72 +"
+                                                "-?0\\.00 +0\\.0 +-4\\.4")))
+      << all;
+}
+
+// The batch's index printed: a case's problem (a long located message) wraps within its cell,
+// so that every column is on the page; unwrapped, it widened the table past the page and the
+// CRASH3, wall time and files columns were cut off.
+TEST_F(BrowserTest, PrintedBatchIndexKeepsEveryColumnOnThePage) {
+  fs::create_directories(path("cases"));
+  write_file(path("cases/skid.yaml"), skid_case(false));
+  write_file(path("cases/nothing.yaml"),
+             "format: smacfit/1\nname: nothing to fit\nsurface: {friction: 0.7}\nvehicles:\n"
+             "  - id: V1\n    mass: 1500\n    yaw_inertia: 2500\n"
+             "    geometry: {length: 4.6, width: 1.8, cg_to_front: 2.1, wheelbase: 2.7,\n"
+             "               cg_to_front_axle: 1.2, track: 1.5}\n"
+             "start:\n  V1: {x: 0, y: 0, heading: 0, speed: 10}\n");
+  const int status = smacfit("batch " + path("cases") + " --out " + path("out"));
+  ASSERT_EQ(status, 2) << err();  // one case is bad input
+  const std::vector<std::string> pages =
+      printed_pages(path("out") + "/index.html", path("index.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  ASSERT_EQ(pages.size(), 1u);
+  for (const char* text :
+       {"CRASH3", "wall", "files", "report", "nothing to fit against", "for the fit to match"}) {
+    std::string page = pages[0];
+    // The wrapped message's lines joined with single blanks.
+    page = std::regex_replace(page, std::regex("\\s+"), " ");
+    EXPECT_NE(page.find(text), std::string::npos) << text << ":\n" << pages[0];
+  }
+}
+
+// A batch index longer than a page: no case's row is split across two pages (each page holds
+// as many ends of the bad cases' messages as beginnings).
+TEST_F(BrowserTest, PrintedBatchIndexKeepsEachCasesRowOnOnePage) {
+  fs::create_directories(path("cases"));
+  for (int i = 0; i < 14; ++i) {
+    write_file(path("cases/nothing-" + std::to_string(10 + i) + ".yaml"),
+               "format: smacfit/1\nname: nothing to fit\nsurface: {friction: 0.7}\nvehicles:\n"
+               "  - id: V1\n    mass: 1500\n    yaw_inertia: 2500\n"
+               "    geometry: {length: 4.6, width: 1.8, cg_to_front: 2.1, wheelbase: 2.7,\n"
+               "               cg_to_front_axle: 1.2, track: 1.5}\n"
+               "start:\n  V1: {x: 0, y: 0, heading: 0, speed: 10}\n");
+  }
+  ASSERT_EQ(smacfit("batch " + path("cases") + " --out " + path("out")), 2) << err();
+  const std::vector<std::string> pages =
+      printed_pages(path("out") + "/index.html", path("index.pdf"));
+  if (pages.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  ASSERT_GE(pages.size(), 2u);
+  const auto count = [](const std::string& text, const std::string& what) {
+    const std::string flat = std::regex_replace(text, std::regex("\\s+"), " ");
+    int n = 0;
+    for (std::size_t at = flat.find(what); at != std::string::npos; at = flat.find(what, at + 1)) {
+      ++n;
+    }
+    return n;
+  };
+  int total = 0;
+  for (const std::string& page : pages) {
+    EXPECT_EQ(count(page, "nothing to fit against"), count(page, "the fit to match")) << page;
+    total += count(page, "the fit to match");
+  }
+  EXPECT_EQ(total, 14);
 }
 
 TEST_F(BrowserTest, ScreenshotsOfThePageAndTheDiagramShowTheScene) {

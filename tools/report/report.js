@@ -28,17 +28,24 @@
     for (const child of children || []) node.appendChild(child);
     return node;
   }
+  // A number with `digits` decimals; never "-0.00" (a value that rounds to zero has no sign).
   function fmt(value, digits) {
     if (value === null || value === undefined || Number.isNaN(value)) return 'n/a';
     if (typeof value !== 'number') return String(value);
-    return value.toFixed(digits === undefined ? 2 : digits);
+    const text = value.toFixed(digits === undefined ? 2 : digits);
+    return Number(text) === 0 ? text.replace('-', '') : text;
   }
   function cell(text, cls) {
     return el('td', { class: cls || 'num', text: text });
   }
+  // A table of more than kLongTableRows rows may be taller than a printed page: it is marked
+  // `long`, which print may break between rows (its heading row repeated), instead of pushing it
+  // whole to the next page and leaving the page before it empty but for its title.
+  const kLongTableRows = 20;
   function table(headers, rows) {
     const head = el('tr', {}, headers.map((h, i) => el('th', { class: i === 0 ? 'text' : '', text: h })));
-    return el('table', {}, [el('thead', {}, [head]), el('tbody', {}, rows)]);
+    return el('table', rows.length > kLongTableRows ? { class: 'long' } : {},
+              [el('thead', {}, [head]), el('tbody', {}, rows)]);
   }
   function section(id, title) {
     const node = el('section', { id: id }, [el('h2', { text: title })]);
@@ -78,15 +85,19 @@
     'N m s/rad': ['lbf ft s/rad', 1 / (kPoundForce * kFoot)],
     'J': ['ft-lb', 1 / (kPoundForce * kFoot)],
     'm/s^2': ['g', 1 / 9.80665],
+    'edr m/s': ['mph', 3600 / 1609.344],  // an EDR's speed or delta-V
   };
+  // In SI, an EDR's speeds and delta-V are in km/h, as its plot and the recorder's printout.
+  const kSiUnits = { 'crush m': ['m', 1], 'edr m/s': ['km/h', 3.6] };
   // The unit a value of SI unit `si` is shown in ('crush m' is a crush depth in m).
   function unitOf(si) {
     if (usUnits && kUsUnits[si]) return kUsUnits[si][0];
-    return si === 'crush m' ? 'm' : si;
+    return kSiUnits[si] ? kSiUnits[si][0] : si;
   }
   // The factor from the SI value to the value shown.
   function factorOf(si) {
-    return usUnits && kUsUnits[si] ? kUsUnits[si][1] : 1;
+    if (usUnits && kUsUnits[si]) return kUsUnits[si][1];
+    return kSiUnits[si] ? kSiUnits[si][1] : 1;
   }
   function shown(value, si) {
     return typeof value === 'number' ? value * factorOf(si) : value;
@@ -104,14 +115,15 @@
   }
   // The SI unit of one residual component (fit/residuals.h names them; the unit rule of
   // tools/report/quantity_text.h residual_unit): a prior's row in its unknown's unit (angles in
-  // degrees), angles in deg, the impulse error in N s, speeds in m/s, crush stations in m (in
+  // degrees), an EDR's speeds and delta-V as its plot gives them ('edr m/s': km/h, mph in US
+  // units), angles in deg, the impulse error in N s, speeds in m/s, crush stations in m (in
   // inches in US units), every other component a length.
   function residualUnit(evidence, component, parameters) {
     if (evidence.startsWith('prior ')) {
       const u = parameters.find((p) => p.name === evidence.slice(6));
       return component === 'value' && u ? u.unit || '' : '';
     }
-    if (evidence.startsWith('edr ')) return 'm/s';
+    if (evidence.startsWith('edr ')) return 'edr m/s';
     if (component === 'heading' || component === 'direction') return 'deg';
     if (component === 'yaw rate') return 'deg/s';
     if (component.startsWith('impulse error')) return 'N s';
@@ -282,9 +294,11 @@
     (isFit ? 'Automatic reconstruction (smacfit fit)' : 'Simulation (smacfit simulate)') +
     (scene.case ? ' of ' + scene.case : '') + '. '));
   if (isFit) {
-    lead.appendChild(el('span', { class: 'badge ' + data.status, text: 'status: ' + data.status }));
+    // A verdict of two words is one class ("suspiciously good" is not "good").
+    const badgeClass = (word) => 'badge ' + String(word).replace(/\s+/g, '_');
+    lead.appendChild(el('span', { class: badgeClass(data.status), text: 'status: ' + data.status }));
     lead.appendChild(document.createTextNode(' '));
-    lead.appendChild(el('span', { class: 'badge ' + data.quality, text: 'fit: ' + data.quality }));
+    lead.appendChild(el('span', { class: badgeClass(data.quality), text: 'fit: ' + data.quality }));
     lead.appendChild(document.createTextNode(
       ' chi-square ' + fmt(data.cost, 3) + ' over ' + data.degrees_of_freedom + ' degrees of freedom' +
       (data.degrees_of_freedom > 0 ? ' (per dof ' + fmt(data.cost / data.degrees_of_freedom, 2) + ')' : '') +
@@ -305,6 +319,13 @@
     header.appendChild(el('p', {
       class: 'warning', text: 'Questionable fit (p < 0.05): the misfit is larger than the stated ' +
         'uncertainties lead one to expect. Read the residual table before relying on the sd.',
+    }));
+  } else if (isFit && data.quality === 'suspiciously good') {
+    header.appendChild(el('p', {
+      class: 'warning', text: 'Suspiciously good fit (p > 0.999): a chi-square this small happens by ' +
+        'chance less than once in a thousand when the stated sigmas are right. The sigmas are likely ' +
+        'too wide (or the evidence items not independent): the unknowns\' sd then overstate the ' +
+        'uncertainty. Review the sigmas before relying on the sd.',
     }));
   }
   if (!history) {
@@ -494,8 +515,17 @@
     };
     chart(grid, 'Speed of the CG', unitOf('m/s'), withTrailers('speed'), factorOf('m/s'));
     chart(grid, 'Yaw rate, + clockwise', 'deg/s', withTrailers('yaw_rate'), 1);
-    chart(grid, 'Collision force', unitOf('kN'), withTrailers('collision_force'), 0.001 * factorOf('kN'));
-    chart(grid, 'Delta-V build-up', unitOf('m/s'), withTrailers('delta_v'), factorOf('m/s'));
+    // A run without a collision has no force and no delta-V: two flat plots of nothing would
+    // read as missing data, so the key says so instead.
+    const collided = moversData.some((hv) => (hv.collision_force || []).some((f) => f > 0) ||
+                                            (hv.trailer && hv.trailer.collision_force.some((f) => f > 0)));
+    if (collided) {
+      chart(grid, 'Collision force', unitOf('kN'), withTrailers('collision_force'), 0.001 * factorOf('kN'));
+      chart(grid, 'Delta-V build-up', unitOf('m/s'), withTrailers('delta_v'), factorOf('m/s'));
+    } else {
+      histories.insertBefore(el('p', { class: 'key no-collision', text: 'No collision in this run: no ' +
+        'collision force and no delta-V to plot.' }), grid);
+    }
     const articulations = moversData.filter((hv) => hv.trailer && hv.trailer.articulation).map((hv) => ({
       name: hv.id, colour: colourOf(vehicleIndex[hv.id]), values: hv.trailer.articulation }));
     if (articulations.length) {
@@ -659,9 +689,13 @@
 
     const residuals = section('residuals', 'Residuals: what fits and what does not');
     residuals.appendChild(el('p', { class: 'key', text: 'Normalized = (simulated - measured) / sigma. ' +
-      'Colour by |normalized|: under 1, 1-2, 2-3, over 3 (a clear misfit). ' + (usUnits
-        ? 'Angles in degrees, lengths in ft (crush in in), speeds in mph, impulses in lbf s.'
-        : 'Angles in degrees, lengths in m, speeds in m/s.') }));
+      'Colour by |normalized|: under 1, 1-2, 2-3, over 3 (a clear misfit). Each row in its unit, ' +
+      'to the decimal its sigma supports (two significant digits); an EDR\'s delta-V and speeds in ' +
+      (usUnits ? 'mph' : 'km/h') + ', as the EDR plot and the recorder\'s own printout give them.' }));
+    // The decimals of a row: two significant digits of its sigma (tools/report/quantity_text.h,
+    // decimals_for), 3 for a sigma that is not a positive number.
+    const decimalsFor = (sigma) => (Number.isFinite(sigma) && Math.abs(sigma) > 0
+      ? Math.min(6, Math.max(0, 1 - Math.floor(Math.log10(Math.abs(sigma))))) : 3);
     const rows = [];
     for (const block of data.residuals || []) {
       block.components.forEach((component, c) => {
@@ -670,15 +704,16 @@
         const a = Math.abs(r);
         const cls = a < 1 ? 'r0' : a < 2 ? 'r1' : a < 3 ? 'r2' : 'r3';
         const si = residualUnit(block.evidence, component, parameters);
+        const d = decimalsFor(shown(block.sigma[c], si));
         rows.push(el('tr', { class: 'residual ' + cls, 'data-normalized': String(r) }, [
-          cell(block.evidence, 'text'), cell(component, 'text'), cell(q(block.measured[c], si, 3)),
-          cell(q(block.simulated[c], si, 3)), cell(q(block.sigma[c], si, 3)), cell(fmt(r, 2)),
-          cell(fmt(share, 1) + ' %'),
+          cell(block.evidence, 'text'), cell(component, 'text'), cell(unitOf(si) || '-', 'text'),
+          cell(fmt(shown(block.measured[c], si), d)), cell(fmt(shown(block.simulated[c], si), d)),
+          cell(fmt(shown(block.sigma[c], si), d)), cell(fmt(r, 2)), cell(fmt(share, 1) + ' %'),
         ]));
       });
     }
-    residuals.appendChild(table(['evidence', 'component', 'measured', 'simulated', 'sigma', 'normalized',
-                                 'share of cost'], rows));
+    residuals.appendChild(table(['evidence', 'component', 'unit', 'measured', 'simulated', 'sigma',
+                                 'normalized', 'share of cost'], rows));
 
     const crash = section('crash3', 'CRASH3 beside the fit');
     const c3 = data.crash3 || { vehicles: [] };
@@ -753,8 +788,10 @@
     const formCell = document.querySelector('tr.constraint td:nth-child(2)');
     result.checks.constraint_form = formCell ? formCell.textContent : '';
     result.checks.chart_series = document.querySelectorAll('.chart polyline.series').length;
+    result.checks.history_charts = document.querySelectorAll('#histories .chart').length;
     result.checks.histograms = document.querySelectorAll('svg.histogram').length;
     result.checks.histogram_text_overlaps = plots.textOverlaps('svg.histogram, svg.posterior-histogram, svg.corner');
+    result.checks.histogram_labels_over_bars = plots.labelBarOverlaps('svg.histogram, svg.posterior-histogram');
     result.checks.histogram_titles = Array.from(document.querySelectorAll('svg.histogram')).map((h) =>
       h.querySelector('.histogram-title').textContent + ' | ' + h.querySelector('.histogram-key').textContent);
     result.checks.posterior_histograms = Array.from(document.querySelectorAll('svg.posterior-histogram')).map((h) =>
@@ -763,6 +800,8 @@
     result.checks.corner_titles = Array.from(document.querySelectorAll('svg.corner text.corner-title')).map((t) => t.textContent);
     result.checks.corner_points = document.querySelectorAll('svg.corner circle.draw').length;
     result.checks.residual_rows = document.querySelectorAll('tr.residual').length;
+    result.checks.badges = Array.from(document.querySelectorAll('.badge')).map((b) =>
+      b.textContent + ' | ' + getComputedStyle(b).backgroundColor);
     playButton.click();
     const playingAfterClick = playing;
     frame(performance.now());
@@ -774,7 +813,8 @@
     const animated = movers.length > 0 && times.length > 1;
     result.checks.animated = animated;
     const ok = result.errors.length === 0 && (!animated || (result.checks.slider_moves_vehicles &&
-      result.checks.moving_outlines > 0 && result.checks.chart_series >= 4 && result.checks.play_pause));
+      result.checks.moving_outlines > 0 && result.checks.history_charts >= 2 &&
+      result.checks.chart_series >= result.checks.history_charts && result.checks.play_pause));
     const box = document.getElementById('selftest');
     box.setAttribute('data-status', ok ? 'pass' : 'fail');
     box.textContent = JSON.stringify(result);

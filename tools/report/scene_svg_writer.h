@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/report/label_placement.h"
 #include "tools/report/scene_svg.h"
 #include "tools/report/scene_svg_data.h"
 
@@ -29,11 +30,15 @@ class SceneWriter {
     std::string glyph;
     std::string colour;
     std::string text;
+    int row = 0, column = 0;  // where it is drawn (legend_slots); column 0 of a full row if wide
   };
 
   void layout();
   Extent content_extent() const;
   void legend_entries();
+  // Lays the entries out in two columns, a vehicle whose text does not fit its column on a row
+  // of its own (shortened only past the legend's width); sets legend_rows_.
+  void legend_slots();
   Pt u(const Pt& metres) const { return {metres.x * s_.k, metres.y * s_.k}; }
   std::string pts(const std::vector<Pt>& metres) const;
   std::string px(double pixels) const { return num(pixels / scale_); }
@@ -71,6 +76,11 @@ class SceneWriter {
              const std::string& colour, const char* anchor = "middle",
              const char* weight = "normal") const;
   void labels(std::ostream& out) const;
+  // A road feature's label (`site`): queued with the places it may go, preferred first, each
+  // tried clear of the vehicles' outlines and the tire marks (a polygon's inside it).
+  void site_label(const SiteShape& shape, bool polygon) const;
+  // Records the box of something drawn that a road feature's label must not cover (user units).
+  void drawn(const std::vector<Pt>& user_points) const;
 
   SceneData s_;
 
@@ -90,9 +100,15 @@ class SceneWriter {
     std::string text;
     double size_px = 10;
     std::string colour, anchor, weight;
+    // A road feature's label: the positions tried in turn, each clear of `drawn_` and, for a
+    // polygon, inside `within`; where none is, it is placed from the first as any other.
+    std::vector<Pt> candidates;
+    std::vector<Pt> within;
   };
   // Filled while the layers are written (which are const: they only write), placed last.
   mutable std::vector<PendingLabel> labels_;
+  // The boxes of the vehicles' outlines and the tire marks' segments, as they are drawn.
+  mutable std::vector<LabelBox> drawn_;
 };
 
 }  // namespace smacfit::scene_svg_detail
