@@ -118,6 +118,15 @@ TEST_F(CrashCliTest, TenDegreeRuleGivesDamagePlusSeparationForRicsac3) {
   }
 }
 
+// A figure that rounds to zero has no sign: V1's lateral delta-V in RICSAC 3's damage solution
+// is a small negative number, which the table printed "-0.00".
+TEST_F(CrashCliTest, AFigureThatRoundsToZeroHasNoSign) {
+  const CommandResult r = smacfit("crash " + bundled("ricsac-03.yaml"));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("dVy(m/s)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("-0.00"), std::string::npos) << r.out;
+}
+
 TEST_F(CrashCliTest, IdenticalOutputsAcrossRuns) {
   for (const char* file : {"ricsac-01.yaml", "ricsac-03.yaml", "ricsac-08.yaml"}) {
     SCOPED_TRACE(file);

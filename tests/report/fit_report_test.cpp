@@ -11,6 +11,7 @@
 #include "fit/parameters.h"
 #include "tools/report/batch_summary.h"
 #include "tools/report/quantity_text.h"
+#include "tools/report/text_format.h"
 
 namespace smacfit {
 namespace {
@@ -66,9 +67,9 @@ TEST(QuantityText, PrecisionFollowsTheSigmaAndZeroHasNoSign) {
   EXPECT_EQ(decimals_for(5.0), 1);
   EXPECT_EQ(decimals_for(17.0), 0);
   EXPECT_EQ(decimals_for(0.0), 3);
-  EXPECT_EQ(clean_fixed(-0.001, 2), "0.00");
-  EXPECT_EQ(clean_fixed(-0.004, 0), "0");
-  EXPECT_EQ(clean_fixed(-0.01, 2), "-0.01");
+  EXPECT_EQ(fixed(-0.001, 2), "0.00");
+  EXPECT_EQ(fixed(-0.004, 0), "0");
+  EXPECT_EQ(fixed(-0.01, 2), "-0.01");
   EXPECT_EQ(trimmed(17.0), "17");
   EXPECT_EQ(trimmed(0.1500), "0.15");
   EXPECT_EQ(trimmed(-0.0000001), "0");

@@ -84,8 +84,8 @@ std::string speed_text(double speed, UnitSystem system) {
 
 // A separation state as the report prints it: direction, speed, yaw rate.
 std::string separation_text(const SeparationState& s, UnitSystem system) {
-  return clean_fixed(s.direction() * kRadToDeg, 1) + " deg, " + speed_text(s.speed(), system) +
-         ", " + clean_fixed(s.state.yaw_rate * kRadToDeg, 1) + " deg/s";
+  return fixed(s.direction() * kRadToDeg, 1) + " deg, " + speed_text(s.speed(), system) + ", " +
+         fixed(s.state.yaw_rate * kRadToDeg, 1) + " deg/s";
 }
 
 std::string speed_or_na(const std::optional<double>& speed, UnitSystem system) {
@@ -164,9 +164,8 @@ std::string headline_speeds(const FitReportInput& in) {
     const int decimals = unknown_decimals(in, i);
     const ReportUnit unit = unknown_unit(u, in.units);
     const double value = summary.values[static_cast<std::size_t>(i)] * unit.scale;
-    speeds +=
-        sd ? clean_fixed(value, decimals) + " ± " + with_unit(*sd * unit.scale, unit, decimals)
-           : with_unit(value, unit, 2) + " (no sd)";
+    speeds += sd ? fixed(value, decimals) + " ± " + with_unit(*sd * unit.scale, unit, decimals)
+                 : with_unit(value, unit, 2) + " (no sd)";
   }
   if (speeds.empty()) return "";
   const std::string method =
@@ -285,18 +284,18 @@ void vehicle_row(const FitReportInput& in, const Scenario& fitted, std::size_t v
   out << "| " << o.id << " | " << speed_text(fitted.start[v].speed, in.units)
       << (index >= 0 ? " (fitted)" : " (given)") << " | " << speed_text(o.delta_v, in.units);
   if (in.mc && v < in.mc->delta_v.size()) {
-    out << " (MC " << clean_fixed(in.mc->delta_v[v].p05 * speed.scale, 2) << "-"
-        << clean_fixed(in.mc->delta_v[v].p95 * speed.scale, 2) << ")";
+    out << " (MC " << fixed(in.mc->delta_v[v].p05 * speed.scale, 2) << "-"
+        << fixed(in.mc->delta_v[v].p95 * speed.scale, 2) << ")";
   }
-  out << " | " << clean_fixed(o.pdof * kRadToDeg, 1) << " deg | ";
+  out << " | " << fixed(o.pdof * kRadToDeg, 1) << " deg | ";
   if (o.primary_separation.valid) {
     out << separation_text(o.primary_separation, in.units);
   } else {
     out << (o.contact ? "not in the primary collision" : "no contact");
   }
-  out << " | " << clean_fixed(o.final_state.position.x() * length.scale, 2) << ", "
-      << clean_fixed(o.final_state.position.y() * length.scale, 2) << " " << length.name << ", "
-      << clean_fixed(o.final_state.heading * kRadToDeg, 1) << " deg"
+  out << " | " << fixed(o.final_state.position.x() * length.scale, 2) << ", "
+      << fixed(o.final_state.position.y() * length.scale, 2) << " " << length.name << ", "
+      << fixed(o.final_state.heading * kRadToDeg, 1) << " deg"
       << (o.at_rest ? "" : " (still moving)") << " |\n";
 }
 
@@ -346,10 +345,10 @@ void residuals_section(const FitReportInput& in, std::ostream& out) {
       const char* bold = std::abs(r) > 3 ? "**" : "";
       out << "| " << block.evidence << " | " << block.components[c] << " | "
           << (unit.name.empty() ? "-" : unit.name) << " | "
-          << clean_fixed(block.measured[c] * unit.scale, decimals) << " | "
-          << clean_fixed(block.simulated[c] * unit.scale, decimals) << " | "
-          << clean_fixed(block.sigma[c] * unit.scale, decimals) << " | " << bold
-          << clean_fixed(r, 2) << bold << " | " << clean_fixed(share, 1) << " % |\n";
+          << fixed(block.measured[c] * unit.scale, decimals) << " | "
+          << fixed(block.simulated[c] * unit.scale, decimals) << " | "
+          << fixed(block.sigma[c] * unit.scale, decimals) << " | " << bold << fixed(r, 2) << bold
+          << " | " << fixed(share, 1) << " % |\n";
     }
   }
 }

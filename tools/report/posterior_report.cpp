@@ -146,7 +146,7 @@ std::string posterior_markdown(const ParameterSet& parameters, const Scenario& s
     const std::string& no_tau = d.tau_not_estimated[i];
     const ReportUnit unit = unknown_unit(u, units);
     const int decimals = decimals_for(0.5 * (s.q84 - s.q16) * unit.scale);
-    const auto text = [&](double si) { return clean_fixed(si * unit.scale, decimals); };
+    const auto text = [&](double si) { return fixed(si * unit.scale, decimals); };
     out << "| " << u.name << " | " << with_unit(s.median * unit.scale, unit, decimals) << " | "
         << text(s.q16) << " .. " << text(s.q84) << " | " << text(s.q05) << " .. " << text(s.q95)
         << " | " << text(s.mean) << " | " << diagnostic_text(d.ess[i], 0, no_tau) << " | "

@@ -74,14 +74,8 @@ int decimals_for(double sigma) {
   return std::clamp(decimals, 0, 6);
 }
 
-std::string clean_fixed(double value, int decimals) {
-  std::string text = fixed(value, decimals);
-  if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
-  return text;
-}
-
 std::string trimmed(double value, int decimals) {
-  std::string text = clean_fixed(value, decimals);
+  std::string text = fixed(value, decimals);
   if (text.find('.') == std::string::npos) return text;
   text.erase(text.find_last_not_of('0') + 1);
   if (text.back() == '.') text.pop_back();
@@ -89,7 +83,7 @@ std::string trimmed(double value, int decimals) {
 }
 
 std::string with_unit(double value, const ReportUnit& unit, int decimals) {
-  return clean_fixed(value, decimals) + (unit.name.empty() ? "" : " " + unit.name);
+  return fixed(value, decimals) + (unit.name.empty() ? "" : " " + unit.name);
 }
 
 }  // namespace smacfit

@@ -36,9 +36,6 @@ ReportUnit residual_unit(const ResidualBlock& block, const std::string& componen
 // The decimals that show `sigma` to two significant digits (0 to 6; 3 without a usable sigma).
 int decimals_for(double sigma);
 
-// `value` with `decimals` decimals, "-0.00" written "0.00".
-std::string clean_fixed(double value, int decimals);
-
 // The shortest text of `value` with at most `decimals` decimals: trailing zeros dropped ("40",
 // "0.15"), for given numbers such as an unknown's bounds.
 std::string trimmed(double value, int decimals = 6);

@@ -134,7 +134,7 @@ void SceneWriter::legend_entries() {
     legend_.push_back({"site-line", "#6c7a89", "road geometry: edges, lane lines, kerbs (site)"});
   }
   if (!s_.site_polygons.empty()) {
-    legend_.push_back({"site-polygon", "#6c7a89", "road geometry: islands, medians (site)"});
+    legend_.push_back({"site-polygon", "#6c7a89", "road geometry: areas (site)"});
   }
   for (std::size_t z = 0; z < s_.zones.size(); ++z) {
     legend_.push_back(

@@ -9,7 +9,11 @@ namespace smacfit {
 std::string fixed(double value, int decimals) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
+  std::string text = out.str();
+  // A value that rounds to zero is written "0.00", never "-0.00": the sign of a figure too small
+  // to show says nothing a reader could use.
+  if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
+  return text;
 }
 
 std::string markdown_table_head(const std::vector<std::string>& columns) {
