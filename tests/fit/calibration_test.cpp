@@ -31,6 +31,8 @@
 // error 5.1 %, 98.9 % of the fits good; within 2 sd per family: front-to-side 90 100 %, 60
 // 85 %, rear-end 100 %, head-on 100 %, sideswipe 88 % (14 of 16), mass ratio 100 %, rest only
 // 100 %, heading unknown 94 %, EDR cruising 100 %, EDR braking 88 % (fit/fit.md, Calibration).
+// With the posterior (label `study`): 71.6 % inside its 68 %, 96.0 % inside its 95 %, every
+// family at least 87.5 % inside its 95 %, all 88 chains converged (79 minutes on 2 threads).
 #include <gtest/gtest.h>
 
 #include <algorithm>
