@@ -592,9 +592,10 @@ void apply_momentum_solution(const Scenario& scenario,
     vr.impact_speed = mv.impact_speed;
     vr.impact_velocity = mv.impact_velocity;
     if (mv.impact_speed < 0) {
-      result.notes.push_back(vr.id + ": momentum gives a negative impact speed (" +
-                             fixed(mv.impact_speed, 2) +
-                             " m/s): check the course angles and separation velocities");
+      // The speed itself is the result's impact_speed, written by each report in its units.
+      result.notes.push_back(vr.id +
+                             ": momentum gives a negative impact speed: check the course "
+                             "angles and separation velocities");
     }
   }
   result.kinetic_energy_loss = result.momentum->kinetic_energy_loss;

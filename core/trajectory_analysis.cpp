@@ -357,12 +357,11 @@ void judge_best_run(const Vehicle& car, const Shooter& shooter, TrajectoryAnalys
   out.heading_miss = out.heading_known ? shooter.heading_miss(out.best) : 0.0;
   out.converged = shooter.within(out.best, 1.0);
   if (!out.converged) {
-    out.message = "best run misses the rest position by " + fixed(out.position_miss, 2) +
-                  " m (tolerance " + fixed(out.position_tolerance, 2) + " m)";
-    if (out.heading_known) {
-      out.message += " and the rest heading by " + degrees(out.heading_miss) + " (tolerance " +
-                     degrees(out.heading_tolerance) + ")";
-    }
+    // The misses and their tolerances are the analysis's numbers (position_miss, ...): each
+    // report writes them in its own units.
+    out.message = out.heading_known
+                      ? "best run misses the rest position or heading by more than the tolerance"
+                      : "best run misses the rest position by more than the tolerance";
   }
 }
 

@@ -70,6 +70,23 @@ TEST_F(UnitsCliTest, CrashReportLeadsWithUsUnitsThenSi) {
   EXPECT_TRUE(has(si.out, "mass 2031.2 kg [4478 lb]")) << si.out;
 }
 
+// The trajectory analysis of the separation (the intersection example has rest positions, no
+// departure speeds) in the report's system: rest positions, paths and misses in ft with m beside
+// (they were in m alone), the seed's speed in mph.
+TEST_F(UnitsCliTest, CrashTrajectoryAnalysisIsInTheReportsUnits) {
+  const CommandResult us = smacfit(
+      "crash " + smacfit::testing::bundled_case("intersection-synthetic.yaml") + " --units us");
+  ASSERT_EQ(us.exit_status, 0) << us.err;
+  EXPECT_TRUE(has(us.out, "(rest X 16.50 ft [5.03 m], Y 4.86 ft [1.48 m]")) << us.out;
+  EXPECT_TRUE(has(us.out, "miss:  position 0.057 ft [0.017 m]")) << us.out;
+  EXPECT_TRUE(has(us.out, "path 17.51 ft [5.34 m]")) << us.out;
+  EXPECT_TRUE(has(us.out, "): 19.8 mph (8.86 m/s")) << us.out;
+  const CommandResult si =
+      smacfit("crash " + smacfit::testing::bundled_case("intersection-synthetic.yaml"));
+  ASSERT_EQ(si.exit_status, 0) << si.err;
+  EXPECT_TRUE(has(si.out, "(rest X 5.03 m [16.50 ft], Y 1.48 m [4.86 ft]")) << si.out;
+}
+
 // The CRASH3 consistency checks (RICSAC 1 fails four kinds of them) in the report's system: a US
 // case's in mph, ft-lb and lbf with SI beside, in the printed report and in `--html`'s copy of it;
 // the JSON's messages and warnings stay SI, and a SI case's text is what it was.

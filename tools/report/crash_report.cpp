@@ -65,6 +65,12 @@ std::string length_text(double meters, int decimals = 3) {
               fixed(in_unit(meters, Dimension::Length, "in"), 1) + " in");
 }
 
+// A distance on the road (a rest position, a path, a miss): m [ft].
+std::string distance_text(double meters, int decimals) {
+  return both(fixed(meters, decimals) + " m",
+              fixed(in_unit(meters, Dimension::Length, "ft"), decimals) + " ft");
+}
+
 std::string energy_text(double joules) {
   return both(fixed(joules / 1000.0, 2) + " kJ", fixed(foot_pounds(joules), 0) + " ft-lb");
 }
@@ -472,20 +478,21 @@ void report_separation(std::ostringstream& out, const Crash3CaseAnalysis& a) {
     } else if (sep.trajectory) {
       const TrajectoryAnalysis& t = *sep.trajectory;
       out << "trajectory analysis of evidence.rest[" << t.rest_evidence << "] (rest X "
-          << fixed(t.rest_position.x(), 2) << " m, Y " << fixed(t.rest_position.y(), 2) << " m"
+          << distance_text(t.rest_position.x(), 2) << ", Y "
+          << distance_text(t.rest_position.y(), 2)
           << (t.heading_known ? ", heading " + deg(t.rest_heading) : std::string(", no heading"))
           << "; rotation " << deg(t.rotation) << ")\n";
       out << "      seed (" << (t.seed.rotating ? "rotating skid, mu " : "straight rollout, f ")
-          << fixed(t.seed.drag_factor, 3) << ", path " << fixed(t.seed.path_length, 2)
-          << " m, upstream angle " << deg(t.seed.upstream_angle) << "): " << fixed(t.seed.speed, 2)
-          << " m/s at " << deg(t.seed.departure_direction) << ", " << deg_per_s(t.seed.yaw_rate)
+          << fixed(t.seed.drag_factor, 3) << ", path " << distance_text(t.seed.path_length, 2)
+          << ", upstream angle " << deg(t.seed.upstream_angle) << "): " << speed_text(t.seed.speed)
+          << " at " << deg(t.seed.departure_direction) << ", " << deg_per_s(t.seed.yaw_rate)
           << "\n";
       out << "      shot:  " << speed_text(t.best.speed) << " at " << deg(t.best.direction) << ", "
           << deg_per_s(t.best.yaw_rate) << "; " << t.iterations << " iterations, " << t.simulations
           << " runs, " << t.starts << " start" << (t.starts == 1 ? "" : "s") << "\n";
-      out << "      miss:  position " << fixed(t.position_miss, 3) << " m (tolerance "
-          << fixed(t.position_tolerance, 3) << " m = max(10 % of the path "
-          << fixed(t.best.path_length, 2) << " m, 0.10 m))";
+      out << "      miss:  position " << distance_text(t.position_miss, 3) << " (tolerance "
+          << distance_text(t.position_tolerance, 3) << " = max(10 % of the path "
+          << distance_text(t.best.path_length, 2) << ", " << distance_text(0.10, 2) << "))";
       if (t.heading_known) {
         out << ", heading " << deg(t.heading_miss, 2) << " (tolerance " << deg(t.heading_tolerance)
             << ")";
