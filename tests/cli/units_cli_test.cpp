@@ -64,10 +64,20 @@ TEST_F(UnitsCliTest, CrashReportLeadsWithUsUnitsThenSi) {
   EXPECT_TRUE(has(us.out, "mass 4478 lb [2031.2 kg]")) << us.out;
   EXPECT_TRUE(has(us.out, "A 356.00 lb/in [62345 N/m]")) << us.out;
   EXPECT_TRUE(has(us.out, "speed 10.1 mph (4.52 m/s")) << us.out;
+  // The inputs: dimensions in in, positions in ft, crush in in, each with SI beside (they were in
+  // m alone).
+  EXPECT_TRUE(has(us.out, "length 213.0 in [5.410 m], width 77.2 in [1.960 m]")) << us.out;
+  EXPECT_TRUE(has(us.out, "yaw inertia 3613 lb ft s^2 [4898.6 kg m^2]")) << us.out;
+  EXPECT_TRUE(has(us.out, "at impact (start): X 12.00 ft [3.66 m], Y -1.38 ft [-0.42 m]"))
+      << us.out;
+  EXPECT_TRUE(has(us.out, "in: 6.3 8.3 9.1 5.9 4.3 0.8 [m: 0.160 0.211 0.231 0.150 0.109 0.020]"))
+      << us.out;
+  EXPECT_TRUE(has(us.out, "offset D +15.0 in [+0.381 m]")) << us.out;
   const CommandResult si = smacfit("crash " + us_case() + " --units si");
   ASSERT_EQ(si.exit_status, 0) << si.err;
   EXPECT_TRUE(has(si.out, "SI units, inch-pound in brackets")) << si.out;
   EXPECT_TRUE(has(si.out, "mass 2031.2 kg [4478 lb]")) << si.out;
+  EXPECT_TRUE(has(si.out, "length 5.410 m [213.0 in]")) << si.out;
 }
 
 // The trajectory analysis of the separation (the intersection example has rest positions, no

@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/stiffness.h"
 #include "core/units.h"
@@ -63,6 +64,16 @@ std::string speed_text(double meters_per_second) {
 std::string length_text(double meters, int decimals = 3) {
   return both(fixed(meters, decimals) + " m",
               fixed(in_unit(meters, Dimension::Length, "in"), 1) + " in");
+}
+
+// Crush depths as a list in one unit: "m: 0.100 0.140 ..." or "in: 3.9 5.5 ...".
+std::string depth_list(const std::vector<double>& depths, const std::string& unit) {
+  std::string text = unit + ":";
+  for (double depth : depths) {
+    text +=
+        " " + (unit == "m" ? fixed(depth, 3) : fixed(in_unit(depth, Dimension::Length, unit), 1));
+  }
+  return text;
 }
 
 // A distance on the road (a rest position, a path, a miss): m [ft].
@@ -358,16 +369,24 @@ void report_inputs(std::ostringstream& out, const Crash3CaseAnalysis& a) {
     const Geometry& g = car.geometry;
     out << "  Vehicle " << car.id << (car.description.empty() ? "" : ": " + car.description)
         << "\n";
-    out << "    mass " << mass_text(car.mass) << ", yaw inertia " << fixed(car.yaw_inertia, 1)
-        << " kg m^2, k^2 = Iz/m " << fixed(car.yaw_inertia / car.mass, 3) << " m^2\n";
-    out << "    length " << fixed(g.length, 3) << " m, width " << fixed(g.width, 3)
-        << " m, CG to front " << fixed(g.cg_to_front, 3) << " m, CG to rear "
-        << fixed(g.cg_to_rear(), 3) << " m, wheelbase " << fixed(g.wheelbase, 3)
-        << " m, CG to front axle " << fixed(g.cg_to_front_axle, 3) << " m\n";
-    out << "    at impact (start): X " << fixed(start.x, 2) << " m, Y " << fixed(start.y, 2)
-        << " m, heading " << deg(start.heading) << ", course (heading + sideslip) "
-        << deg(start.heading + start.sideslip) << ", yaw rate " << deg_per_s(start.yaw_rate)
+    const double k_squared = car.yaw_inertia / car.mass;  // m^2
+    const double feet_per_metre = in_unit(1.0, Dimension::Length, "ft");
+    out << "    mass " << mass_text(car.mass) << ", yaw inertia "
+        << both(fixed(car.yaw_inertia, 1) + " kg m^2",
+                fixed(in_unit(car.yaw_inertia, Dimension::YawInertia, "lb ft s^2"), 0) +
+                    " lb ft s^2")
+        << ", k^2 = Iz/m "
+        << both(fixed(k_squared, 3) + " m^2",
+                fixed(k_squared * feet_per_metre * feet_per_metre, 2) + " ft^2")
         << "\n";
+    out << "    length " << length_text(g.length) << ", width " << length_text(g.width)
+        << ", CG to front " << length_text(g.cg_to_front) << ", CG to rear "
+        << length_text(g.cg_to_rear()) << ", wheelbase " << length_text(g.wheelbase)
+        << ", CG to front axle " << length_text(g.cg_to_front_axle) << "\n";
+    out << "    at impact (start): X " << distance_text(start.x, 2) << ", Y "
+        << distance_text(start.y, 2) << ", heading " << deg(start.heading)
+        << ", course (heading + sideslip) " << deg(start.heading + start.sideslip) << ", yaw rate "
+        << deg_per_s(start.yaw_rate) << "\n";
     if (car.structure) {
       for (std::size_t side = 0; side < kSideNames.size(); ++side) {
         const auto& stiffness = car.structure->crash3[side];
@@ -384,14 +403,14 @@ void report_inputs(std::ostringstream& out, const Crash3CaseAnalysis& a) {
     out << "    " << crush_label(a.case_crush[k]) << ": "
         << s.vehicles[static_cast<std::size_t>(c.vehicle)].id << " "
         << kSideNames[static_cast<std::size_t>(c.side)] << ", width L " << length_text(c.width)
-        << ", offset D " << signed_fixed(c.offset, 3) << " m ["
-        << signed_fixed(in_unit(c.offset, Dimension::Length, "in"), 1) << " in]\n";
-    out << "      C1..C" << c.depths.size() << " (m, C1 at the "
-        << kCrushEndNames[static_cast<std::size_t>(c.c1())] << " end):";
-    for (double depth : c.depths) out << " " << fixed(depth, 3);
-    out << "   [in:";
-    for (double depth : c.depths) out << " " << fixed(in_unit(depth, Dimension::Length, "in"), 1);
-    out << "]   average " << fixed(d.average_crush, 3) << " m\n";
+        << ", offset D "
+        << both(signed_fixed(c.offset, 3) + " m",
+                signed_fixed(in_unit(c.offset, Dimension::Length, "in"), 1) + " in")
+        << "\n";
+    out << "      C1..C" << c.depths.size() << " (C1 at the "
+        << kCrushEndNames[static_cast<std::size_t>(c.c1())]
+        << " end): " << both(depth_list(c.depths, "m"), depth_list(c.depths, "in")) << "   average "
+        << length_text(d.average_crush) << "\n";
     out << "      stiffness: "
         << (c.zone_stiffness.empty()
                 ? "the vehicle's " + std::string(kSideNames[static_cast<std::size_t>(c.side)]) +
@@ -592,8 +611,9 @@ std::string crash_report(const CaseFile& case_file, const Crash3CaseAnalysis& a,
   out << "smacfit crash: " << a.scenario.name << " (" << printable(case_file.path) << ")\n";
   out << "CRASH3 closed-form reconstruction: damage (crush energy), linear momentum, "
          "trajectory analysis\n";
-  out << (us() ? "US customary units (speeds, masses, crush, energy, forces, stiffness), SI in "
-                 "brackets; positions, dimensions and the zone tables in m"
+  out << (us() ? "US customary units (speeds, masses, dimensions, positions, crush, energy, "
+                 "forces, stiffness), SI in brackets; the damage analysis's worksheet (its zone "
+                 "tables, impulse centre and moment arm) in SI, as its formulas are written"
                : "SI units, inch-pound in brackets")
       << "; angles in deg; SAE frame (headings clockwise from "
          "+X, vehicle x forward, y right); PDOF = direction the force comes from\n\n";
