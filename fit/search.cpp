@@ -218,7 +218,8 @@ std::vector<LocalMinimum> global_search_and_refinement(CostMemory* memory, const
                    : "")
          << ")";
   }
-  note << ", " << refine << " distinct basins refined over all " << n << " unknowns";
+  note << ", " << refine << (refine == 1 ? " distinct basin" : " distinct basins")
+       << " refined over all " << n << " unknowns";
   notes->push_back(note.str());
   found.insert(found.end(), refined.begin(), refined.end());
   return found;
