@@ -73,6 +73,12 @@ TEST_F(UnitsCliTest, CrashReportLeadsWithUsUnitsThenSi) {
   EXPECT_TRUE(has(us.out, "in: 6.3 8.3 9.1 5.9 4.3 0.8 [m: 0.160 0.211 0.231 0.150 0.109 0.020]"))
       << us.out;
   EXPECT_TRUE(has(us.out, "offset D +15.0 in [+0.381 m]")) << us.out;
+  // The damage worksheet and solution: the zone table in in, lb/in, lb/in^2, lb and ft-lb.
+  EXPECT_TRUE(has(us.out, "zone width(in)  C_i(in) C_i+1(in)  A(lb/in) B(lb/in^2)   G(lb)"))
+      << us.out;
+  EXPECT_TRUE(has(us.out, "moment arm h   46.9 in [1.190 m]")) << us.out;
+  EXPECT_TRUE(has(us.out, "impulse 2057 lb s [9150 N s]")) << us.out;
+  EXPECT_TRUE(has(us.out, "vehicle crush energy(ft-lb)  delta-V(mph)")) << us.out;
   const CommandResult si = smacfit("crash " + us_case() + " --units si");
   ASSERT_EQ(si.exit_status, 0) << si.err;
   EXPECT_TRUE(has(si.out, "SI units, inch-pound in brackets")) << si.out;

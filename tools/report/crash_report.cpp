@@ -423,6 +423,38 @@ void report_inputs(std::ostringstream& out, const Crash3CaseAnalysis& a) {
   }
 }
 
+std::string signed_length_text(double meters) {
+  return both(signed_fixed(meters, 3) + " m",
+              signed_fixed(in_unit(meters, Dimension::Length, "in"), 1) + " in");
+}
+
+// The zones of one crush profile (design note D2): the CRASH3 worksheet, in the report's units
+// (in, lb/in, lb/in^2, lb, ft-lb in US; m, N/m, N/m^2, N, J in SI).
+void report_zones(std::ostringstream& out, const DamageAnalysis& d) {
+  const bool in_us = us();
+  const auto column = [&](double si, Dimension dimension, const char* us_unit, int si_decimals,
+                          int us_decimals) {
+    return in_us ? fixed(in_unit(si, dimension, us_unit), us_decimals) : fixed(si, si_decimals);
+  };
+  out << (in_us ? "    zone width(in)  C_i(in) C_i+1(in)  A(lb/in) B(lb/in^2)   G(lb) "
+                  "energy(ft-lb) force(lb)\n"
+                : "    zone  width(m)  C_i(m)  C_i+1(m)    A(N/m)  B(N/m^2)     G(N)  energy(J)  "
+                  "force(N)\n");
+  for (std::size_t z = 0; z < d.zones.size(); ++z) {
+    const CrushZone& zone = d.zones[z];
+    out << "    " << std::setw(4) << z + 1 << std::setw(10)
+        << column(zone.width, Dimension::Length, "in", 3, 1) << std::setw(in_us ? 9 : 8)
+        << column(zone.depth_start, Dimension::Length, "in", 3, 1) << std::setw(10)
+        << column(zone.depth_end, Dimension::Length, "in", 3, 1) << std::setw(10)
+        << column(zone.stiffness.A, Dimension::ForcePerLength, "lb/in", 0, 1)
+        << std::setw(in_us ? 11 : 10)
+        << column(zone.stiffness.B, Dimension::ForcePerArea, "lb/in^2", 0, 2)
+        << std::setw(in_us ? 8 : 9) << column(zone.G, Dimension::Force, "lbf", 0, 0)
+        << std::setw(in_us ? 14 : 11) << column(zone.energy, Dimension::Energy, "ft-lb", 0, 0)
+        << std::setw(10) << column(zone.normal_force, Dimension::Force, "lbf", 0, 0) << "\n";
+  }
+}
+
 void report_damage(std::ostringstream& out, const Crash3CaseAnalysis& a) {
   const Scenario& s = a.scenario;
   out << "\nDAMAGE ANALYSIS (design note D2-D4)\n";
@@ -431,29 +463,20 @@ void report_damage(std::ostringstream& out, const Crash3CaseAnalysis& a) {
     out << "  " << crush_label(a.case_crush[k]) << ": "
         << s.vehicles[static_cast<std::size_t>(d.vehicle)].id << " "
         << kSideNames[static_cast<std::size_t>(d.side)] << "\n";
-    out << "    zone  width(m)  C_i(m)  C_i+1(m)    A(N/m)  B(N/m^2)     G(N)  energy(J)  "
-           "force(N)\n";
-    for (std::size_t z = 0; z < d.zones.size(); ++z) {
-      const CrushZone& zone = d.zones[z];
-      out << "    " << std::setw(4) << z + 1 << std::setw(10) << fixed(zone.width, 3)
-          << std::setw(8) << fixed(zone.depth_start, 3) << std::setw(10) << fixed(zone.depth_end, 3)
-          << std::setw(10) << fixed(zone.stiffness.A, 0) << std::setw(10)
-          << fixed(zone.stiffness.B, 0) << std::setw(9) << fixed(zone.G, 0) << std::setw(11)
-          << fixed(zone.energy, 0) << std::setw(10) << fixed(zone.normal_force, 0) << "\n";
-    }
+    report_zones(out, d);
     out << "    crush energy   " << energy_text(d.crush_energy) << " = zones "
-        << fixed(d.zone_energy / 1000.0, 2) << " kJ x (1 + tan^2 alpha) "
-        << fixed(d.energy_factor, 3) << (d.energy_factor_capped ? " (capped)" : "") << "\n";
+        << energy_text(d.zone_energy) << " x (1 + tan^2 alpha) " << fixed(d.energy_factor, 3)
+        << (d.energy_factor_capped ? " (capped)" : "") << "\n";
     out << "    crush force    " << force_text(d.crush_force) << " = normal "
-        << fixed(d.normal_force / 1000.0, 2) << " kN x 1/cos(alpha) " << fixed(d.force_factor, 3)
-        << "\n";
-    out << "    impulse centre x " << signed_fixed(d.impulse_centre.x(), 3) << " m, y "
-        << signed_fixed(d.impulse_centre.y(), 3) << " m (vehicle axes, from the CG); "
-        << fixed(d.centre_along_width, 3) << " m from C1 along the width, "
-        << fixed(d.centre_depth, 3) << " m deep\n";
-    out << "    moment arm h   " << fixed(d.moment_arm, 3) << " m (signed "
-        << signed_fixed(d.signed_moment_arm, 3) << ", + yaws clockwise); gamma = k^2/(k^2 + h^2) "
-        << fixed(d.gamma, 3) << ", effective mass " << fixed(d.effective_mass, 0) << " kg\n";
+        << force_text(d.normal_force) << " x 1/cos(alpha) " << fixed(d.force_factor, 3) << "\n";
+    out << "    impulse centre x " << signed_length_text(d.impulse_centre.x()) << ", y "
+        << signed_length_text(d.impulse_centre.y()) << " (vehicle axes, from the CG); "
+        << length_text(d.centre_along_width) << " from C1 along the width, "
+        << length_text(d.centre_depth) << " deep\n";
+    out << "    moment arm h   " << length_text(d.moment_arm) << " (signed "
+        << signed_length_text(d.signed_moment_arm)
+        << ", + yaws clockwise); gamma = k^2/(k^2 + h^2) " << fixed(d.gamma, 3)
+        << ", effective mass " << mass_text(d.effective_mass) << "\n";
   }
   const Crash3Result& r = a.crash3;
   if (!r.damage_delta_v) {
@@ -465,17 +488,30 @@ void report_damage(std::ostringstream& out, const Crash3CaseAnalysis& a) {
       << ", common velocity at maximum engagement; restitution factor "
       << fixed(dv.restitution_factor, 3) << ")\n";
   out << "  total crush energy " << energy_text(dv.total_energy) << ", reduced effective mass "
-      << fixed(dv.reduced_mass, 1) << " kg, impulse " << fixed(dv.impulse, 0) << " N s\n";
-  out << "  vehicle   crush energy(kJ)   delta-V                        dVx(m/s)  dVy(m/s)    "
-         "PDOF(deg)  yaw change(deg/s)\n";
+      << mass_text(dv.reduced_mass) << ", impulse "
+      << both(fixed(dv.impulse, 0) + " N s",
+              fixed(in_unit(dv.impulse, Dimension::Impulse, "lb s"), 0) + " lb s")
+      << "\n";
+  out << (us() ? "  vehicle crush energy(ft-lb)   delta-V                        dVx(mph)  "
+                 "dVy(mph)    "
+               : "  vehicle   crush energy(kJ)   delta-V                        dVx(m/s)  dVy(m/s) "
+                 "   ")
+      << "PDOF(deg)  yaw change(deg/s)\n";
+  // The table's energies and velocity components in the report's units.
+  const auto energy = [](double joules) {
+    return us() ? fixed(in_unit(joules, Dimension::Energy, "ft-lb"), 0) : fixed(joules / 1000.0, 2);
+  };
+  const auto component = [](double meters_per_second) {
+    return fixed(us() ? in_unit(meters_per_second, Dimension::Speed, "mph") : meters_per_second, 2);
+  };
   for (std::size_t v = 0; v < r.vehicles.size(); ++v) {
     const Crash3VehicleResult& vr = r.vehicles[v];
     if (!vr.delta_v_damage) continue;
     out << "  " << std::left << std::setw(10) << vr.id << std::right << std::setw(16)
-        << fixed(vr.crush_energy / 1000.0, 2) << "   " << std::left << std::setw(30)
+        << energy(vr.crush_energy) << "   " << std::left << std::setw(30)
         << speed_text(*vr.delta_v_damage) << std::right << std::setw(9)
-        << fixed(vr.delta_v_damage_vehicle->x(), 2) << std::setw(10)
-        << fixed(vr.delta_v_damage_vehicle->y(), 2) << std::setw(13)
+        << component(vr.delta_v_damage_vehicle->x()) << std::setw(10)
+        << component(vr.delta_v_damage_vehicle->y()) << std::setw(13)
         << fixed(*vr.pdof_damage * kRadToDeg, 1) << std::setw(19)
         << fixed(vr.yaw_rate_change_damage.value_or(0.0) * kRadToDeg, 1) << "\n";
   }
@@ -564,14 +600,16 @@ void report_impact(std::ostringstream& out, const Crash3CaseAnalysis& a) {
 void report_summary(std::ostringstream& out, const Crash3CaseAnalysis& a) {
   const Crash3Result& r = a.crash3;
   out << "\nRESULT (method: " << crash3_method_name(r.method) << ")\n";
-  out << "  vehicle   crush energy(kJ)  delta-V" << (us() ? "(mph)" : "(m/s)")
+  out << (us() ? "  vehicle crush energy(ft-lb)  delta-V(mph)"
+               : "  vehicle   crush energy(kJ)  delta-V(m/s)")
       << "  PDOF(deg)  impact speed\n";
   const double speed_scale = us() ? in_unit(1.0, Dimension::Speed, "mph") : 1.0;
   for (const Crash3VehicleResult& vr : r.vehicles) {
     out << "  " << std::left << std::setw(10) << vr.id << std::right << std::setw(16)
-        << fixed(vr.crush_energy / 1000.0, 2) << std::setw(14)
-        << (vr.delta_v ? fixed(*vr.delta_v * speed_scale, 2) : std::string("-")) << std::setw(11)
-        << (vr.pdof ? fixed(*vr.pdof * kRadToDeg, 1) : std::string("-")) << "  "
+        << (us() ? fixed(in_unit(vr.crush_energy, Dimension::Energy, "ft-lb"), 0)
+                 : fixed(vr.crush_energy / 1000.0, 2))
+        << std::setw(14) << (vr.delta_v ? fixed(*vr.delta_v * speed_scale, 2) : std::string("-"))
+        << std::setw(11) << (vr.pdof ? fixed(*vr.pdof * kRadToDeg, 1) : std::string("-")) << "  "
         << (vr.impact_speed ? speed_text(*vr.impact_speed) : std::string("unknown")) << "\n";
   }
 }
@@ -612,8 +650,7 @@ std::string crash_report(const CaseFile& case_file, const Crash3CaseAnalysis& a,
   out << "CRASH3 closed-form reconstruction: damage (crush energy), linear momentum, "
          "trajectory analysis\n";
   out << (us() ? "US customary units (speeds, masses, dimensions, positions, crush, energy, "
-                 "forces, stiffness), SI in brackets; the damage analysis's worksheet (its zone "
-                 "tables, impulse centre and moment arm) in SI, as its formulas are written"
+                 "forces, stiffness), SI in brackets"
                : "SI units, inch-pound in brackets")
       << "; angles in deg; SAE frame (headings clockwise from "
          "+X, vehicle x forward, y right); PDOF = direction the force comes from\n\n";
