@@ -35,6 +35,18 @@ UnknownSpec unknown(const Scenario& s, const std::string& name, UnknownKind kind
   return u;
 }
 
+// The fit's options as the command sets them: the case's fit settings, the CRASH3 seed, 2 threads.
+FitOptions command_fit_options(const Scenario& scenario, const FitSpec& spec,
+                               const ParameterSet& parameters) {
+  FitOptions options;
+  options.optimizer = spec.optimizer;
+  options.starts = spec.starts;
+  options.random_seed = spec.random_seed;
+  options.threads = 2;
+  add_crash3_seed(crash3_seed(scenario, parameters), &options);
+  return options;
+}
+
 // The fit as the command runs it: the case's fit settings, the CRASH3 seed, 2 threads.
 void run_fit(benchmark::State& state, const CaseFile& case_file, const FitSpec& spec) {
   std::vector<Problem> problems;
@@ -44,12 +56,7 @@ void run_fit(benchmark::State& state, const CaseFile& case_file, const FitSpec& 
     state.SkipWithError(problem.c_str());
     return;
   }
-  FitOptions options;
-  options.optimizer = spec.optimizer;
-  options.starts = spec.starts;
-  options.random_seed = spec.random_seed;
-  options.threads = 2;
-  add_crash3_seed(crash3_seed(case_file.scenario, parameters), &options);
+  const FitOptions options = command_fit_options(case_file.scenario, spec, parameters);
   const ResidualModel model(case_file.scenario, parameters, residual_options(spec));
   FitSummary summary;
   double seconds = 0;
@@ -165,12 +172,7 @@ void BM_PosteriorUntilConverged(benchmark::State& state) {
   std::vector<Problem> problems;
   const ParameterSet parameters = build_parameters(case_file.scenario, case_file.fit, &problems);
   const ResidualModel model(case_file.scenario, parameters, residual_options(case_file.fit));
-  FitOptions options;
-  options.optimizer = case_file.fit.optimizer;
-  options.starts = case_file.fit.starts;
-  options.random_seed = case_file.fit.random_seed;
-  options.threads = 2;
-  add_crash3_seed(crash3_seed(case_file.scenario, parameters), &options);
+  const FitOptions options = command_fit_options(case_file.scenario, case_file.fit, parameters);
   const auto fit_start = std::chrono::steady_clock::now();
   const FitSummary summary = fit(model, options);
   const double fit_seconds =

@@ -76,6 +76,22 @@ std::string depth_list(const std::vector<double>& depths, const std::string& uni
   return text;
 }
 
+// A signed crush offset or position on the vehicle: m [in].
+std::string signed_length_text(double meters) {
+  return both(signed_fixed(meters, 3) + " m",
+              signed_fixed(in_unit(meters, Dimension::Length, "in"), 1) + " in");
+}
+
+// A table's figures, in the column's unit of the report's system: an energy in kJ or ft-lb, a
+// speed or velocity component in m/s or mph.
+std::string energy_figure(double joules) {
+  return us() ? fixed(in_unit(joules, Dimension::Energy, "ft-lb"), 0) : fixed(joules / 1000.0, 2);
+}
+
+std::string speed_figure(double meters_per_second) {
+  return fixed(us() ? in_unit(meters_per_second, Dimension::Speed, "mph") : meters_per_second, 2);
+}
+
 // A distance on the road (a rest position, a path, a miss): m [ft].
 std::string distance_text(double meters, int decimals) {
   return both(fixed(meters, decimals) + " m",
@@ -403,10 +419,7 @@ void report_inputs(std::ostringstream& out, const Crash3CaseAnalysis& a) {
     out << "    " << crush_label(a.case_crush[k]) << ": "
         << s.vehicles[static_cast<std::size_t>(c.vehicle)].id << " "
         << kSideNames[static_cast<std::size_t>(c.side)] << ", width L " << length_text(c.width)
-        << ", offset D "
-        << both(signed_fixed(c.offset, 3) + " m",
-                signed_fixed(in_unit(c.offset, Dimension::Length, "in"), 1) + " in")
-        << "\n";
+        << ", offset D " << signed_length_text(c.offset) << "\n";
     out << "      C1..C" << c.depths.size() << " (C1 at the "
         << kCrushEndNames[static_cast<std::size_t>(c.c1())]
         << " end): " << both(depth_list(c.depths, "m"), depth_list(c.depths, "in")) << "   average "
@@ -421,11 +434,6 @@ void report_inputs(std::ostringstream& out, const Crash3CaseAnalysis& a) {
         << "), side normal " << deg(d.side_normal, 0) << ", alpha = PDOF - normal " << deg(d.alpha)
         << "\n";
   }
-}
-
-std::string signed_length_text(double meters) {
-  return both(signed_fixed(meters, 3) + " m",
-              signed_fixed(in_unit(meters, Dimension::Length, "in"), 1) + " in");
 }
 
 // The zones of one crush profile (design note D2): the CRASH3 worksheet, in the report's units
@@ -497,21 +505,14 @@ void report_damage(std::ostringstream& out, const Crash3CaseAnalysis& a) {
                : "  vehicle   crush energy(kJ)   delta-V                        dVx(m/s)  dVy(m/s) "
                  "   ")
       << "PDOF(deg)  yaw change(deg/s)\n";
-  // The table's energies and velocity components in the report's units.
-  const auto energy = [](double joules) {
-    return us() ? fixed(in_unit(joules, Dimension::Energy, "ft-lb"), 0) : fixed(joules / 1000.0, 2);
-  };
-  const auto component = [](double meters_per_second) {
-    return fixed(us() ? in_unit(meters_per_second, Dimension::Speed, "mph") : meters_per_second, 2);
-  };
   for (std::size_t v = 0; v < r.vehicles.size(); ++v) {
     const Crash3VehicleResult& vr = r.vehicles[v];
     if (!vr.delta_v_damage) continue;
     out << "  " << std::left << std::setw(10) << vr.id << std::right << std::setw(16)
-        << energy(vr.crush_energy) << "   " << std::left << std::setw(30)
+        << energy_figure(vr.crush_energy) << "   " << std::left << std::setw(30)
         << speed_text(*vr.delta_v_damage) << std::right << std::setw(9)
-        << component(vr.delta_v_damage_vehicle->x()) << std::setw(10)
-        << component(vr.delta_v_damage_vehicle->y()) << std::setw(13)
+        << speed_figure(vr.delta_v_damage_vehicle->x()) << std::setw(10)
+        << speed_figure(vr.delta_v_damage_vehicle->y()) << std::setw(13)
         << fixed(*vr.pdof_damage * kRadToDeg, 1) << std::setw(19)
         << fixed(vr.yaw_rate_change_damage.value_or(0.0) * kRadToDeg, 1) << "\n";
   }
@@ -603,13 +604,11 @@ void report_summary(std::ostringstream& out, const Crash3CaseAnalysis& a) {
   out << (us() ? "  vehicle crush energy(ft-lb)  delta-V(mph)"
                : "  vehicle   crush energy(kJ)  delta-V(m/s)")
       << "  PDOF(deg)  impact speed\n";
-  const double speed_scale = us() ? in_unit(1.0, Dimension::Speed, "mph") : 1.0;
   for (const Crash3VehicleResult& vr : r.vehicles) {
     out << "  " << std::left << std::setw(10) << vr.id << std::right << std::setw(16)
-        << (us() ? fixed(in_unit(vr.crush_energy, Dimension::Energy, "ft-lb"), 0)
-                 : fixed(vr.crush_energy / 1000.0, 2))
-        << std::setw(14) << (vr.delta_v ? fixed(*vr.delta_v * speed_scale, 2) : std::string("-"))
-        << std::setw(11) << (vr.pdof ? fixed(*vr.pdof * kRadToDeg, 1) : std::string("-")) << "  "
+        << energy_figure(vr.crush_energy) << std::setw(14)
+        << (vr.delta_v ? speed_figure(*vr.delta_v) : std::string("-")) << std::setw(11)
+        << (vr.pdof ? fixed(*vr.pdof * kRadToDeg, 1) : std::string("-")) << "  "
         << (vr.impact_speed ? speed_text(*vr.impact_speed) : std::string("unknown")) << "\n";
   }
 }
