@@ -106,6 +106,10 @@ class FitCliTest : public CliHarness {
       EXPECT_EQ(mine["separation_source"], "trajectory");
     }
     EXPECT_EQ(fit["crash3"]["seed"]["method"], "damage");  // what seeded the search
+    // The consistency checks CRASH3 fails (here damage and momentum delta-V 22.6 % apart), as
+    // `crash --json` words them: the HTML page lists them from the JSON.
+    ASSERT_FALSE(c["warnings"].empty());
+    EXPECT_EQ(fit["crash3"]["warnings"], c["warnings"]);
     EXPECT_NE(report.find("| V1 | 8.63 m/s | "), std::string::npos) << report;
     EXPECT_NE(report.find("| 16.44 m/s (momentum) |"), std::string::npos) << report;
     EXPECT_NE(report.find("| 9.05 m/s (momentum) |"), std::string::npos) << report;

@@ -276,6 +276,30 @@ TEST_F(BrowserTest, FitReportShowsResidualsCrash3AndMonteCarloHistograms) {
   EXPECT_NE(dom_.find("id=\"unknowns\""), std::string::npos);
 }
 
+// The consistency checks CRASH3 fails are on the fit's page, in its CRASH3 section, as its text
+// report lists them (the intersection example: damage and momentum delta-V 22.6 % apart).
+TEST_F(BrowserTest, FitPageListsTheConsistencyChecksCrash3Fails) {
+  const std::string text = read_file(bundled_case("intersection-synthetic.yaml"));
+  write_file(path("case.yaml"), replaced(text, "  starts: 16\n", "  starts: 2\n"));
+  const int status = smacfit("fit " + path("case.yaml") + " --threads 2 --json " +
+                             path("fit.json") + " --html " + path("fit.html"));
+  ASSERT_TRUE(status == 0 || status == 3) << err();
+  const json fit = json::parse(read_file(path("fit.json")));
+  const json& warnings = fit["crash3"]["warnings"];
+  ASSERT_EQ(warnings.size(), 2u) << fit["crash3"].dump(1);
+  const json result = selftest(path("fit.html"));
+  ASSERT_TRUE(result.is_object()) << dom_.substr(0, 2000);
+  EXPECT_TRUE(result["errors"].empty()) << result["errors"].dump(1);
+  const std::size_t section = dom_.find("id=\"crash3\"");
+  ASSERT_NE(section, std::string::npos);
+  const std::size_t next_section = dom_.find("<section", section);
+  for (const json& warning : warnings) {
+    const std::size_t at = dom_.find("<li>" + warning.get<std::string>() + "</li>", section);
+    EXPECT_LT(at, next_section) << warning;
+  }
+  EXPECT_NE(dom_.find("CRASH3 fails its own consistency checks", section), std::string::npos);
+}
+
 // Display units (cases/case-format.md, "Display units"): the page of a case written in ft, in,
 // mph and lb shows its tables, plots and keys in ft and mph (the embedded result stays SI), the
 // crush residuals in inches; `report --units si` redraws the same result in m and m/s.

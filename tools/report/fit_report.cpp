@@ -626,8 +626,12 @@ Json crash3_json(const FitReportInput& in) {
                {"vehicles", seed_vehicles},
                {"start_point", in.seed.values.has_value()}};
   if (!in.seed.refused.empty()) seed["refused"] = in.seed.refused;
+  // The consistency checks CRASH3 failed, as `crash --json`'s `warnings` (SI text).
+  const Json warnings =
+      a.problems.empty() ? Json(consistency_warning_texts(a.crash3, a.scenario)) : Json::array();
   return {{"method", a.problems.empty() ? crash3_method_name(a.crash3.method) : "none"},
           {"vehicles", vehicles},
+          {"warnings", warnings},
           {"problems", problems},
           {"seed", seed}};
 }

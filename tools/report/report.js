@@ -729,6 +729,11 @@
                              cell(fmt(c.pdof, 1)), cell(fmt(f.pdof, 1)), cell(q(c.impact_speed, 'm/s', 2)),
                              cell(q(f.impact_speed, 'm/s', 2)), cell(q(c.crush_energy, 'J', 0))]);
       })));
+    if ((c3.warnings || []).length) {
+      crash.appendChild(el('p', { class: 'warning', text: 'CRASH3 fails its own consistency checks ' +
+        '(the checks of smacfit crash; their text is the JSON\'s, in SI):' }));
+      crash.appendChild(el('ul', { class: 'crash3-warnings' }, c3.warnings.map((w) => el('li', { text: w }))));
+    }
 
     const alternatives = section('alternatives', 'Alternative solutions');
     if (!(data.alternatives || []).length) {
