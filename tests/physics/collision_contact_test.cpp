@@ -244,6 +244,44 @@ TEST(Interface, EveryPointBalancesThePressuresToItsTolerance) {
   report("worst interface position error, m", worst_error);
 }
 
+// How far the contact force is from continuous in the state (fit/fit.md, "Where the roughness
+// comes from"): a's front pressed 5 cm into b's right side, undeformed each time, while b slides
+// along it by 0.02 mm a step over 6 cm, so that b's side vectors (1 deg apart) enter the contact
+// at one corner of a's front and leave it at the other. Between entries the force changes by what
+// the sliding changes; where a vector enters, its body already crossed by a's corner, it comes in
+// at a finite pressure (a radial column crushes only from its tip): some 60-160 N, under 1 % of
+// the force. A larger step would be a new discontinuity of the contact rules.
+TEST(Interface, ForceChangesByUnderOnePercentAsTheContactEdgeCrossesAVector) {
+  const Periphery a_start = make_periphery(crash_car("V1"), kDegToRad, {});
+  const Periphery b_start = make_periphery(crash_car("V2"), kDegToRad, {});
+  const CollisionSettings settings;
+  const double depth = 0.05;  // m, a's front into b's right side
+  const double step = 2e-5;   // m, b's slide per evaluation
+  auto force_at = [&](double slide) {
+    Periphery a = a_start;
+    Periphery b = b_start;
+    CollisionWorkspace workspace;
+    workspace.reserve(a.count(), b.count());
+    // b heading -90 deg: its right side faces -X, toward a's front; a's front at X = 2.1.
+    const VehicleState state_a{{0.0, 0.0}, 0.0, {0.0, 0.0}, 0.0};
+    const VehicleState state_b{{2.1 + 0.9 - depth, 0.3 + slide}, -0.5 * kPi, {0.0, 0.0}, 0.0};
+    return collide(settings, state_a, &a, state_b, &b, &workspace).force_on_a;
+  };
+  Vec2 previous = force_at(0.0);
+  ASSERT_LT(previous.x(), -1.0e4);  // a pushed back (-X) by some 10 kN at least
+  double largest_change = 0;
+  double smallest_force = previous.norm();
+  for (int i = 1; i <= 3000; ++i) {
+    const Vec2 here = force_at(i * step);
+    largest_change = std::max(largest_change, (here - previous).norm());
+    smallest_force = std::min(smallest_force, here.norm());
+    previous = here;
+  }
+  report("largest force change per 0.02 mm of slide (N)", largest_change);
+  report("least force over the slide (N)", smallest_force);
+  EXPECT_LT(largest_change, 0.01 * smallest_force);
+}
+
 // Offset barrier impact: only the right half of the front (vehicle y > 0) meets a fixed wall. The
 // normal force on the car is along -x at points with y > 0, so its moment about the CG,
 // M = x Fy - y Fx (SAE, clockwise +), is -y Fx > 0: the car must yaw clockwise (r > 0; the
