@@ -20,6 +20,7 @@
 
 #include "tests/report/report_test_support.h"
 #include "tools/case/case_reader.h"
+#include "tools/report/results_json.h"
 
 namespace smacfit::testing {
 namespace {
@@ -565,7 +566,8 @@ TEST_F(BrowserTest, PrintedBatchIndexKeepsEveryColumnOnThePage) {
 }
 
 // A batch index longer than a page: no case's row is split across two pages (each page holds
-// as many ends of the bad cases' messages as beginnings).
+// as many ends of the bad cases' messages as beginnings), and every page names the batch, the
+// program and its own number in its margins, as a fit's page does.
 TEST_F(BrowserTest, PrintedBatchIndexKeepsEachCasesRowOnOnePage) {
   fs::create_directories(path("cases"));
   for (int i = 0; i < 14; ++i) {
@@ -590,9 +592,16 @@ TEST_F(BrowserTest, PrintedBatchIndexKeepsEachCasesRowOnOnePage) {
     return n;
   };
   int total = 0;
-  for (const std::string& page : pages) {
+  const std::string batch = "smacfit batch: 14 cases in " + path("cases") + "/";
+  for (std::size_t k = 0; k < pages.size(); ++k) {
+    const std::string& page = pages[k];
     EXPECT_EQ(count(page, "nothing to fit against"), count(page, "the fit to match")) << page;
     total += count(page, "the fit to match");
+    EXPECT_EQ(count(page, batch), 1) << page;
+    EXPECT_EQ(count(page, std::string("smacfit batch ") + program_version()), 1) << page;
+    EXPECT_EQ(count(page, "page " + std::to_string(k + 1) + " of " + std::to_string(pages.size())),
+              1)
+        << page;
   }
   EXPECT_EQ(total, 14);
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/limits.h"
+#include "tools/report/html_report.h"
 #include "tools/report/results_json.h"
 #include "tools/report/scene_svg.h"
 #include "tools/report/text_format.h"
@@ -244,6 +245,20 @@ void index_row(const SummaryEntry& e, bool unit_in_cells, std::ostream& out) {
   }
 }
 
+// What a printed page of the index is of: the number of cases and, where they share one, their
+// folder ("smacfit batch: 12 cases in cases/").
+std::string batch_title(const std::vector<SummaryEntry>& entries) {
+  std::string title = "smacfit batch: " + std::to_string(entries.size()) + " case" +
+                      (entries.size() == 1 ? "" : "s");
+  if (entries.empty()) return title;
+  const std::filesystem::path folder =
+      std::filesystem::path(entries.front().case_path).parent_path();
+  for (const SummaryEntry& e : entries) {
+    if (std::filesystem::path(e.case_path).parent_path() != folder) return title;
+  }
+  return folder.empty() ? title : title + " in " + folder.string() + "/";
+}
+
 }  // namespace
 
 ResultFields read_result_fields(const nlohmann::json& result) {
@@ -339,9 +354,18 @@ std::string index_html(const std::vector<SummaryEntry>& entries) {
          // widened the table past the window and past a printed page, whose right columns were
          // cut off.
          "td pre{margin:0;white-space:pre-wrap}td pre,td small{overflow-wrap:anywhere}\n"
-         // Printed, a case's row stays on one page.
+         // Printed, a case's row stays on one page, and every page names the batch and its
+         // number in its margins (print_margin_style), as the fit's and crash's pages do.
          "@media print{tr{break-inside:avoid}}\n"
-         "</style>\n</head>\n<body>\n<h1>smacfit batch</h1>\n";
+         "@page{size:A4;margin:16mm 12mm 16mm 12mm;"
+         "@top-left{font:bold 9px Helvetica,Arial,sans-serif;color:#222}"
+         "@top-right{font:9px Helvetica,Arial,sans-serif;color:#555}"
+         "@bottom-right{content:\"page \" counter(page) \" of \" counter(pages);"
+         "font:9px Helvetica,Arial,sans-serif;color:#555}}\n"
+         "</style>\n"
+      << print_margin_style(batch_title(entries), std::string("smacfit batch ") + program_version(),
+                            "")
+      << "</head>\n<body>\n<h1>smacfit batch</h1>\n";
   out << "<p>" << entries.size() << " case" << (entries.size() == 1 ? "" : "s");
   for (const auto& [status, count] : status_counts(entries)) {
     out << ", " << count << " " << xml_escape(status);

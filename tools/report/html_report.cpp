@@ -65,19 +65,25 @@ std::string css_string(const std::string& text) {
 
 }  // namespace
 
+std::string print_margin_style(const std::string& top_left, const std::string& top_right,
+                               const std::string& bottom_left) {
+  std::ostringstream out;
+  out << "<style media=\"print\" id=\"print-running-head\">\n@page {\n"
+      << "  @top-left { content: " << css_string(top_left) << "; }\n"
+      << "  @top-right { content: " << css_string(top_right) << "; }\n";
+  if (!bottom_left.empty())
+    out << "  @bottom-left { content: " << css_string(bottom_left) << "; }\n";
+  out << "}\n</style>\n";
+  return out.str();
+}
+
 // Beside the page number of the page's style sheet, so that each page of a printed exhibit names
 // the run it shows.
 std::string print_page_style(const std::string& command, const std::string& name,
                              const std::string& sha, const std::string& version) {
-  std::ostringstream out;
-  out << "<style media=\"print\" id=\"print-running-head\">\n@page {\n"
-      << "  @top-left { content: " << css_string(name) << "; }\n"
-      << "  @top-right { content: "
-      << css_string("smacfit " + command + (version.empty() ? "" : " " + version)) << "; }\n"
-      << "  @bottom-left { content: "
-      << css_string("case input SHA-256 " + (sha.empty() ? std::string("not recorded") : sha))
-      << "; }\n}\n</style>\n";
-  return out.str();
+  return print_margin_style(
+      name, "smacfit " + command + (version.empty() ? "" : " " + version),
+      "case input SHA-256 " + (sha.empty() ? std::string("not recorded") : sha));
 }
 
 std::string embedded_json(const nlohmann::json& result) {

@@ -25,6 +25,12 @@ std::string html_report(const nlohmann::json& result,
 // can sit inside a <script> element; parses back to `result`.
 std::string embedded_json(const nlohmann::json& result);
 
+// The margin boxes of every printed page, as a `<style media="print">` element: `top_left`,
+// `top_right` and, unless empty, `bottom_left`, each escaped so that it cannot end the element.
+// The page's own style sheet sets the page size, the boxes' fonts and the page number.
+std::string print_margin_style(const std::string& top_left, const std::string& top_right,
+                               const std::string& bottom_left);
+
 // The running head and foot of every printed page, as a `<style media="print">` element: the
 // case name and `smacfit COMMAND VERSION` at the top, the SHA-256 of the case input at the
 // bottom left, in the page's margin boxes; the case's text escaped so that it cannot end the
