@@ -15,6 +15,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <utility>
 #include <vector>
 
 #include "core/scenario.h"
@@ -114,53 +116,75 @@ Peak refine(const std::vector<double>& t, const std::vector<double>& y, std::siz
 // The load moves between the axles, so the four loads always sum to the weight (1e-12), and
 // the clamp keeps every tire load >= 0: at 15 m/s with a 0.5 m arm the transfer asks for more
 // than the rear axle carries and the rear tires are unloaded to exactly 0.
-TEST(WeightTransfer, DecaysAsAFreeDampedOscillatorAfterSeparation) {
+// A barrier impact at 4 m/s with the transfer on, its steps 2 ms after the contact: the loads
+// of every step, and the maxima and minima of the front axle's load change dW after separation.
+struct FreeOscillation {
   WeightTransfer transfer;
-  transfer.enabled = true;
-  Scenario scenario = barrier_impact(4.0, transfer);
-  scenario.simulation.dt_trajectory = 0.002;
-  scenario.simulation.dt_separation = 0.002;
+  Scenario scenario;
   LoadObserver observer;
-  const SimulationResult result = run_ok(scenario, &observer);
-  ASSERT_TRUE(result.contact);
-  const Vehicle& car = scenario.vehicles[0];
-  const double weight = car.mass * kGravity;
-  const double static_front = weight * car.geometry.cg_to_rear_axle() / car.geometry.wheelbase;
-  const double separation = result.vehicles[0].last_contact.time;
-  const double omega = 2.0 * kPi * transfer.frequency;
-  const double zeta = transfer.damping_ratio;
-  const double sigma = zeta * omega;
-  const double omega_d = omega * std::sqrt(1.0 - zeta * zeta);
-
-  std::vector<double> t;
-  std::vector<double> dw;
-  double min_load = std::numeric_limits<double>::infinity();
-  double worst_sum = 0;
-  double last_contact = 0;
-  for (const LoadSample& s : observer.samples) {
-    const double sum = s.load[0] + s.load[1] + s.load[2] + s.load[3];
-    worst_sum = std::max(worst_sum, std::abs(sum - weight) / weight);
-    min_load = std::min({min_load, s.load[0], s.load[1], s.load[2], s.load[3]});
-    if (s.contact) last_contact = s.time + s.dt;
-    if (s.time >= separation) {
-      t.push_back(s.time);
-      dw.push_back(s.load[kLF] + s.load[kRF] - static_front);
-    }
-  }
-  EXPECT_LT(worst_sum, 1e-12);
-  EXPECT_GT(min_load, 0.0);  // no clamping in this case: the free oscillator holds
-  EXPECT_LE(last_contact, separation + 1e-9);
-
+  double separation = 0;  // s, the last contact's end
+  double weight = 0;      // N
   std::vector<Peak> maxima;
   std::vector<Peak> minima;
-  for (std::size_t k = 1; k + 1 < dw.size(); ++k) {
-    if (dw[k] > dw[k - 1] && dw[k] >= dw[k + 1]) maxima.push_back(refine(t, dw, k));
-    if (dw[k] < dw[k - 1] && dw[k] <= dw[k + 1]) minima.push_back(refine(t, dw, k));
+};
+
+FreeOscillation free_oscillation() {
+  FreeOscillation run;
+  run.transfer.enabled = true;
+  run.scenario = barrier_impact(4.0, run.transfer);
+  run.scenario.simulation.dt_trajectory = 0.002;
+  run.scenario.simulation.dt_separation = 0.002;
+  const SimulationResult result = run_ok(run.scenario, &run.observer);
+  EXPECT_TRUE(result.contact);
+  const Vehicle& car = run.scenario.vehicles[0];
+  run.weight = car.mass * kGravity;
+  const double static_front = run.weight * car.geometry.cg_to_rear_axle() / car.geometry.wheelbase;
+  run.separation = result.vehicles[0].last_contact.time;
+  std::vector<double> t;
+  std::vector<double> dw;
+  for (const LoadSample& s : run.observer.samples) {
+    if (s.time < run.separation) continue;
+    t.push_back(s.time);
+    dw.push_back(s.load[kLF] + s.load[kRF] - static_front);
   }
+  for (std::size_t k = 1; k + 1 < dw.size(); ++k) {
+    if (dw[k] > dw[k - 1] && dw[k] >= dw[k + 1]) run.maxima.push_back(refine(t, dw, k));
+    if (dw[k] < dw[k - 1] && dw[k] <= dw[k + 1]) run.minima.push_back(refine(t, dw, k));
+  }
+  return run;
+}
+
+// The largest |sum of the four loads - W| / W over a run's steps, and its least tire load.
+std::pair<double, double> load_sum_error_and_least_load(const LoadObserver& observer,
+                                                        double weight) {
+  double worst = 0;
+  double least = std::numeric_limits<double>::infinity();
+  for (const LoadSample& s : observer.samples) {
+    const double sum = s.load[0] + s.load[1] + s.load[2] + s.load[3];
+    worst = std::max(worst, std::abs(sum - weight) / weight);
+    least = std::min({least, s.load[0], s.load[1], s.load[2], s.load[3]});
+  }
+  return {worst, least};
+}
+
+TEST(WeightTransfer, DecaysAsAFreeDampedOscillatorAfterSeparation) {
+  const FreeOscillation run = free_oscillation();
+  const auto [worst_sum, min_load] = load_sum_error_and_least_load(run.observer, run.weight);
+  EXPECT_LT(worst_sum, 1e-12);
+  EXPECT_GT(min_load, 0.0);  // no clamping in this case: the free oscillator holds
+  double last_contact = 0;
+  for (const LoadSample& s : run.observer.samples) {
+    if (s.contact) last_contact = s.time + s.dt;
+  }
+  EXPECT_LE(last_contact, run.separation + 1e-9);
+  const std::vector<Peak>& maxima = run.maxima;
+  const std::vector<Peak>& minima = run.minima;
   ASSERT_GE(maxima.size(), 2u);
   ASSERT_GE(minima.size(), 2u);
   EXPECT_GT(maxima[0].value, 0.0);  // a frontal impact loads the front
-  const double period = 1.0 / (transfer.frequency * std::sqrt(1.0 - zeta * zeta));
+  const double zeta = run.transfer.damping_ratio;
+  const double omega = 2.0 * kPi * run.transfer.frequency;
+  const double period = 1.0 / (run.transfer.frequency * std::sqrt(1.0 - zeta * zeta));
   const double ratio = std::exp(-2.0 * kPi * zeta / std::sqrt(1.0 - zeta * zeta));
   const double max_ratio = maxima[1].value / maxima[0].value;
   const double min_ratio = minima[1].value / minima[0].value;
@@ -169,7 +193,7 @@ TEST(WeightTransfer, DecaysAsAFreeDampedOscillatorAfterSeparation) {
   EXPECT_NEAR(max_ratio, ratio, 0.02 * ratio);
   EXPECT_NEAR(min_ratio, ratio, 0.02 * ratio);
   // The discrete map's eigenvalue lambda = rho exp(i theta) (trace 2 rho cos theta).
-  const double h = scenario.simulation.dt_trajectory;
+  const double h = run.scenario.simulation.dt_trajectory;
   const double d = 1.0 - 2.0 * zeta * omega * h;
   const double trace = d + 1.0 - omega * omega * h * h;
   const double rho = std::sqrt(d);
@@ -180,27 +204,7 @@ TEST(WeightTransfer, DecaysAsAFreeDampedOscillatorAfterSeparation) {
   EXPECT_NEAR(minima[1].time - minima[0].time, discrete_period, 1e-4 * discrete_period);
   EXPECT_NEAR(max_ratio, discrete_ratio, 1e-4 * discrete_ratio);
   EXPECT_NEAR(min_ratio, discrete_ratio, 1e-4 * discrete_ratio);
-
-  // Duhamel: each step's force as an impulse at the step's midpoint (error O((Omega dt)^2)).
-  double q = 0;
-  double q_rate = 0;
-  const double when = maxima[0].time;
-  for (const LoadSample& s : observer.samples) {
-    if (!s.contact || s.fx == 0.0) continue;
-    const double impulse = -s.fx * transfer.arm * s.dt;
-    const double tau = when - (s.time + 0.5 * s.dt);
-    const double decay = std::exp(-sigma * tau);
-    q += impulse * decay * std::sin(omega_d * tau) / omega_d;
-    q_rate +=
-        impulse * decay * (std::cos(omega_d * tau) - sigma / omega_d * std::sin(omega_d * tau));
-  }
-  const double predicted =
-      (omega * omega * q + 2.0 * zeta * omega * q_rate) / car.geometry.wheelbase;
-  EXPECT_NEAR(maxima[0].value, predicted, 0.02 * predicted);
-  report("transfer: separation (s)", separation);
-  report("transfer: first peak dW (N)", maxima[0].value);
-  report("transfer: Duhamel prediction at that time (N)", predicted);
-  report("transfer: first peak at (s)", maxima[0].time);
+  report("transfer: separation (s)", run.separation);
   report("transfer: period between maxima (s)", maxima[1].time - maxima[0].time);
   report("transfer: period between minima (s)", minima[1].time - minima[0].time);
   report("transfer: 1 / (f sqrt(1 - zeta^2)) (s)", period);
@@ -210,22 +214,51 @@ TEST(WeightTransfer, DecaysAsAFreeDampedOscillatorAfterSeparation) {
   report("transfer: exp(-2 pi zeta / sqrt(1 - zeta^2))", ratio);
   report("transfer: discrete-map ratio", discrete_ratio);
   report("transfer: worst |sum of loads - W| / W", worst_sum);
+}
 
-  // Severe: the clamp.
-  WeightTransfer strong = transfer;
-  strong.arm = 0.5;
-  LoadObserver severe;
-  const SimulationResult hard = run_ok(barrier_impact(15.0, strong), &severe);
-  ASSERT_TRUE(hard.contact);
-  double lowest = std::numeric_limits<double>::infinity();
-  double worst = 0;
-  int unloaded = 0;
-  for (const LoadSample& s : severe.samples) {
-    const double sum = s.load[0] + s.load[1] + s.load[2] + s.load[3];
-    worst = std::max(worst, std::abs(sum - weight) / weight);
-    lowest = std::min({lowest, s.load[0], s.load[1], s.load[2], s.load[3]});
-    unloaded += s.load[kLR] == 0.0 && s.load[kRR] == 0.0;
+// The first peak of dW from the recorded collision force by Duhamel's integral (see above).
+TEST(WeightTransfer, FirstPeakIsTheDuhamelIntegralOfTheCollisionForce) {
+  const FreeOscillation run = free_oscillation();
+  ASSERT_FALSE(run.maxima.empty());
+  const double zeta = run.transfer.damping_ratio;
+  const double omega = 2.0 * kPi * run.transfer.frequency;
+  const double sigma = zeta * omega;
+  const double omega_d = omega * std::sqrt(1.0 - zeta * zeta);
+  // Each step's force as an impulse at the step's midpoint (error O((Omega dt)^2)).
+  double q = 0;
+  double q_rate = 0;
+  const double when = run.maxima[0].time;
+  for (const LoadSample& s : run.observer.samples) {
+    if (!s.contact || s.fx == 0.0) continue;
+    const double impulse = -s.fx * run.transfer.arm * s.dt;
+    const double tau = when - (s.time + 0.5 * s.dt);
+    const double decay = std::exp(-sigma * tau);
+    q += impulse * decay * std::sin(omega_d * tau) / omega_d;
+    q_rate +=
+        impulse * decay * (std::cos(omega_d * tau) - sigma / omega_d * std::sin(omega_d * tau));
   }
+  const double predicted = (omega * omega * q + 2.0 * zeta * omega * q_rate) /
+                           run.scenario.vehicles[0].geometry.wheelbase;
+  EXPECT_NEAR(run.maxima[0].value, predicted, 0.02 * predicted);
+  report("transfer: first peak dW (N)", run.maxima[0].value);
+  report("transfer: Duhamel prediction at that time (N)", predicted);
+  report("transfer: first peak at (s)", run.maxima[0].time);
+}
+
+// Severe: at 15 m/s with a 0.5 m arm the transfer asks for more than the rear axle carries; the
+// clamp unloads the rear tires to exactly 0 and the four loads still sum to the weight.
+TEST(WeightTransfer, ClampUnloadsTheRearAxleInASevereImpact) {
+  WeightTransfer strong;
+  strong.enabled = true;
+  strong.arm = 0.5;
+  const Scenario scenario = barrier_impact(15.0, strong);
+  LoadObserver severe;
+  const SimulationResult hard = run_ok(scenario, &severe);
+  ASSERT_TRUE(hard.contact);
+  const double weight = scenario.vehicles[0].mass * kGravity;
+  const auto [worst, lowest] = load_sum_error_and_least_load(severe, weight);
+  int unloaded = 0;
+  for (const LoadSample& s : severe.samples) unloaded += s.load[kLR] == 0.0 && s.load[kRR] == 0.0;
   EXPECT_GE(lowest, 0.0);
   EXPECT_GT(unloaded, 0);
   EXPECT_LT(worst, 1e-12);

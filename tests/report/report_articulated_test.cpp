@@ -41,6 +41,11 @@ class ArticulatedReportTest : public ReportTestDir {
     ASSERT_EQ(result_.trailers.size(), 1u);
     ASSERT_TRUE(result_.trailers[0].body.contact) << "the case must strike the trailer";
   }
+  // What `simulate --json` writes for the case.
+  json simulated_json() {
+    EXPECT_EQ(smacfit("simulate " + path("truck.yaml") + " --json " + path("r.json")), 0) << err();
+    return json::parse(read_file(path("r.json")));
+  }
   CaseFile case_file_;
   SimulationResult result_;
 };
@@ -52,12 +57,10 @@ Vec2 earth_point(const json& state, double x_body) {
           state["y"].get<double>() + std::sin(h) * x_body};
 }
 
-TEST_F(ArticulatedReportTest, JsonHasTheTrailerSteeringAndConstraintsOfTheRun) {
-  ASSERT_EQ(smacfit("simulate " + path("truck.yaml") + " --json " + path("r.json")), 0) << err();
-  const json r = json::parse(read_file(path("r.json")));
+TEST_F(ArticulatedReportTest, JsonHasTheTrailerAsAStruckBodyOfTheRun) {
+  const json r = simulated_json();
   const TrailerOutcome& trailer = result_.trailers[0];
   const VehicleOutcome& body = trailer.body;
-
   const json& t = r["vehicles"][0]["trailer"];
   EXPECT_EQ(t["id"], "T1 trailer");
   EXPECT_EQ(t["at_rest"].get<bool>(), body.at_rest);
@@ -88,7 +91,10 @@ TEST_F(ArticulatedReportTest, JsonHasTheTrailerSteeringAndConstraintsOfTheRun) {
   EXPECT_FALSE(r["vehicles"][0].contains("delta_v"));
   EXPECT_FALSE(r["vehicles"][0].contains("steering"));
   EXPECT_FALSE(r["vehicles"][1].contains("trailer"));
+}
 
+TEST_F(ArticulatedReportTest, JsonHasTheFreedSteeringAndTheSnagOfTheRun) {
+  const json r = simulated_json();
   // V2's steering became free at its first contact.
   const VehicleOutcome& car = result_.vehicles[1];
   const json& steering = r["vehicles"][1]["steering"];
@@ -110,7 +116,12 @@ TEST_F(ArticulatedReportTest, JsonHasTheTrailerSteeringAndConstraintsOfTheRun) {
   EXPECT_DOUBLE_EQ(c["work"].get<double>(), snag.work);
   EXPECT_GT(snag.linear_impulse, 0.0);
   EXPECT_DOUBLE_EQ(r["energy"]["constraint"].get<double>(), result_.energy.constraint);
+}
 
+TEST_F(ArticulatedReportTest, ContactsAndReportDataCarryTheTrailer) {
+  const json r = simulated_json();
+  const TrailerOutcome& trailer = result_.trailers[0];
+  const VehicleOutcome& body = trailer.body;
   // Contacts name the trailer body by its id.
   ASSERT_EQ(r["contacts"].size(), result_.contacts.size());
   ASSERT_FALSE(r["contacts"].empty());
@@ -136,7 +147,11 @@ TEST_F(ArticulatedReportTest, JsonHasTheTrailerSteeringAndConstraintsOfTheRun) {
   EXPECT_NEAR(h["articulation"].back().get<double>(), trailer.articulation * kRadToDeg, 1e-2);
   EXPECT_NEAR(h["delta_v"].back().get<double>(), body.delta_v, 1e-3);
   EXPECT_FALSE(r["history"]["vehicles"][1].contains("trailer"));
+}
 
+TEST_F(ArticulatedReportTest, TrailerOutlinesMeetTheTractorAtTheHitch) {
+  const json r = simulated_json();
+  const VehicleOutcome& body = result_.trailers[0].body;
   // Both bodies at the same instants, those of the combination, joined at the hitch.
   const json& vehicle_states = r["outlines"]["vehicles"][0]["states"];
   const json& trailer_states = r["outlines"]["vehicles"][0]["trailer"]["states"];

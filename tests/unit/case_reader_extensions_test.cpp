@@ -26,13 +26,12 @@ using testing::replace_once;
 
 // ---- SMAC-87 extensions: steering, weight transfer, trailer, constraints ---------------------
 
-TEST(CaseReader, ReadsTheSmac87Extensions) {
+TEST(CaseReader, ReadsTheSmac87SteeringAndWeightTransfer) {
   const CaseReadResult result = read(kArticulated);
   ASSERT_TRUE(result.ok()) << all_diagnostics(result);
   const Scenario& scenario = result.case_file.scenario;
   ASSERT_EQ(scenario.vehicles.size(), 2u);
   const Vehicle& v1 = scenario.vehicles[0];
-
   EXPECT_EQ(v1.steering.mode, SteeringSystem::Mode::FromContact);
   EXPECT_TRUE(v1.steering.active());
   EXPECT_NEAR(v1.steering.inertia, 56.49241451380834, 1e-12);           // 500 lb in s^2
@@ -45,6 +44,24 @@ TEST(CaseReader, ReadsTheSmac87Extensions) {
   EXPECT_DOUBLE_EQ(v1.weight_transfer.frequency, 1.5);
   EXPECT_DOUBLE_EQ(v1.weight_transfer.damping_ratio, 0.4);
 
+  // The second vehicle: a free steering with the defaults, the weight transfer switched off.
+  const Vehicle& v2 = scenario.vehicles[1];
+  const SteeringSystem defaults;
+  EXPECT_EQ(v2.steering.mode, SteeringSystem::Mode::Free);
+  EXPECT_DOUBLE_EQ(v2.steering.inertia, defaults.inertia);
+  EXPECT_DOUBLE_EQ(v2.steering.friction_torque, defaults.friction_torque);
+  EXPECT_DOUBLE_EQ(v2.steering.max_angle, defaults.max_angle);
+  EXPECT_DOUBLE_EQ(v2.steering.pneumatic_trail, defaults.pneumatic_trail);
+  EXPECT_FALSE(v2.weight_transfer.enabled);
+  EXPECT_FALSE(v2.trailer.has_value());
+}
+
+TEST(CaseReader, ReadsTheSmac87Trailer) {
+  const CaseReadResult result = read(kArticulated);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
+  const Scenario& scenario = result.case_file.scenario;
+  ASSERT_EQ(scenario.vehicles.size(), 2u);
+  const Vehicle& v1 = scenario.vehicles[0];
   ASSERT_TRUE(v1.trailer.has_value());
   const Trailer& trailer = *v1.trailer;
   EXPECT_EQ(trailer.description, "48 ft van semitrailer");
@@ -74,18 +91,12 @@ TEST(CaseReader, ReadsTheSmac87Extensions) {
   ASSERT_TRUE(trailer.structure.has_value());
   EXPECT_NEAR(*trailer.structure->kv[0], 344737.86465841805, 1e-6);  // 50 lb/in^2
   EXPECT_DOUBLE_EQ(trailer.structure->restitution.c0, Restitution::plastic().c0);
+}
 
-  // The second vehicle: a free steering with the defaults, the weight transfer switched off.
-  const Vehicle& v2 = scenario.vehicles[1];
-  const SteeringSystem defaults;
-  EXPECT_EQ(v2.steering.mode, SteeringSystem::Mode::Free);
-  EXPECT_DOUBLE_EQ(v2.steering.inertia, defaults.inertia);
-  EXPECT_DOUBLE_EQ(v2.steering.friction_torque, defaults.friction_torque);
-  EXPECT_DOUBLE_EQ(v2.steering.max_angle, defaults.max_angle);
-  EXPECT_DOUBLE_EQ(v2.steering.pneumatic_trail, defaults.pneumatic_trail);
-  EXPECT_FALSE(v2.weight_transfer.enabled);
-  EXPECT_FALSE(v2.trailer.has_value());
-
+TEST(CaseReader, ReadsTheSmac87StartArticulationAndConstraints) {
+  const CaseReadResult result = read(kArticulated);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
+  const Scenario& scenario = result.case_file.scenario;
   EXPECT_NEAR(scenario.start[0].articulation, 5 * kDeg, 1e-15);
   EXPECT_NEAR(scenario.start[0].articulation_rate, -10 * kDeg, 1e-15);
   EXPECT_DOUBLE_EQ(scenario.start[1].articulation, 0);

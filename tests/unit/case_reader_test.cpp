@@ -207,7 +207,7 @@ const std::string kFullCaseJson = R"({
 
 // ---- Valid cases ---------------------------------------------------------------------------
 
-TEST(CaseReader, ReadsTheFullExampleWithUnitConversion) {
+TEST(CaseReader, ReadsTheFullExamplesNameFileAndSurface) {
   const CaseReadResult result = read(kFullCase);
   ASSERT_TRUE(result.ok()) << all_diagnostics(result);
   const Scenario& scenario = result.case_file.scenario;
@@ -229,7 +229,12 @@ TEST(CaseReader, ReadsTheFullExampleWithUnitConversion) {
   EXPECT_EQ(wet.line_from, Vec2(0, 0));
   EXPECT_EQ(wet.line_to, Vec2(10, 0));
   EXPECT_TRUE(wet.right_side);
+}
 
+TEST(CaseReader, ReadsTheFullExamplesVehiclesWithUnitConversion) {
+  const CaseReadResult result = read(kFullCase);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
+  const Scenario& scenario = result.case_file.scenario;
   ASSERT_EQ(scenario.vehicles.size(), 2u);
   const Vehicle& v1 = scenario.vehicles[0];
   EXPECT_EQ(v1.id, "V1");
@@ -282,7 +287,12 @@ TEST(CaseReader, ReadsTheFullExampleWithUnitConversion) {
   EXPECT_DOUBLE_EQ(v2.geometry.track_rear, 1.28);
   EXPECT_FALSE(v2.structure.has_value());
   EXPECT_FALSE(v2.tires.cornering_stiffness[0].has_value());
+}
 
+TEST(CaseReader, ReadsTheFullExamplesStartAndSimulation) {
+  const CaseReadResult result = read(kFullCase);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
+  const Scenario& scenario = result.case_file.scenario;
   ASSERT_EQ(scenario.start.size(), 2u);
   EXPECT_NEAR(scenario.start[0].speed, 20 * kMph, 1e-12);
   EXPECT_DOUBLE_EQ(scenario.start[1].x, 3.4);
@@ -294,7 +304,12 @@ TEST(CaseReader, ReadsTheFullExampleWithUnitConversion) {
   EXPECT_DOUBLE_EQ(scenario.simulation.dt_collision, 0.001);
   EXPECT_DOUBLE_EQ(scenario.simulation.dt_separation, 0.005);
   EXPECT_DOUBLE_EQ(scenario.simulation.inter_vehicle_friction, 0.55);
+}
 
+TEST(CaseReader, ReadsTheFullExamplesEvidenceWithUnitConversion) {
+  const CaseReadResult result = read(kFullCase);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
+  const Scenario& scenario = result.case_file.scenario;
   const Evidence& evidence = scenario.evidence;
   ASSERT_EQ(evidence.rest.size(), 1u);
   EXPECT_EQ(evidence.rest[0].vehicle, 0);
@@ -330,7 +345,11 @@ TEST(CaseReader, ReadsTheFullExampleWithUnitConversion) {
   ASSERT_EQ(evidence.speed.size(), 1u);
   EXPECT_EQ(evidence.speed[0].vehicle, 1);
   EXPECT_NEAR(evidence.speed[0].sigma, 2 * kMph, 1e-12);
+}
 
+TEST(CaseReader, ReadsTheFullExamplesFitSection) {
+  const CaseReadResult result = read(kFullCase);
+  ASSERT_TRUE(result.ok()) << all_diagnostics(result);
   const FitSpec& fit = result.case_file.fit;
   ASSERT_EQ(fit.unknowns.size(), 4u);
   EXPECT_EQ(fit.unknowns[0].name, "V1.speed");

@@ -142,29 +142,55 @@ TEST(SimulationSettingsRules, StepsTimesAndThresholds) {
                    "whole number of vectors, got 0.7 deg"));
 }
 
+// Two cars 6 m apart, V1 at 10 m/s: a scenario every rule accepts.
+Scenario two_valid_cars() {
+  return testing::two_body(testing::crash_car("V1"), testing::start_at(0, 0, 0, 10),
+                           testing::crash_car("V2"), testing::start_at(6, 0, 0, 0));
+}
+
+// The problems of two_valid_cars() changed by `edit`.
+template <typename Edit>
+std::vector<Problem> problems_after(Edit edit) {
+  Scenario s = two_valid_cars();
+  edit(s);
+  return s.validate();
+}
+
 TEST(ScenarioRules, EveryPartAtItsCaseFormatPath) {
-  const Scenario valid = testing::two_body(testing::crash_car("V1"), testing::start_at(0, 0, 0, 10),
-                                           testing::crash_car("V2"), testing::start_at(6, 0, 0, 0));
-  EXPECT_TRUE(none(valid.validate()));
-  const auto broken = [&valid](auto edit) {
-    Scenario s = valid;
-    edit(s);
-    return s.validate();
-  };
-  EXPECT_TRUE(
-      only(broken([](Scenario& s) { s.simulation.dt_collision = 0; }), "simulation.dt.collision"));
-  EXPECT_TRUE(only(broken([](Scenario& s) { s.start.pop_back(); }), "start",
+  EXPECT_TRUE(none(two_valid_cars().validate()));
+  EXPECT_TRUE(only(problems_after([](Scenario& s) { s.simulation.dt_collision = 0; }),
+                   "simulation.dt.collision"));
+  EXPECT_TRUE(only(problems_after([](Scenario& s) { s.start.pop_back(); }), "start",
                    "one entry per vehicle is required: 2 vehicles, 1 start states"));
-  EXPECT_TRUE(only(broken([](Scenario& s) { s.vehicles[1].geometry.wheelbase = 0; }),
+  EXPECT_TRUE(only(problems_after([](Scenario& s) { s.vehicles[1].geometry.wheelbase = 0; }),
                    "vehicles[1].geometry.wheelbase"));
   PropertyChange change;
   change.time = kNaN;
-  EXPECT_TRUE(only(broken([&](Scenario& s) { s.vehicles[0].changes = {change}; }),
+  EXPECT_TRUE(only(problems_after([&](Scenario& s) { s.vehicles[0].changes = {change}; }),
                    "vehicles[0].changes[0].time"));
-  EXPECT_TRUE(only(broken([](Scenario& s) { s.surface.friction = -1; }), "surface.friction"));
-  EXPECT_TRUE(only(broken([](Scenario& s) { s.start[1].speed = kNaN; }), "start.V2.speed",
+  EXPECT_TRUE(
+      only(problems_after([](Scenario& s) { s.surface.friction = -1; }), "surface.friction"));
+  EXPECT_TRUE(only(problems_after([](Scenario& s) { s.start[1].speed = kNaN; }), "start.V2.speed",
                    "must be finite, got nan"));
-  EXPECT_TRUE(only(broken([](Scenario& s) { s.start[0].yaw_rate = kInf; }), "start.V1.yaw_rate"));
+  EXPECT_TRUE(
+      only(problems_after([](Scenario& s) { s.start[0].yaw_rate = kInf; }), "start.V1.yaw_rate"));
+  EXPECT_TRUE(only(problems_after([](Scenario& s) {
+                     s.surface.zones = {testing::half_plane_zone(-0.1, {0, 0}, {1, 0}, true)};
+                   }),
+                   "surface.zones[0].friction"));
+  RestEvidence rest;
+  rest.vehicle = 4;
+  EXPECT_TRUE(only(problems_after([&](Scenario& s) { s.evidence.rest = {rest}; }),
+                   "evidence.rest[0].vehicle"));
+  EXPECT_TRUE(has(problems_after([](Scenario& s) {
+                    s.vehicles.resize(21, testing::crash_car("V"));
+                    s.start.resize(21);
+                  }),
+                  "vehicles"));
+}
+
+TEST(ScenarioRules, ACasesFixedObjectsStandAndItsStartSpeedsAreNotNegative) {
+  const Scenario valid = two_valid_cars();
   // A case's fixed object does not move.
   Scenario moving_wall = valid;
   moving_wall.vehicles[1] = testing::fixed_barrier("wall", 1.0, 6.0);
@@ -180,45 +206,35 @@ TEST(ScenarioRules, EveryPartAtItsCaseFormatPath) {
   EXPECT_TRUE(none(backwards.validate()));
   EXPECT_TRUE(
       only(backwards.validate(RuleSet::Case), "start.V2.speed", "must be >= 0 m/s, got -1 m/s"));
-  EXPECT_TRUE(only(broken([](Scenario& s) {
-                     s.surface.zones = {testing::half_plane_zone(-0.1, {0, 0}, {1, 0}, true)};
-                   }),
-                   "surface.zones[0].friction"));
-  RestEvidence rest;
-  rest.vehicle = 4;
-  EXPECT_TRUE(
-      only(broken([&](Scenario& s) { s.evidence.rest = {rest}; }), "evidence.rest[0].vehicle"));
-  EXPECT_TRUE(has(broken([](Scenario& s) {
-                    s.vehicles.resize(21, testing::crash_car("V"));
-                    s.start.resize(21);
-                  }),
-                  "vehicles"));
+}
 
+TEST(ScenarioRules, AConstraintJoinsTwoBodiesForAFiniteWindow) {
   ImpulsiveConstraint c;
   c.vehicle = 0;
   c.other = 1;
   c.duration = 0.1;
   c.stiffness = 5e6;
   c.max_impulse = 15000;
-  EXPECT_TRUE(none(broken([&c](Scenario& s) { s.constraints = {c}; })));
+  EXPECT_TRUE(none(problems_after([&c](Scenario& s) { s.constraints = {c}; })));
   ImpulsiveConstraint same = c;
   same.other = 0;
-  EXPECT_TRUE(only(broken([&](Scenario& s) {
+  EXPECT_TRUE(only(problems_after([&](Scenario& s) {
                      s.constraints = {c, same};
                    }),
                    "constraints[1].between", "needs two different vehicles"));
   ImpulsiveConstraint long_window = c;
   long_window.duration = kInf;
-  EXPECT_TRUE(
-      only(broken([&](Scenario& s) { s.constraints = {long_window}; }), "constraints[0].duration"));
+  EXPECT_TRUE(only(problems_after([&](Scenario& s) { s.constraints = {long_window}; }),
+                   "constraints[0].duration"));
   // Its own rules whichever vehicles it joins.
   ImpulsiveConstraint unjoined = long_window;
   unjoined.vehicle = -1;
-  const std::vector<Problem> problems = broken([&](Scenario& s) { s.constraints = {unjoined}; });
+  const std::vector<Problem> problems =
+      problems_after([&](Scenario& s) { s.constraints = {unjoined}; });
   EXPECT_EQ(problems.size(), 2u) << listed(problems);
   EXPECT_TRUE(has(problems, "constraints[0].between"));
   EXPECT_TRUE(has(problems, "constraints[0].duration"));
-  EXPECT_TRUE(only(broken([&](Scenario& s) {
+  EXPECT_TRUE(only(problems_after([&](Scenario& s) {
                      s.vehicles[0] = testing::fixed_barrier("wall", 1.0, 6.0);
                      s.start[0] = StartState{};
                      s.constraints = {c};
