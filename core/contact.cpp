@@ -159,7 +159,7 @@ std::optional<Problem> collision_forces(const SimModel& m, SimData& d, double t)
 void record_separation(SimData& d, double t) {
   for (std::size_t i = 0; i < d.states.size(); ++i) {
     if (!d.touched[i]) continue;
-    d.outcomes[i].last_contact = {true, t, d.states[i]};
+    d.outcomes[i].last_contact = {true, t, d.states[i], d.motion_direction[i]};
     if (!d.primary_over) d.outcomes[i].primary_separation = d.outcomes[i].last_contact;
   }
 }

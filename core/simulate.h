@@ -63,9 +63,13 @@ struct SeparationState {
   bool valid = false;  // false when the vehicle never touched another (in that collision)
   double time = 0;     // s
   VehicleState state;
+  // Earth direction the CG moves in (rad): of its velocity, or, for a body standing still in
+  // this state, of the velocity it last moved with (SimData::motion_direction). A pair still in
+  // contact when the run ends is separated at the end state, and one that came to rest locked
+  // together has a velocity with no direction: atan2(0, 0) made it 0 deg whatever way it went.
+  double motion_direction = 0;
   double speed() const { return state.speed(); }
-  // Earth heading of the CG velocity (rad).
-  double direction() const { return std::atan2(state.velocity.y(), state.velocity.x()); }
+  double direction() const { return motion_direction; }
 };
 
 // Crush of one side of a vehicle at the end of the run.

@@ -343,13 +343,18 @@ void add_departure_blocks(const std::vector<DepartureEvidence>& departures,
     block.evidence = "departure " + scenario.vehicles[d.vehicle].id;
     // Without contact there is no separation: the state at the closest approach stands in, so
     // the residual stays defined and continuous as the trial moves toward contact.
+    const SeparationState& separation = vehicles[d.vehicle].primary_separation;
     const VehicleState state =
-        vehicles[d.vehicle].primary_separation.valid
-            ? vehicles[d.vehicle].primary_separation.state
-            : (recorder.gap_state_.size() > static_cast<std::size_t>(d.vehicle)
-                   ? recorder.gap_state_[d.vehicle]
-                   : vehicles[d.vehicle].final_state);
-    const double direction = std::atan2(state.velocity.y(), state.velocity.x()) * kRadToDeg;
+        separation.valid ? separation.state
+                         : (recorder.gap_state_.size() > static_cast<std::size_t>(d.vehicle)
+                                ? recorder.gap_state_[d.vehicle]
+                                : vehicles[d.vehicle].final_state);
+    // A pair that ends the run locked together at rest: the way it last went (fit/fit.md, "Cars
+    // that never separate").
+    const double direction =
+        (separation.valid ? separation.direction()
+                          : std::atan2(state.velocity.y(), state.velocity.x())) *
+        kRadToDeg;
     const double measured = d.direction * kRadToDeg;
     add(&block, "direction", measured, measured + wrap_degrees(direction - measured),
         d.sigma_direction * kRadToDeg);

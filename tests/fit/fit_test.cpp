@@ -475,6 +475,46 @@ TEST(FitOptimizers, CeresAloneAndNloptAloneReachTheSameOptimum) {
   EXPECT_GT(ceres.cost, 0.1);
 }
 
+// Cars that never separate (fit/fit.md): V1 pushes a braked, parked V2 northward at walking
+// pace and both come to rest still pressed together, so the run separates them at its end, at
+// rest. Their separation's direction, and so their departures measured northward (90 deg), are
+// the way they last went, not the 0 deg of a velocity that has no direction.
+TEST(FitResiduals, APairThatNeverSeparatesIsScoredByTheWayItLastWent) {
+  Vehicle pusher = testing::crash_car("V1");
+  Vehicle parked = testing::crash_car("V2");
+  testing::brake_all(&pusher, 0.3);
+  testing::brake_all(&parked, 1.0);
+  Scenario base = testing::two_body(pusher, testing::start_at(0.0, 0.0, 0.5 * kPi, 2.0), parked,
+                                    testing::start_at(0.0, 4.601, 0.5 * kPi, 0.0));
+  base.simulation.max_time = 10.0;
+  const SimulationResult run = simulate(base);
+  ASSERT_EQ(run.status, RunStatus::Completed);
+  for (const VehicleOutcome& v : run.vehicles) {
+    ASSERT_TRUE(v.at_rest) << v.id;
+    ASSERT_DOUBLE_EQ(v.primary_separation.state.speed(), 0.0) << v.id;  // separated at rest
+    // The separation's direction is the velocity's it last moved with (core/simulate.h).
+    EXPECT_NEAR(v.primary_separation.direction(), 0.5 * kPi, 0.03) << v.id;
+  }
+  for (int v = 0; v < 2; ++v) {
+    DepartureEvidence departure;
+    departure.vehicle = v;
+    departure.direction = 0.5 * kPi;
+    base.evidence.departure.push_back(departure);
+  }
+  const ResidualModel model(base, parameters_of(base, {speed_of(0, "V1")}));
+  const Evaluation at_truth = model.evaluate({2.0});
+  ASSERT_TRUE(at_truth.ok);
+  int scored = 0;
+  for (const ResidualBlock& block : at_truth.blocks) {
+    if (block.evidence.rfind("departure ", 0) != 0) continue;
+    ASSERT_EQ(block.components[0], "direction");
+    report(block.evidence + ": direction scored (deg)", block.simulated[0]);
+    EXPECT_NEAR(block.simulated[0], 90.0, 2.0) << block.evidence;
+    ++scored;
+  }
+  EXPECT_EQ(scored, 2);
+}
+
 // A start at which the vehicles miss each other (V1 creeping at 0.5 m/s, V2 crossing at 20 m/s
 // clears V1's front before it arrives) is the only start; the contact penalty and the crush and
 // departure residuals lead the search back to the collision, and the true speeds come back
