@@ -659,6 +659,7 @@ void fit_case(const CalibrationCase& c, Coverage* out) {
   }
   if (monte_carlo_samples() > 0) add_monte_carlo(model, s, c, options, out);
   if (calibration_posterior()) add_posterior(model, s, c, out);
+  std::fflush(stdout);  // each case's lines as it ends: the posterior study runs for an hour
 }
 
 // The study's coverage per family (in the order the families come) and overall, fitted once
