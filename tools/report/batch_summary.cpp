@@ -354,14 +354,9 @@ std::string index_html(const std::vector<SummaryEntry>& entries) {
          // widened the table past the window and past a printed page, whose right columns were
          // cut off.
          "td pre{margin:0;white-space:pre-wrap}td pre,td small{overflow-wrap:anywhere}\n"
-         // Printed, a case's row stays on one page, and every page names the batch and its
-         // number in its margins (print_margin_style), as the fit's and crash's pages do.
+         // Printed, a case's row stays on one page; the page, and the batch and its number in
+         // its margins, are print_margin_style's, as on the fit's and crash's pages.
          "@media print{tr{break-inside:avoid}}\n"
-         "@page{size:A4;margin:16mm 12mm 16mm 12mm;"
-         "@top-left{font:bold 9px Helvetica,Arial,sans-serif;color:#222}"
-         "@top-right{font:9px Helvetica,Arial,sans-serif;color:#555}"
-         "@bottom-right{content:\"page \" counter(page) \" of \" counter(pages);"
-         "font:9px Helvetica,Arial,sans-serif;color:#555}}\n"
          "</style>\n"
       << print_margin_style(batch_title(entries), std::string("smacfit batch ") + program_version(),
                             "")

@@ -21,16 +21,10 @@ constexpr const char* kStyle =
     "text-align:left}th{background:#f0f0f0}td.number{text-align:right;"
     "font-variant-numeric:tabular-nums}\npre{background:#f8f8f8;padding:1em;overflow-x:auto;"
     "font-size:.85em}\n.meta{color:#555;font-size:.9em}\n"
-    // Printed on A4 as the fit's page is (report.css): its running head and foot, and the text
-    // report small enough that its tables (up to about 135 columns) keep their rows on one
+    // Printed as the fit's page is (its A4 page, running head and foot: print_page_style), the
+    // text report small enough that its tables (up to about 135 columns) keep their rows on one
     // line; a longer line of prose wraps.
-    "@media print{@page{size:A4;margin:16mm 12mm;"
-    "@top-left{font:bold 9px Helvetica,Arial,sans-serif;color:#222}"
-    "@top-right{font:9px Helvetica,Arial,sans-serif;color:#555}"
-    "@bottom-left{font:8px monospace;color:#333}"
-    "@bottom-right{content:\"page \" counter(page) \" of \" counter(pages);"
-    "font:9px Helvetica,Arial,sans-serif;color:#555}}\n"
-    "body{margin:0;max-width:none}pre{white-space:pre-wrap;background:none;padding:0;"
+    "@media print{body{margin:0;max-width:none}pre{white-space:pre-wrap;background:none;padding:0;"
     "font-size:8.5px}table,tr{break-inside:avoid}}\n";
 
 std::string cell(const std::optional<double>& value, double scale, int decimals) {

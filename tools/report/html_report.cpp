@@ -63,12 +63,25 @@ std::string css_string(const std::string& text) {
   return out + "\"";
 }
 
+// Every printed page of smacfit's HTML (the report, crash's page, the batch index): A4, its
+// margins, the margin boxes' fonts and "page N of M" at the bottom right.
+constexpr const char* kPrintedPage =
+    "@page {\n  size: A4;\n  margin: 16mm 12mm 16mm 12mm;\n"
+    "  @top-left { font: bold 9px Helvetica, Arial, sans-serif; color: #222; }\n"
+    "  @top-right { font: 9px Helvetica, Arial, sans-serif; color: #555; }\n"
+    "  @bottom-left { font: 8px monospace; color: #333; }\n"
+    "  @bottom-right { content: \"page \" counter(page) \" of \" counter(pages); font: 9px "
+    "Helvetica, Arial, sans-serif; color: #555; }\n}\n";
+
 }  // namespace
 
 std::string print_margin_style(const std::string& top_left, const std::string& top_right,
                                const std::string& bottom_left) {
   std::ostringstream out;
-  out << "<style media=\"print\" id=\"print-running-head\">\n@page {\n"
+  // A4 and the margin boxes' fonts, the page number at the bottom right, then what the boxes
+  // say: two @page rules, whose declarations the browser combines.
+  out << "<style media=\"print\" id=\"print-running-head\">\n"
+      << kPrintedPage << "@page {\n"
       << "  @top-left { content: " << css_string(top_left) << "; }\n"
       << "  @top-right { content: " << css_string(top_right) << "; }\n";
   if (!bottom_left.empty())

@@ -25,9 +25,10 @@ std::string html_report(const nlohmann::json& result,
 // can sit inside a <script> element; parses back to `result`.
 std::string embedded_json(const nlohmann::json& result);
 
-// The margin boxes of every printed page, as a `<style media="print">` element: `top_left`,
-// `top_right` and, unless empty, `bottom_left`, each escaped so that it cannot end the element.
-// The page's own style sheet sets the page size, the boxes' fonts and the page number.
+// The printed page, as a `<style media="print">` element: A4, its margins, the margin boxes'
+// fonts and "page N of M" at the bottom right (the same on every page smacfit writes), and in
+// the boxes `top_left`, `top_right` and, unless empty, `bottom_left`, each escaped so that it
+// cannot end the element.
 std::string print_margin_style(const std::string& top_left, const std::string& top_right,
                                const std::string& bottom_left);
 
