@@ -1,6 +1,7 @@
 // The contact of the step: the broad phase, the collision forces of the pairs near enough to
 // touch, the contact intervals, and the impulses, separations and collision work they leave.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <sstream>
 #include <string>
@@ -159,7 +160,8 @@ std::optional<Problem> collision_forces(const SimModel& m, SimData& d, double t)
 void record_separation(SimData& d, double t) {
   for (std::size_t i = 0; i < d.states.size(); ++i) {
     if (!d.touched[i]) continue;
-    d.outcomes[i].last_contact = {true, t, d.states[i], d.motion_direction[i]};
+    const Vec2& motion = d.last_motion[i];
+    d.outcomes[i].last_contact = {true, t, d.states[i], std::atan2(motion.y(), motion.x())};
     if (!d.primary_over) d.outcomes[i].primary_separation = d.outcomes[i].last_contact;
   }
 }

@@ -193,11 +193,10 @@ void refresh_model(SimModel* m, const ModelRefresh& parts) {
   if (parts.collisions && m->bodies.size() > 1) prepare_collisions(m);
 }
 
-void track_motion_direction(SimData& d) {
+void track_motion(SimData& d) {
   for (std::size_t i = 0; i < d.states.size(); ++i) {
     const Vec2& velocity = d.states[i].velocity;
-    if (velocity.norm() > kStillSpeed)
-      d.motion_direction[i] = std::atan2(velocity.y(), velocity.x());
+    if (velocity.norm() > kStillSpeed) d.last_motion[i] = velocity;
   }
 }
 
@@ -213,8 +212,8 @@ SimData make_data(const SimModel& m) {
   d.collision_force.assign(n, Vec2::Zero());
   d.collision_moment.assign(n, 0.0);
   d.at_rest.assign(n, false);
-  d.motion_direction.assign(n, 0.0);
-  track_motion_direction(d);
+  d.last_motion.assign(n, Vec2::Zero());
+  track_motion(d);
   d.touched.assign(n, false);
   d.rest_group.assign(n, 0);
   d.outcomes.resize(n);

@@ -172,9 +172,10 @@ struct SimData {
   std::vector<Vec2> collision_force;  // N, the collision part of force
   std::vector<double> collision_moment;  // N m, the collision part of moment
   std::vector<bool> at_rest;  // per body; SimData::outcomes[i].rest_time is when it came to rest
-  // Per body, rad, earth: the direction of its CG velocity at the end of the last step it moved
-  // faster than kStillSpeed (track_motion_direction), its start's if it never did.
-  std::vector<double> motion_direction;
+  // Per body, m/s, earth: its CG velocity at the end of the last step it moved faster than
+  // kStillSpeed (track_motion), its start's if it never did. Its direction is taken only where a
+  // separation is recorded (record_separation), not at every step.
+  std::vector<Vec2> last_motion;
   // Per body: has touched another body, or been acted on by an impulsive constraint.
   std::vector<bool> touched;
   std::vector<int> rest_group;  // per body, update_rest's grouping (kept to avoid allocation)
@@ -235,12 +236,12 @@ struct ModelRefresh {
 // Scenario::validate.
 void refresh_model(SimModel* m, const ModelRefresh& parts);
 
-// A CG moving slower than this has no direction of its own (SimData::motion_direction), m/s.
+// A CG moving slower than this has no direction of its own (SimData::last_motion), m/s.
 inline constexpr double kStillSpeed = 1e-3;
 
-// Sets each body's motion_direction to the direction of its CG velocity where it moves faster
-// than kStillSpeed, and keeps the last one where it does not.
-void track_motion_direction(SimData& d);
+// Sets each body's last_motion to its CG velocity where it moves faster than kStillSpeed, and
+// keeps the last one where it does not.
+void track_motion(SimData& d);
 
 // The data of a run of the model at t = 0.
 SimData make_data(const SimModel& m);

@@ -267,7 +267,7 @@ SimulationResult run(const SimModel& m, SimData& d) {
       result.problems.push_back(*problem);
       return stopped(std::move(result), RunStatus::NumericalFailure, clock.t);
     }
-    track_motion_direction(d);
+    track_motion(d);
     update_rest(m, d, clock.t);
   }
   end_run(m, d, clock.t, last_dt, was_in_contact);

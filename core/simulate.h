@@ -64,7 +64,7 @@ struct SeparationState {
   double time = 0;     // s
   VehicleState state;
   // Earth direction the CG moves in (rad): of its velocity, or, for a body standing still in
-  // this state, of the velocity it last moved with (SimData::motion_direction). A pair still in
+  // this state, of the velocity it last moved with (SimData::last_motion). A pair still in
   // contact when the run ends is separated at the end state, and one that came to rest locked
   // together has a velocity with no direction: atan2(0, 0) made it 0 deg whatever way it went.
   double motion_direction = 0;
