@@ -120,6 +120,8 @@ smacfit_test(robustness_cli_test cli/robustness_cli_test.cpp LABELS cli)
 add_dependencies(robustness_cli_test smacfit)
 smacfit_test(evidence_cli_test cli/evidence_cli_test.cpp LABELS cli)
 add_dependencies(evidence_cli_test smacfit)
+smacfit_test(outputs_cli_test cli/outputs_cli_test.cpp LABELS cli)
+add_dependencies(outputs_cli_test smacfit)
 smacfit_test(robustness_test unit/robustness_test.cpp LABELS unit)
 # The golden regression tier: every bundled case's simulate, crash and fit results against
 # tests/golden/ (tools/scripts/regenerate_golden.sh rewrites them).

@@ -3,6 +3,7 @@
 add_library(smacfit_cli
   cli_support.cpp
   output_files.cpp
+  output_targets.cpp
   progress_line.cpp
   check_command.cpp
   simulate_command.cpp

@@ -15,6 +15,10 @@ namespace smacfit {
 
 // The case must pass every rule of `simulate`, and of `fit` when it has a fit section (it is
 // meant to be fitted); what would stop `crash` (or `fit`, without a fit section) is listed.
+std::vector<NamedPath> check_outputs(const std::string& json_path) {
+  return {{"--json", json_path}};
+}
+
 int run_check_command(const std::string& path, const std::string& json_path,
                       const std::string& units) {
   CaseFile case_file;

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "tools/cli/output_targets.h"
 
 namespace smacfit {
 
@@ -11,5 +14,8 @@ namespace smacfit {
 // `units`: --units (si, us; empty: the case's), the system of the echo's SI values.
 int run_check_command(const std::string& path, const std::string& json_path = "",
                       const std::string& units = "");
+
+// The outputs of `check`, each with its option (empty paths for those not given).
+std::vector<NamedPath> check_outputs(const std::string& json_path);
 
 }  // namespace smacfit

@@ -30,6 +30,10 @@ namespace smacfit {
 
 // ---- smacfit crash ------------------------------------------------------------------------
 
+std::vector<NamedPath> crash_outputs(const CrashCommandOptions& options) {
+  return {{"--json", options.json_path}, {"--html", options.html_path}};
+}
+
 int run_crash_command(const std::string& case_path, const CrashCommandOptions& options,
                       std::ostream& out, std::ostream& err) {
   const CaseReadResult read = read_case_file(case_path);

@@ -5,6 +5,9 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
+
+#include "tools/cli/output_targets.h"
 
 namespace smacfit {
 
@@ -19,6 +22,9 @@ struct CrashCommandOptions {
 // `err`, each "file:line:column: field: problem", nothing written).
 int run_crash_command(const std::string& case_path, const CrashCommandOptions& options,
                       std::ostream& out, std::ostream& err);
+
+// The outputs of `crash`, each with its option (empty paths for those not given).
+std::vector<NamedPath> crash_outputs(const CrashCommandOptions& options);
 
 struct StiffnessCommandOptions {
   // Quantities as the user wrote them: "3000 lb", "30 mph", "20 in", or plain SI numbers.

@@ -14,6 +14,14 @@
 
 namespace smacfit {
 
+std::vector<NamedPath> fit_outputs(const FitCommandOptions& options) {
+  return {{"--json", options.json_path},
+          {"--report", options.report_path},
+          {"--svg", options.svg_path},
+          {"--html", options.html_path},
+          {"--chain", options.chain_path}};
+}
+
 int run_fit_command(const FitCommandOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   CaseReadResult read = read_case_file(options.case_path);

@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "tools/cli/output_targets.h"
 
 namespace smacfit {
 
@@ -27,5 +30,8 @@ struct FitCommandOptions {
 // Runs the command; returns the exit status (0 converged, 3 not converged, 2 bad input, 4
 // numerical failure).
 int run_fit_command(const FitCommandOptions& options);
+
+// The outputs of `fit`, each with its option (empty paths for those not given).
+std::vector<NamedPath> fit_outputs(const FitCommandOptions& options);
 
 }  // namespace smacfit

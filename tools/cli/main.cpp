@@ -23,11 +23,24 @@
 namespace smacfit {
 namespace {
 
-// Refuses outputs that would destroy an input or another output (output_path_problems): each
-// problem on stderr, and false, before anything is run or written.
-bool outputs_are_safe(const std::vector<NamedPath>& inputs, std::vector<NamedPath> outputs) {
+// Refuses, before anything is run or written: an output option given an empty path, an output
+// that cannot be written (prepare_outputs: a folder, a FIFO that no process reads; it opens the
+// streams the command will write through), and one that would destroy an input or another
+// output (output_path_problems). Each problem on stderr, and false.
+bool outputs_are_safe(const CLI::App& app, const std::string& command,
+                      const std::vector<NamedPath>& inputs, std::vector<NamedPath> outputs) {
+  const CLI::App* parsed = app.get_subcommand(command);
+  std::vector<std::string> problems;
+  for (const NamedPath& output : outputs) {
+    if (output.path.empty() && parsed->count(output.option) > 0) {
+      problems.push_back(output.option + ": an empty path; give the file to write");
+    }
+  }
   std::erase_if(outputs, [](const NamedPath& output) { return output.path.empty(); });
-  const std::vector<std::string> problems = output_path_problems(inputs, outputs);
+  for (std::string& problem : prepare_outputs(outputs)) problems.push_back(std::move(problem));
+  for (std::string& problem : output_path_problems(inputs, outputs)) {
+    problems.push_back(std::move(problem));
+  }
   for (const std::string& problem : problems) std::cerr << "smacfit: " << problem << '\n';
   if (!problems.empty()) std::cerr << "smacfit: nothing was run or written\n";
   return problems.empty();
@@ -267,49 +280,41 @@ struct CommandLine {
 // Runs the command that was parsed, after refusing any output that would destroy an input.
 int dispatch(const CLI::App& app, const CommandLine& c) {
   const auto parsed = [&app](const char* name) { return app.got_subcommand(name); };
+  const auto safe = [&app](const char* command, const std::vector<NamedPath>& inputs,
+                           const std::vector<NamedPath>& outputs) {
+    return outputs_are_safe(app, command, inputs, outputs);
+  };
   if (parsed("check")) {
-    if (!outputs_are_safe({{"CASE", c.case_path}}, {{"--json", c.check_json_path}})) {
+    if (!safe("check", {{"CASE", c.case_path}}, check_outputs(c.check_json_path))) {
       return kExitBadInput;
     }
     return run_check_command(c.case_path, c.check_json_path, c.check_units);
   }
   if (parsed("crash")) {
-    if (!outputs_are_safe({{"CASE", c.case_path}},
-                          {{"--json", c.crash.json_path}, {"--html", c.crash.html_path}})) {
-      return kExitBadInput;
-    }
+    if (!safe("crash", {{"CASE", c.case_path}}, crash_outputs(c.crash))) return kExitBadInput;
     return run_crash_command(c.case_path, c.crash, std::cout, std::cerr);
   }
-  if (parsed("stiffness")) return run_stiffness_command(c.stiffness, std::cout, std::cerr);
+  if (parsed("stiffness")) {
+    if (!safe("stiffness", {}, {{"--json", c.stiffness.json_path}})) return kExitBadInput;
+    return run_stiffness_command(c.stiffness, std::cout, std::cerr);
+  }
   if (parsed("fit")) {
-    const FitCommandOptions& fit = c.fit;
-    if (!outputs_are_safe({{"CASE", fit.case_path}}, {{"--json", fit.json_path},
-                                                      {"--report", fit.report_path},
-                                                      {"--svg", fit.svg_path},
-                                                      {"--html", fit.html_path},
-                                                      {"--chain", fit.chain_path}})) {
-      return kExitBadInput;
-    }
-    return run_fit_command(fit);
+    if (!safe("fit", {{"CASE", c.fit.case_path}}, fit_outputs(c.fit))) return kExitBadInput;
+    return run_fit_command(c.fit);
   }
   if (parsed("batch")) return run_batch_command(c.batch, std::cout, std::cerr);
   if (parsed("report")) {
-    if (!outputs_are_safe({{"RESULT", c.report.result_path}},
-                          {{"--html", c.report.html_path}, {"--svg", c.report.svg_path}})) {
+    if (!safe("report", {{"RESULT", c.report.result_path}},
+              {{"--html", c.report.html_path}, {"--svg", c.report.svg_path}})) {
       return kExitBadInput;
     }
     return run_report_command(c.report, std::cout, std::cerr);
   }
   if (parsed("simulate")) {
-    const SimulateCommandOptions& sim = c.simulate;
-    if (!outputs_are_safe({{"CASE", sim.case_path}}, {{"--json", sim.json_path},
-                                                      {"--trace", sim.trace_path},
-                                                      {"--outline", sim.outline_path},
-                                                      {"--svg", sim.svg_path},
-                                                      {"--html", sim.html_path}})) {
+    if (!safe("simulate", {{"CASE", c.simulate.case_path}}, simulate_outputs(c.simulate))) {
       return kExitBadInput;
     }
-    return run_simulate_command(sim);
+    return run_simulate_command(c.simulate);
   }
   return kExitBadInput;
 }

@@ -1,6 +1,8 @@
 #include "tools/cli/output_files.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -137,13 +139,18 @@ class Temporary {
   int slot_ = -1;
 };
 
-// Writes all of `contents` to `fd`; false (errno set) on an error.
+// Writes all of `contents` to `fd`; false (errno set) on an error. A descriptor shared with
+// the caller's shell may be non-blocking: a full one is waited on.
 bool write_all(int fd, const std::string& contents) {
   std::size_t done = 0;
   while (done < contents.size()) {
     const ssize_t written = ::write(fd, contents.data() + done, contents.size() - done);
     if (written < 0) {
       if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {
+        pollfd ready{fd, POLLOUT, 0};
+        if (poll(&ready, 1, -1) >= 0 || errno == EINTR) continue;
+      }
       return false;
     }
     done += static_cast<std::size_t>(written);
@@ -151,15 +158,36 @@ bool write_all(int fd, const std::string& contents) {
   return true;
 }
 
+// While a stream is written, a reader that went away fails the write (EPIPE) instead of ending
+// the program with SIGPIPE, which would leave the temporary files behind: SIGPIPE is held on
+// this thread, and the one a failed write raised is taken before it is let through again.
+class BrokenPipeIsAnError {
+ public:
+  BrokenPipeIsAnError() {
+    sigemptyset(&pipe_);
+    sigaddset(&pipe_, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipe_, &previous_);
+  }
+  ~BrokenPipeIsAnError() {
+    sigset_t pending;
+    if (!sigismember(&previous_, SIGPIPE) && sigpending(&pending) == 0 &&
+        sigismember(&pending, SIGPIPE)) {
+      const timespec now{0, 0};
+      sigtimedwait(&pipe_, nullptr, &now);
+    }
+    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+  }
+  BrokenPipeIsAnError(const BrokenPipeIsAnError&) = delete;
+  BrokenPipeIsAnError& operator=(const BrokenPipeIsAnError&) = delete;
+
+ private:
+  sigset_t pipe_;
+  sigset_t previous_;
+};
+
 std::string system_message(const std::string& path, const char* what) {
   return printable(path) + ": cannot " + what + ": " +
          std::error_code(errno, std::generic_category()).message();
-}
-
-// The destination exists and is not a regular file (a device, a pipe): it is written in place.
-bool is_special(const std::string& path) {
-  struct stat status {};
-  return stat(path.c_str(), &status) == 0 && !S_ISREG(status.st_mode) && !S_ISDIR(status.st_mode);
 }
 
 mode_t creation_mode() {
@@ -198,9 +226,85 @@ FileIdentity identify(const std::string& path) {
   return identity;
 }
 
+std::optional<FileId> id_of(const struct stat& status) {
+  return FileId{status.st_dev, status.st_ino, S_ISCHR(status.st_mode)};
+}
+
+// An output as it will be written: the file a link names, the file a descriptor is open on.
+FileIdentity identify_output(const std::string& path) {
+  const OutputTarget target = resolve_output(path);
+  if (target.kind == OutputTarget::Kind::Refused) return identify(path);
+  FileIdentity identity;
+  struct stat status {};
+  if (target.descriptor >= 0) {
+    if (fstat(target.descriptor, &status) == 0) identity.id = id_of(status);
+    identity.resolved = "descriptor " + std::to_string(target.descriptor);
+  } else {
+    if (stat(target.path.c_str(), &status) == 0) identity.id = id_of(status);
+    identity.resolved = target.path;
+  }
+  return identity;
+}
+
 bool same_file(const FileIdentity& a, const FileIdentity& b) {
   if (a.id && b.id) return *a.id == *b.id;
   return !a.id && !b.id && a.resolved == b.resolved;
+}
+
+// One output on its way: its target, and the temporary file to rename over it (a file) or the
+// descriptor to write it through (a stream).
+struct Pending {
+  Pending() = default;
+  Pending(const Pending&) = delete;
+  Pending& operator=(const Pending&) = delete;
+  ~Pending() {
+    if (stream >= 0) ::close(stream);
+  }
+  OutputTarget target;
+  Temporary temporary;
+  int stream = -1;
+};
+
+// Resolves an output and, for a file, writes its temporary file; for a stream, opens it (or
+// takes the descriptor the command's check opened). The problem, or empty.
+std::string stage(const std::string& path, const std::string& contents, mode_t mode,
+                  Pending* pending) {
+  if (const int prepared = take_prepared_stream(path); prepared >= 0) {
+    pending->target.kind = OutputTarget::Kind::Stream;
+    pending->stream = prepared;
+    return "";
+  }
+  pending->target = resolve_output(path);
+  switch (pending->target.kind) {
+    case OutputTarget::Kind::Refused:
+      return printable(path) + ": " + pending->target.problem;
+    case OutputTarget::Kind::Stream: {
+      std::string problem;
+      pending->stream = open_output_stream(pending->target, &problem);
+      return pending->stream < 0 ? printable(path) + ": " + problem : "";
+    }
+    case OutputTarget::Kind::File:
+      break;
+  }
+  Temporary& temporary = pending->temporary;
+  if (!temporary.create(pending->target.path)) return system_message(path, "create the file");
+  if (!write_all(temporary.fd(), contents) || fchmod(temporary.fd(), mode) != 0 ||
+      fsync(temporary.fd()) != 0 || !temporary.close_file()) {
+    return system_message(path, "write the file");
+  }
+  return "";
+}
+
+// Writes a stream output through; the problem, or empty. fsync of a device or a pipe may be
+// unsupported; a write error shows at the write.
+std::string write_stream(const std::string& path, const std::string& contents, Pending* pending) {
+  if (pending->stream < 0) return "";
+  const int fd = pending->stream;
+  pending->stream = -1;
+  const bool written =
+      write_all(fd, contents) && (fsync(fd) == 0 || errno == EINVAL || errno == ENOTSUP);
+  if (::close(fd) != 0 || !written) return system_message(path, "write the file");
+  return "";
 }
 
 }  // namespace
@@ -208,7 +312,12 @@ bool same_file(const FileIdentity& a, const FileIdentity& b) {
 std::optional<FileId> file_id(const std::string& path) {
   struct stat status {};
   if (stat(path.c_str(), &status) != 0) return std::nullopt;
-  return FileId{status.st_dev, status.st_ino, S_ISCHR(status.st_mode)};
+  return id_of(status);
+}
+
+bool output_would_replace(const std::string& output, const std::string& input) {
+  const FileIdentity input_id = identify(input);
+  return input_id.id && same_file(identify_output(output), input_id);
 }
 
 std::vector<std::string> output_path_problems(const std::vector<NamedPath>& inputs,
@@ -217,7 +326,7 @@ std::vector<std::string> output_path_problems(const std::vector<NamedPath>& inpu
   std::vector<FileIdentity> input_ids;
   for (const NamedPath& input : inputs) input_ids.push_back(identify(input.path));
   std::vector<FileIdentity> output_ids;
-  for (const NamedPath& output : outputs) output_ids.push_back(identify(output.path));
+  for (const NamedPath& output : outputs) output_ids.push_back(identify_output(output.path));
   for (std::size_t o = 0; o < outputs.size(); ++o) {
     const NamedPath& output = outputs[o];
     for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -277,38 +386,16 @@ int OutputFiles::commit(std::ostream& out, std::ostream& err) const {
     return kExitBadInput;
   }
   const mode_t mode = creation_mode();
-  std::vector<Temporary> temporaries(files_.size());
-  std::vector<bool> direct(files_.size(), false);
-  std::vector<const File*> special;
+  std::vector<Pending> pending(files_.size());
   std::string error;
   for (std::size_t i = 0; i < files_.size() && error.empty(); ++i) {
-    const File& file = files_[i];
-    if (is_special(file.path)) {
-      direct[i] = true;
-      special.push_back(&file);
-      continue;
-    }
-    Temporary& temporary = temporaries[i];
-    if (!temporary.create(file.path)) {
-      error = system_message(file.path, "create the file");
-    } else if (!write_all(temporary.fd(), file.contents) || fchmod(temporary.fd(), mode) != 0 ||
-               fsync(temporary.fd()) != 0) {
-      error = system_message(file.path, "write the file");
-    } else if (!temporary.close_file()) {
-      error = system_message(file.path, "write the file");
-    }
+    error = stage(files_[i].path, files_[i].contents, mode, &pending[i]);
   }
-  for (const File* file : special) {
-    if (!error.empty()) break;
-    const int fd = open(file->path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-    if (fd < 0) {
-      error = system_message(file->path, "open the file");
-      break;
+  if (error.empty()) {
+    const BrokenPipeIsAnError held;
+    for (std::size_t i = 0; i < files_.size() && error.empty(); ++i) {
+      error = write_stream(files_[i].path, files_[i].contents, &pending[i]);
     }
-    // fsync of a device or a pipe may be unsupported; a write error shows at the write.
-    const bool written =
-        write_all(fd, file->contents) && (fsync(fd) == 0 || errno == EINVAL || errno == ENOTSUP);
-    if (::close(fd) != 0 || !written) error = system_message(file->path, "write the file");
   }
   if (!error.empty()) {
     err << "smacfit: " << error << "; nothing was written\n";
@@ -317,7 +404,8 @@ int OutputFiles::commit(std::ostream& out, std::ostream& err) const {
   {
     SignalsHeld held;
     for (std::size_t i = 0; i < files_.size(); ++i) {
-      if (!direct[i] && !temporaries[i].rename_to(files_[i].path)) {
+      if (pending[i].target.kind == OutputTarget::Kind::File &&
+          !pending[i].temporary.rename_to(pending[i].target.path)) {
         err << "smacfit: " << system_message(files_[i].path, "replace the file") << '\n';
         return kExitBadInput;
       }

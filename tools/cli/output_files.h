@@ -6,8 +6,11 @@
 //      flushed to the disk and closed with every error checked;
 //   3. only when all of them were written, renames each over its destination, and prints.
 // On any failure no destination is replaced and every temporary file is removed; an interrupt
-// (SIGINT, SIGTERM) removes them too (install_output_signal_handlers). A destination that
-// exists and is not a regular file (/dev/stdout, a pipe) is written directly, after the others.
+// (SIGINT, SIGTERM) removes them too (install_output_signal_handlers). Each destination is
+// resolved as tools/cli/output_targets.h says: a symbolic link is followed and the file it names
+// replaced (the link stays); an open descriptor (/dev/stdout), a device or a FIFO is written
+// through as a stream, after the files are written and before they are renamed, never renamed
+// over; a FIFO that no process reads is an error.
 #pragma once
 
 #include <sys/types.h>
@@ -17,6 +20,8 @@
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include "tools/cli/output_targets.h"
 
 namespace smacfit {
 
@@ -67,21 +72,19 @@ struct FileId {
 // nullopt when no file is there.
 std::optional<FileId> file_id(const std::string& path);
 
-// A file a command reads or writes, with the command-line option or argument that names it
-// ("--json", "CASE").
-struct NamedPath {
-  std::string option;
-  std::string path;
-};
-
 // The outputs that would destroy evidence: an output that is the same file as an input (an input
 // is never overwritten), or as another output (one of the two would be lost). Files are compared
 // as the system sees them: an existing file by device and inode after following links (a hard
 // link, a symbolic link, `./case.yaml` and `case.yaml` are the same file), a file still to be
-// created by its path with its directories' links resolved. Character devices (/dev/null, a
-// terminal) may take several outputs. One message a problem, each naming both options.
+// created by the path it would be created at (resolve_output: a dangling link's target).
+// Character devices (/dev/null, a terminal) may take several outputs. One message a problem,
+// each naming both options.
 std::vector<std::string> output_path_problems(const std::vector<NamedPath>& inputs,
                                               const std::vector<NamedPath>& outputs);
+
+// Whether writing the output `output` would replace the existing file `input` (compared as
+// output_path_problems compares them).
+bool output_would_replace(const std::string& output, const std::string& input);
 
 // The first number in `value` that is not finite, as a JSON pointer ("/vehicles/0/delta_v"), or
 // empty when all are.

@@ -16,6 +16,14 @@
 
 namespace smacfit {
 
+std::vector<NamedPath> simulate_outputs(const SimulateCommandOptions& options) {
+  return {{"--json", options.json_path},
+          {"--trace", options.trace_path},
+          {"--outline", options.outline_path},
+          {"--svg", options.svg_path},
+          {"--html", options.html_path}};
+}
+
 int run_simulate_command(const SimulateCommandOptions& options) {
   const std::string& path = options.case_path;
   const std::string& json_path = options.json_path;

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "tools/cli/output_targets.h"
 
 namespace smacfit {
 
@@ -18,5 +21,8 @@ struct SimulateCommandOptions {
 
 // Exit status 0, 2 for bad input, 4 for a numerical failure (nothing written).
 int run_simulate_command(const SimulateCommandOptions& options);
+
+// The outputs of `simulate`, each with its option (empty paths for those not given).
+std::vector<NamedPath> simulate_outputs(const SimulateCommandOptions& options);
 
 }  // namespace smacfit

@@ -22,7 +22,7 @@ fuzz_seconds="${SMACFIT_FUZZ_SECONDS:-30}"
 
 in_process=(robustness_test units_test rules_test)
 command_line=(cli_test crash_cli_test fit_cli_test extensions_cli_test robustness_cli_test
-              evidence_cli_test batch_cli_test report_test)
+              evidence_cli_test outputs_cli_test batch_cli_test report_test)
 # Left out under the sanitizers: the long fits (minutes there, through code the other fits run),
 # and the peak-memory test of a resumed batch (AddressSanitizer's quarantine keeps freed memory,
 # so the program's peak grows with everything it ever allocated).
