@@ -28,6 +28,8 @@ using smacfit::testing::read_file;
 using smacfit::testing::replaced;
 using smacfit::testing::write_file;
 
+const std::string kSurvey = "x,y,code\n0,-2,EP\n20,-2,EP\n0,2,EP2\n20,2,EP2\n";
+
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
@@ -56,6 +58,50 @@ class OutputsCliTest : public CliHarness {
     return result;
   }
 };
+
+// probe 32, 1: `fit case.yaml --json survey.csv` replaced the case's survey with the result;
+// so did every other output option of every command.
+TEST_F(OutputsCliTest, NoOutputReplacesTheCasesSurvey) {
+  write_file(dir_ / "survey.csv", kSurvey);
+  write_case("site: {survey: survey.csv}\n");
+  write_case("site:\n  survey: {file: survey.csv, unit: m}\n", "m.yaml");
+  fs::create_symlink("survey.csv", dir_ / "link.csv");
+  fs::create_hard_link(dir_ / "survey.csv", dir_ / "hard.csv");
+  const std::vector<std::string> commands = {
+      "fit c.yaml --json survey.csv",
+      "fit c.yaml --report ./survey.csv",
+      "fit c.yaml --svg link.csv",
+      "fit c.yaml --html hard.csv",
+      "fit c.yaml --posterior 2 --chain survey.csv",
+      "simulate c.yaml --json survey.csv",
+      "simulate c.yaml --trace survey.csv",
+      "simulate c.yaml --html survey.csv",
+      "check c.yaml --json survey.csv",
+      "crash c.yaml --json survey.csv",
+      "check m.yaml --json survey.csv",
+  };
+  for (const std::string& command : commands) {
+    const CommandResult r = in_dir(command);
+    EXPECT_EQ(r.exit_status, 2) << command << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "site.survey")) << command << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "an input is never overwritten")) << command << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "nothing was run or written")) << command;
+    EXPECT_EQ(r.out, "") << command;
+    EXPECT_EQ(read_file(dir_ / "survey.csv"), kSurvey) << command;
+  }
+  // Located at the field that names the survey, and naming the option.
+  const CommandResult located = in_dir("fit c.yaml --json survey.csv");
+  EXPECT_TRUE(contains(located.err,
+                       "c.yaml:23:16: site.survey: --json survey.csv would overwrite survey.csv, "
+                       "the file this field names, which the command reads"))
+      << located.err;
+  const CommandResult map = in_dir("check m.yaml --json survey.csv");
+  EXPECT_TRUE(contains(map.err, "m.yaml:24:18: site.survey.file: --json survey.csv")) << map.err;
+  // Another file beside it is written as ever.
+  const CommandResult ok = in_dir("check c.yaml --json checked.json");
+  EXPECT_EQ(ok.exit_status, 0) << ok.err;
+  EXPECT_TRUE(nlohmann::json::accept(read_file(dir_ / "checked.json")));
+}
 
 // probe 32, 2: the link was replaced by a regular file (the temporary file renamed over it).
 TEST_F(OutputsCliTest, ASymbolicLinkIsWrittenAtTheFileItNamesAndStays) {

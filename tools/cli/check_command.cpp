@@ -23,6 +23,7 @@ int run_check_command(const std::string& path, const std::string& json_path,
                       const std::string& units) {
   CaseFile case_file;
   if (!load_case(path, &case_file, std::cerr)) return kExitBadInput;
+  if (!case_files_are_safe(case_file, check_outputs(json_path), std::cerr)) return kExitBadInput;
   const CaseCommand required = case_file.has_fit_section ? CaseCommand::Fit : CaseCommand::Simulate;
   if (!report_command_problems(case_file, required, std::cerr)) return kExitBadInput;
   const std::vector<Diagnostic> crash_problems = case_problems(case_file, CaseCommand::Crash);

@@ -27,6 +27,7 @@ int run_fit_command(const FitCommandOptions& options) {
   CaseReadResult read = read_case_file(options.case_path);
   if (!report_case_problems(read, options.case_path, std::cerr)) return kExitBadInput;
   const CaseFile& case_file = read.case_file;
+  if (!case_files_are_safe(case_file, fit_outputs(options), std::cerr)) return kExitBadInput;
   if (!options.chain_path.empty() && options.posterior == 0 && !options.posterior_until_converged &&
       !case_file.fit.posterior.samples) {
     std::cerr << "smacfit: --chain: no posterior to write; give --posterior N (or fit.posterior "

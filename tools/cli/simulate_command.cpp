@@ -32,6 +32,7 @@ int run_simulate_command(const SimulateCommandOptions& options) {
   const std::string& html_path = options.html_path;
   CaseFile case_file;
   if (!load_case(path, &case_file, std::cerr)) return kExitBadInput;
+  if (!case_files_are_safe(case_file, simulate_outputs(options), std::cerr)) return kExitBadInput;
   if (!report_command_problems(case_file, CaseCommand::Simulate, std::cerr)) return kExitBadInput;
 
   // Each output costs only what it needs: the result object with its report data (the history,
