@@ -721,4 +721,56 @@ TEST_F(BatchCliTest, AManifestListsAtMostAThousandProblems) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// probe 32, 1: a case whose survey is one of the batch's outputs (`site: {survey:
+// ../out1/summary.csv}`) had the survey replaced by the summary; a case with other problems too
+// (it fails, and the summary is still written).
+TEST_F(BatchCliTest, ACaseWhoseSurveyIsAnOutputOfTheBatchIsRefused) {
+  write_cases({{"a.yaml", kBrakingCase}});
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(smacfit("batch " + cases_dir().string() + " --out " + out.string()).exit_status, 0);
+  const std::string summary = read_file(out / "summary.csv");
+  const std::vector<std::string> before = listing(out);
+  write_cases({{"s.yaml", kBrakingCase + "site: {survey: ../out/summary.csv}\n"},
+               {"t.yaml", bad_case() + "site:\n  survey: {file: ../out/a.md}\n"}});
+  const CommandResult batch = smacfit("batch " + cases_dir().string() + " --out " + out.string());
+  EXPECT_EQ(batch.exit_status, 2) << batch.err;
+  EXPECT_TRUE(contains(batch.err, (cases_dir() / "s.yaml").string() + ":23:16: site.survey: " +
+                                      (cases_dir() / "../out/summary.csv").string() +
+                                      " is the batch's output " + (out / "summary.csv").string() +
+                                      " (the same file), which the batch would replace; an input "
+                                      "is never overwritten"))
+      << batch.err;
+  EXPECT_TRUE(contains(batch.err, (cases_dir() / "t.yaml").string() + ":24:18: site.survey.file: " +
+                                      (cases_dir() / "../out/a.md").string() +
+                                      " is the batch's output " + (out / "a.md").string()))
+      << batch.err;
+  EXPECT_TRUE(contains(batch.err, "nothing was run or written")) << batch.err;
+  EXPECT_EQ(read_file(out / "summary.csv"), summary);
+  EXPECT_EQ(listing(out), before);
+}
+
+// probe 32, 4: `--out FILE` and `--out /dev/null` said "cannot create the output directory",
+// without a reason; `--out ''` that the directory is required.
+TEST_F(BatchCliTest, AnOutputDirectoryThatCannotBeMadeSaysWhy) {
+  write_cases({{"a.yaml", kBrakingCase}});
+  write_file(dir_ / "file", "mine\n");
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {(dir_ / "file").string(),
+       "cannot create the output directory: it exists and is not a "
+       "folder (a file)"},
+      {"/dev/null",
+       "cannot create the output directory: it exists and is not a folder (a "
+       "character device)"},
+  };
+  for (const auto& [out, message] : refused) {
+    const CommandResult batch = smacfit("batch " + cases_dir().string() + " --out " + out);
+    EXPECT_EQ(batch.exit_status, 2) << out;
+    EXPECT_TRUE(contains(batch.err, "--out " + out + ": " + message)) << batch.err;
+  }
+  EXPECT_EQ(read_file(dir_ / "file"), "mine\n");
+  const CommandResult empty = smacfit("batch " + cases_dir().string() + " --out ''");
+  EXPECT_EQ(empty.exit_status, 2);
+  EXPECT_TRUE(contains(empty.err, "--out: an empty path")) << empty.err;
+}
+
 }  // namespace

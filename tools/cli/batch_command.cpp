@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 
 #include "core/limits.h"
 #include "tools/case/case_reader.h"
+#include "tools/case/input_text.h"
 #include "tools/case/unit_system.h"
 #include "tools/cli/batch_files.h"
 #include "tools/cli/cli_support.h"
@@ -260,7 +262,9 @@ int batch_exit_status(const std::vector<SummaryEntry>& entries) {
 // The command line's problems (the manifest's are the case list's).
 std::vector<std::string> option_problems(const BatchCommandOptions& options) {
   std::vector<std::string> problems;
-  if (options.output_dir.empty()) problems.push_back("--out: the output directory is required");
+  if (options.output_dir.empty()) {
+    problems.push_back("--out: an empty path; give the output directory");
+  }
   if (options.jobs < 1 || options.jobs > limits::kMaxThreads) {
     problems.push_back("--jobs: must be from 1 to " + std::to_string(limits::kMaxThreads));
   }
@@ -287,6 +291,20 @@ std::vector<std::string> option_problems(const BatchCommandOptions& options) {
   return problems;
 }
 
+// Creates the output directory; why it cannot be, or empty once it is there.
+std::string create_output_directory(const fs::path& dir) {
+  struct stat status {};
+  if (stat(dir.c_str(), &status) == 0 && !S_ISDIR(status.st_mode)) {
+    return "it exists and is not a folder (" +
+           std::string(S_ISREG(status.st_mode) ? "a file" : file_kind(status.st_mode)) + ")";
+  }
+  std::error_code error;
+  fs::create_directories(dir, error);
+  std::error_code status_error;
+  if (fs::is_directory(dir, status_error)) return "";
+  return error ? error.message() : "not a folder";
+}
+
 // Checks the output directory, locks it (creating it when it is not there) and reads what an
 // earlier run left of each case; the problems, when the batch must not run.
 std::vector<std::string> prepare_output_directory(const BatchCommandOptions& options,
@@ -300,9 +318,9 @@ std::vector<std::string> prepare_output_directory(const BatchCommandOptions& opt
   if (existed && !lock->lock(output_dir, &problem)) return {problem};
   std::vector<std::string> problems = output_directory_problems(options, cases, earlier);
   if (!problems.empty() || existed) return problems;
-  fs::create_directories(output_dir, error);
-  if (!fs::is_directory(output_dir, error)) {
-    return {options.output_dir + ": cannot create the output directory"};
+  if (const std::string why = create_output_directory(output_dir); !why.empty()) {
+    return {"--out " + printable(options.output_dir) +
+            ": cannot create the output directory: " + why};
   }
   if (!lock->lock(output_dir, &problem)) return {problem};
   return {};

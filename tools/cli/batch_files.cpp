@@ -15,6 +15,8 @@
 #include <system_error>
 
 #include "tools/case/case_reader.h"
+#include "tools/case/input_text.h"
+#include "tools/cli/cli_support.h"
 #include "tools/cli/output_files.h"
 
 namespace smacfit {
@@ -72,6 +74,31 @@ std::string recorded_file_problem(const fs::path& path, const std::string& sha25
   return "";
 }
 
+// A file a case names (its site.survey) that is one of the batch's outputs: read before any case
+// runs, from each case's document, so that a case with other problems (which fails, while the
+// summary is still written) is covered too.
+void named_file_problems(const std::vector<BatchCase>& cases, const std::vector<fs::path>& outputs,
+                         std::vector<std::string>* problems) {
+  std::map<FileId, std::string> written;
+  for (const fs::path& output : outputs) {
+    if (const auto id = file_id(output.string())) written.emplace(*id, output.string());
+  }
+  if (written.empty()) return;
+  for (const BatchCase& c : cases) {
+    for (const CaseNamedFile& input : case_named_files_at(c.path)) {
+      const auto id = file_id(input.path);
+      const auto output = id ? written.find(*id) : written.end();
+      if (output == written.end()) continue;
+      Diagnostic problem = input.where;
+      problem.message = printable(input.path) + " is the batch's output " +
+                        printable(output->second) +
+                        " (the same file), which the batch would replace; an input is never "
+                        "overwritten: choose an --out that holds no file a case reads";
+      problems->push_back(problem.to_string());
+    }
+  }
+}
+
 void same_file_problems(const BatchCommandOptions& options, const std::vector<BatchCase>& cases,
                         const std::optional<FileId>& out_id, std::vector<std::string>* problems) {
   const fs::path out(options.output_dir);
@@ -105,6 +132,7 @@ void same_file_problems(const BatchCommandOptions& options, const std::vector<Ba
                         "--out outside the case's folder, or give the case another name=NAME in "
                         "a manifest");
   }
+  named_file_problems(cases, outputs, problems);
 }
 
 void foreign_file_problems(const fs::path& out, const std::vector<BatchCase>& cases,
