@@ -749,6 +749,34 @@ TEST_F(BatchCliTest, ACaseWhoseSurveyIsAnOutputOfTheBatchIsRefused) {
   EXPECT_EQ(listing(out), before);
 }
 
+// probe 32, 5: a directory's `.yaml` entry that is a FIFO, a dangling link, a link to a device or
+// a directory was skipped, and its case silently dropped out of the study.
+TEST_F(BatchCliTest, ACaseEntryThatIsNoRegularFileIsAnError) {
+  write_cases({{"a.yaml", kBrakingCase}});
+  ASSERT_EQ(mkfifo((cases_dir() / "pipe.yaml").c_str(), 0600), 0);
+  fs::create_symlink("gone.yaml", cases_dir() / "dangling.yaml");
+  fs::create_symlink("/dev/null", cases_dir() / "null.yaml");
+  fs::create_directories(cases_dir() / "dir.yaml");
+  fs::create_directories(cases_dir() / "notes");  // no case's name: not a case
+  const fs::path out = dir_ / "out";
+  for (const std::string& input : {cases_dir().string(), "'" + cases_dir().string() + "/*'"}) {
+    const CommandResult batch = smacfit("batch " + input + " --out " + out.string());
+    EXPECT_EQ(batch.exit_status, 2) << input;
+    const std::string dir = cases_dir().string() + "/";
+    EXPECT_TRUE(contains(batch.err, dir + "pipe.yaml: a pipe, not a case file")) << batch.err;
+    EXPECT_TRUE(contains(batch.err,
+                         dir + "dangling.yaml: a symbolic link to gone.yaml, which does not exist"))
+        << batch.err;
+    EXPECT_TRUE(contains(batch.err, dir + "null.yaml: a symbolic link to /dev/null, which is a "
+                                          "character device, not a case file"))
+        << batch.err;
+    EXPECT_TRUE(contains(batch.err, dir + "dir.yaml: a directory, not a case file")) << batch.err;
+    EXPECT_FALSE(contains(batch.err, "notes")) << batch.err;
+    EXPECT_TRUE(contains(batch.err, "nothing was run or written")) << batch.err;
+    EXPECT_FALSE(fs::exists(out)) << input;
+  }
+}
+
 // probe 32, 4: `--out FILE` and `--out /dev/null` said "cannot create the output directory",
 // without a reason; `--out ''` that the directory is required.
 TEST_F(BatchCliTest, AnOutputDirectoryThatCannotBeMadeSaysWhy) {

@@ -49,28 +49,66 @@ std::string reserved_name_message(const std::string& name) {
          "case)";
 }
 
+// What a directory's or a glob's entry named like a case is when it is not a regular file (a
+// FIFO, a directory, a link to nothing or to a device), or empty when it is one: such an entry
+// is an error, not skipped, so that no case drops out of a study unseen.
+std::string not_a_case_file(const fs::path& path) {
+  const auto system_text = [] { return std::error_code(errno, std::generic_category()).message(); };
+  struct stat status {};
+  if (lstat(path.c_str(), &status) != 0) return "cannot be read: " + system_text();
+  std::string link;
+  if (S_ISLNK(status.st_mode)) {
+    std::error_code error;
+    link = "a symbolic link to " + fs::read_symlink(path, error).string();
+    if (stat(path.c_str(), &status) != 0) {
+      return link + ", which " +
+             (errno == ENOENT ? std::string("does not exist") : "cannot be read: " + system_text());
+    }
+  }
+  if (S_ISREG(status.st_mode)) return "";
+  const std::string kind(file_kind(status.st_mode));
+  return (link.empty() ? kind : link + ", which is " + kind) + ", not a case file";
+}
+
 // The files of one command-line input, sorted by name.
 std::vector<std::string> expand_input(const std::string& input,
                                       std::vector<std::string>* problems) {
   std::vector<std::string> paths;
   std::error_code error;
   if (is_glob_pattern(input)) {
+    const std::size_t problems_before = problems->size();
     glob_t matches{};
     if (glob(input.c_str(), 0, nullptr, &matches) == 0) {
       for (std::size_t i = 0; i < matches.gl_pathc; ++i) {
         const fs::path path(matches.gl_pathv[i]);
-        if (fs::is_regular_file(path, error)) paths.push_back(path.string());
+        if (fs::is_regular_file(path, error)) {
+          paths.push_back(path.string());
+        } else if (is_case_file(path)) {
+          problems->push_back(path.string() + ": " + not_a_case_file(path));
+        }
       }
     }
     globfree(&matches);
-    if (paths.empty()) problems->push_back(input + ": no case file matches this pattern");
+    if (paths.empty() && problems->size() == problems_before) {
+      problems->push_back(input + ": no case file matches this pattern");
+    }
   } else if (fs::is_directory(input, error)) {
+    std::vector<fs::path> entries;
     for (const fs::directory_entry& entry : fs::directory_iterator(input, error)) {
-      if (entry.is_regular_file(error) && is_case_file(entry.path())) {
-        paths.push_back(entry.path().string());
+      if (is_case_file(entry.path())) entries.push_back(entry.path());
+    }
+    std::sort(entries.begin(), entries.end());
+    const std::size_t problems_before = problems->size();
+    for (const fs::path& entry : entries) {
+      if (const std::string kind = not_a_case_file(entry); kind.empty()) {
+        paths.push_back(entry.string());
+      } else {
+        problems->push_back(entry.string() + ": " + kind);
       }
     }
-    if (paths.empty()) problems->push_back(input + ": no .yaml, .yml or .json case file here");
+    if (paths.empty() && problems->size() == problems_before) {
+      problems->push_back(input + ": no .yaml, .yml or .json case file here");
+    }
   } else if (fs::exists(input, error)) {
     paths.push_back(input);
   } else {
