@@ -2,20 +2,15 @@
 // core/crash3_damage.cpp. Internal to the estimator: not part of its interface.
 #pragma once
 
-#include <iomanip>
-#include <sstream>
 #include <string>
 
 #include "core/scenario.h"
+#include "core/units.h"
 
 namespace smacfit::crash3_text {
 
-// A number with a fixed count of decimals.
-inline std::string fixed(double value, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
-}
+// A number with a fixed count of decimals, never "-0.00" (core/units.h fixed_text).
+inline std::string fixed(double value, int decimals) { return fixed_text(value, decimals); }
 
 // An angle given in radians, shown in degrees ("12.5 deg").
 inline std::string degrees(double radians, int decimals = 1) {

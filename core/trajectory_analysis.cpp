@@ -7,21 +7,17 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <sstream>
 
 #include "core/planar.h"
+#include "core/units.h"
 
 namespace smacfit {
 
 namespace {
 
-std::string fixed(double value, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
-}
+// Never "-0.00" (core/units.h fixed_text).
+std::string fixed(double value, int decimals) { return fixed_text(value, decimals); }
 
 std::string degrees(double radians, int decimals = 1) {
   return fixed(radians * kRadToDeg, decimals) + " deg";

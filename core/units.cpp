@@ -224,12 +224,30 @@ std::size_t parse_leading_number(std::string_view text, double* value) {
   return static_cast<std::size_t>(ptr - text.data());
 }
 
+// `text`, a number as a stream wrote it, without the sign of a value that shows as zero ("-0",
+// "-0.00", "-0e+00").
+std::string unsigned_zero(std::string text) {
+  const std::size_t exponent = text.find_first_of("eE");
+  const std::string_view mantissa = std::string_view(text).substr(0, exponent);
+  if (!mantissa.empty() && mantissa.front() == '-' &&
+      mantissa.find_first_not_of("-0.") == std::string_view::npos) {
+    text.erase(0, 1);
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string number_text(double value) {
   std::ostringstream text;
   text << std::setprecision(6) << value;
-  return text.str();
+  return unsigned_zero(text.str());
+}
+
+std::string fixed_text(double value, int decimals) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(decimals) << value;
+  return unsigned_zero(text.str());
 }
 
 std::string dimension_name(Dimension dimension) {

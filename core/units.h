@@ -42,8 +42,15 @@ enum class Dimension {
 // Human-readable name of the dimension with its SI unit, e.g. "length (m)".
 std::string dimension_name(Dimension dimension);
 
-// A number as the messages and summaries print it: 6 significant digits ("2.8", "1.2e+06").
+// A number as the messages and summaries print it: 6 significant digits ("2.8", "1.2e+06"); a
+// negative zero without its sign ("0").
 std::string number_text(double value);
+
+// A number with a fixed count of decimals, as every text, Markdown and HTML output prints one
+// (fixed_text(8.8049, 2) = "8.80"): a value that rounds to zero is written without a sign
+// ("0.00", never "-0.00"), as the sign of a figure too small to show says nothing a reader could
+// use. The JSON keeps the number itself.
+std::string fixed_text(double value, int decimals);
 
 // The same with its indefinite article, e.g. "a length (m)", "an impulse (N s)".
 std::string dimension_with_article(Dimension dimension);

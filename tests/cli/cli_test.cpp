@@ -86,6 +86,15 @@ TEST_F(CliTest, FitAndBatchTakeASeed) {
             9);
 }
 
+// Was: the barrier case's delta-V table printed "PDOF -0.00" (a computed -0.0): a figure that
+// shows as zero has no sign in the printed summary.
+TEST_F(CliTest, SimulateSummaryPrintsNoNegativeZero) {
+  const CommandResult r = smacfit("simulate " + bundled("barrier-35mph.yaml"));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("PDOF (deg)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("-0.00"), std::string::npos) << r.out;
+}
+
 TEST_F(CliTest, SimulateWritesTheSpecResultObject) {
   const fs::path json_path = dir_ / "result.json";
   const CommandResult r = smacfit("simulate " + bundled("spin-out-gravel-shoulder.yaml") +

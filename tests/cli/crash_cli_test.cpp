@@ -288,6 +288,18 @@ TEST_F(CrashCliTest, HelpListsTheCommands) {
   EXPECT_NE(stiffness.out.find("5 mph"), std::string::npos);
 }
 
+// Was: "restitution e = -0.00" for `--restitution -0`. A figure that shows as zero has no sign in
+// the text report and the HTML page; the JSON keeps the number.
+TEST_F(CrashCliTest, ANegativeZeroIsPrintedWithoutItsSign) {
+  const fs::path html_path = dir_ / "crash.html";
+  const CommandResult r = smacfit("crash " + bundled("ricsac-01.yaml") +
+                                  " --restitution -0 --html " + html_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("restitution e = 0.00 "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("-0.00"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(html_path).find("restitution e = -0"), std::string::npos);
+}
+
 // ---- smacfit stiffness -----------------------------------------------------------------------
 
 TEST_F(CrashCliTest, StiffnessRoundTripOfDesignNoteG6) {

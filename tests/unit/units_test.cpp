@@ -318,5 +318,20 @@ TEST(Units, ShownUnitsOfEachSystem) {
   EXPECT_NEAR(0.254 * shown_crush_unit(UnitSystem::Us).per_si, 10.0, 1e-12);
 }
 
+// Was: "-0.00" and "-0" printed for a negative zero or a value that rounds to zero (`crash
+// --restitution -0`: "restitution e = -0.00"; `check` of `x: -0`: "x -0 m"). The one formatter
+// of fixed decimals and the messages' number drop the sign of what shows as zero, and only that.
+TEST(Units, ANumberThatShowsAsZeroHasNoSign) {
+  EXPECT_EQ(fixed_text(-0.0, 2), "0.00");
+  EXPECT_EQ(fixed_text(-0.004, 2), "0.00");
+  EXPECT_EQ(fixed_text(-0.4, 0), "0");
+  EXPECT_EQ(fixed_text(-0.006, 2), "-0.01");
+  EXPECT_EQ(fixed_text(8.8049, 2), "8.80");
+  EXPECT_EQ(fixed_text(-12.5, 1), "-12.5");
+  EXPECT_EQ(number_text(-0.0), "0");
+  EXPECT_EQ(number_text(-1e-7), "-1e-07");
+  EXPECT_EQ(number_text(-2.5), "-2.5");
+}
+
 }  // namespace
 }  // namespace smacfit

@@ -7,7 +7,7 @@
 
   // The histograms and the posterior's plots (report_plots.js, loaded before this script).
   const plots = window.smacfitPlots;
-  const { svgEl, niceStep, tickLabel } = plots;
+  const { svgEl, niceStep, fixed, tickLabel } = plots;
   const data = JSON.parse(document.getElementById('smacfit-result').textContent);
   const isFit = data.command === 'fit';
   const scene = data.scene || {};
@@ -28,12 +28,12 @@
     for (const child of children || []) node.appendChild(child);
     return node;
   }
-  // A number with `digits` decimals; never "-0.00" (a value that rounds to zero has no sign).
+  // A number with `digits` decimals; never "-0.00" (a value that rounds to zero has no sign,
+  // report_plots.js fixed).
   function fmt(value, digits) {
     if (value === null || value === undefined || Number.isNaN(value)) return 'n/a';
     if (typeof value !== 'number') return String(value);
-    const text = value.toFixed(digits === undefined ? 2 : digits);
-    return Number(text) === 0 ? text.replace('-', '') : text;
+    return fixed(value, digits === undefined ? 2 : digits);
   }
   function cell(text, cls) {
     return el('td', { class: cls || 'num', text: text });

@@ -33,9 +33,15 @@ window.smacfitPlots = (function () {
     const f = raw / base;
     return (f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10) * base;
   }
+  // A number with `decimals` decimals, never "-0.00": a value that rounds to zero (a tick summed
+  // up to -1e-17) has no sign, as core/units.h fixed_text writes it.
+  function fixed(value, decimals) {
+    const text = value.toFixed(decimals);
+    return Number(text) === 0 ? text.replace('-', '') : text;
+  }
   function tickLabel(value, step) {
     const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
-    return value.toFixed(decimals);
+    return fixed(value, decimals);
   }
   // A text's advance width in px, estimated generously (DejaVu Sans averages about 0.62 em, bold
   // 10 % wider), as tools/report/label_placement.h does for the scene.
@@ -299,6 +305,6 @@ window.smacfitPlots = (function () {
     return clashes;
   }
 
-  return { svgEl: svgEl, niceStep: niceStep, tickLabel: tickLabel, histogram: histogram, posterior: posterior,
+  return { svgEl: svgEl, niceStep: niceStep, fixed: fixed, tickLabel: tickLabel, histogram: histogram, posterior: posterior,
            textOverlaps: textOverlaps, labelBarOverlaps: labelBarOverlaps };
 }());

@@ -6,6 +6,7 @@
 #include "tools/case/case_summary.h"
 #include "tools/case/input_text.h"
 #include "tools/report/results_json.h"
+#include "tools/report/text_format.h"
 #include "tools/report/warning_text.h"
 
 namespace smacfit {
@@ -30,7 +31,7 @@ std::string unit_header(const ShownUnit& unit, std::size_t si_width) {
   return text;
 }
 
-// The crush of every damaged side (the stream fixed, two decimals).
+// The crush of every damaged side, two decimals.
 void crush_table(std::ostream& out, const SimulationResult& result, const SummaryUnits& u) {
   const double k = u.crush.per_si;
   const std::string c = " (" + std::string(u.crush.name) + ")";
@@ -41,13 +42,13 @@ void crush_table(std::ostream& out, const SimulationResult& result, const Summar
       const SideCrush& d = v.crush[side];
       if (!d.damaged) continue;
       out << std::left << std::setw(10) << v.id << ' ' << std::setw(6) << kSideNames[side]
-          << std::right << std::setw(15) << d.max_crush * k << std::setw(14) << d.max_residual * k
-          << std::setw(19) << d.width * k << "  ";
+          << std::right << std::setw(15) << fixed(d.max_crush * k, 2) << std::setw(14)
+          << fixed(d.max_residual * k, 2) << std::setw(19) << fixed(d.width * k, 2) << "  ";
       if (d.has_profile) {
-        for (double depth : d.profile) out << ' ' << depth * k;
+        for (double depth : d.profile) out << ' ' << fixed(depth * k, 2);
       } else {
-        out << " none (damaged width below " << kMinimumProfileWidth * k << " " << u.crush.name
-            << ")";
+        out << " none (damaged width below " << fixed(kMinimumProfileWidth * k, 2) << " "
+            << u.crush.name << ")";
       }
       out << '\n';
     }
@@ -55,23 +56,24 @@ void crush_table(std::ostream& out, const SimulationResult& result, const Summar
 }
 
 // The contacts, each vehicle's delta-V and primary separation (and a later last contact), the
-// crush and the collision energy (the stream fixed, two decimals).
+// crush and the collision energy (two decimals; times of contact three, energies none).
 void contact_summary(std::ostream& out, const CaseFile& case_file, const SimulationResult& result,
                      const SummaryUnits& u) {
   const std::string speed = " (" + std::string(u.speed.name) + ")";
   out << "\nContacts:";
   for (const ContactInterval& c : result.contacts) {
     out << "  " << body_id(result, c.vehicle_a) << "-" << body_id(result, c.vehicle_b) << " "
-        << std::setprecision(3) << c.start << " to " << c.end << " s;";
+        << fixed(c.start, 3) << " to " << fixed(c.end, 3) << " s;";
   }
   // The separation is the primary one (the end of the primary collision, which departure
   // evidence is compared with); the end of a later collision is listed under its own name.
-  out << std::setprecision(2) << "\n\nvehicle    delta-V" << speed << "  PDOF (deg)  "
+  out << "\n\nvehicle    delta-V" << speed << "  PDOF (deg)  "
       << "primary separation: time (s)  speed" << speed << "  direction (deg)  yaw rate (deg/s)\n";
   auto print_state = [&out, &u](const SeparationState& s, int time_width) {
-    out << std::setw(time_width) << s.time << std::setw(13) << s.speed() * u.speed.per_si
-        << std::setw(17) << s.direction() * kRadToDeg << std::setw(18)
-        << s.state.yaw_rate * kRadToDeg << '\n';
+    out << std::setw(time_width) << fixed(s.time, 2) << std::setw(13)
+        << fixed(s.speed() * u.speed.per_si, 2) << std::setw(17)
+        << fixed(s.direction() * kRadToDeg, 2) << std::setw(18)
+        << fixed(s.state.yaw_rate * kRadToDeg, 2) << '\n';
   };
   bool later_contacts = false;
   for (std::size_t i = 0; i < result.vehicles.size(); ++i) {
@@ -79,7 +81,7 @@ void contact_summary(std::ostream& out, const CaseFile& case_file, const Simulat
     if (!v.contact || case_file.scenario.vehicles[i].fixed) continue;
     later_contacts = later_contacts || last_contact_is_later(v);
     out << std::left << std::setw(10) << v.id << std::right << std::setw(14)
-        << v.delta_v * u.speed.per_si << std::setw(12) << v.pdof * kRadToDeg;
+        << fixed(v.delta_v * u.speed.per_si, 2) << std::setw(12) << fixed(v.pdof * kRadToDeg, 2);
     if (v.primary_separation.valid) {
       print_state(v.primary_separation, 30);
     } else {
@@ -97,10 +99,9 @@ void contact_summary(std::ostream& out, const CaseFile& case_file, const Simulat
     }
   }
   crush_table(out, result, u);
-  out << "\nCollision energy: " << std::setprecision(0) << result.energy.crush
-      << " J absorbed in crush, " << result.energy.friction << " J by inter-vehicle friction, "
-      << result.energy.restitution << " J returned by restitution\n"
-      << std::setprecision(2);
+  out << "\nCollision energy: " << fixed(result.energy.crush, 0) << " J absorbed in crush, "
+      << fixed(result.energy.friction, 0) << " J by inter-vehicle friction, "
+      << fixed(result.energy.restitution, 0) << " J returned by restitution\n";
 }
 
 }  // namespace
@@ -112,17 +113,17 @@ std::string simulation_summary(const CaseFile& case_file, const SimulationResult
   const Scenario& scenario = case_file.scenario;
   std::ostringstream out;
   out << "smacfit simulate: " << scenario.name << " (" << printable(case_file.path) << ")\n";
-  out << std::fixed << std::setprecision(2);
-  out << "Run ended at t = " << result.end_time << " s after " << result.steps
-      << " steps (trajectory dt " << scenario.simulation.dt_trajectory << " s)\n\n";
+  out << "Run ended at t = " << fixed(result.end_time, 2) << " s after " << result.steps
+      << " steps (trajectory dt " << fixed(scenario.simulation.dt_trajectory, 2) << " s)\n\n";
   out << "vehicle    stopped  time (s)     X" << unit_header(u.length, 4) << "     Y"
       << unit_header(u.length, 4) << "  heading (deg)  path" << unit_header(u.length, 4) << "\n";
   for (const VehicleOutcome& v : result.vehicles) {
     const VehicleState& s = v.final_state;
     out << std::left << std::setw(10) << v.id << ' ' << std::setw(7) << (v.at_rest ? "yes" : "NO")
-        << std::right << std::setw(10) << v.rest_time << std::setw(10) << s.position.x() * k
-        << std::setw(10) << s.position.y() * k << std::setw(15) << s.heading * kRadToDeg
-        << std::setw(10) << v.path_length * k << '\n';
+        << std::right << std::setw(10) << fixed(v.rest_time, 2) << std::setw(10)
+        << fixed(s.position.x() * k, 2) << std::setw(10) << fixed(s.position.y() * k, 2)
+        << std::setw(15) << fixed(s.heading * kRadToDeg, 2) << std::setw(10)
+        << fixed(v.path_length * k, 2) << '\n';
   }
   if (result.contact) contact_summary(out, case_file, result, u);
   const std::string extensions = describe_extension_results(scenario, result, units);
@@ -132,7 +133,7 @@ std::string simulation_summary(const CaseFile& case_file, const SimulationResult
   for (const VehicleOutcome& v : result.vehicles) {
     if (!v.at_rest) {
       out << "\nWarning: " << v.id
-          << " was still moving at max_time = " << scenario.simulation.max_time
+          << " was still moving at max_time = " << fixed(scenario.simulation.max_time, 2)
           << " s; its final state is not a rest position.\n";
     }
   }

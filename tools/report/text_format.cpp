@@ -1,20 +1,10 @@
 #include "tools/report/text_format.h"
 
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 
 namespace smacfit {
 
-std::string fixed(double value, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  std::string text = out.str();
-  // A value that rounds to zero is written "0.00", never "-0.00": the sign of a figure too small
-  // to show says nothing a reader could use.
-  if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
-  return text;
-}
+std::string fixed(double value, int decimals) { return fixed_text(value, decimals); }
 
 std::string markdown_table_head(const std::vector<std::string>& columns) {
   std::string header = "|";

@@ -11,7 +11,8 @@
 namespace smacfit {
 
 // `value` with a fixed number of decimals, e.g. fixed(8.8049, 2) = "8.80"; a value that rounds to
-// zero without a sign (fixed(-0.001, 2) = "0.00").
+// zero without a sign (fixed(-0.001, 2) = "0.00"): core/units.h fixed_text, the one formatter of
+// every output's fixed decimals.
 std::string fixed(double value, int decimals);
 
 // The smallest of 1, 2, 5 x 10^n that is at least `raw` (a grid or tick step); 1 for raw <= 0.
