@@ -2,10 +2,12 @@
 // unknowns, uncertain inputs and model uncertainty, each problem at the case format's path.
 #include "fit/fit_spec.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 
 #include "core/limits.h"
@@ -145,6 +147,15 @@ void check_settings(Checks& checks, const FitSpec& spec) {
 }
 
 }  // namespace
+
+std::optional<std::uint64_t> seed_from_text(std::string_view text) {
+  // A whole number as the case's reader takes one (an int64 in decimal, all of the text), >= 0.
+  std::int64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [next, code] = std::from_chars(text.data(), end, value);
+  if (text.empty() || code != std::errc() || next != end || value < 0) return std::nullopt;
+  return static_cast<std::uint64_t>(value);
+}
 
 std::vector<Problem> FitSpec::validate() const {
   Checks checks;

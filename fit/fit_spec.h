@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/problem.h"
@@ -67,6 +68,15 @@ struct PosteriorSpec {
   std::optional<int> walkers;         // unset: the default
   std::optional<std::uint64_t> seed;  // default: fit.random_seed
 };
+
+// The largest seed (fit.random_seed, fit.posterior.seed): 2^63 - 1, the largest whole number a
+// case's reader takes.
+inline constexpr std::uint64_t kMaxRandomSeed = 9223372036854775807u;
+
+// A seed written as text, the one rule of fit.random_seed, fit.posterior.seed, a manifest's
+// `seed=` and `--seed`: a whole number in decimal digits (no "+", no "0x"), 0 to kMaxRandomSeed;
+// nullopt for any other text ("-1", "18446744073709551616", "0x10", "1e3", "").
+std::optional<std::uint64_t> seed_from_text(std::string_view text);
 
 struct FitSpec {
   // Empty means the default: the start speed of every vehicle, 0 .. 60 m/s.

@@ -615,7 +615,7 @@ TEST_F(BatchCliTest, ACaseThatReachesTheTimeoutIsRecordedAsNotConvergedAndTheBat
 
   const CommandResult bad = smacfit(command + " --timeout -1");
   EXPECT_EQ(bad.exit_status, 2);
-  EXPECT_TRUE(contains(bad.err, "--timeout: must be from 0.001 to 604800 s")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "--timeout -1: must be 0.001 to 604800 s")) << bad.err;
 }
 
 // "Never lose the evidence" 14: `--manifest FIFO` waited for a writer forever; a manifest of

@@ -1,12 +1,15 @@
 // The `smacfit` command as a user runs it: exit statuses, output files, determinism.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/support/cli_harness.h"
 
@@ -93,6 +96,146 @@ TEST_F(CliTest, SimulateSummaryPrintsNoNegativeZero) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.out.find("PDOF (deg)"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("-0.00"), std::string::npos) << r.out;
+}
+
+// ---- The options' values ------------------------------------------------------------------
+
+class OptionValueTest : public CliTest {
+ protected:
+  // `command` (its --json, when it writes one, in the test's directory) refused before it runs.
+  void expect_refused(const std::string& command, const std::string& expected) {
+    SCOPED_TRACE(command);
+    const fs::path json = dir_ / "out.json";
+    const std::string line = replaced_all(command, "JSON", json.string());
+    const CommandResult r = smacfit(line);
+    EXPECT_EQ(r.exit_status, 2) << r.err;
+    EXPECT_NE(r.err.find("smacfit: " + expected + "\n"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("not in range"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(fs::exists(json));
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+  }
+
+  static std::string replaced_all(std::string text, const std::string& from,
+                                  const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos;
+         at = text.find(from, at + to.size())) {
+      text.replace(at, from.size(), to);
+    }
+    return text;
+  }
+
+  std::string braking() const {
+    const fs::path path = dir_ / "braking.yaml";
+    if (!fs::exists(path)) {
+      write_file(path, smacfit::testing::test_case_text("straight-braking.yaml"));
+    }
+    return path.string();
+  }
+
+  std::string batch() const { return "batch " + braking() + " --out " + (dir_ / "out").string(); }
+};
+
+// Was: `--optimizer ''`, `--restitution ''` and `--timeout ''` were taken as no option at all,
+// exit 0. No option takes an empty value.
+TEST_F(OptionValueTest, AnEmptyValueIsRefusedNamingTheOption) {
+  const std::string fit = "fit " + braking() + " --json JSON";
+  const std::string crash = "crash " + bundled("ricsac-01.yaml") + " --json JSON";
+  const std::string stiffness = "stiffness --speed 13 --crush 0.5 --width 1.5 --json JSON";
+  for (const auto& [command, option] : std::vector<std::pair<std::string, std::string>>{
+           {fit + " --optimizer ''", "--optimizer"},
+           {fit + " --threads ''", "--threads"},
+           {fit + " --monte-carlo ''", "--monte-carlo"},
+           {fit + " --posterior ''", "--posterior"},
+           {fit + " --seed ''", "--seed"},
+           {fit + " --units ''", "--units"},
+           {crash + " --restitution ''", "--restitution"},
+           {crash + " --units ''", "--units"},
+           {"check " + braking() + " --json JSON --units ''", "--units"},
+           {"simulate " + braking() + " --json JSON --units ''", "--units"},
+           {batch() + " --timeout ''", "--timeout"},
+           {batch() + " --optimizer ''", "--optimizer"},
+           {batch() + " --jobs ''", "--jobs"},
+           {batch() + " --seed ''", "--seed"},
+           {batch() + " --manifest ''", "--manifest"},
+           {"batch '' --out " + (dir_ / "out").string(), "INPUT"},
+           {stiffness + " --no-damage-speed 2.2 --mass ''", "--mass"},
+           {stiffness + " --mass 1500 --no-damage-speed ''", "--no-damage-speed"},
+           {stiffness + " --mass 1500 --no-damage-speed 2.2 --units ''", "--units"},
+           {"check '' --json JSON", "CASE"},
+           {"report '' --svg JSON", "RESULT"},
+       }) {
+    expect_refused(command, option + ": an empty value");
+  }
+}
+
+// Was: `--threads 0` said "Value 0 not in range 0.000000 to 17976931348623157...000000" (309
+// digits), a range the option does not have, without "smacfit: ". Every numeric option says
+// its own range (cases/case-format.md, "Limits").
+TEST_F(OptionValueTest, ANumberOutOfItsRangeIsToldWithTheRange) {
+  const std::string fit = "fit " + braking() + " --json JSON";
+  const std::string crash = "crash " + bundled("ricsac-01.yaml") + " --json JSON";
+  for (const auto& [command, expected] : std::vector<std::pair<std::string, std::string>>{
+           {fit + " --threads 0", "--threads 0: must be 1 to 256"},
+           {fit + " --threads 257", "--threads 257: must be 1 to 256"},
+           {fit + " --threads 0x10", "--threads 0x10: not a whole number; must be 1 to 256"},
+           {fit + " --threads 2.5", "--threads 2.5: not a whole number; must be 1 to 256"},
+           {fit + " --monte-carlo -1", "--monte-carlo -1: must be 0 to 10000"},
+           {fit + " --monte-carlo 100000", "--monte-carlo 100000: must be 0 to 10000"},
+           {fit + " --posterior -3",
+            "--posterior -3: must be auto or a whole number from 0 to "
+            "1000000"},
+           {fit + " --units metric", "--units metric: must be si or us"},
+           {batch() + " --jobs 0", "--jobs 0: must be 1 to 256"},
+           {batch() + " --threads 0", "--threads 0: must be 1 to 256"},
+           {batch() + " --monte-carlo -1", "--monte-carlo -1: must be 0 to 10000"},
+           {batch() + " --timeout -1",
+            "--timeout -1: must be 0.001 to 604800 s (a week), or 0 for none"},
+           {batch() + " --timeout abc",
+            "--timeout abc: not a finite number; must be 0.001 to 604800 s (a week), or 0 for "
+            "none"},
+           {crash + " --restitution 1", "--restitution 1: must be >= 0 and < 1"},
+           {crash + " --restitution nan",
+            "--restitution nan: not a finite number; must be >= 0 "
+            "and < 1"},
+       }) {
+    expect_refused(command, expected);
+  }
+}
+
+// Was: `--seed -1`, `--seed 18446744073709551616` and `--seed 99999999999999999999999` ran with
+// seed 18446744073709551615, `--seed 0x10` with 16. `--seed` takes what fit.random_seed takes:
+// a whole number from 0 to 2^63 - 1 (fit/fit_spec.h seed_from_text), and so does a manifest's
+// seed=.
+TEST_F(OptionValueTest, ASeedIsWhatFitRandomSeedTakes) {
+  const std::string fit = "fit " + braking() + " --json JSON";
+  for (const std::string seed : {"-1", "18446744073709551616", "99999999999999999999999", "0x10",
+                                 "+5", "1e3", "9223372036854775808"}) {
+    const std::string expected =
+        "--seed " + seed + ": must be a whole number from 0 to 9223372036854775807";
+    expect_refused(fit + " --seed " + seed, expected + ", as fit.random_seed");
+    expect_refused(batch() + " --seed " + seed, expected + ", as fit.random_seed");
+  }
+  const fs::path json = dir_ / "fit.json";
+  ASSERT_EQ(smacfit("fit " + braking() + " --seed 9223372036854775807 --json " + json.string())
+                .exit_status,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(json))["run"]["random_seed"].get<std::uint64_t>(),
+            9223372036854775807u);
+  // The case and the manifest draw the line at the same place.
+  const std::string text = read_file(braking());
+  ASSERT_NE(text.find("fit:\n"), std::string::npos);
+  const fs::path big = dir_ / "big-seed.yaml";
+  write_file(big, replaced_all(text, "fit:\n", "fit:\n  random_seed: 9223372036854775808\n"));
+  EXPECT_EQ(smacfit("check " + big.string()).exit_status, 2);
+  const fs::path manifest = dir_ / "manifest.txt";
+  write_file(manifest, braking() + " seed=9223372036854775808\n");
+  const CommandResult listed =
+      smacfit("batch --manifest " + manifest.string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(listed.exit_status, 2);
+  EXPECT_NE(listed.err.find("seed: must be a whole number from 0 to 9223372036854775807"),
+            std::string::npos)
+      << listed.err;
 }
 
 TEST_F(CliTest, SimulateWritesTheSpecResultObject) {

@@ -203,7 +203,8 @@ TEST_F(RobustnessCliTest, FitStartsAndMonteCarloSamplesAreLimited) {
   const CommandResult samples =
       smacfit("fit " + write_case(ricsac(), "ok.yaml") + " --monte-carlo 100000");
   EXPECT_EQ(samples.exit_status, 2);
-  EXPECT_NE(samples.err.find("--monte-carlo: must be between 0 and 10000"), std::string::npos);
+  EXPECT_NE(samples.err.find("--monte-carlo 100000: must be 0 to 10000"), std::string::npos)
+      << samples.err;
 }
 
 TEST_F(RobustnessCliTest, TooManyVehiclesAreRefused) {

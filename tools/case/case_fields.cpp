@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "core/limits.h"
+#include "fit/fit_spec.h"
 #include "tools/case/case_parser.h"
 #include "tools/case/input_text.h"
 #include "tools/case/unit_hints.h"
@@ -477,15 +478,14 @@ std::optional<bool> CaseParser::read_bool(const Field& field) {
   return std::nullopt;
 }
 
-// A seed at `field`: a whole number >= 0 (its type is unsigned), or nullopt (reported).
+// A seed at `field`: a whole number >= 0 (its type is unsigned), or nullopt (reported). The
+// rule is every seed's (fit/fit_spec.h seed_from_text, which `--seed` and a manifest's `seed=`
+// follow too); a whole number it refuses is a negative one.
 std::optional<std::uint64_t> CaseParser::read_seed(const Field& field) {
-  const auto value = read_integer(field);
-  if (!value) return std::nullopt;
-  if (*value < 0) {
-    error(field, "must be >= 0, got " + field.node.Scalar());
-    return std::nullopt;
-  }
-  return static_cast<std::uint64_t>(*value);
+  if (!read_integer(field)) return std::nullopt;
+  const std::optional<std::uint64_t> seed = seed_from_text(field.node.Scalar());
+  if (!seed) error(field, "must be >= 0, got " + field.node.Scalar());
+  return seed;
 }
 
 // A whole number as an int: one beyond an int's range as the nearest it holds, which is beyond

@@ -8,15 +8,18 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <system_error>
 #include <utility>
 
 #include "core/limits.h"
+#include "fit/fit_spec.h"
 #include "fit/fitter.h"
 #include "tools/case/case_text_checks.h"
 #include "tools/case/input_text.h"
@@ -152,21 +155,23 @@ std::string set_manifest_option(const std::string& key, const std::string& value
     }
     if (is_reserved_case_name(value)) return reserved_name_message(value);
     batch_case->name = value;
-  } else if (key == "monte_carlo" || key == "seed") {
+  } else if (key == "seed") {
+    // What fit.random_seed and --seed take (fit/fit_spec.h seed_from_text).
+    const std::optional<std::uint64_t> seed = seed_from_text(value);
+    if (!seed) {
+      return "must be a whole number from 0 to " + std::to_string(kMaxRandomSeed) + ", got \"" +
+             value + "\"";
+    }
+    batch_case->random_seed = *seed;
+  } else if (key == "monte_carlo") {
     const bool digits =
         value.find_first_not_of("0123456789") == std::string::npos && value.size() <= 19;
     const unsigned long long number = digits ? std::stoull(value) : 0;
-    if (key == "seed") {
-      if (!digits) return "must be a whole number >= 0, got \"" + value + "\"";
-      batch_case->random_seed = number;
-    } else {
-      const auto most = static_cast<unsigned long long>(limits::kMaxMonteCarloSamples);
-      if (!digits || number > most) {
-        return "must be a whole number from 0 to " + std::to_string(most) + ", got \"" + value +
-               "\"";
-      }
-      batch_case->monte_carlo = static_cast<int>(number);
+    const auto most = static_cast<unsigned long long>(limits::kMaxMonteCarloSamples);
+    if (!digits || number > most) {
+      return "must be a whole number from 0 to " + std::to_string(most) + ", got \"" + value + "\"";
     }
+    batch_case->monte_carlo = static_cast<int>(number);
   } else if (key == "optimizer") {
     const std::string problem = optimizer_problem(value);
     if (!problem.empty()) return problem;

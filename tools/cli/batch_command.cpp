@@ -16,7 +16,6 @@
 #include <sstream>
 #include <thread>
 
-#include "core/limits.h"
 #include "tools/case/case_reader.h"
 #include "tools/case/input_text.h"
 #include "tools/case/unit_system.h"
@@ -265,21 +264,13 @@ std::vector<std::string> option_problems(const BatchCommandOptions& options) {
   if (options.output_dir.empty()) {
     problems.push_back("--out: an empty path; give the output directory");
   }
-  if (options.jobs < 1 || options.jobs > limits::kMaxThreads) {
-    problems.push_back("--jobs: must be from 1 to " + std::to_string(limits::kMaxThreads));
-  }
-  if (options.threads < 1 || options.threads > limits::kMaxThreads) {
-    problems.push_back("--threads: must be from 1 to " + std::to_string(limits::kMaxThreads));
-  }
-  if (options.monte_carlo < 0 || options.monte_carlo > limits::kMaxMonteCarloSamples) {
-    problems.push_back("--monte-carlo: must be from 0 to " +
-                       std::to_string(limits::kMaxMonteCarloSamples));
-  }
-  if (!(options.timeout_seconds == 0 || (options.timeout_seconds >= 1e-3 &&
-                                         options.timeout_seconds <= limits::kMaxFitWallSeconds))) {
-    problems.push_back("--timeout: must be from 0.001 to " +
-                       std::to_string(static_cast<long>(limits::kMaxFitWallSeconds)) +
-                       " s (a week), or 0 for none");
+  // The command line's rules (cli_support.h), for a caller that skipped it.
+  for (const std::string& problem :
+       {whole_number_problem("--jobs", options.jobs, kThreadsRange),
+        whole_number_problem("--threads", options.threads, kThreadsRange),
+        whole_number_problem("--monte-carlo", options.monte_carlo, kMonteCarloRange),
+        number_problem("--timeout", options.timeout_seconds, kTimeoutRange)}) {
+    if (!problem.empty()) problems.push_back(problem);
   }
   if (!options.optimizer.empty()) {
     FitOptions fit_options;

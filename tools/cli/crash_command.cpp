@@ -39,9 +39,11 @@ int run_crash_command(const std::string& case_path, const CrashCommandOptions& o
   const CaseReadResult read = read_case_file(case_path);
   if (!report_case_problems(read, case_path, err)) return kExitBadInput;
   if (!case_files_are_safe(read.case_file, crash_outputs(options), err)) return kExitBadInput;
-  if (!(options.restitution >= 0.0 && options.restitution < 1.0)) {
-    err << "smacfit: --restitution: must be >= 0 and < 1, got " << options.restitution
-        << "; nothing was written\n";
+  // The command line's rule (cli_support.h), for a caller that skipped it.
+  if (const std::string problem =
+          number_problem("--restitution", options.restitution, kRestitutionRange);
+      !problem.empty()) {
+    err << "smacfit: " << problem << "; nothing was written\n";
     return kExitBadInput;
   }
   const CaseFile& case_file = read.case_file;

@@ -4,7 +4,10 @@
 // unexpected internal error.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdint>
+#include <functional>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,22 +71,93 @@ bool command_is_known(int argc, char** argv, const std::vector<std::string>& com
   return false;
 }
 
+// Reads one value of an option from the text the command line gives (tools/cli/cli_support.h):
+// the problem, or empty when the option takes it.
+using ReadValue = std::function<std::string(const std::string& text)>;
+
+// An option (or a positional argument) whose every value `read` takes: a value it does not take
+// ends the parse with its problem ("--threads 0: must be 1 to 256"; exit 2, nothing run).
+CLI::Option* add_read_option(CLI::App* command, const std::string& name, const ReadValue& read,
+                             const std::string& description, const std::string& type_name) {
+  const auto callback = [read](const CLI::results_t& results) {
+    for (const std::string& text : results) {
+      const std::string problem = read(text);
+      if (!problem.empty()) throw CLI::ValidationError(problem);
+    }
+    return true;
+  };
+  return command->add_option(name, callback, description)->type_name(type_name);
+}
+
+// A text option or argument (a name, an input path): any text but an empty one.
+CLI::Option* add_text_option(CLI::App* command, const std::string& name, std::string* value,
+                             const std::string& description, const std::string& type_name) {
+  return add_read_option(
+      command, name,
+      [name, value](const std::string& text) { return read_text_option(name, text, value); },
+      description, type_name);
+}
+
+CLI::Option* add_whole_number_option(CLI::App* command, const std::string& name, int* value,
+                                     WholeNumberRange range, const std::string& description) {
+  return add_read_option(
+      command, name,
+      [name, value, range](const std::string& text) {
+        return read_whole_number_option(name, text, range, value);
+      },
+      description, "N");
+}
+
+CLI::Option* add_number_option(CLI::App* command, const std::string& name, double* value,
+                               const NumberRange& range, const std::string& description,
+                               const std::string& type_name) {
+  return add_read_option(
+      command, name,
+      [name, value, range](const std::string& text) {
+        return read_number_option(name, text, range, value);
+      },
+      description, type_name);
+}
+
+// --seed: what fit.random_seed takes, no more (fit/fit_spec.h seed_from_text).
+template <typename Seed>
+void add_seed_option(CLI::App* command, std::optional<Seed>* seed, const std::string& description) {
+  add_read_option(
+      command, "--seed",
+      [seed](const std::string& text) {
+        std::uint64_t value = 0;
+        std::string problem = read_seed_option("--seed", text, &value);
+        if (problem.empty()) *seed = static_cast<Seed>(value);
+        return problem;
+      },
+      description, "SEED");
+}
+
+// The case file of check, simulate, fit and crash.
+void add_case_argument(CLI::App* command, std::string* case_path) {
+  add_text_option(command, "CASE", case_path, "Case file (.yaml or .json)", "FILE")->required();
+}
+
 // --units si|us: the system of units of what the command prints, its text and Markdown reports,
 // its HTML page and its diagram (cases/case-format.md, "Display units"); without it the case's.
 // The JSON stays SI.
-void add_units_option(CLI::App* command, std::string* units) {
-  command
-      ->add_option("--units", *units,
-                   "Units of what is printed and of the Markdown, HTML and SVG outputs: si or us "
-                   "(ft, in, mph, lb, lbf, g); default: the case's `units`, else the system the "
-                   "case mostly writes. JSON stays SI")
-      ->check(CLI::IsMember({"si", "us"}));
+void add_units_option(CLI::App* command, std::string* units,
+                      const std::string& description =
+                          "Units of what is printed and of the Markdown, HTML and SVG outputs: si "
+                          "or us (ft, in, mph, lb, lbf, g); default: the case's `units`, else the "
+                          "system the case mostly writes. JSON stays SI") {
+  add_read_option(
+      command, "--units",
+      [units](const std::string& text) {
+        return read_choice_option("--units", text, {"si", "us"}, units);
+      },
+      description, "si|us");
 }
 
 void add_check(CLI::App& app, std::string* case_path, std::string* json_path, std::string* units) {
   CLI::App* command = app.add_subcommand(
       "check", "Validate a case file and print what was read, with units (exit 2 on problems)");
-  command->add_option("CASE", *case_path, "Case file (.yaml or .json)")->required();
+  add_case_argument(command, case_path);
   command->add_option("--json", *json_path,
                       "Write the case as read (SI, angles in degrees) with what would stop "
                       "`crash` and `fit` (format smacfit-result/1) to this file");
@@ -95,7 +169,7 @@ void add_simulate(CLI::App& app, SimulateCommandOptions* options) {
       "simulate",
       "Run the SMAC simulation from the case's start state to rest (or simulation.max_time) and "
       "print rest position, heading, time to rest and path length per vehicle");
-  command->add_option("CASE", options->case_path, "Case file (.yaml or .json)")->required();
+  add_case_argument(command, &options->case_path);
   command->add_option("--json", options->json_path,
                       "Write the result object (format smacfit-result/1) to this file");
   command->add_option("--trace", options->trace_path,
@@ -113,6 +187,21 @@ void add_simulate(CLI::App& app, SimulateCommandOptions* options) {
   add_units_option(command, &options->units);
 }
 
+// --posterior N|auto: `auto`, or a whole number of kept samples.
+std::string read_posterior_option(const std::string& text, FitCommandOptions* options) {
+  options->posterior_until_converged = text == "auto";
+  if (options->posterior_until_converged) {
+    options->posterior = 0;
+    return "";
+  }
+  if (read_whole_number_option("--posterior", text, kPosteriorRange, &options->posterior).empty()) {
+    return "";
+  }
+  return option_problem(
+      "--posterior", text,
+      "must be auto or a whole number from 0 to " + std::to_string(kPosteriorRange.high));
+}
+
 void add_fit(CLI::App& app, FitCommandOptions* options) {
   CLI::App* command = app.add_subcommand(
       "fit",
@@ -120,7 +209,7 @@ void add_fit(CLI::App& app, FitCommandOptions* options) {
       "the evidence; print and write the best fit with its uncertainty, the residual of every "
       "evidence item, the CRASH3 estimate beside it and alternative solutions. Exit 0 when "
       "converged, 3 when not (results still written)");
-  command->add_option("CASE", options->case_path, "Case file (.yaml or .json)")->required();
+  add_case_argument(command, &options->case_path);
   command->add_option("--json", options->json_path,
                       "Write the result object (format smacfit-result/1) to this file");
   command->add_option("--report", options->report_path,
@@ -132,34 +221,25 @@ void add_fit(CLI::App& app, FitCommandOptions* options) {
                       "Write the report (one self-contained HTML page: scene with a time slider, "
                       "time histories, unknowns, residuals, CRASH3) to this file");
   add_units_option(command, &options->units);
-  command
-      ->add_option("--monte-carlo", options->monte_carlo,
-                   "Re-fit N times with the evidence perturbed by its sigmas (and "
-                   "fit.uncertain inputs drawn from their ranges); report 5/50/95 % "
-                   "percentiles")
-      ->check(CLI::NonNegativeNumber);
-  command
-      ->add_option("--threads", options->threads,
-                   "Run starts and Monte Carlo samples on N threads (results identical for "
-                   "any N)")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--optimizer", options->optimizer,
-                      "Override fit.optimizer: auto, nlopt, ceres or an NLopt algorithm name");
-  command
-      ->add_option_function<std::string>(
-          "--posterior",
-          [options](const std::string& value) {
-            options->posterior_until_converged = value == "auto";
-            options->posterior = value == "auto" ? 0 : std::stoi(value);
-          },
-          "Sample the posterior of every unknown after the fit (ensemble MCMC), N kept samples, "
-          "or `auto`: until the chain has converged; its median and 16-84 % interval become the "
-          "headline (overrides fit.posterior.samples)")
-      ->type_name("N|auto")
-      ->check(CLI::IsMember({"auto"}) | (CLI::TypeValidator<int>() & CLI::NonNegativeNumber));
-  command->add_option("--seed", options->random_seed,
-                      "Replace the case's fit.random_seed (the starts, the Monte Carlo draws and "
-                      "the posterior's walkers follow from it)");
+  add_whole_number_option(command, "--monte-carlo", &options->monte_carlo, kMonteCarloRange,
+                          "Re-fit N times with the evidence perturbed by its sigmas (and "
+                          "fit.uncertain inputs drawn from their ranges); report 5/50/95 % "
+                          "percentiles (0 to 10000)");
+  add_whole_number_option(command, "--threads", &options->threads, kThreadsRange,
+                          "Run starts and Monte Carlo samples on N threads (results identical "
+                          "for any N; 1 to 256)");
+  add_text_option(command, "--optimizer", &options->optimizer,
+                  "Override fit.optimizer: auto, nlopt, ceres or an NLopt algorithm name", "NAME");
+  add_read_option(
+      command, "--posterior",
+      [options](const std::string& text) { return read_posterior_option(text, options); },
+      "Sample the posterior of every unknown after the fit (ensemble MCMC), N kept samples "
+      "(0 to 1000000), or `auto`: until the chain has converged; its median and 16-84 % "
+      "interval become the headline (overrides fit.posterior.samples)",
+      "N|auto");
+  add_seed_option(command, &options->random_seed,
+                  "Replace the case's fit.random_seed, a whole number from 0 to 2^63 - 1 (the "
+                  "starts, the Monte Carlo draws and the posterior's walkers follow from it)");
   command->add_option("--chain", options->chain_path,
                       "Write the posterior's kept samples to this file (CSV: step, walker, the "
                       "unknowns in SI, log-density)");
@@ -172,15 +252,16 @@ void add_crash(CLI::App& app, std::string* case_path, CrashCommandOptions* optio
       "centre, delta-V and PDOF from evidence.crush; separation velocities from "
       "evidence.departure or a trajectory analysis of evidence.rest; impact speeds by linear "
       "momentum where the impact courses allow it; consistency checks");
-  command->add_option("CASE", *case_path, "Case file (.yaml or .json)")->required();
+  add_case_argument(command, case_path);
   command->add_option("--json", options->json_path,
                       "Write the result object (format smacfit-result/1) to this file");
   command->add_option("--html", options->html_path,
                       "Write the report as one self-contained HTML page to this file");
   add_units_option(command, &options->units);
-  command->add_option("--restitution", options->restitution,
-                      "Coefficient of restitution e (0 <= e < 1) applied to the damage "
-                      "delta-V as (1 + e) (default 0: classic CRASH3, common velocity)");
+  add_number_option(command, "--restitution", &options->restitution, kRestitutionRange,
+                    "Coefficient of restitution e (0 <= e < 1) applied to the damage "
+                    "delta-V as (1 + e) (default 0: classic CRASH3, common velocity)",
+                    "E");
 }
 
 void add_stiffness(CLI::App& app, StiffnessCommandOptions* options) {
@@ -189,28 +270,27 @@ void add_stiffness(CLI::App& app, StiffnessCommandOptions* options) {
       "CRASH3 stiffness A, B, G (and d0, d1, Kv at the test crush) of a surface from one "
       "full-width barrier test; quantities take units (\"3000 lb\", \"30 mph\", \"20 in\") "
       "or are plain SI numbers");
-  command->add_option("--mass", options->mass, "Test mass")->required();
-  command->add_option("--speed", options->speed, "Barrier impact speed")->required();
-  command
-      ->add_option("--crush", options->crush,
-                   "Average residual crush, e.g. (C1 + 2 C2 + ... + 2 C5 + C6) / 10")
+  add_text_option(command, "--mass", &options->mass, "Test mass (1 kg to 10^6 kg)", "MASS")
       ->required();
-  command->add_option("--width", options->width, "Crush (damage) width")->required();
-  command
-      ->add_option("--no-damage-speed", options->no_damage_speed,
-                   "b0, the highest impact speed that leaves no residual crush. "
-                   "Required, no default: 5 mph is customary for fronts in the CRASH "
-                   "literature (not verified against a primary source), but the value "
-                   "must be chosen by the user for the surface tested")
+  add_text_option(command, "--speed", &options->speed, "Barrier impact speed", "SPEED")->required();
+  add_text_option(command, "--crush", &options->crush,
+                  "Average residual crush, e.g. (C1 + 2 C2 + ... + 2 C5 + C6) / 10", "LENGTH")
+      ->required();
+  add_text_option(command, "--width", &options->width, "Crush (damage) width", "LENGTH")
+      ->required();
+  add_text_option(command, "--no-damage-speed", &options->no_damage_speed,
+                  "b0, the highest impact speed that leaves no residual crush. "
+                  "Required, no default: 5 mph is customary for fronts in the CRASH "
+                  "literature (not verified against a primary source), but the value "
+                  "must be chosen by the user for the surface tested",
+                  "SPEED")
       ->required();
   command->add_option("--json", options->json_path,
                       "Write the result object (format smacfit-result/1) to this file");
-  command
-      ->add_option("--units", options->units,
+  add_units_option(command, &options->units,
                    "Units the printed figures lead with, the other system in brackets: si or us "
                    "(lb, in, mph, lbf/in); default: the system most of the quantities are "
-                   "written in. JSON stays SI")
-      ->check(CLI::IsMember({"si", "us"}));
+                   "written in. JSON stays SI");
 }
 
 void add_batch(CLI::App& app, BatchCommandOptions* options) {
@@ -220,30 +300,41 @@ void add_batch(CLI::App& app, BatchCommandOptions* options) {
       "and HTML page, and a summary (summary.csv, summary.json, index.html). A case that "
       "fails is recorded with its error and the batch goes on; a case whose result is there "
       "with the same input hash is kept. Exit 0 when every case converged (tools/cli/batch.md)");
-  command->add_option("INPUT", options->inputs,
-                      "Directories (their .yaml, .yml and .json files), glob patterns (quoted) "
-                      "or case files");
-  command->add_option("--manifest", options->manifest_path,
-                      "A file listing cases, one a line: PATH [name=NAME] [monte_carlo=N] "
-                      "[optimizer=NAME] [seed=N]");
+  add_read_option(
+      command, "INPUT",
+      [options](const std::string& text) {
+        std::string input;
+        std::string problem = read_text_option("INPUT", text, &input);
+        if (problem.empty()) options->inputs.push_back(input);
+        return problem;
+      },
+      "Directories (their .yaml, .yml and .json files), glob patterns (quoted) or case files",
+      "PATH")
+      ->expected(CLI::detail::expected_max_vector_size);
+  add_text_option(command, "--manifest", &options->manifest_path,
+                  "A file listing cases, one a line: PATH [name=NAME] [monte_carlo=N] "
+                  "[optimizer=NAME] [seed=N]",
+                  "FILE");
   command->add_option("--out", options->output_dir, "Output directory")->required();
-  command
-      ->add_option("--jobs", options->jobs,
-                   "Fit N cases at once (results identical for any N, summary in input order)")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--threads", options->threads, "Threads of each case's fit")
-      ->check(CLI::PositiveNumber);
-  command
-      ->add_option("--monte-carlo", options->monte_carlo,
-                   "Monte Carlo samples of every case (a manifest line may set its own)")
-      ->check(CLI::NonNegativeNumber);
-  command->add_option("--optimizer", options->optimizer, "Override every case's fit.optimizer");
-  command->add_option("--timeout", options->timeout_seconds,
-                      "Wall-clock limit of each case's fit (s); a case that reaches it is "
-                      "recorded as not converged, its results written, and the batch goes on");
+  add_whole_number_option(
+      command, "--jobs", &options->jobs, kThreadsRange,
+      "Fit N cases at once (results identical for any N, summary in input order; 1 to 256)");
+  add_whole_number_option(command, "--threads", &options->threads, kThreadsRange,
+                          "Threads of each case's fit (1 to 256)");
+  add_whole_number_option(
+      command, "--monte-carlo", &options->monte_carlo, kMonteCarloRange,
+      "Monte Carlo samples of every case (0 to 10000; a manifest line may set its own)");
+  add_text_option(command, "--optimizer", &options->optimizer,
+                  "Override every case's fit.optimizer", "NAME");
+  add_number_option(command, "--timeout", &options->timeout_seconds, kTimeoutRange,
+                    "Wall-clock limit of each case's fit (0.001 to 604800 s, 0 for none); a case "
+                    "that reaches it is recorded as not converged, its results written, and the "
+                    "batch goes on",
+                    "SECONDS");
   add_units_option(command, &options->units);
-  command->add_option("--seed", options->random_seed,
-                      "Replace every case's fit.random_seed (a manifest line's seed= wins)");
+  add_seed_option(command, &options->random_seed,
+                  "Replace every case's fit.random_seed, a whole number from 0 to 2^63 - 1 (a "
+                  "manifest line's seed= wins)");
   command->add_flag("--rerun", options->rerun,
                     "Fit every case again, even one whose result is there");
 }
@@ -253,15 +344,14 @@ void add_report(CLI::App& app, ReportCommandOptions* options) {
       "report",
       "Redraw a saved --json result of simulate or fit as a scene diagram and an HTML report, "
       "without re-running");
-  command->add_option("RESULT", options->result_path, "Result file (--json of simulate or fit)")
+  add_text_option(command, "RESULT", &options->result_path,
+                  "Result file (--json of simulate or fit)", "FILE")
       ->required();
   command->add_option("--html", options->html_path, "Write the HTML report to this file");
   command->add_option("--svg", options->svg_path, "Write the scene diagram to this file");
-  command
-      ->add_option("--units", options->units,
+  add_units_option(command, &options->units,
                    "Units of the diagram and the page: si or us (ft, in, mph, lb, lbf); "
-                   "default: the result's own (its scene.length_unit, the case's display units)")
-      ->check(CLI::IsMember({"si", "us"}));
+                   "default: the result's own (its scene.length_unit, the case's display units)");
 }
 
 // Every command's options, bound to the command line by the add_* functions.
@@ -327,6 +417,11 @@ int run(int argc, char** argv) {
       "rest, `crash` gives the CRASH3 estimate."};
   app.require_subcommand(1);
   app.set_version_flag("--version", program_version());
+  // Every problem of the command line as every other message: "smacfit: " and the problem.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "smacfit: " + std::string(e.what()) +
+           "\nsmacfit: nothing was run or written (--help lists the options)\n";
+  });
   CommandLine c;
   add_check(app, &c.case_path, &c.check_json_path, &c.check_units);
   add_simulate(app, &c.simulate);
