@@ -1,7 +1,8 @@
 // The checks the rules of the model's inputs are written with (core/rules.cpp,
-// core/rules_vehicle.cpp, core/rules_evidence.cpp): `Rules`, which gathers the problems of one
-// struct at their paths, and the small helpers that build a problem's text and path. Internal to
-// core/ (namespace smacfit::rule_checks): nothing outside those files includes it.
+// core/rules_vehicle.cpp, core/rules_evidence.cpp, and core/stiffness.cpp's barrier test, held to
+// a case's rules): `Rules`, which gathers the problems of one struct at their paths, and the
+// small helpers that build a problem's text and path. Internal to core/ (namespace
+// smacfit::rule_checks): nothing outside those files includes it.
 //
 // The conditions are written as !(value > 0) and the like, so that a NaN fails them.
 #pragma once

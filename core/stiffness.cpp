@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/limits.h"
+#include "core/rule_checks.h"
 
 namespace smacfit {
 
@@ -44,6 +45,22 @@ BarrierTestStiffness stiffness_from_barrier_test(double mass, double speed, doub
     result.problem = Problem{"", message.str()};
   }
   return result;
+}
+
+std::vector<Problem> barrier_test_input_problems(double mass, double average_crush, double width) {
+  constexpr Dimension kLength = Dimension::Length;
+  rule_checks::Rules rules(RuleSet::Case);
+  rules.positive_within("mass", mass, limits::kMinMass, limits::kMaxMass, Dimension::Mass);
+  rules.positive_within("width", width, limits::kMinBodyLength, limits::kMaxCrushWidth, kLength);
+  rules.positive_within("average_crush", average_crush, 0.0, limits::kMaxCrushDepth, kLength);
+  return rules.take();
+}
+
+std::vector<Problem> barrier_test_result_problems(const BarrierTestStiffness& result, double kv) {
+  rule_checks::Rules rules(RuleSet::Case);
+  rules.part("", rule_checks::crash3_values(RuleSet::Case, result.stiffness));
+  rule_checks::stiffness_value(rules, "kv", kv);
+  return rules.take();
 }
 
 Crash3Stiffness stiffness_from_d0_d1(double d0, double d1) {

@@ -38,6 +38,16 @@ struct BarrierTestStiffness {
 BarrierTestStiffness stiffness_from_barrier_test(double mass, double speed, double average_crush,
                                                  double width, double no_damage_speed);
 
+// A barrier test held to the rules of a case (RuleSet::Case, cases/case-format.md, "Limits"),
+// the same rules a case's vehicle, crush evidence and stiffness are held to. The inputs: the test
+// mass as a vehicle's `mass` (1 kg to 10^6 kg), the crush width as evidence.crush's `width`
+// (0.01 m to 100 m) and the average crush as its depths (at most 10 m), at "mass", "width",
+// "average_crush". What an ok() test gives: A and B as a `crash3` side's (A >= 0, B at least
+// 1 N/m^2) and Kv at the test crush as a `kv` (at least 1 N/m^2), at "A", "B", "kv". Empty: a
+// test a case could hold.
+std::vector<Problem> barrier_test_input_problems(double mass, double average_crush, double width);
+std::vector<Problem> barrier_test_result_problems(const BarrierTestStiffness& result, double kv);
+
 // A = d0 d1, B = d1^2 from the WinSMASH form sqrt(2E/L) = d0 + d1 C (D1).
 Crash3Stiffness stiffness_from_d0_d1(double d0, double d1);
 

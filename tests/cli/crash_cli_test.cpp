@@ -376,6 +376,53 @@ TEST_F(CrashCliTest, StiffnessRejectsAWrongUnitNamingTheOption) {
   EXPECT_FALSE(fs::exists(json_path));
 }
 
+// Was: a test mass of 1e-320 kg gave "test mass 0.0 lb", A = 3e-319 N/m, B = 3e-318 N/m^2, exit
+// 0. The inputs and what they give are held to a case's rules (1 kg to 10^6 kg; B and Kv at
+// least 1 N/m^2), each problem naming the option, exit 2, nothing written.
+TEST_F(CrashCliTest, StiffnessHoldsItsInputsAndResultsToACasesLimits) {
+  const fs::path json_path = dir_ / "stiffness.json";
+  const auto run = [&](const std::string& options) {
+    return smacfit("stiffness " + options + " --json " + json_path.string());
+  };
+  const CommandResult tiny =
+      run("--mass 1e-320 --speed \"29 mph\" --crush \"20 in\" --width \"60 in\" "
+          "--no-damage-speed \"5 mph\"");
+  EXPECT_EQ(tiny.exit_status, 2);
+  EXPECT_NE(
+      tiny.err.find("smacfit: --mass: must be between 1 kg and 1e+06 kg, got 9.99989e-321 kg"),
+      std::string::npos)
+      << tiny.err;
+  EXPECT_TRUE(tiny.out.empty()) << tiny.out;
+  EXPECT_FALSE(fs::exists(json_path));
+  const CommandResult wide =
+      run("--mass \"3000 lb\" --speed \"29 mph\" --crush \"20 in\" --width 200 "
+          "--no-damage-speed \"5 mph\"");
+  EXPECT_EQ(wide.exit_status, 2);
+  EXPECT_NE(wide.err.find("--width: must be between 0.01 m and 100 m, got 200 m"),
+            std::string::npos)
+      << wide.err;
+  // 0.1 mm/s above b0 over half a metre: B = 1000 kg (2e-4 /s)^2 / 1 m = 4e-5 N/m^2.
+  const CommandResult soft =
+      run("--mass 1000 --speed 2.2353 --crush 0.5 --width 1 --no-damage-speed 2.2352");
+  EXPECT_EQ(soft.exit_status, 2);
+  EXPECT_NE(soft.err.find("the test's B: must be between 1 N/m^2 and 1e+10 N/m^2"),
+            std::string::npos)
+      << soft.err;
+  EXPECT_NE(soft.err.find("--no-damage-speed"), std::string::npos) << soft.err;
+  // B = 1e6 kg (31.6 /s)^2 / 1 m, about 1e9 N/m^2, and Kv = B (V / (V - b0))^2, about 1e11.
+  const CommandResult stiff =
+      run("--mass 1e6 --speed 3.16 --crush 0.01 --width 1 --no-damage-speed 2.844");
+  EXPECT_EQ(stiff.exit_status, 2);
+  EXPECT_NE(stiff.err.find("the test's Kv at the test crush: must be between 1 N/m^2 and"),
+            std::string::npos)
+      << stiff.err;
+  EXPECT_FALSE(fs::exists(json_path));
+  EXPECT_EQ(run("--mass 1 --speed \"29 mph\" --crush \"20 in\" --width \"60 in\" "
+                "--no-damage-speed \"5 mph\"")
+                .exit_status,
+            0);
+}
+
 // `crash --html`: the report as one self-contained page (no external resource) with the case's
 // SHA-256, the result table, the text report and the `--json` object embedded, the same object
 // `--json` writes. Bad input writes nothing; an input is never written over.

@@ -255,6 +255,28 @@ std::string stiffness_text(const BarrierTest& in, const StiffnessFigures& f, Uni
   return text.str();
 }
 
+// A problem of barrier_test_input_problems or barrier_test_result_problems as the command line
+// names it: an input at its option ("--mass: must be between 1 kg and ..."), a figure of the
+// test's with the options it comes from.
+std::string barrier_test_problem_text(const Problem& problem) {
+  if (problem.field == "mass") return "--mass: " + problem.message;
+  if (problem.field == "width") return "--width: " + problem.message;
+  if (problem.field == "average_crush") return "--crush: " + problem.message;
+  const std::string figure = problem.field == "kv" ? "Kv at the test crush" : problem.field;
+  return "the test's " + figure + ": " + problem.message +
+         " (from --mass, --speed, --no-damage-speed, --crush and --width: a stiffness no case "
+         "may hold, cases/case-format.md, \"Limits\")";
+}
+
+// Writes each problem of the test to `err` and a closing line; false when there are any.
+bool barrier_test_acceptable(const std::vector<Problem>& problems, std::ostream& err) {
+  for (const Problem& problem : problems) {
+    err << "smacfit: " << barrier_test_problem_text(problem) << '\n';
+  }
+  if (!problems.empty()) err << "smacfit: nothing was written\n";
+  return problems.empty();
+}
+
 }  // namespace
 
 int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& out,
@@ -268,6 +290,11 @@ int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& 
     err << "smacfit: nothing was written\n";
     return kExitBadInput;
   }
+  // The inputs by a case's rules first (a test mass of 1e-320 kg is no vehicle's), then the
+  // test's own consistency, then what it gives by a case's rules.
+  if (!barrier_test_acceptable(barrier_test_input_problems(*mass, *crush, *width), err)) {
+    return kExitBadInput;
+  }
   const BarrierTestStiffness result =
       stiffness_from_barrier_test(*mass, *speed, *crush, *width, *b0);
   if (!result.ok()) {
@@ -279,6 +306,9 @@ int run_stiffness_command(const StiffnessCommandOptions& options, std::ostream& 
   }
   const BarrierTest test{*mass, *speed, *crush, *width, *b0};
   const StiffnessFigures figures = stiffness_figures(test, result);
+  if (!barrier_test_acceptable(barrier_test_result_problems(result, figures.kv), err)) {
+    return kExitBadInput;
+  }
   OutputFiles outputs;
   if (!options.json_path.empty())
     outputs.add_json(options.json_path, stiffness_json(test, figures), 2);
