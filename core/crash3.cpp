@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/crash3_text.h"
+#include "core/limits.h"
 #include "core/planar.h"
 
 namespace smacfit {
@@ -696,6 +698,27 @@ Crash3Result analyze_crash3(const Scenario& scenario,
   }
   run_consistency_checks(scenario, options.limits, result);
   return result;
+}
+
+std::vector<std::string> crash3_figures_beyond_limit(const Crash3Result& result) {
+  const double limit = quantity_limit(Dimension::Speed);
+  const double mph = unit_factor(Dimension::Speed, "mph").value_or(1.0);
+  std::vector<std::string> beyond;
+  for (const Crash3VehicleResult& v : result.vehicles) {
+    // The headline delta-V is the damage or the momentum one.
+    const std::pair<const char*, const std::optional<double>*> figures[] = {
+        {"impact speed", &v.impact_speed},
+        {"damage delta-V", &v.delta_v_damage},
+        {"momentum delta-V", &v.delta_v_momentum}};
+    for (const auto& [name, value] : figures) {
+      if (!*value || std::abs(**value) <= limit) continue;
+      beyond.push_back(v.id + ": " + name + " " + fixed(**value, 2) + " m/s (" +
+                       fixed(**value / mph, 1) + " mph) is beyond " + number_text(limit) +
+                       " m/s, the case format's limit for any road vehicle: the crush, stiffness "
+                       "or masses given are not a vehicle's");
+    }
+  }
+  return beyond;
 }
 
 }  // namespace smacfit

@@ -376,6 +376,15 @@ Crash3Result analyze_crash3(
     const std::optional<std::vector<SeparationVelocity>>& separation = std::nullopt,
     const Crash3Options& options = {});
 
+// The figures of an estimate beyond the speed limit of a case (quantity_limit(Speed), 150 m/s,
+// cases/case-format.md "Limits", the bound of any road vehicle's speed): each vehicle's impact
+// speed and delta-V (damage and momentum; the headline is one of them) whose magnitude is past
+// it, one text each: "V1: impact speed 7185.95 m/s (16074.5 mph) is beyond 150 m/s, ...". Such
+// an estimate is no result: the crush, stiffness or masses it was given are not a vehicle's
+// (`smacfit crash` exits 4 on it, and the fit takes no start point from it). Empty: every
+// figure is within the limit.
+std::vector<std::string> crash3_figures_beyond_limit(const Crash3Result& result);
+
 // Separation states from evidence.departure when it gives direction and speed for every
 // vehicle (yaw rate where given); otherwise nullopt.
 std::optional<std::vector<SeparationVelocity>> separation_from_departure(const Scenario& scenario);

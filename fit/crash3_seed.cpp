@@ -8,6 +8,13 @@ namespace smacfit {
 Crash3Seed crash3_seed(const Scenario& scenario, const ParameterSet& parameters) {
   Crash3Seed seed;
   seed.result = analyze_crash3(scenario, separation_from_departure(scenario));
+  // An estimate past any road vehicle's speed is no start: clipped to the bounds it would be a
+  // point the evidence never pointed to.
+  if (const std::vector<std::string> beyond = crash3_figures_beyond_limit(seed.result);
+      !beyond.empty()) {
+    seed.refused = "CRASH3's estimate is no start point: " + beyond.front();
+    return seed;
+  }
   std::vector<double> values = parameters.start_values();
   bool any = false;
   for (std::size_t v = 0; v < seed.result.vehicles.size(); ++v) {

@@ -423,6 +423,61 @@ TEST_F(CrashCliTest, StiffnessHoldsItsInputsAndResultsToACasesLimits) {
             0);
 }
 
+// Was: V1 of 1 kg and 1 cm gave "V1 impact speed 7185.95 m/s (16074.5 mph)", exit 0, with
+// warnings only. An impact speed or delta-V beyond the case format's 150 m/s is no result: exit
+// 4, the vehicle, the figure and why, nothing written.
+// RICSAC 1 with V1 a body of 1 kg and 1 cm: a case within every limit whose CRASH3 estimate is
+// no road vehicle's.
+std::string tiny_striking_car(const std::string& ricsac1) {
+  std::string text = replaced(ricsac1, "mass: 2096", "mass: 1");
+  text = replaced(text, "yaw_inertia: 5054", "yaw_inertia: 0.01");
+  return replaced(text,
+                  "{length: 5.41, width: 1.96, cg_to_front: 2.51, wheelbase: \"116 in\",\n"
+                  "               cg_to_front_axle: 1.33, track: 1.55}",
+                  "{length: 0.01, width: 0.01, cg_to_front: 0.005, wheelbase: 0.01,\n"
+                  "               cg_to_front_axle: 0.005, track: 0.01}");
+}
+
+TEST_F(CrashCliTest, AnImpactSpeedBeyondAnyRoadVehiclesIsNoResult) {
+  const fs::path case_path = dir_ / "tiny.yaml";
+  write_file(case_path, tiny_striking_car(ricsac1_text()));
+  ASSERT_EQ(smacfit("check " + case_path.string()).exit_status, 0);
+  const fs::path json_path = dir_ / "crash.json";
+  const fs::path html_path = dir_ / "crash.html";
+  const CommandResult r = smacfit("crash " + case_path.string() + " --json " + json_path.string() +
+                                  " --html " + html_path.string());
+  EXPECT_EQ(r.exit_status, 4) << r.out;
+  EXPECT_NE(r.err.find(case_path.string() +
+                       ": numerical failure: V1: impact speed 7185.95 m/s (16074.5 mph) is "
+                       "beyond 150 m/s, the case format's limit for any road vehicle: the crush, "
+                       "stiffness or masses given are not a vehicle's"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("V1: damage delta-V 179.35 m/s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing was written"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(json_path));
+  EXPECT_FALSE(fs::exists(html_path));
+}
+
+// Was: the fit took that estimate, clipped to the bounds (30 m/s), as its CRASH3 start point. It
+// is no start; the result says why, and the fit starts from its other points.
+TEST_F(CrashCliTest, TheFitTakesNoStartFromAnEstimateBeyondAnyRoadVehicles) {
+  const fs::path case_path = dir_ / "tiny.yaml";
+  write_file(case_path, replaced(tiny_striking_car(ricsac1_text()), "starts: 16",
+                                 "starts: 1\n  max_evaluations: 30"));
+  const fs::path json_path = dir_ / "fit.json";
+  const CommandResult r = smacfit("fit " + case_path.string() + " --json " + json_path.string());
+  ASSERT_TRUE(r.exit_status == 0 || r.exit_status == 3) << r.err;
+  const nlohmann::json seed = nlohmann::json::parse(read_file(json_path))["crash3"]["seed"];
+  EXPECT_EQ(seed["start_point"], false) << seed;
+  EXPECT_NE(seed.value("refused", "")
+                .find("CRASH3's estimate is no start point: V1: impact "
+                      "speed 7185.95 m/s"),
+            std::string::npos)
+      << seed;
+}
+
 // `crash --html`: the report as one self-contained page (no external resource) with the case's
 // SHA-256, the result table, the text report and the `--json` object embedded, the same object
 // `--json` writes. Bad input writes nothing; an input is never written over.

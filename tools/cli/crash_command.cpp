@@ -57,6 +57,15 @@ int run_crash_command(const std::string& case_path, const CrashCommandOptions& o
         << " for the CRASH3 analysis; nothing was written\n";
     return kExitBadInput;
   }
+  // An impact speed or delta-V past any road vehicle's is no result (exit 4, nothing written).
+  const std::vector<std::string> beyond = crash3_figures_beyond_limit(analysis.crash3);
+  if (!beyond.empty()) {
+    for (const std::string& figure : beyond) {
+      err << printable(case_path) << ": numerical failure: " << figure << '\n';
+    }
+    err << "smacfit: the CRASH3 analysis has no usable result; nothing was written\n";
+    return kExitNumericalFailure;
+  }
   OutputFiles outputs;
   if (!options.json_path.empty()) {
     outputs.add_json(options.json_path, crash_result_json(case_file, analysis), 2);
