@@ -309,6 +309,34 @@ TEST_F(HostileResultTest, AHugeZoneOrAFarPositionIsRefused) {
                         "/history/vehicles/0/x/2: 50000000.0 m lies more than 1e+06 m");
 }
 
+// Was: a width of 1e15 m drew a viewBox 1.4e15 m wide at data-px-per-unit="0", and a width of
+// -1, a length of 0 and a length_unit of "12", null or [] were drawn too (exit 0). A body's
+// outline is held to the case's rule (0.01 m to 1000 m, the CG within the length) and the length
+// unit to the documented ones.
+TEST_F(HostileResultTest, AnOutlineOrALengthUnitNoCaseCouldGiveIsRefused) {
+  expect_refused_result([](nlohmann::json& r) { r["scene"]["vehicles"][0]["width"] = 1e15; },
+                        "/scene/vehicles/0/width: must be between 0.01 m and 1000 m, got 1e+15 m");
+  expect_refused_result([](nlohmann::json& r) { r["scene"]["vehicles"][0]["width"] = -1; },
+                        "/scene/vehicles/0/width: must be > 0 m, got -1 m");
+  expect_refused_result([](nlohmann::json& r) { r["scene"]["vehicles"][0]["length"] = 0; },
+                        "/scene/vehicles/0/length: must be > 0 m, got 0 m");
+  expect_refused_result([](nlohmann::json& r) { r["scene"]["vehicles"][0]["length"] = "4.5"; },
+                        "/scene/vehicles/0/length: expected a length (m), got \"4.5\"");
+  expect_refused_result([](nlohmann::json& r) { r["scene"]["vehicles"][0]["cg_to_front"] = 9; },
+                        "/scene/vehicles/0/cg_to_front: must be > 0 m and < length");
+  expect_refused_result(
+      [](nlohmann::json& r) {
+        r["scene"]["vehicles"][0]["trailer"] = {{"length", 2000}, {"width", 2}, {"cg_to_front", 1}};
+      },
+      "/scene/vehicles/0/trailer/length: must be between 0.01 m and 1000 m, got 2000 m");
+  for (const nlohmann::json& unit : {nlohmann::json("12"), nlohmann::json(nullptr),
+                                     nlohmann::json::array(), nlohmann::json("M")}) {
+    SCOPED_TRACE(unit.dump());
+    expect_refused_result([&unit](nlohmann::json& r) { r["scene"]["length_unit"] = unit; },
+                          "/scene/length_unit: must be \"m\" or \"ft\", got " + unit.dump());
+  }
+}
+
 TEST_F(HostileResultTest, DeepNestingAndLongListsAreRefused) {
   const std::string deep = (dir_ / "deep.json").string();
   write_file(deep, "{\"format\": \"smacfit-result/1\", \"x\": " + std::string(100000, '[') +

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/limits.h"
+#include "core/scenario.h"
 #include "tools/report/posterior_report.h"
 
 namespace smacfit {
@@ -200,6 +201,54 @@ void check_positions(const json& root, std::vector<std::string>* problems) {
   }
 }
 
+// The outline of a body of the scene (`scene.vehicles[i]`, its `trailer`), which the drawing is
+// scaled by: length, width and cg_to_front numbers a case could hold, by the case's own rule
+// (Geometry::validate_outline, RuleSet::Case: length and width 0.01 m to 1000 m, the CG within
+// the length). A width of 1e15 m made a drawing 1.4e15 m wide at 0 px per metre.
+void check_outline(const json& body, const std::string& pointer,
+                   std::vector<std::string>* problems) {
+  Geometry outline;
+  for (const auto& [key, value] :
+       {std::pair{"length", &outline.length}, std::pair{"width", &outline.width},
+        std::pair{"cg_to_front", &outline.cg_to_front}}) {
+    const json& number = member(body, key);
+    if (!number.is_number()) {
+      problems->push_back(pointer + "/" + key + ": expected a length (m), got " + number.dump());
+      return;
+    }
+    *value = number.get<double>();
+  }
+  for (const Problem& problem : outline.validate_outline(RuleSet::Case)) {
+    problems->push_back(pointer + "/" + problem.field + ": " + problem.message);
+  }
+}
+
+// The scene: its `length_unit` one of the documented ones (`m`, or `ft` in US display units;
+// cases/case-format.md, "Results"), where it is given, and every body's outline (check_outline).
+void check_scene(const json& scene, std::vector<std::string>* problems) {
+  if (!scene.is_object()) return;
+  if (scene.contains("length_unit")) {
+    const json& unit = scene["length_unit"];
+    if (!(unit == "m" || unit == "ft")) {
+      problems->push_back("/scene/length_unit: must be \"m\" or \"ft\", got " + unit.dump());
+    }
+  }
+  const json& vehicles = member(scene, "vehicles");
+  if (!vehicles.is_array()) return;
+  for (std::size_t i = 0; i < vehicles.size() && problems->empty(); ++i) {
+    const std::string pointer = "/scene/vehicles/" + std::to_string(i);
+    if (!vehicles[i].is_object()) {
+      problems->push_back(pointer + ": expected a vehicle {id, length, width, ...}");
+      return;
+    }
+    check_outline(vehicles[i], pointer, problems);
+    const json& trailer = member(vehicles[i], "trailer");
+    if (!trailer.is_null() && problems->empty()) {
+      check_outline(trailer, pointer + "/trailer", problems);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> result_problems(const json& result, const std::string& file_label) {
@@ -208,6 +257,7 @@ std::vector<std::string> result_problems(const json& result, const std::string& 
   if (problems.empty()) check_history(member(result, "history"), &problems);
   if (problems.empty()) check_posterior_draws(member(result, "posterior_draws"), &problems);
   if (problems.empty()) check_positions(result, &problems);
+  if (problems.empty()) check_scene(member(result, "scene"), &problems);
   for (std::string& problem : problems) problem = file_label + ": " + problem;
   return problems;
 }

@@ -8,7 +8,10 @@
 //     vehicle's series as long as the times, and every position of the drawing (scene, history,
 //     outlines) within kMaxResultPosition of the origin;
 //   * the posterior's draws (`posterior_draws`) at most kMaxPosteriorDraws, one list of that
-//     many numbers per speed, at most limits::kMaxVehicles lists.
+//     many numbers per speed, at most limits::kMaxVehicles lists;
+//   * the scene's `length_unit`, where given, "m" or "ft", and every vehicle's and trailer's
+//     outline (length, width, cg_to_front) one a case could hold (the case's rule: 0.01 m to
+//     1000 m, the CG within the length).
 // Each problem names the file and the value's JSON pointer ("/history/t/3").
 #pragma once
 
