@@ -344,11 +344,8 @@ void add_departure_blocks(const std::vector<DepartureEvidence>& departures,
     // Without contact there is no separation: the state at the closest approach stands in, so
     // the residual stays defined and continuous as the trial moves toward contact.
     const SeparationState& separation = vehicles[d.vehicle].primary_separation;
-    const VehicleState state =
-        separation.valid ? separation.state
-                         : (recorder.gap_state_.size() > static_cast<std::size_t>(d.vehicle)
-                                ? recorder.gap_state_[d.vehicle]
-                                : vehicles[d.vehicle].final_state);
+    const VehicleState& state =
+        separation.valid ? separation.state : recorder.gap_state_[d.vehicle];
     // A pair that ends the run locked together at rest: the way it last went (fit/fit.md, "Cars
     // that never separate").
     const double direction =
