@@ -469,13 +469,24 @@ TEST_F(CrashCliTest, TheFitTakesNoStartFromAnEstimateBeyondAnyRoadVehicles) {
   const fs::path json_path = dir_ / "fit.json";
   const CommandResult r = smacfit("fit " + case_path.string() + " --json " + json_path.string());
   ASSERT_TRUE(r.exit_status == 0 || r.exit_status == 3) << r.err;
-  const nlohmann::json seed = nlohmann::json::parse(read_file(json_path))["crash3"]["seed"];
+  const nlohmann::json crash3 = nlohmann::json::parse(read_file(json_path))["crash3"];
+  const nlohmann::json& seed = crash3["seed"];
   EXPECT_EQ(seed["start_point"], false) << seed;
   EXPECT_NE(seed.value("refused", "")
                 .find("CRASH3's estimate is no start point: V1: impact "
                       "speed 7185.95 m/s"),
             std::string::npos)
       << seed;
+  // Nor is it printed as CRASH3's answer beside the fit: `crash` gives none.
+  EXPECT_EQ(crash3["method"], "none") << crash3;
+  EXPECT_TRUE(crash3["vehicles"].empty()) << crash3;
+  EXPECT_NE(crash3["problems"].dump().find("V1: impact speed 7185.95 m/s (16074.5 mph) is beyond"),
+            std::string::npos)
+      << crash3;
+  EXPECT_NE(r.out.find("CRASH3 gives no result: `smacfit crash` stops on this case (exit 4)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("| 7185.95"), std::string::npos) << r.out;
 }
 
 // `crash --html`: the report as one self-contained page (no external resource) with the case's

@@ -421,6 +421,12 @@ void crash3_table(const FitReportInput& in, const Scenario& fitted, std::ostream
   }
 }
 
+// The figures of `smacfit crash` past any road vehicle's speed, which make its answer no result
+// (it exits 4; core/crash3.h crash3_figures_beyond_limit); none where it was not run.
+std::vector<std::string> crash3_figures_refused(const Crash3CaseAnalysis& a) {
+  return a.problems.empty() ? crash3_figures_beyond_limit(a.crash3) : std::vector<std::string>{};
+}
+
 void crash3_section(const FitReportInput& in, const Scenario& fitted, std::ostream& out) {
   const Crash3CaseAnalysis& a = in.crash3;
   out << "\n## CRASH3 estimate beside the fit\n\n";
@@ -429,6 +435,12 @@ void crash3_section(const FitReportInput& in, const Scenario& fitted, std::ostre
     for (const Diagnostic& d : in.case_file.diagnostics(a.problems)) {
       out << "- " << d.to_string() << "\n";
     }
+    out << seed_words(in);
+    return;
+  }
+  if (const std::vector<std::string> refused = crash3_figures_refused(a); !refused.empty()) {
+    out << "CRASH3 gives no result: `smacfit crash` stops on this case (exit 4):\n\n";
+    for (const std::string& why : refused) out << "- " << why << "\n";
     out << seed_words(in);
     return;
   }
@@ -603,8 +615,10 @@ Json alternatives_json(const FitReportInput& in) {
 // separation's source), the problems that stopped it, and the search's start point.
 Json crash3_json(const FitReportInput& in) {
   const Crash3CaseAnalysis& a = in.crash3;
+  const std::vector<std::string> refused = crash3_figures_refused(a);
+  const bool answered = a.problems.empty() && refused.empty();
   Json vehicles = Json::array();
-  for (std::size_t v = 0; v < a.crash3.vehicles.size() && a.problems.empty(); ++v) {
+  for (std::size_t v = 0; v < a.crash3.vehicles.size() && answered; ++v) {
     const Crash3VehicleResult& c = a.crash3.vehicles[v];
     const std::string method = impact_speed_method(a.crash3, c);
     vehicles.push_back({{"id", c.id},
@@ -618,6 +632,7 @@ Json crash3_json(const FitReportInput& in) {
   Json problems = Json::array();
   for (const Diagnostic& d : in.case_file.diagnostics(a.problems))
     problems.push_back(d.to_string());
+  for (const std::string& why : refused) problems.push_back(why);
   Json seed_vehicles = Json::array();
   for (const Crash3VehicleResult& c : in.seed.result.vehicles) {
     seed_vehicles.push_back({{"id", c.id}, {"impact_speed", optional_json(c.impact_speed)}});
@@ -628,8 +643,8 @@ Json crash3_json(const FitReportInput& in) {
   if (!in.seed.refused.empty()) seed["refused"] = in.seed.refused;
   // The consistency checks CRASH3 failed, as `crash --json`'s `warnings` (SI text).
   const Json warnings =
-      a.problems.empty() ? Json(consistency_warning_texts(a.crash3, a.scenario)) : Json::array();
-  return {{"method", a.problems.empty() ? crash3_method_name(a.crash3.method) : "none"},
+      answered ? Json(consistency_warning_texts(a.crash3, a.scenario)) : Json::array();
+  return {{"method", answered ? crash3_method_name(a.crash3.method) : "none"},
           {"vehicles", vehicles},
           {"warnings", warnings},
           {"problems", problems},
