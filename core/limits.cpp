@@ -1,5 +1,8 @@
 #include "core/limits.h"
 
+#include <string>
+#include <string_view>
+
 #include "core/scenario.h"
 
 namespace smacfit {
@@ -54,6 +57,16 @@ double quantity_limit(Dimension dimension) {
       return 1.0e9;  // J; no case field is an energy
   }
   return 1.0e6;
+}
+
+std::string minimum_sigma_requirement(Dimension dimension) {
+  std::string text = "must be >= " + number_text(si_to_display(dimension, limits::kMinSigma));
+  const std::string_view unit = display_unit(dimension);
+  if (!unit.empty()) text += " " + std::string(unit);
+  // The degrees' value is no round number: the SI one beside it.
+  if (dimension == Dimension::Angle) text += " (1e-06 rad)";
+  if (dimension == Dimension::AngularRate) text += " (1e-06 rad/s)";
+  return text + ", a millionth of the SI unit: no measurement is finer";
 }
 
 }  // namespace smacfit

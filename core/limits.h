@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "core/units.h"
 
@@ -16,6 +17,10 @@ namespace smacfit {
 // energy from a stiffness, a crush and a width; a delta-V from an impulse and a mass) stay far
 // below the largest double.
 double quantity_limit(Dimension dimension);
+
+// What a case's sigma (or a prior's sd) of `dimension` must be: "must be >= 1e-06 m (...)",
+// angles and angular rates in degrees with the SI value beside (limits::kMinSigma).
+std::string minimum_sigma_requirement(Dimension dimension);
 
 namespace limits {
 
@@ -75,6 +80,12 @@ inline constexpr double kMaxArticulationStopDeg = 180.0;  // deg
 inline constexpr double kMaxSteeringAngleDeg = 90.0;  // deg
 inline constexpr double kMaxPneumaticTrail = 0.3;     // m
 inline constexpr double kMaxPitchArm = 3.0;           // m, either side of the CG
+
+// A case's every sigma of the evidence and sd of a prior: at least a millionth of its SI unit
+// (1 µm, 1 µrad, 1 µm/s, 1e-6 of a factor), far below any measurement. A smaller one (5e-324
+// is > 0) makes a normalized residual, a difference of at most a quantity's limit divided by
+// it, or its square overflow: the fit would fail at every point with nothing located.
+inline constexpr double kMinSigma = 1.0e-6;
 
 // Crush evidence.
 inline constexpr double kMaxCrushDepth = 10.0;   // m

@@ -143,6 +143,17 @@ class Rules {
     }
   }
 
+  // A sigma of the evidence: a run's finite and > 0; a case's finite and at least
+  // limits::kMinSigma (a smaller one overflows the fit's squared residuals).
+  void sigma(std::string_view field, double value, Dimension dimension) {
+    if (!of_a_case()) {
+      positive_finite(field, value, dimension);
+    } else if (!(value >= limits::kMinSigma && std::isfinite(value))) {
+      finite_and(value >= limits::kMinSigma, field, minimum_sigma_requirement(dimension), value,
+                 dimension);
+    }
+  }
+
   void body_length(std::string_view field, double value) {
     positive_within(field, value, limits::kMinBodyLength, limits::kMaxBodyLength,
                     Dimension::Length);

@@ -128,14 +128,14 @@ void items_own(Rules& rules, std::string_view list, const std::vector<Item>& ite
 
 std::vector<Problem> RestEvidence::validate(RuleSet set) const {
   Rules rules(set);
-  rules.positive_finite("sigma.position", sigma_position, Dimension::Length);
-  rules.positive_finite("sigma.heading", sigma_heading, Dimension::Angle);
+  rules.sigma("sigma.position", sigma_position, Dimension::Length);
+  rules.sigma("sigma.heading", sigma_heading, Dimension::Angle);
   return rules.take();
 }
 
 std::vector<Problem> MarkEvidence::validate(RuleSet set) const {
   Rules rules(set);
-  rules.positive_finite("sigma", sigma, Dimension::Length);
+  rules.sigma("sigma", sigma, Dimension::Length);
   return rules.take();
 }
 
@@ -161,23 +161,23 @@ std::vector<Problem> CrushEvidence::validate(RuleSet set) const {
   for (std::size_t i = 0; i < zone_stiffness.size(); ++i) {
     rules.part_at("stiffness", i, crash3_values(set, zone_stiffness[i]));
   }
-  rules.positive_finite("sigma", sigma, kLength);
+  rules.sigma("sigma", sigma, kLength);
   return rules.take();
 }
 
 std::vector<Problem> DepartureEvidence::validate(RuleSet set) const {
   Rules rules(set);
   if (speed) rules.case_non_negative("speed", *speed, Dimension::Speed);
-  rules.positive_finite("sigma.direction", sigma_direction, Dimension::Angle);
-  rules.positive_finite("sigma.speed", sigma_speed, Dimension::Speed);
-  rules.positive_finite("sigma.yaw_rate", sigma_yaw_rate, Dimension::AngularRate);
+  rules.sigma("sigma.direction", sigma_direction, Dimension::Angle);
+  rules.sigma("sigma.speed", sigma_speed, Dimension::Speed);
+  rules.sigma("sigma.yaw_rate", sigma_yaw_rate, Dimension::AngularRate);
   return rules.take();
 }
 
 std::vector<Problem> ScalarEvidence::validate(RuleSet set) const {
   Rules rules(set);
   rules.case_non_negative("value", value, Dimension::Speed);
-  rules.positive_finite("sigma", sigma, Dimension::Speed);
+  rules.sigma("sigma", sigma, Dimension::Speed);
   return rules.take();
 }
 
@@ -217,8 +217,8 @@ void pre_crash_rows(Rules& rules, const std::vector<EdrPreCrashSample>& rows) {
 
 std::vector<Problem> EdrEvidence::validate(RuleSet set) const {
   Rules rules(set);
-  rules.positive_finite("sigma.speed", speed_sigma, Dimension::Speed);
-  rules.positive_finite("sigma.speed_scale", speed_scale_sd, Dimension::Dimensionless);
+  rules.sigma("sigma.speed", speed_sigma, Dimension::Speed);
+  rules.sigma("sigma.speed_scale", speed_scale_sd, Dimension::Dimensionless);
   rules.finite("time_zero.max", time_zero_max, Dimension::Time);
   if (rules.of_a_case() && std::isfinite(time_zero_max) && !(time_zero_min <= time_zero_max)) {
     rules.finite_and(false, "time_zero.min",
@@ -230,7 +230,7 @@ std::vector<Problem> EdrEvidence::validate(RuleSet set) const {
   // 0 allowed: the pulse's +-10 % is carried by the recorder's gain (fit/fit.md).
   rules.case_non_negative("delta_v.sigma.fraction", delta_v_sigma_fraction,
                           Dimension::Dimensionless);
-  rules.positive_finite("delta_v.sigma.floor", delta_v_sigma_floor, Dimension::Speed);
+  rules.sigma("delta_v.sigma.floor", delta_v_sigma_floor, Dimension::Speed);
   pre_crash_rows(rules, pre_crash);
   return rules.take();
 }

@@ -90,8 +90,13 @@ void check_unknown(Checks& checks, const std::string& path, const UnknownSpec& u
   if (prior.mean && is_factor(unknown.kind)) {
     checks.positive(path + ".prior.mean", *prior.mean, dimension);
   }
-  checks.positive(path + ".prior.sd", prior.sd, dimension);
-  if (unknown.kind == UnknownKind::Speed && !prior.mean && prior.sd > 0) {
+  // At least a millionth of the SI unit, as the evidence's sigmas (core/limits.h): (value -
+  // mean) / sd and its square must stay finite.
+  if (!(prior.sd >= limits::kMinSigma && std::isfinite(prior.sd))) {
+    checks.require(prior.sd >= limits::kMinSigma, path + ".prior.sd",
+                   minimum_sigma_requirement(dimension), prior.sd, dimension);
+  }
+  if (unknown.kind == UnknownKind::Speed && !prior.mean && prior.sd >= limits::kMinSigma) {
     checks.add(path + ".prior",
                "a prior on a speed needs its mean: the start speed is the search's first guess, "
                "not a measurement (a measured speed is evidence.speed)");

@@ -200,18 +200,23 @@ TEST_F(RulesCliTest, AHitchOrARecorderFarOutsideItsBodyIsRefused) {
 }
 
 // Was: "simulation failed at every start point ()", an empty reason, where every start's
-// residuals were not finite (a recorder 90 km from its car; now refused by the rules, so here a
-// sigma so small that the squared residual overflows).
+// residuals were not finite (a recorder 90 km from its car, then a sigma so small that the
+// squared residual overflows). Both are now refused by the rules, where they are written, by
+// `check` as by `fit` (`check` passed the sigma, and `fit` failed unlocated, exit 4); the reason
+// a fit gives when every start fails is robustness_test's FitThatCannotSimulate.
 TEST_F(RulesCliTest, AFitWhoseEveryStartFailsSaysWhy) {
   const std::string path = write_braking_case();
   write_file(path, replaced(read_file(path), "sigma: {position: 0.3, heading: 5}",
                             "sigma: {position: 1e-200, heading: 5}"));
-  const CommandResult result = smacfit("fit " + path);
-  EXPECT_EQ(result.exit_status, 4) << result.err;
-  EXPECT_NE(result.err.find("failed at every start point (the residual of rest V1 is not a finite "
-                            "number)"),
-            std::string::npos)
-      << result.err;
+  for (const std::string command : {"check", "fit"}) {
+    const CommandResult result = smacfit(command + " " + path);
+    EXPECT_EQ(result.exit_status, 2) << command << ": " << result.err;
+    EXPECT_NE(result.err.find(path + ":"), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find(": evidence.rest[0].sigma.position: must be >= 1e-06 m, a millionth "
+                              "of the SI unit: no measurement is finer, got 1e-200"),
+              std::string::npos)
+        << command << ": " << result.err;
+  }
 }
 
 TEST_F(RulesCliTest, ATimeZeroKnownExactlyIsHeldNotReportedAsAnEmptyRange) {

@@ -64,11 +64,16 @@ const Fixture kFixtures[] = {
     {"crush_of_an_unknown_vehicle_with_a_negative_depth",
      "{vehicle: V1, side: front, width: 1.17, offset: 0.36,\n       depths: [0.10",
      "{vehicle: V9, side: front, width: 1.17, offset: 0.36,\n       depths: [-0.10"},
+    // A sigma > 0 below a millionth of its unit: `check` passed it and `fit` failed at every
+    // start, unlocated.
+    {"departure_sigma_below_a_millionth", "yaw_rate: 90}", "yaw_rate: 90, sigma: {speed: 5e-324}}"},
     // The fit block's (FitSpec::validate, fit/fit_spec.cpp).
     {"unknown_range_upside_down", "{name: V1.speed, min: 0, max: 30}",
      "{name: V1.speed, min: 40, max: 30}"},
     {"prior_without_a_spread", "{name: V2.speed, min: 0, max: 30}",
      "{name: V2.speed, min: 0, max: 30, prior: {mean: 8, sd: 0}}"},
+    {"prior_spread_below_a_millionth", "{name: V2.speed, min: 0, max: 30}",
+     "{name: V2.speed, min: 0, max: 30, prior: {mean: 8, sd: 1e-320}}"},
     {"no_start_at_all", "starts: 16", "starts: 0"},
     {"posterior_of_no_samples", "random_seed: 1", "random_seed: 1\n  posterior: {samples: 0}"},
     // A problem of the reader's own and a range problem, listed together.

@@ -137,14 +137,47 @@ TEST(CaseReaderErrors, SigmaMustBePositive) {
 )";
   const CaseReadResult result = read(text);
   EXPECT_EQ(result.diagnostics.size(), 4u) << all_diagnostics(result);
+  const std::string floor = ", a millionth of the SI unit: no measurement is finer, got ";
   expect_diagnostic(result, "evidence.rest[0].sigma.position", position_of(text, "0, heading"),
-                    "must be > 0 m, got 0");
+                    "must be >= 1e-06 m" + floor + "0");
   expect_diagnostic(result, "evidence.marks[0].sigma", position_of(text, "-0.2"),
-                    "must be > 0 m, got -0.2");
+                    "must be >= 1e-06 m" + floor + "-0.2");
   expect_diagnostic(result, "evidence.departure[0].sigma.speed", position_of(text, "\"0 mph"),
-                    "must be > 0 m/s, got 0 mph");
+                    "must be >= 1e-06 m/s" + floor + "0 mph");
   expect_diagnostic(result, "evidence.speed[0].sigma", position_of(text, "\"-1 mph"),
-                    "must be > 0 m/s, got -1 mph");
+                    "must be >= 1e-06 m/s" + floor + "-1 mph");
+}
+
+// A sigma > 0 but below a millionth of its unit (5e-324, "1e-320 m") passed `check`, and `fit`
+// then failed at every start with "the residual of rest V1 is not a finite number", at no line:
+// refused where it is written, its value quoted as written (not as if > 0 were what it broke).
+TEST(CaseReaderErrors, SigmaIsAtLeastAMillionthOfItsUnit) {
+  const std::string text = kMinimal + R"(evidence:
+  rest:
+    - {vehicle: V1, x: 1, y: 2, sigma: {position: 5e-324, heading: "1e-320 deg"}}
+  positions:
+    - {vehicle: V1, x: 1, y: 2, sigma: {position: "1e-320 m", heading: 5e-324}}
+  crush:
+    - {vehicle: V1, side: front, width: 1.0, depths: [0.1, 0.2], sigma: "0.0005 mm"}
+  delta_v:
+    - {vehicle: V1, value: 10, sigma: 1e-6}
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 5u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.rest[0].sigma.position", position_of(text, "5e-324"),
+                    "must be >= 1e-06 m, a millionth of the SI unit: no measurement is finer, "
+                    "got 5e-324");
+  expect_diagnostic(result, "evidence.rest[0].sigma.heading", position_of(text, "\"1e-320 deg"),
+                    "must be >= 5.72958e-05 deg (1e-06 rad), a millionth of the SI unit: no "
+                    "measurement is finer, got 1e-320 deg");
+  expect_diagnostic(result, "evidence.positions[0].sigma.position", position_of(text, "\"1e-320 m"),
+                    "must be >= 1e-06 m, a millionth");
+  expect_diagnostic(result, "evidence.positions[0].sigma.heading", position_of(text, "5e-324}}"),
+                    "must be >= 5.72958e-05 deg (1e-06 rad), a millionth of the SI unit: no "
+                    "measurement is finer, got 5e-324");
+  expect_diagnostic(result, "evidence.crush[0].sigma", position_of(text, "\"0.0005 mm"),
+                    "must be >= 1e-06 m, a millionth of the SI unit: no measurement is finer, "
+                    "got 0.0005 mm");
 }
 
 // A rest or position item of a trailer needs a vehicle with a trailer.

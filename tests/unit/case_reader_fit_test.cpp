@@ -162,7 +162,16 @@ TEST(CaseReaderErrors, PriorNeedsAPositiveSd) {
 )";
   const CaseReadResult result = read(text);
   expect_only_diagnostic(result, "fit.unknowns[0].prior.sd", after(text, "sd: "),
-                         "must be > 0 deg, got 0");
+                         "must be >= 5.72958e-05 deg (1e-06 rad), a millionth of the SI unit: no "
+                         "measurement is finer, got 0");
+  // Nor > 0 and below a millionth of the unit: (value - mean) / sd and its square overflow.
+  const std::string tiny = kMinimal + R"(fit:
+  unknowns:
+    - {name: V1.heading, prior: {mean: 3, sd: 5e-324}}
+)";
+  expect_only_diagnostic(read(tiny), "fit.unknowns[0].prior.sd", position_of(tiny, "5e-324"),
+                         "must be >= 5.72958e-05 deg (1e-06 rad), a millionth of the SI unit: no "
+                         "measurement is finer, got 5e-324");
 }
 
 TEST(CaseReaderErrors, StiffnessUnknownNeedsAStructure) {

@@ -148,7 +148,8 @@ TEST(CaseReaderErrors, ARecordersRangesAtTheirFields) {
   expect_diagnostic(result, "evidence.edr[0].time_zero.min", position_of(text, "30 ms"),
                     "must be <= max (0.01 s), got 30 ms");
   expect_diagnostic(result, "evidence.edr[0].sigma.speed", after(text, "sigma: {speed: "),
-                    "must be > 0 m/s, got 0");
+                    "must be >= 1e-06 m/s, a millionth of the SI unit: no measurement is "
+                    "finer, got 0");
   expect_diagnostic(result, "evidence.edr[0].pre_crash[1]", position_of(text, "[oops]"),
                     "each row must be [t, speed, brake]");
   expect_diagnostic(result, "evidence.edr[0].pre_crash[2][0]", position_of(text, "0.5, -3"),

@@ -187,6 +187,38 @@ TEST(FitThatCannotSimulate, EndsAtOnceAsFailed) {
   EXPECT_EQ(refused.message(), join_problems(refused.problems));
 }
 
+// Was: "simulation failed at every start point ()", an empty reason, where every start's
+// residuals were not finite. A run's rules take any sigma > 0 (a case's are at least a millionth
+// of the unit): 1e-200 makes the squared residual overflow at every start, and the fit says so.
+TEST(FitThatCannotSimulate, SaysWhyEveryStartFailed) {
+  Scenario scenario;
+  Vehicle car;
+  car.id = "V1";
+  car.mass = 1500;
+  car.yaw_inertia = 2500;
+  car.geometry = {4.5, 1.8, 2.0, 2.7, 1.2, 1.5, 1.5};
+  scenario.vehicles.push_back(car);
+  StartState start;
+  start.speed = 10;
+  scenario.start.push_back(start);
+  RestEvidence rest;
+  rest.position = {14, 0.6};
+  rest.sigma_position = 1e-200;
+  scenario.evidence.rest.push_back(rest);
+  std::vector<Problem> problems;
+  const ParameterSet parameters = build_parameters(scenario, FitSpec{}, &problems);
+  ASSERT_TRUE(problems.empty());
+  const ResidualModel model(scenario, parameters);
+  FitOptions options;
+  options.starts = 2;
+  const FitSummary summary = fit(model, options);
+  EXPECT_EQ(summary.status, FitStatus::Failed);
+  EXPECT_NE(summary.message().find(
+                "failed at every start point (the residual of rest V1 is not a finite number)"),
+            std::string::npos)
+      << summary.message();
+}
+
 // ---- The cost of reading a case -----------------------------------------------------------
 
 using testing::grown_text;

@@ -127,5 +127,65 @@ TEST(EvidenceRules, EachItemsOwnValuesAtItsIndex) {
                    "edr[0].delta_v.sigma.floor", "must be > 0 m/s"));
 }
 
+// A case's every sigma is at least a millionth of its SI unit (limits::kMinSigma): one > 0 but
+// smaller (5e-324) passed `check` and made every residual of the fit overflow, unlocated. A run's
+// need only be > 0.
+TEST(EvidenceRules, ACasesSigmasAreAtLeastAMillionthOfTheirUnit) {
+  const std::vector<Vehicle> vehicles = {testing::crash_car("V1")};
+  Evidence valid;
+  valid.rest = {RestEvidence{}};
+  valid.marks = {MarkEvidence{0, static_cast<int>(Wheel::RR), {Vec2(0, 0)}, 0.2}};
+  CrushEvidence profile;
+  profile.width = 1.2;
+  profile.depths = {0.1, 0.2};
+  valid.crush = {profile};
+  valid.departure = {DepartureEvidence{}};
+  valid.delta_v = {ScalarEvidence{0, 5.0, 1.0}};
+  valid.edr = {EdrEvidence{}};
+  EXPECT_TRUE(none(valid.validate(vehicles, RuleSet::Case)));
+  struct Sigma {
+    double* (*at)(Evidence&);
+    const char* field;
+    const char* requirement;
+  };
+  const Sigma sigmas[] = {
+      {[](Evidence& e) { return &e.rest[0].sigma_position; }, "rest[0].sigma.position",
+       "must be >= 1e-06 m, a millionth of the SI unit: no measurement is finer, got "},
+      {[](Evidence& e) { return &e.rest[0].sigma_heading; }, "rest[0].sigma.heading",
+       "must be >= 5.72958e-05 deg (1e-06 rad), a millionth of the SI unit"},
+      {[](Evidence& e) { return &e.marks[0].sigma; }, "marks[0].sigma", "must be >= 1e-06 m"},
+      {[](Evidence& e) { return &e.crush[0].sigma; }, "crush[0].sigma", "must be >= 1e-06 m"},
+      {[](Evidence& e) { return &e.departure[0].sigma_direction; }, "departure[0].sigma.direction",
+       "must be >= 5.72958e-05 deg (1e-06 rad)"},
+      {[](Evidence& e) { return &e.departure[0].sigma_speed; }, "departure[0].sigma.speed",
+       "must be >= 1e-06 m/s"},
+      {[](Evidence& e) { return &e.departure[0].sigma_yaw_rate; }, "departure[0].sigma.yaw_rate",
+       "must be >= 5.72958e-05 deg/s (1e-06 rad/s)"},
+      {[](Evidence& e) { return &e.delta_v[0].sigma; }, "delta_v[0].sigma", "must be >= 1e-06 m/s"},
+      {[](Evidence& e) { return &e.edr[0].speed_sigma; }, "edr[0].sigma.speed",
+       "must be >= 1e-06 m/s"},
+      {[](Evidence& e) { return &e.edr[0].speed_scale_sd; }, "edr[0].sigma.speed_scale",
+       "must be >= 1e-06, a millionth"},
+      {[](Evidence& e) { return &e.edr[0].delta_v_sigma_floor; }, "edr[0].delta_v.sigma.floor",
+       "must be >= 1e-06 m/s"},
+  };
+  for (const Sigma& sigma : sigmas) {
+    for (const double tiny : {5e-324, 1e-320, 9.9e-7}) {
+      Evidence e = valid;
+      *sigma.at(e) = tiny;
+      EXPECT_TRUE(none(e.validate(vehicles))) << sigma.field << " = " << tiny;
+      EXPECT_TRUE(only(e.validate(vehicles, RuleSet::Case), sigma.field, sigma.requirement))
+          << tiny;
+    }
+    Evidence e = valid;
+    *sigma.at(e) = 1e-6;
+    EXPECT_TRUE(none(e.validate(vehicles, RuleSet::Case))) << sigma.field;
+    *sigma.at(e) = 0;
+    EXPECT_TRUE(only(e.validate(vehicles, RuleSet::Case), sigma.field, sigma.requirement));
+    *sigma.at(e) = kNaN;
+    EXPECT_TRUE(only(e.validate(vehicles, RuleSet::Case), sigma.field, "must be finite"));
+  }
+}
+
 }  // namespace
 }  // namespace smacfit

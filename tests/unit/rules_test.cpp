@@ -311,7 +311,15 @@ TEST(FitSpecRules, SettingsUnknownsAndUncertainInputs) {
   EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].within = 0.0; }), "fit.unknowns[0].within",
                    "must be > 0 m/s, got 0 m/s"));
   EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].prior->sd = -1.0; }),
-                   "fit.unknowns[0].prior.sd", "must be > 0 m/s, got -1 m/s"));
+                   "fit.unknowns[0].prior.sd",
+                   "must be >= 1e-06 m/s, a millionth of the SI unit: no measurement is finer, "
+                   "got -1 m/s"));
+  // An sd > 0 but below a millionth of its unit: (value - mean) / sd, squared, would overflow.
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].prior->sd = 5e-324; }),
+                   "fit.unknowns[0].prior.sd", "must be >= 1e-06 m/s"));
+  EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[1].prior->sd = 1e-7; }),
+                   "fit.unknowns[1].prior.sd", "must be >= 1e-06, a millionth"));
+  EXPECT_TRUE(none(broken([](FitSpec& s) { s.unknowns[0].prior->sd = 1e-6; })));
   EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[0].prior->mean.reset(); }),
                    "fit.unknowns[0].prior", "a prior on a speed needs its mean"));
   EXPECT_TRUE(only(broken([](FitSpec& s) { s.unknowns[1].prior->mean = 0.0; }),
