@@ -90,6 +90,10 @@ inline constexpr double kMinSigma = 1.0e-6;
 // Crush evidence.
 inline constexpr double kMaxCrushDepth = 10.0;   // m
 inline constexpr double kMaxCrushWidth = 100.0;  // m
+// How far a case's crush profile may reach past the damaged side (its width beyond the side's
+// length, its centre beyond an end), as a fraction of that length: damage wraps a corner a
+// little, not metres.
+inline constexpr double kCrushWrapFraction = 0.1;
 
 // Numerics of a run: the time steps, the length of a run and the steps it may take (max_time
 // over the smallest of the three steps).

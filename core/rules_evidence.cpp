@@ -118,6 +118,65 @@ void validate_edr(Rules& rules, const std::vector<Vehicle>& vehicles,
   }
 }
 
+// The words for a damaged side in a message: "V1's front", "V1's left side".
+std::string side_of(const Vehicle& vehicle, Side side) {
+  const std::string name(kSideNames[static_cast<std::size_t>(side)]);
+  const bool across = side == Side::Front || side == Side::Rear;
+  return vehicle.id + "'s " + name + (across ? "" : " side");
+}
+
+// A case's crush profile on its vehicle (judged against a valid outline, and for the values
+// that meet their own limits; else those problems say what is wrong): damage wraps a corner a
+// little, not metres. Its width at most the damaged side's length (the width for the front and
+// rear, the length for a side) and a tenth more; its centre (the offset D) on that side, at most
+// the same tenth beyond either end; each depth less than the vehicle across that side (its
+// length behind the front or the rear, its width behind a side).
+void crush_fits_vehicle(Rules& rules, const Vehicle& vehicle, const CrushEvidence& crush,
+                        std::size_t k) {
+  const Geometry& body = vehicle.geometry;
+  const bool outlined = body.width > 0 && body.cg_to_front > 0 && body.cg_to_rear() > 0 &&
+                        std::isfinite(body.length) && std::isfinite(body.width);
+  if (!outlined) return;
+  const bool across = crush.side == Side::Front || crush.side == Side::Rear;
+  const double side_length = across ? body.width : body.length;
+  const double depth_limit = across ? body.length : body.width;
+  const double wrap = limits::kCrushWrapFraction * side_length;
+  const std::string item = indexed("crush", k);
+  const std::string side = side_of(vehicle, crush.side);
+  const bool width_valid =
+      crush.width >= limits::kMinBodyLength && crush.width <= limits::kMaxCrushWidth;
+  if (width_valid && !(crush.width <= side_length + wrap)) {
+    rules.require(false, item + ".width",
+                  "must be at most " + value_text(side_length + wrap, kLength) +
+                      ", the length of " + side + " (" + value_text(side_length, kLength) +
+                      ") and a tenth more (damage wraps a corner a little, not metres)",
+                  crush.width, kLength);
+  }
+  // The side's ends in the offset's own axis: y across the front or rear; x from the wheelbase
+  // midpoint along a side (crush_position_along).
+  const double centre_at_zero = crush_position_along(crush.side, crush.c1(), 0.0, 0.0, body, 0.0);
+  const double low = (across ? -0.5 * body.width : -body.cg_to_rear()) - wrap - centre_at_zero;
+  const double high = (across ? 0.5 * body.width : body.cg_to_front) + wrap - centre_at_zero;
+  if (std::isfinite(crush.offset) && !(crush.offset >= low && crush.offset <= high)) {
+    rules.require(false, item + ".offset",
+                  "must put the damage centre on " + side +
+                      ", at most a tenth of its length "
+                      "beyond either end: between " +
+                      value_text(low, kLength) + " and " + value_text(high, kLength),
+                  crush.offset, kLength);
+  }
+  for (std::size_t i = 0; i < crush.depths.size(); ++i) {
+    const double depth = crush.depths[i];
+    if (depth >= 0 && depth <= limits::kMaxCrushDepth && !(depth < depth_limit)) {
+      rules.require(false, item + ".depths[" + std::to_string(i) + "]",
+                    "must be less than " + vehicle.id + "'s " + (across ? "length" : "width") +
+                        ", " + value_text(depth_limit, kLength) + " (the vehicle across " + side +
+                        ")",
+                    depth, kLength);
+    }
+  }
+}
+
 // Each item's own rules, at its index in `list`.
 template <class Item>
 void items_own(Rules& rules, std::string_view list, const std::vector<Item>& items, RuleSet set) {
@@ -241,7 +300,8 @@ std::vector<Problem> Evidence::validate(const std::vector<Vehicle>& vehicles, Ru
   validate_located(rules, vehicles, "positions", positions);
   validate_marks(rules, vehicles, marks);
   for (std::size_t k = 0; k < crush.size(); ++k) {
-    moving_vehicle_of(rules, vehicles, "crush", k, crush[k].vehicle);
+    const Vehicle* vehicle = moving_vehicle_of(rules, vehicles, "crush", k, crush[k].vehicle);
+    if (vehicle && rules.of_a_case()) crush_fits_vehicle(rules, *vehicle, crush[k], k);
   }
   for (std::size_t k = 0; k < departure.size(); ++k) {
     moving_vehicle_of(rules, vehicles, "departure", k, departure[k].vehicle);

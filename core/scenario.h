@@ -520,7 +520,8 @@ struct Evidence {
   // Every item refers to one of `vehicles`; a trailer item or a trailer wheel's mark to a
   // vehicle with a trailer, a mark to a wheel LF .. RT or the CG; at most one EDR item per
   // vehicle, none of a fixed object; each item's own rules, where a case's sigmas are at least
-  // limits::kMinSigma (a run's > 0). Paths as "rest[0].vehicle",
+  // limits::kMinSigma (a run's > 0); a case's crush profile fits its vehicle (its width, centre
+  // and depths against the damaged side, core/rules_evidence.cpp). Paths as "rest[0].vehicle",
   // "marks[2].wheel", "crush[1].depths[3]".
   std::vector<Problem> validate(const std::vector<Vehicle>& vehicles,
                                 RuleSet set = RuleSet::Run) const;

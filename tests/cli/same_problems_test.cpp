@@ -65,8 +65,12 @@ const Fixture kFixtures[] = {
      "{vehicle: V1, side: front, width: 1.17, offset: 0.36,\n       depths: [0.10",
      "{vehicle: V9, side: front, width: 1.17, offset: 0.36,\n       depths: [-0.10"},
     // A sigma > 0 below a millionth of its unit: `check` passed it and `fit` failed at every
-    // start, unlocated.
+    // start, unlocated; a crush profile wider than its side, centred off the car or deeper than
+    // the car across it: every command passed it.
     {"departure_sigma_below_a_millionth", "yaw_rate: 90}", "yaw_rate: 90, sigma: {speed: 5e-324}}"},
+    {"crush_wider_than_the_front", "width: 1.17", "width: 20"},
+    {"crush_centred_off_the_car", "offset: 0.36", "offset: 50"},
+    {"crush_deeper_than_the_car_is_long", "depths: [0.10, 0.14", "depths: [6.0, 0.14"},
     // The fit block's (FitSpec::validate, fit/fit_spec.cpp).
     {"unknown_range_upside_down", "{name: V1.speed, min: 0, max: 30}",
      "{name: V1.speed, min: 40, max: 30}"},

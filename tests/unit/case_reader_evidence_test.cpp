@@ -180,6 +180,34 @@ TEST(CaseReaderErrors, SigmaIsAtLeastAMillionthOfItsUnit) {
                     "got 0.0005 mm");
 }
 
+// A crush profile fits its vehicle (V1: 4.5 m long, 1.8 m wide, CG 2.2 m behind the front, the
+// wheelbase midpoint 0.15 m behind the CG): a 20 m width of its front, a damage centre 50 m off
+// it and depths past the whole car passed `check`. Each is refused where it is written.
+TEST(CaseReaderErrors, CrushProfileFitsItsVehicle) {
+  const std::string text = kMinimal + R"(evidence:
+  crush:
+    - {vehicle: V1, side: front, width: 20, depths: [0.1, 0.2]}
+    - {vehicle: V1, side: front, width: 1.2, offset: "50 m", depths: [0.1, 0.2]}
+    - {vehicle: V1, side: rear, width: 1.2, depths: [0.1, "15 ft"]}
+    - {vehicle: V1, side: left, width: 4.9, offset: -0.3, depths: [0.1, 1.9]}
+    - {vehicle: V1, side: right, width: 2.0, offset: 2.4, depths: [0.1, 0.3]}
+)";
+  const CaseReadResult result = read(text);
+  EXPECT_EQ(result.diagnostics.size(), 4u) << all_diagnostics(result);
+  expect_diagnostic(result, "evidence.crush[0].width", position_of(text, "20,"),
+                    "must be at most 1.98 m, the length of V1's front (1.8 m) and a tenth more "
+                    "(damage wraps a corner a little, not metres), got 20");
+  expect_diagnostic(result, "evidence.crush[1].offset", position_of(text, "\"50 m"),
+                    "must put the damage centre on V1's front, at most a tenth of its length "
+                    "beyond either end: between -1.08 m and 1.08 m, got 50 m");
+  expect_diagnostic(result, "evidence.crush[2].depths[1]", position_of(text, "\"15 ft"),
+                    "must be less than V1's length, 4.5 m (the vehicle across V1's rear), got "
+                    "15 ft");
+  expect_diagnostic(result, "evidence.crush[3].depths[1]", position_of(text, "1.9]"),
+                    "must be less than V1's width, 1.8 m (the vehicle across V1's left side), "
+                    "got 1.9");
+}
+
 // A rest or position item of a trailer needs a vehicle with a trailer.
 TEST(CaseReaderErrors, TrailerRestWithoutATrailer) {
   const std::string text = kMinimal + R"(evidence:

@@ -187,5 +187,62 @@ TEST(EvidenceRules, ACasesSigmasAreAtLeastAMillionthOfTheirUnit) {
   }
 }
 
+// A case's crush profile fits its vehicle: a width at most the damaged side's length and a
+// tenth more, its centre on that side (a tenth beyond an end at most), each depth less than the
+// vehicle across that side. A 20 m crush of a 1.8 m front, a damage centre 50 m off the car and
+// a depth past the whole car all passed. crash_car: length 4.6 m, width 1.8 m, CG 2.1 m behind
+// the front, the wheelbase midpoint 0.15 m behind the CG (a = 1.2 m, wheelbase 2.7 m).
+TEST(EvidenceRules, ACasesCrushProfileFitsItsVehicle) {
+  const std::vector<Vehicle> vehicles = {testing::crash_car("V1")};
+  Evidence front;
+  CrushEvidence profile;
+  profile.side = Side::Front;
+  profile.width = 1.97;  // within the front's 1.8 m and a tenth
+  profile.offset = 0.0;
+  profile.depths = {0.1, 0.5, 1.5};
+  front.crush = {profile};
+  EXPECT_TRUE(none(front.validate(vehicles, RuleSet::Case)));
+  const auto broken = [&](Side side, auto edit) {
+    Evidence e = front;
+    e.crush[0].side = side;
+    edit(e.crush[0]);
+    return e.validate(vehicles, RuleSet::Case);
+  };
+  EXPECT_TRUE(only(broken(Side::Front, [](CrushEvidence& c) { c.width = 20; }), "crush[0].width",
+                   "must be at most 1.98 m, the length of V1's front (1.8 m) and a tenth more"));
+  EXPECT_TRUE(only(broken(Side::Rear, [](CrushEvidence& c) { c.width = 2.0; }), "crush[0].width",
+                   "the length of V1's rear (1.8 m)"));
+  EXPECT_TRUE(none(broken(Side::Left, [](CrushEvidence& c) { c.width = 5.05; })));
+  EXPECT_TRUE(only(broken(Side::Left, [](CrushEvidence& c) { c.width = 5.1; }), "crush[0].width",
+                   "must be at most 5.06 m, the length of V1's left side (4.6 m)"));
+  // The centre: front and rear across the width (|y| <= 0.9 + 0.18 m); a side along the length
+  // from the wheelbase midpoint (x from -2.5 - 0.46 to 2.1 + 0.46 m from the CG).
+  EXPECT_TRUE(none(broken(Side::Front, [](CrushEvidence& c) { c.offset = -1.07; })));
+  EXPECT_TRUE(only(broken(Side::Front, [](CrushEvidence& c) { c.offset = 50; }), "crush[0].offset",
+                   "must put the damage centre on V1's front, at most a tenth of its length "
+                   "beyond either end: between -1.08 m and 1.08 m, got 50 m"));
+  EXPECT_TRUE(none(broken(Side::Right, [](CrushEvidence& c) { c.offset = 2.7; })));
+  EXPECT_TRUE(only(broken(Side::Right, [](CrushEvidence& c) { c.offset = 2.72; }),
+                   "crush[0].offset", "between -2.81 m and 2.71 m"));
+  // Depths: less than the length behind the front or the rear, the width behind a side.
+  EXPECT_TRUE(only(broken(Side::Front, [](CrushEvidence& c) { c.depths[2] = 4.6; }),
+                   "crush[0].depths[2]",
+                   "must be less than V1's length, 4.6 m (the vehicle across V1's front), got "
+                   "4.6 m"));
+  EXPECT_TRUE(none(broken(Side::Front, [](CrushEvidence& c) { c.depths[2] = 4.5; })));
+  EXPECT_TRUE(only(broken(Side::Left, [](CrushEvidence& c) { c.depths[2] = 1.8; }),
+                   "crush[0].depths[2]",
+                   "must be less than V1's width, 1.8 m (the vehicle across V1's left side)"));
+  // A value past its own limit is told once, by that limit; a run's profile is not judged.
+  EXPECT_TRUE(only(broken(Side::Front, [](CrushEvidence& c) { c.depths[2] = 11; }),
+                   "crush[0].depths[2]", "must be <= 10 m"));
+  EXPECT_TRUE(only(broken(Side::Front, [](CrushEvidence& c) { c.width = 150; }), "crush[0].width",
+                   "must be between 0.01 m and 100 m"));
+  Evidence run = front;
+  run.crush[0].width = 20;
+  run.crush[0].offset = 50;
+  EXPECT_TRUE(none(run.validate(vehicles)));
+}
+
 }  // namespace
 }  // namespace smacfit
