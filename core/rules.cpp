@@ -156,9 +156,34 @@ std::vector<Problem> StartState::validate(RuleSet set) const {
   return rules.take();
 }
 
+namespace {
+
+// A case's run takes at least one step: a max_time shorter than the smallest time step
+// (5e-324 s is > 0) would end the run before its first step, and a fit of it would "converge"
+// on nothing. Judged once the steps meet their own limits.
+void takes_a_step(Rules& rules, const SimulationSettings& sim) {
+  const std::pair<double, std::string_view> steps[] = {{sim.dt_trajectory, "dt.trajectory"},
+                                                       {sim.dt_collision, "dt.collision"},
+                                                       {sim.dt_separation, "dt.separation"}};
+  const auto* smallest = &steps[0];
+  for (const auto& step : steps) {
+    if (!(step.first >= limits::kMinTimeStep && step.first <= limits::kMaxTimeStep)) return;
+    if (step.first < smallest->first) smallest = &step;
+  }
+  if (sim.max_time > 0 && !(sim.max_time >= smallest->first)) {
+    rules.require(false, "simulation.max_time",
+                  "must be at least one time step (the smallest, " + std::string(smallest->second) +
+                      ": " + value_text(smallest->first, Dimension::Time) + ")",
+                  sim.max_time, Dimension::Time);
+  }
+}
+
+}  // namespace
+
 std::vector<Problem> Scenario::validate(RuleSet set) const {
   Rules rules(set);
   rules.part("simulation", simulation.validate());
+  if (rules.of_a_case()) takes_a_step(rules, simulation);
   if (vehicles.size() > limits::kMaxVehicles) {
     rules.add("vehicles", "at most " + std::to_string(limits::kMaxVehicles) +
                               " vehicles and objects (every pair is checked for contact), got " +

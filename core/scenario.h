@@ -544,8 +544,8 @@ struct Scenario {
   // ("simulation.dt.collision"), at most limits::kMaxVehicles vehicles, one start per vehicle,
   // each vehicle ("vehicles[1].geometry.wheelbase"), each constraint and the vehicles it joins
   // ("constraints[0].between": two different vehicles, the first not fixed), the surface and
-  // the evidence's references. Empty: the engine can run it (RuleSet::Run), or a case may state
-  // it (RuleSet::Case, the case reader's).
+  // the evidence's references; a case's max_time at least its smallest time step. Empty: the
+  // engine can run it (RuleSet::Run), or a case may state it (RuleSet::Case, the case reader's).
   std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 

@@ -71,6 +71,8 @@ const Fixture kFixtures[] = {
     {"crush_wider_than_the_front", "width: 1.17", "width: 20"},
     {"crush_centred_off_the_car", "offset: 0.36", "offset: 50"},
     {"crush_deeper_than_the_car_is_long", "depths: [0.10, 0.14", "depths: [6.0, 0.14"},
+    // A run shorter than one time step ran no step, and `fit` called that converged.
+    {"max_time_below_one_step", "max_time: 1.0", "max_time: 5e-324"},
     // The fit block's (FitSpec::validate, fit/fit_spec.cpp).
     {"unknown_range_upside_down", "{name: V1.speed, min: 0, max: 30}",
      "{name: V1.speed, min: 40, max: 30}"},

@@ -115,6 +115,27 @@ TEST(CaseReaderErrors, TimeStepsAndMaxTimeMustBePositive) {
                     "must be finite and > 0 s, got -1 ms");
 }
 
+// A max_time > 0 that is shorter than one time step ran no step at all, and `fit` called that
+// converged: refused where it is written, against the case's smallest step or its default.
+TEST(CaseReaderErrors, MaxTimeIsAtLeastOneTimeStep) {
+  const std::string text = kMinimal + R"(simulation:
+  max_time: 5e-324
+)";
+  expect_only_diagnostic(read(text), "simulation.max_time", position_of(text, "5e-324"),
+                         "must be at least one time step (the smallest, dt.collision: 0.001 s), "
+                         "got 5e-324");
+  const std::string stepped = kMinimal + R"(simulation:
+  max_time: "2 ms"
+  dt: {trajectory: 0.01, collision: 0.004, separation: 0.005}
+)";
+  expect_only_diagnostic(read(stepped), "simulation.max_time", position_of(stepped, "\"2 ms"),
+                         "(the smallest, dt.collision: 0.004 s), got 2 ms");
+  const std::string one_step = kMinimal + R"(simulation:
+  max_time: "1 ms"
+)";
+  EXPECT_TRUE(read(one_step).ok()) << all_diagnostics(read(one_step));
+}
+
 TEST(CaseReaderErrors, StartSpeedMustNotBeNegative) {
   std::string text = kMinimal;
   text.replace(text.find("{speed: 10}"), 11, "{speed: \"-10 mph\"}");

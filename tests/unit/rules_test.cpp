@@ -208,6 +208,28 @@ TEST(ScenarioRules, ACasesFixedObjectsStandAndItsStartSpeedsAreNotNegative) {
       only(backwards.validate(RuleSet::Case), "start.V2.speed", "must be >= 0 m/s, got -1 m/s"));
 }
 
+// A case's run takes at least one step: a max_time > 0 but shorter than the smallest time step
+// ended the run before its first, and a fit of it "converged". A run (the engine's tests) may
+// be as short as it likes.
+TEST(ScenarioRules, ACasesRunIsAtLeastOneTimeStepLong) {
+  Scenario valid = two_valid_cars();
+  valid.simulation.max_time = valid.simulation.dt_collision;  // 0.001 s, the smallest step
+  EXPECT_TRUE(none(valid.validate(RuleSet::Case)));
+  Scenario instant = valid;
+  instant.simulation.max_time = 5e-324;
+  EXPECT_TRUE(none(instant.validate()));
+  EXPECT_TRUE(only(instant.validate(RuleSet::Case), "simulation.max_time",
+                   "must be at least one time step (the smallest, dt.collision: 0.001 s), got "
+                   "4.94066e-324 s"));
+  instant.simulation.max_time = 0.004;
+  instant.simulation.dt_collision = 0.01;  // the separation step is now the smallest
+  EXPECT_TRUE(only(instant.validate(RuleSet::Case), "simulation.max_time",
+                   "(the smallest, dt.separation: 0.005 s), got 0.004 s"));
+  // A step outside its own limits is its own problem, not max_time's.
+  instant.simulation.dt_separation = 0;
+  EXPECT_TRUE(only(instant.validate(RuleSet::Case), "simulation.dt.separation"));
+}
+
 TEST(ScenarioRules, AConstraintJoinsTwoBodiesForAFiniteWindow) {
   ImpulsiveConstraint c;
   c.vehicle = 0;
