@@ -135,7 +135,8 @@ void check_crush_item(const CrushEvidence& item, int case_index, int case_vehicl
 }
 
 // What CRASH3 needs of the case: one or two moving vehicles, crush evidence on a moving one,
-// and each crush item usable.
+// each crush item usable, and a start that is first contact (the impact configuration: no
+// centre of gravity inside another body's outline).
 void check_inputs(const Scenario& source, const IndexMaps& maps, Crash3CaseAnalysis* out) {
   const Scenario& scenario = out->scenario;
   const std::size_t moving = scenario.vehicles.size();
@@ -161,6 +162,7 @@ void check_inputs(const Scenario& source, const IndexMaps& maps, Crash3CaseAnaly
     check_crush_item(item, maps.crush[j], out->case_vehicle[vehicle], scenario.vehicles[vehicle],
                      &out->problems);
   }
+  for (Problem& problem : centres_inside_outlines(source)) out->problems.push_back(problem);
 }
 
 // A problem of the analysed scenario in the case's own item numbering.

@@ -230,4 +230,34 @@ std::vector<Problem> Scenario::validate(RuleSet set) const {
   return rules.take();
 }
 
+// A centre of gravity inside another body's outline at t = 0 is no first contact: the collision
+// model (radial vectors from each CG meeting at an interface) cannot represent it, and the run
+// either blows up or crawls through a thousand steps of deep interpenetration; CRASH3 takes the
+// start for the impact configuration, and its positions for where the run-outs to rest begin.
+std::vector<Problem> centres_inside_outlines(const Scenario& scenario) {
+  Rules rules;
+  const std::size_t n = scenario.vehicles.size();
+  if (n < 2 || scenario.start.size() != n) return rules.take();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j || (scenario.vehicles[i].fixed && scenario.vehicles[j].fixed)) continue;
+      const Geometry& g = scenario.vehicles[j].geometry;
+      const StartState& inner = scenario.start[i];
+      const StartState& outer = scenario.start[j];
+      const double dx = inner.x - outer.x;
+      const double dy = inner.y - outer.y;
+      const double along = dx * std::cos(outer.heading) + dy * std::sin(outer.heading);
+      const double across = -dx * std::sin(outer.heading) + dy * std::cos(outer.heading);
+      if (along < g.cg_to_front && along > -g.cg_to_rear() && std::abs(across) < 0.5 * g.width) {
+        rules.add("start." + scenario.vehicles[i].id,
+                  "the centre of gravity of " + scenario.vehicles[i].id +
+                      " is inside the outline of " + scenario.vehicles[j].id +
+                      " at t = 0; the start must be first contact (the outlines touching, or "
+                      "overlapping a little)");
+      }
+    }
+  }
+  return rules.take();
+}
+
 }  // namespace smacfit

@@ -549,4 +549,10 @@ struct Scenario {
   std::vector<Problem> validate(RuleSet set = RuleSet::Run) const;
 };
 
+// A start is first contact (cases/case-format.md): no body's centre of gravity inside another
+// body's outline at t = 0 (two fixed objects aside; trailers, placed by the engine from the
+// hitch, not checked), at "start.<id>" of the body whose centre it is. The rule of `simulate`
+// and `fit` (tools/case/case_rules.cpp) and of `crash` (core/crash3_case.cpp).
+std::vector<Problem> centres_inside_outlines(const Scenario& scenario);
+
 }  // namespace smacfit

@@ -73,6 +73,8 @@ const Fixture kFixtures[] = {
     {"crush_deeper_than_the_car_is_long", "depths: [0.10, 0.14", "depths: [6.0, 0.14"},
     // A run shorter than one time step ran no step, and `fit` called that converged.
     {"max_time_below_one_step", "max_time: 1.0", "max_time: 5e-324"},
+    // A start with one car on the other's spot: `crash` gave impact speeds for it.
+    {"second_car_on_the_first", "V2: {x: 3.89, y: 0.28,", "V2: {x: 0, y: 0,"},
     // The fit block's (FitSpec::validate, fit/fit_spec.cpp).
     {"unknown_range_upside_down", "{name: V1.speed, min: 0, max: 30}",
      "{name: V1.speed, min: 40, max: 30}"},

@@ -23,10 +23,11 @@ void engine_problems(const CaseFile& case_file, std::vector<Diagnostic>* problem
   }
 }
 
-// The bodies at t = 0. A vehicle without a structure cannot collide: the engine stops at the
-// first contact. One that touches another body at t = 0 (a case's start is first contact) can never
-// run. Two bodies that both start at rest (or fixed) are in static contact and do not collide.
-// Trailers are placed by the engine from the hitch and are not checked here.
+// The bodies at t = 0. No centre of gravity inside another body's outline (the start is first
+// contact; `crash` applies that rule too, core/crash3_case.cpp). A vehicle without a structure
+// cannot collide: the engine stops at the first contact. One that touches another body at t = 0
+// can never run. Two bodies that both start at rest (or fixed) are in static contact and do not
+// collide. Trailers are placed by the engine from the hitch and are not checked here.
 void start_contact_problems(const CaseFile& case_file, std::vector<Diagnostic>* problems) {
   const Scenario& scenario = case_file.scenario;
   const std::size_t n = scenario.vehicles.size();
@@ -42,28 +43,9 @@ void start_contact_problems(const CaseFile& case_file, std::vector<Diagnostic>* 
     return scenario.vehicles[i].fixed ||
            (std::abs(s.speed) < sim.rest_speed && std::abs(s.yaw_rate) < sim.rest_yaw_rate);
   };
-  // A centre of gravity inside another body's outline is no first contact: the collision model
-  // (radial vectors from each CG meeting at an interface) cannot represent it, and the run
-  // either blows up or crawls through a thousand steps of deep interpenetration.
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      if (i == j || (scenario.vehicles[i].fixed && scenario.vehicles[j].fixed)) continue;
-      const Geometry& g = scenario.vehicles[j].geometry;
-      const StartState& inner = scenario.start[i];
-      const StartState& outer = scenario.start[j];
-      const double dx = inner.x - outer.x;
-      const double dy = inner.y - outer.y;
-      const double along = dx * std::cos(outer.heading) + dy * std::sin(outer.heading);
-      const double across = -dx * std::sin(outer.heading) + dy * std::cos(outer.heading);
-      if (along < g.cg_to_front && along > -g.cg_to_rear() && std::abs(across) < 0.5 * g.width) {
-        problems->push_back(case_file.diagnostic(
-            "start." + scenario.vehicles[i].id,
-            "the centre of gravity of " + scenario.vehicles[i].id + " is inside the outline of " +
-                scenario.vehicles[j].id +
-                " at t = 0; the start must be first contact (the outlines touching, or "
-                "overlapping a little)"));
-      }
-    }
+  // A centre of gravity inside another body's outline is no first contact (core/scenario.h).
+  for (Diagnostic& d : case_file.diagnostics(centres_inside_outlines(scenario))) {
+    problems->push_back(std::move(d));
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
