@@ -270,5 +270,17 @@ TEST(ReadingCost, AMapOfManyKeysIsReadInBoundedTimeAndMemory) {
   EXPECT_EQ(cost.problems, 1u);  // no vehicle
 }
 
+// Was: 5.7 s for 4 MiB of one duplicate key (19 s for 16 MiB), though at most 1000 problems
+// are listed: each listed one located its field by a search of the whole map, a million keys.
+// Now a map that large is looked up through a hash of its keys.
+TEST(ReadingCost, AMapOfDuplicateKeysIsReadInBoundedTime) {
+  const std::string head = "format: smacfit/1\nname: big\nvehicles:\n  - id: V1\n";
+  const std::string text = grown_text(6u << 20, head, "    mass: 1500\n", "start: {}\n");
+  const ReadCost cost = read_cost(text);
+  EXPECT_LT(cost.seconds, 4.0);
+  EXPECT_LT(cost.peak_bytes, 64 * static_cast<long>(text.size()));
+  EXPECT_EQ(cost.problems, 1001u);  // 1000 listed, and one line for the others
+}
+
 }  // namespace
 }  // namespace smacfit

@@ -88,22 +88,47 @@ DocumentMark value_mark(const DocumentNode& node, DocumentMark fallback) {
   return node.Mark();
 }
 
-// The value of the longest key of `map` that `path` starts with, followed by the end, '.' or
-// '[' (a key may hold a '.'); the length of the key.
-std::optional<std::pair<DocumentNode::Entry, std::size_t>> longest_key(const DocumentNode& map,
-                                                                       std::string_view path) {
+}  // namespace
+
+std::optional<std::pair<DocumentNode::Entry, std::size_t>> CaseDocument::longest_key(
+    const DocumentNode& map, std::string_view path) const {
+  const Item& item = items_[map.index_];
+  // Where a key may end in `path`: its end, or before a '.' or a '['.
+  const auto ends_key = [&path](std::size_t length) {
+    return length == path.size() || path[length] == '.' || path[length] == '[';
+  };
   std::optional<std::pair<DocumentNode::Entry, std::size_t>> best;
-  for (const DocumentNode::Entry& key_value : map) {
-    if (!key_value.first.IsScalar()) continue;
-    const std::string key = key_value.first.Scalar();
-    if (!path.starts_with(key) || (best && best->second >= key.size())) continue;
-    if (key.size() < path.size() && path[key.size()] != '.' && path[key.size()] != '[') continue;
-    best = std::pair(key_value, key.size());
+  if (item.count <= kIndexedEntries) {
+    for (std::size_t e = 0; e < item.count; ++e) {
+      const DocumentNode::Entry key_value = map.entry(e);
+      if (!key_value.first.IsScalar()) continue;
+      const Item& key = items_[key_value.first.index_];
+      const std::string_view text = std::string_view(text_).substr(key.first, key.count);
+      if (!path.starts_with(text) || (best && best->second >= text.size())) continue;
+      if (!ends_key(text.size())) continue;
+      best = std::pair(key_value, text.size());
+    }
+    return best;
+  }
+  std::lock_guard<std::mutex> lock(key_indices_mutex_);
+  auto [index, is_new] = key_indices_.try_emplace(map.index_);
+  if (is_new) {
+    for (std::size_t e = 0; e < item.count; ++e) {
+      const std::uint32_t key_node = children_[item.first + 2 * e];
+      const Item& key = items_[key_node];
+      if (key.kind != Kind::Scalar) continue;
+      index->second.try_emplace(std::string_view(text_).substr(key.first, key.count),
+                                static_cast<std::uint32_t>(e));
+    }
+  }
+  // The longest first: a key may hold a '.' ("a.b" before "a").
+  for (std::size_t length = path.size() + 1; length-- > 0;) {
+    if (!ends_key(length)) continue;
+    const auto found = index->second.find(path.substr(0, length));
+    if (found != index->second.end()) return std::pair(map.entry(found->second), length);
   }
   return best;
 }
-
-}  // namespace
 
 DocumentMark CaseDocument::locate(std::string_view path) const {
   DocumentNode node;

@@ -11,9 +11,12 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace smacfit {
@@ -57,6 +60,7 @@ class DocumentNode {
   Entry entry(std::size_t index) const;
 
  private:
+  friend class CaseDocument;
   const CaseDocument* document_ = nullptr;
   std::uint32_t index_ = 0;
 };
@@ -120,6 +124,10 @@ class CaseDocument {
   // Follows `path` as far as the document has it: the deepest node and its mark; true when the
   // whole path was found.
   bool walk(std::string_view path, DocumentNode* deepest, DocumentMark* mark) const;
+  // The entry of `map` whose key is the longest that `path` starts with, followed by the end,
+  // '.' or '[' (a key may hold a '.'), the first of equal keys; and that key's length.
+  std::optional<std::pair<DocumentEntry, std::size_t>> longest_key(const DocumentNode& map,
+                                                                   std::string_view path) const;
 
   friend class DocumentNode;
   friend class DocumentBuilder;
@@ -139,6 +147,15 @@ class CaseDocument {
   std::unordered_map<std::uint32_t, std::size_t> written_;  // lists with items not kept
   bool has_root_ = false;
   std::uint32_t root_ = 0;
+
+  // Each key of a map of more than kIndexedEntries entries and its first entry, built the
+  // first time a path is followed through the map: every located problem walks its path, and
+  // a map of a million keys (duplicates, unknown keys) took a search of them all per problem
+  // (16 MiB of duplicate keys: 19 s). The keys are views of text_, which no longer changes.
+  static constexpr std::size_t kIndexedEntries = 32;
+  using KeyIndex = std::unordered_map<std::string_view, std::uint32_t>;
+  mutable std::mutex key_indices_mutex_;  // documents are shared; the index is built once
+  mutable std::unordered_map<std::uint32_t, KeyIndex> key_indices_;
 };
 
 // A problem found while the document is built. `field` is the path of the value ("" for the
