@@ -270,6 +270,24 @@ TEST(CaseReaderErrors, ControlCharactersAreRefusedInEveryScalar) {
   EXPECT_EQ(accepted.case_file.scenario.notes, "a\tb");
 }
 
+// More raw control characters than could be listed (a binary file, a stream of them): refused at
+// the first before parsing, with their count. Placing and parsing each took 38 bytes of memory
+// per byte of text (630 MB for 16 MiB) to report the same. A thousand are still attributed
+// to their fields.
+TEST(CaseReaderErrors, ManyControlCharactersAreRefusedAtTheFirstUnparsed) {
+  std::string text = kMinimal;
+  text.replace(text.find("name: minimal"), 13, "name: mini" + std::string(5000, '\x01') + "mal");
+  const CaseReadResult result = read(text);
+  expect_only_diagnostic(result, "", position_of(text, "\x01"),
+                         "the control character U+0001, and 4,999 more: no text of a case may "
+                         "hold one (only tab and line feed, in values); the file is not read "
+                         "further");
+  std::string thousand = kMinimal;
+  thousand.replace(thousand.find("name: minimal"), 13, "name: mini" + std::string(1000, '\x1b'));
+  expect_only_diagnostic(read(thousand), "name", position_of(thousand, "\x1b"),
+                         "contains the control character U+001B;");
+}
+
 // A list longer than any field may have is counted, not kept: its limit's message says how long
 // it is.
 TEST(CaseReaderErrors, AVeryLongListIsCountedButNotKept) {

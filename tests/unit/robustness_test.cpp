@@ -282,5 +282,17 @@ TEST(ReadingCost, AMapOfDuplicateKeysIsReadInBoundedTime) {
   EXPECT_EQ(cost.problems, 1001u);  // 1000 listed, and one line for the others
 }
 
+// Was: 38 bytes of memory per byte for a text of control characters (630 MB for 16 MiB), each
+// placed and parsed to be reported. Now the first is reported, the others counted, unparsed.
+TEST(ReadingCost, ATextOfControlCharactersIsRefusedInBoundedMemory) {
+  for (const char byte : {'\x00', '\x01', '\x1b'}) {
+    const std::string text(4u << 20, byte);
+    const ReadCost cost = read_cost(text);
+    EXPECT_LT(cost.seconds, 4.0);
+    EXPECT_LT(cost.peak_bytes, 4 * static_cast<long>(text.size())) << int(byte);
+    EXPECT_EQ(cost.problems, 1u);
+  }
+}
+
 }  // namespace
 }  // namespace smacfit

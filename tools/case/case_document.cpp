@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/limits.h"
+#include "tools/case/input_text.h"
 
 namespace smacfit {
 
@@ -231,8 +232,10 @@ struct RawControl {
   bool attributed = false;  // reported for the scalar that holds it
 };
 
-std::vector<RawControl> raw_controls(std::string_view text) {
+// The first `kept` raw control characters of the text; `count` counts them all.
+std::vector<RawControl> raw_controls(std::string_view text, std::size_t kept, std::size_t* count) {
   std::vector<RawControl> found;
+  *count = 0;
   int line = 0;
   std::size_t line_start = has_bom(text) ? 3 : 0;
   std::size_t index = 0;
@@ -240,7 +243,9 @@ std::vector<RawControl> raw_controls(std::string_view text) {
     std::size_t length = 1;
     const std::uint32_t code_point = decode(text, i, &length);
     if (is_control(code_point) && code_point != '\t' && code_point != '\n' && code_point != '\r') {
-      found.push_back({line, static_cast<int>(i - line_start), index, code_point});
+      if (++*count <= kept) {
+        found.push_back({line, static_cast<int>(i - line_start), index, code_point});
+      }
     }
     i += length;
     if (breaks_line(text, i - length, code_point)) {
@@ -651,7 +656,21 @@ class DocumentBuilder {
 
 std::shared_ptr<const CaseDocument> read_document(
     const std::string& text, const std::function<void(DocumentProblem)>& report) {
-  std::vector<RawControl> controls = raw_controls(text);
+  // More control characters than a listing holds (limits::kMaxProblems): no text of a case, but
+  // a binary file or a stream of them. Refused at the first before parsing, counted: placing and
+  // parsing each of 16 MiB of them took 630 MB (38 bytes per byte) to say the same.
+  std::size_t control_count = 0;
+  std::vector<RawControl> controls = raw_controls(text, limits::kMaxProblems, &control_count);
+  if (control_count > controls.size()) {
+    const RawControl& first = controls.front();
+    report({{first.line, first.column},
+            "",
+            "the control character " + code_point_name(first.code_point) + ", and " +
+                grouped_digits(control_count - 1) +
+                " more: no text of a case may hold one (only tab and line feed, in values); "
+                "the file is not read further"});
+    return nullptr;
+  }
   const std::string placeholders = controls.empty() ? "" : with_placeholders(text, controls);
   const std::string& parsed = controls.empty() ? text : placeholders;
   yaml_parser_t parser;
