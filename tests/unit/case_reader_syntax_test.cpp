@@ -288,6 +288,42 @@ TEST(CaseReaderErrors, ManyControlCharactersAreRefusedAtTheFirstUnparsed) {
                          "contains the control character U+001B;");
 }
 
+// Only the first document of a file is read, and what follows must be YAML too: more documents,
+// each begun with `---`, comments. A JSON case followed by garbage, or text after a `...` line,
+// was read as if the garbage were not there.
+TEST(CaseReaderErrors, TextAfterTheCasesDocumentMustBeYaml) {
+  const std::string json = R"({"format": "smacfit/1", "name": "j", "vehicles": [{"id": "V1",
+ "mass": 1500, "yaw_inertia": 2500, "geometry": {"length": 4.5, "width": 1.8,
+ "cg_to_front": 2.2, "wheelbase": 2.7, "cg_to_front_axle": 1.2, "track": 1.5}}],
+ "start": {"V1": {"speed": 10}}})";
+  ASSERT_TRUE(read(json + "\n").ok()) << all_diagnostics(read(json + "\n"));
+  const std::string garbage = json + " garbage here [[[\n";
+  expect_only_diagnostic(read(garbage), "", position_of(garbage, "garbage"),
+                         "YAML syntax error: did not find expected <document start> after the "
+                         "case's document (the first of the file, which is read; what follows "
+                         "may only be more YAML documents, each begun with ---)");
+  const std::string twice = json + "\n" + json + "\n";
+  expect_only_diagnostic(read(twice), "", {5, 1}, "did not find expected <document start>");
+  const std::string ended = kMinimal + "...\nnot: [yaml at all\n";
+  expect_only_diagnostic(read(ended), "", position_of(ended, "not: ["),
+                         "did not find expected <document start> after the case's document");
+  const std::string broken_second = kMinimal + "---\nkey: [1, 2\n";
+  expect_only_diagnostic(read(broken_second), "", {18, 1},
+                         "YAML syntax error: did not find expected ',' or ']' after the case's");
+  const std::string deep_second =
+      kMinimal + "---\n" + std::string(100, '[') + std::string(100, ']');
+  expect_only_diagnostic(read(deep_second), "", {17, 65},
+                         "nested more than 64 deep in a document after the case's");
+  // Well-formed: later documents (not read), a `...` line, comments after it.
+  for (const std::string& rest :
+       {std::string("---\nanother: document\n---\n- [1, 2]\n...\n"),
+        std::string("...\n# a comment\n\n"), std::string("...\n--- {a: 1}\n")}) {
+    const CaseReadResult result = read(kMinimal + rest);
+    EXPECT_TRUE(result.ok()) << rest << all_diagnostics(result);
+    EXPECT_EQ(result.case_file.scenario.name, "minimal");
+  }
+}
+
 // A list longer than any field may have is counted, not kept: its limit's message says how long
 // it is.
 TEST(CaseReaderErrors, AVeryLongListIsCountedButNotKept) {

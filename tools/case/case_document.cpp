@@ -375,11 +375,13 @@ class DocumentBuilder {
           report_parser_error(parser);
           return false;
         }
-        if (!handle(event.event)) return true;
+        if (event.event.type == YAML_STREAM_END_EVENT) return true;  // no document at all
+        if (!handle(event.event)) break;
       }
     } catch (const StopReading&) {
       return false;
     }
+    return rest_is_yaml(parser);
   }
 
   std::shared_ptr<CaseDocument> take() { return std::move(document_); }
@@ -628,13 +630,45 @@ class DocumentBuilder {
     pending_.resize(frame.pending_start);
   }
 
-  void report_parser_error(const yaml_parser_t& parser) {
+  // Only the first document is read (yaml-cpp's Load, which the reader was written against,
+  // stopped there and never looked further); what follows must still be YAML: more documents,
+  // each begun with `---`, parsed and not read (nested at most limits::kMaxNesting deep, as
+  // the first), comments and blank lines. Anything else, a JSON case followed by garbage or text
+  // after a `...` line, is refused where it starts: the file is not what it seems.
+  bool rest_is_yaml(yaml_parser_t& parser) {
+    std::size_t depth = 0;
+    while (true) {
+      ParserEvent event;
+      if (!yaml_parser_parse(&parser, &event.event)) {
+        report_parser_error(parser,
+                            " after the case's document (the first of the file, which is "
+                            "read; what follows may only be more YAML documents, each "
+                            "begun with ---)");
+        return false;
+      }
+      const yaml_event_type_t type = event.event.type;
+      // After the stream's end libyaml gives no event (YAML_NO_EVENT) for ever.
+      if (type == YAML_STREAM_END_EVENT || type == YAML_NO_EVENT) return true;
+      if (type == YAML_SEQUENCE_START_EVENT || type == YAML_MAPPING_START_EVENT) ++depth;
+      if (type == YAML_SEQUENCE_END_EVENT || type == YAML_MAPPING_END_EVENT) --depth;
+      if (depth > limits::kMaxNesting) {
+        report(columns_.mark(event.event.start_mark), "",
+               "lists and maps nested more than " + std::to_string(limits::kMaxNesting) +
+                   " deep in a document after the case's; a case needs far fewer");
+        return false;
+      }
+    }
+  }
+
+  // `where` follows the parser's problem in the message ("" in the case's own document).
+  void report_parser_error(const yaml_parser_t& parser, std::string_view where = "") {
     if (parser.error == YAML_MEMORY_ERROR) {
       report({0, 0}, "", "cannot read YAML: out of memory");
       return;
     }
     std::string message = "YAML syntax error: ";
     message += parser.problem != nullptr ? parser.problem : "unreadable text";
+    message += where;
     const bool has_mark = parser.error == YAML_SCANNER_ERROR || parser.error == YAML_PARSER_ERROR;
     if (parser.context != nullptr) {
       const DocumentMark context = columns_.mark(parser.context_mark);

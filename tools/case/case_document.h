@@ -168,9 +168,9 @@ struct DocumentProblem {
 
 // Builds the document of `text` (valid UTF-8; the first YAML document of it), passing every
 // problem to `report`. Returns no document after a problem that stops the parser (a syntax
-// error, nesting too deep, an alias without its anchor, more than limits::kMaxProblems raw
-// control characters, refused at the first before parsing); one with problems otherwise, which
-// the reader must not read further.
+// error, nesting too deep, an alias without its anchor, text after the first document that is
+// not YAML, more than limits::kMaxProblems raw control characters, refused at the first
+// before parsing); one with problems otherwise, which the reader must not read further.
 std::shared_ptr<const CaseDocument> read_document(
     const std::string& text, const std::function<void(DocumentProblem)>& report);
 
