@@ -426,16 +426,11 @@ TEST_F(CrashCliTest, StiffnessHoldsItsInputsAndResultsToACasesLimits) {
 // Was: V1 of 1 kg and 1 cm gave "V1 impact speed 7185.95 m/s (16074.5 mph)", exit 0, with
 // warnings only. An impact speed or delta-V beyond the case format's 150 m/s is no result: exit
 // 4, the vehicle, the figure and why, nothing written.
-// RICSAC 1 with V1 a body of 1 kg and 1 cm: a case within every limit whose CRASH3 estimate is
-// no road vehicle's.
+// RICSAC 1 with V1 a body of 1 kg, its size kept (so that its crush profile fits it,
+// case-format.md "Limits"): a case within every limit whose CRASH3 estimate is no road vehicle's.
 std::string tiny_striking_car(const std::string& ricsac1) {
   std::string text = replaced(ricsac1, "mass: 2096", "mass: 1");
-  text = replaced(text, "yaw_inertia: 5054", "yaw_inertia: 0.01");
-  return replaced(text,
-                  "{length: 5.41, width: 1.96, cg_to_front: 2.51, wheelbase: \"116 in\",\n"
-                  "               cg_to_front_axle: 1.33, track: 1.55}",
-                  "{length: 0.01, width: 0.01, cg_to_front: 0.005, wheelbase: 0.01,\n"
-                  "               cg_to_front_axle: 0.005, track: 0.01}");
+  return replaced(text, "yaw_inertia: 5054", "yaw_inertia: 2");
 }
 
 TEST_F(CrashCliTest, AnImpactSpeedBeyondAnyRoadVehiclesIsNoResult) {
@@ -453,7 +448,7 @@ TEST_F(CrashCliTest, AnImpactSpeedBeyondAnyRoadVehiclesIsNoResult) {
                        "stiffness or masses given are not a vehicle's"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("V1: damage delta-V 179.35 m/s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("V1: damage delta-V 380.72 m/s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("nothing was written"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_FALSE(fs::exists(json_path));
