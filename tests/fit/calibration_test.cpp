@@ -720,16 +720,26 @@ std::optional<std::string> family_filter() {
   return "," + std::string(names) + ",";
 }
 
-bool selected(const std::string& family) {
-  const std::optional<std::string> filter = family_filter();
-  return !filter || filter->find("," + family + ",") != std::string::npos;
+// SMACFIT_CALIBRATION_CASES, a comma-separated list of case names ("sideswipe same-direction
+// #7"), runs those cases alone, within the families selected (to measure one long posterior).
+std::optional<std::string> case_filter() {
+  const char* names = std::getenv("SMACFIT_CALIBRATION_CASES");
+  if (!names || !*names) return std::nullopt;
+  return "," + std::string(names) + ",";
+}
+
+bool selected(const CalibrationCase& c) {
+  const std::optional<std::string> families = family_filter();
+  const std::optional<std::string> cases = case_filter();
+  return (!families || families->find("," + c.family + ",") != std::string::npos) &&
+         (!cases || cases->find("," + c.name + ",") != std::string::npos);
 }
 
 const Study& study() {
   static const Study result = [] {
     Study s;
     for (const CalibrationCase& c : make_study()) {
-      if (!selected(c.family)) continue;
+      if (!selected(c)) continue;
       Coverage* family = nullptr;
       for (auto& [name, coverage] : s.families) {
         if (name == c.family) family = &coverage;
@@ -746,7 +756,8 @@ const Study& study() {
 
 TEST(FitCalibration, ErrorBarsCoverTheTruthOnSyntheticCasesTheFitDoesNotShare) {
   const Coverage& overall = study().overall;
-  if (family_filter()) GTEST_SKIP() << "some families only (SMACFIT_CALIBRATION_FAMILIES)";
+  if (family_filter() || case_filter())
+    GTEST_SKIP() << "some families or cases only (SMACFIT_CALIBRATION_FAMILIES, _CASES)";
   report("speeds within 1 sd", share_within(overall.error_in_sd, 1.0));
   report("speeds within 2 sd", share_within(overall.error_in_sd, 2.0));
   report("median relative speed error", median_of(overall.relative_error));
@@ -770,7 +781,7 @@ TEST(FitCalibration, PosteriorIntervalsCoverTheTruthInEveryFamily) {
   if (!calibration_posterior())
     GTEST_SKIP() << "the posterior study: SMACFIT_CALIBRATION_POSTERIOR";
   const Study& s = study();
-  if (!family_filter()) {
+  if (!family_filter() && !case_filter()) {
     report("speeds inside the posterior's 68 %", mean_of(s.overall.posterior_inside68));
     report("speeds inside the posterior's 95 %", mean_of(s.overall.posterior_inside95));
     EXPECT_GE(mean_of(s.overall.posterior_inside68), 0.60);
