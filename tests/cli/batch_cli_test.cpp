@@ -638,6 +638,14 @@ TEST_F(BatchCliTest, AManifestThatIsNotARegularFileOrTooLargeIsRefusedUnread) {
       smacfit("batch --manifest " + dir_.string() + " --out " + out.string());
   EXPECT_EQ(directory.exit_status, 2);
   EXPECT_TRUE(contains(directory.err, "not a regular file (a directory)")) << directory.err;
+  // A case the manifest lists is named for what it is, not called missing.
+  write_file(dir_ / "lists-a-pipe.txt", fifo.string() + "\n");
+  const CommandResult listed = smacfit("batch --manifest " + (dir_ / "lists-a-pipe.txt").string() +
+                                       " --out " + out.string() + " </dev/null");
+  EXPECT_EQ(listed.exit_status, 2);
+  EXPECT_TRUE(contains(
+      listed.err, "lists-a-pipe.txt:1:1: case: " + fifo.string() + ": a pipe, not a case file"))
+      << listed.err;
 
   const fs::path huge = dir_ / "huge.txt";
   write_file(huge, "");

@@ -210,9 +210,8 @@ bool read_manifest_line(
       ok = false;
     }
   }
-  std::error_code error;
-  if (!fs::is_regular_file(batch_case->path, error)) {
-    problem(words[0].second, "case", batch_case->path + ": no such case file");
+  if (const std::string not_a_file = not_a_case_file(batch_case->path); !not_a_file.empty()) {
+    problem(words[0].second, "case", batch_case->path + ": " + not_a_file);
     ok = false;
   } else if (seen.count("name") == 0 &&
              (!is_safe_name(batch_case->name) || is_reserved_case_name(batch_case->name))) {
