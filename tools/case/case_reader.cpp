@@ -16,6 +16,7 @@
 #include "tools/case/case_document.h"
 #include "tools/case/case_fields.h"
 #include "tools/case/case_parser.h"
+#include "tools/case/case_site.h"
 #include "tools/case/case_text_checks.h"
 #include "tools/case/input_text.h"
 #include "tools/case/unit_hints.h"
@@ -223,6 +224,7 @@ CaseReadResult read_case_text(const std::string& text, const std::string& file_l
       });
   // A document with tags, repeated collections, merge keys or control characters is not read
   // further: its values are not what they seem, or could not be shown.
+  if (document) result.case_file.named_files = files_named_in(*document, file_label);
   if (document && reporter.count() == before) {
     result.case_file.document = document;
     const DocumentNode root = document->root();

@@ -30,6 +30,14 @@ struct Diagnostic {
   std::string to_string() const;
 };
 
+// A file a case names besides itself (cases/case-format.md: its `site.survey`), resolved as the
+// reader reads it (a relative path from the case file's folder), with where the case names it
+// (`where`: the case file, line, column and field; no message).
+struct CaseNamedFile {
+  std::string path;
+  Diagnostic where;
+};
+
 class CaseDocument;  // tools/case/case_document.h
 class UnitLog;       // tools/case/unit_hints.h
 
@@ -50,6 +58,9 @@ struct CaseFile {
   // Every quantity as the file writes it, for the hints on a number written without a unit
   // among values that carry one (tools/case/unit_hints.h).
   std::shared_ptr<const UnitLog> units_written;
+  // The files the case names, found in its document, so also when the case has other problems
+  // (what no output may replace: tools/cli/cli_support.h).
+  std::vector<CaseNamedFile> named_files;
 
   // A problem at `field`, located at the field, or at the deepest part of its path the file
   // has (a missing key: at its map); at the start of the file when none is.
@@ -64,7 +75,7 @@ struct CaseFile {
 };
 
 struct CaseReadResult {
-  CaseFile case_file;  // meaningful only when ok()
+  CaseFile case_file;  // meaningful only when ok(), but for its path and named_files
   // The problems found: at most limits::kMaxProblems, then (when there are more) one that
   // counts the others, which are not listed.
   std::vector<Diagnostic> diagnostics;

@@ -274,6 +274,29 @@ void SurveyParser::close_features() {
 
 }  // namespace
 
+std::string path_named_by_case(const std::string& case_path, const std::string& named) {
+  std::filesystem::path path(named);
+  if (path.is_relative()) path = std::filesystem::path(case_path).parent_path() / path;
+  return path.string();
+}
+
+std::vector<CaseNamedFile> files_named_in(const CaseDocument& document,
+                                          const std::string& case_path) {
+  std::vector<CaseNamedFile> files;
+  for (const char* field : {"site.survey", "site.survey.file"}) {
+    const DocumentNode node = document.find(field);
+    if (!node.IsScalar() || node.Scalar().empty()) continue;
+    CaseNamedFile file;
+    file.path = path_named_by_case(case_path, node.Scalar());
+    file.where.file = case_path;
+    file.where.line = node.Mark().line + 1;
+    file.where.column = node.Mark().column + 1;
+    file.where.field = field;
+    files.push_back(std::move(file));
+  }
+  return files;
+}
+
 SurveyRead read_survey_text(const std::string& text, const std::string& file_label,
                             const std::string& field, double metres_per_number,
                             std::size_t max_points) {
@@ -357,10 +380,9 @@ void CaseParser::read_survey(const Field& field) {
     return;
   }
   const std::string file = file_field->node.Scalar();
-  std::filesystem::path path(file);
-  if (path.is_relative()) path = std::filesystem::path(case_file_.path).parent_path() / path;
-  const BoundedFile read = read_bounded_file(path.string(), limits::kMaxCaseBytes);
-  const std::string shown = "'" + printable(path.string()) + "'";
+  const std::string path = path_named_by_case(case_file_.path, file);
+  const BoundedFile read = read_bounded_file(path, limits::kMaxCaseBytes);
+  const std::string shown = "'" + printable(path) + "'";
   switch (read.problem) {
     case BoundedFile::Problem::None:
       break;
@@ -383,12 +405,11 @@ void CaseParser::read_survey(const Field& field) {
                                   " MiB a survey may have");
   }
   const std::size_t room = kMaxSitePoints - std::min(kMaxSitePoints, site_.point_count());
-  SurveyRead survey =
-      read_survey_text(read.bytes, path.string(), field.path, metres_per_number, room);
+  SurveyRead survey = read_survey_text(read.bytes, path, field.path, metres_per_number, room);
   for (Diagnostic& problem : survey.problems) reporter_.add(std::move(problem));
   for (SiteFeature& line : survey.lines) site_.lines.push_back(std::move(line));
   for (SiteFeature& polygon : survey.polygons) site_.polygons.push_back(std::move(polygon));
-  site_.survey = SiteSurvey{file, path.string(), sha256_hex(read.bytes), survey.points};
+  site_.survey = SiteSurvey{file, path, sha256_hex(read.bytes), survey.points};
 }
 
 }  // namespace case_reading

@@ -28,6 +28,14 @@ struct SurveyRead {
   std::size_t points = 0;
   std::vector<Diagnostic> problems;
 };
+// A file the case at `case_path` names (`survey: FILE`): a relative path from its folder.
+std::string path_named_by_case(const std::string& case_path, const std::string& named);
+
+// The files a case's document names (`site.survey`, `site.survey.file`), each located where it is
+// named; read from the document alone, so also when the case has other problems.
+std::vector<CaseNamedFile> files_named_in(const CaseDocument& document,
+                                          const std::string& case_path);
+
 SurveyRead read_survey_text(const std::string& text, const std::string& file_label,
                             const std::string& field, double metres_per_number,
                             std::size_t max_points = kMaxSitePoints);

@@ -85,7 +85,7 @@ void named_file_problems(const std::vector<BatchCase>& cases, const std::vector<
   }
   if (written.empty()) return;
   for (const BatchCase& c : cases) {
-    for (const CaseNamedFile& input : case_named_files_at(c.path)) {
+    for (const CaseNamedFile& input : read_case_file(c.path).case_file.named_files) {
       const auto id = file_id(input.path);
       const auto output = id ? written.find(*id) : written.end();
       if (output == written.end()) continue;

@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <system_error>
 
 #include "core/limits.h"
 #include "core/units.h"
 #include "fit/fit_spec.h"
-#include "tools/case/case_document.h"
 #include "tools/case/case_text_checks.h"
 #include "tools/case/input_text.h"
 #include "tools/cli/output_files.h"
@@ -44,26 +42,6 @@ bool timeout_in_range(double seconds) {
 
 namespace {
 
-// `site.survey: FILE` or `site.survey: {file: FILE, unit}` (tools/case/case_site.cpp).
-std::vector<CaseNamedFile> named_files(const CaseDocument& document, const std::string& case_path) {
-  std::vector<CaseNamedFile> files;
-  for (const char* field : {"site.survey", "site.survey.file"}) {
-    const DocumentNode node = document.find(field);
-    if (!node.IsScalar() || node.Scalar().empty()) continue;
-    std::filesystem::path path(node.Scalar());
-    if (path.is_relative()) path = std::filesystem::path(case_path).parent_path() / path;
-    CaseNamedFile file;
-    file.path = path.string();
-    file.where.file = case_path;
-    file.where.line = node.Mark().line + 1;
-    file.where.column = node.Mark().column + 1;
-    file.where.field = field;
-    files.push_back(std::move(file));
-  }
-  return files;
-}
-
-
 // "must be 1 to 256".
 std::string range_requirement(WholeNumberRange range) {
   return "must be " + std::to_string(range.low) + " to " + std::to_string(range.high);
@@ -79,27 +57,10 @@ bool parse_all(const std::string& text, Number* value) {
 
 }  // namespace
 
-std::vector<CaseNamedFile> case_named_files(const CaseFile& case_file) {
-  if (!case_file.document) return {};
-  return named_files(*case_file.document, case_file.path);
-}
-
-std::vector<CaseNamedFile> case_named_files_at(const std::string& path) {
-  const BoundedFile file = read_bounded_file(path, limits::kMaxCaseBytes);
-  if (file.problem != BoundedFile::Problem::None || file.bytes.size() > limits::kMaxCaseBytes ||
-      !utf8_problems(file.bytes, path).empty()) {
-    return {};
-  }
-  const std::shared_ptr<const CaseDocument> document =
-      read_document(file.bytes, [](const DocumentProblem&) {});
-  if (!document) return {};
-  return named_files(*document, path);
-}
-
 bool case_files_are_safe(const CaseFile& case_file, const std::vector<NamedPath>& outputs,
                          std::ostream& err) {
   bool safe = true;
-  for (const CaseNamedFile& input : case_named_files(case_file)) {
+  for (const CaseNamedFile& input : case_file.named_files) {
     for (const NamedPath& output : outputs) {
       if (output.path.empty() || !output_would_replace(output.path, input.path)) continue;
       Diagnostic problem = input.where;

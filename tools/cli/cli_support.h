@@ -29,20 +29,8 @@ bool report_case_problems(const CaseReadResult& read, const std::string& path, s
 // returns false.
 bool load_case(const std::string& path, CaseFile* case_file, std::ostream& err);
 
-// A file a case names besides itself (cases/case-format.md: its `site.survey`), resolved as the
-// reader resolves it (a relative path from the case file's folder), with where the case names
-// it (`where`: the case file, line, column and field; no message).
-struct CaseNamedFile {
-  std::string path;
-  Diagnostic where;
-};
-// The files the case names, from its document (so also when the case has other problems).
-std::vector<CaseNamedFile> case_named_files(const CaseFile& case_file);
-// The same, of the case file at `path` read only as far as its YAML document, for a check made
-// before the case is read (`batch`); none when it cannot be read that far.
-std::vector<CaseNamedFile> case_named_files_at(const std::string& path);
-
-// Refuses an output that would replace a file the case names (an input is never overwritten):
+// Refuses an output that would replace a file the case names (CaseFile::named_files: an input is
+// never overwritten):
 // each problem on `err`, located at the field that names the file, and false.
 bool case_files_are_safe(const CaseFile& case_file, const std::vector<NamedPath>& outputs,
                          std::ostream& err);
