@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/crash3.h"
 #include "core/limits.h"
 #include "core/simulate.h"
 #include "fit/fitter.h"
@@ -208,6 +209,13 @@ py::object crash_case(const Case& loaded, double restitution) {
     const Crash3CaseAnalysis analysis = analyze_case_crash3(case_file.scenario, restitution);
     if (!analysis.problems.empty()) {
       throw InputProblems(diagnostic_lines(case_file.diagnostics(analysis.problems)));
+    }
+    // As `smacfit crash` (exit 4): a speed or delta-V past any road vehicle's is no result.
+    const std::vector<std::string> beyond = crash3_figures_beyond_limit(analysis.crash3);
+    if (!beyond.empty()) {
+      std::string message = case_file.path + ": numerical failure: " + beyond.front();
+      for (std::size_t i = 1; i < beyond.size(); ++i) message += "; " + beyond[i];
+      throw NumericalProblem(message);
     }
     result_json = crash_result_json(case_file, analysis);
   }

@@ -105,6 +105,17 @@ class BindingsTest(unittest.TestCase):
         self.assertEqual(result["command"], "crash")
         self.assertEqual([v["id"] for v in result["vehicles"]], ["V1", "V2"])
 
+    def test_crash_gives_no_estimate_beyond_any_road_vehicles(self):
+        # As `smacfit crash` exits 4: RICSAC 1's striking car at 1 kg, its size kept.
+        with open(support.bundled_case("ricsac-01.yaml"), encoding="utf-8") as f:
+            case = f.read()
+        self.assertIn("mass: 2096", case)
+        case = case.replace("mass: 2096", "mass: 1").replace("yaw_inertia: 5054", "yaw_inertia: 2")
+        path = support.write(self.directory.name, "tiny.yaml", case)
+        with self.assertRaisesRegex(smacfit.NumericalError,
+                                    "V1: impact speed 7185.95 m/s .* is beyond 150 m/s"):
+            smacfit.crash(path)
+
     def test_a_fit_gives_the_result_object_and_a_residual_table(self):
         result, report = smacfit.fit_with_report(self.braking)
         self.assertEqual(result["command"], "fit")
