@@ -80,8 +80,8 @@ set_tests_properties(
              # Started first (ctest -j2 schedules by cost): the rest of the suite runs beside it.
              COST 100000)
 # The same study with a posterior sampled until converged after every fit (fit/fit.md,
-# "Calibration"): about an hour on 2 threads, so not in the suite (tools/test.sh leaves the label
-# `study` out); run by hand with `ctest --test-dir build -L study -V`.
+# "Calibration"): about an hour and a half on 2 threads, so not in the suite (tools/test.sh
+# leaves the label `study` out); run by hand with `ctest --test-dir build -L study -V`.
 add_test(NAME calibration_study.FitCalibration.PosteriorIntervalsCoverTheTruthInEveryFamily
          COMMAND calibration_test --gtest_filter=FitCalibration.PosteriorIntervals*)
 set_tests_properties(

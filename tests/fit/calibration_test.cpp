@@ -31,8 +31,9 @@
 // error 5.1 %, 98.9 % of the fits good; within 2 sd per family: front-to-side 90 100 %, 60
 // 85 %, rear-end 100 %, head-on 100 %, sideswipe 88 % (14 of 16), mass ratio 100 %, rest only
 // 100 %, heading unknown 94 %, EDR cruising 100 %, EDR braking 88 % (fit/fit.md, Calibration).
-// With the posterior (label `study`): 71.6 % inside its 68 %, 96.0 % inside its 95 %, every
-// family at least 87.5 % inside its 95 %, all 88 chains converged (79 minutes on 2 threads).
+// With the posterior (label `study`): 72.2 % inside its 68 %, 94.9 % inside its 95 %, every
+// family at least 87.5 % inside its 95 %, all 88 chains converged (about an hour and a half on 2
+// threads, most of it three sideswipes that end locked together: fit/fit.md, "Locked pairs").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -578,8 +579,8 @@ void add_monte_carlo(const ResidualModel& model, const FitSummary& fit, const Ca
 
 // SMACFIT_CALIBRATION_POSTERIOR=N also samples the posterior after every fit, N kept samples
 // (`auto`: until converged, fit/fit.md "The posterior of a fit"), and reports the share of true
-// speeds inside its central 68 % and 95 % intervals. Not by default: a posterior costs 10 000 to
-// 60 000 simulations a case; `ctest -L study` runs it (tests/CMakeLists.txt).
+// speeds inside its central 68 % and 95 % intervals. Not by default: a posterior costs 5 000 to
+// 370 000 simulations a case; `ctest -L study` runs it (tests/CMakeLists.txt).
 std::optional<PosteriorOptions> calibration_posterior() {
   const char* samples = std::getenv("SMACFIT_CALIBRATION_POSTERIOR");
   if (!samples || !*samples) return std::nullopt;
@@ -659,7 +660,7 @@ void fit_case(const CalibrationCase& c, Coverage* out) {
   }
   if (monte_carlo_samples() > 0) add_monte_carlo(model, s, c, options, out);
   if (calibration_posterior()) add_posterior(model, s, c, out);
-  std::fflush(stdout);  // each case's lines as it ends: the posterior study runs for an hour
+  std::fflush(stdout);  // each case's lines as it ends: the posterior study runs for hours
 }
 
 // The study's coverage per family (in the order the families come) and overall, fitted once
