@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/limits.h"
+#include "core/planar.h"
 #include "core/rule_checks.h"
 #include "core/scenario.h"
 #include "core/units.h"
@@ -244,11 +245,11 @@ std::vector<Problem> centres_inside_outlines(const Scenario& scenario) {
       const Geometry& g = scenario.vehicles[j].geometry;
       const StartState& inner = scenario.start[i];
       const StartState& outer = scenario.start[j];
-      const double dx = inner.x - outer.x;
-      const double dy = inner.y - outer.y;
-      const double along = dx * std::cos(outer.heading) + dy * std::sin(outer.heading);
-      const double across = -dx * std::sin(outer.heading) + dy * std::cos(outer.heading);
-      if (along < g.cg_to_front && along > -g.cg_to_rear() && std::abs(across) < 0.5 * g.width) {
+      // The inner CG in the outer body's axes: x forward, y to the right.
+      const Vec2 centre =
+          Rotation(outer.heading).apply_inverse(Vec2(inner.x - outer.x, inner.y - outer.y));
+      if (centre.x() < g.cg_to_front && centre.x() > -g.cg_to_rear() &&
+          std::abs(centre.y()) < 0.5 * g.width) {
         rules.add("start." + scenario.vehicles[i].id,
                   "the centre of gravity of " + scenario.vehicles[i].id +
                       " is inside the outline of " + scenario.vehicles[j].id +
