@@ -84,6 +84,14 @@ void validate_marks(Rules& rules, const std::vector<Vehicle>& vehicles,
   }
 }
 
+// Whether a vehicle's outline is one to judge a point or a profile against: positive, finite
+// lengths with the CG inside them. Where it is not, the outline's own problems say so, and a
+// comparison with it (a NaN width, say) would only add a message about nothing.
+bool has_outline(const Geometry& body) {
+  return body.width > 0 && body.cg_to_front > 0 && body.cg_to_rear() > 0 &&
+         std::isfinite(body.length) && std::isfinite(body.width);
+}
+
 // Event data recorders: one per moving vehicle, the module inside the vehicle's outline.
 void validate_edr(Rules& rules, const std::vector<Vehicle>& vehicles,
                   const std::vector<EdrEvidence>& edr) {
@@ -98,7 +106,7 @@ void validate_edr(Rules& rules, const std::vector<Vehicle>& vehicles,
     // against a valid outline only; else the outline's own problems say so).
     const Geometry& body = vehicle->geometry;
     const Vec2 module = edr[k].module;
-    const bool outlined = body.width > 0 && body.cg_to_front > 0 && body.cg_to_rear() > 0;
+    const bool outlined = has_outline(body);
     const bool inside = module.x() <= body.cg_to_front && module.x() >= -body.cg_to_rear() &&
                         std::abs(module.y()) <= 0.5 * body.width;
     if (!vehicle->fixed && outlined && !inside) {
@@ -134,9 +142,7 @@ std::string side_of(const Vehicle& vehicle, Side side) {
 void crush_fits_vehicle(Rules& rules, const Vehicle& vehicle, const CrushEvidence& crush,
                         std::size_t k) {
   const Geometry& body = vehicle.geometry;
-  const bool outlined = body.width > 0 && body.cg_to_front > 0 && body.cg_to_rear() > 0 &&
-                        std::isfinite(body.length) && std::isfinite(body.width);
-  if (!outlined) return;
+  if (!has_outline(body)) return;
   const bool across = crush.side == Side::Front || crush.side == Side::Rear;
   const double side_length = across ? body.width : body.length;
   const double depth_limit = across ? body.length : body.width;
