@@ -98,8 +98,8 @@ std::optional<std::pair<DocumentNode::Entry, std::size_t>> CaseDocument::longest
   const auto ends_key = [&path](std::size_t length) {
     return length == path.size() || path[length] == '.' || path[length] == '[';
   };
-  std::optional<std::pair<DocumentNode::Entry, std::size_t>> best;
   if (item.count <= kIndexedEntries) {
+    std::optional<std::pair<DocumentNode::Entry, std::size_t>> best;
     for (std::size_t e = 0; e < item.count; ++e) {
       const DocumentNode::Entry key_value = map.entry(e);
       if (!key_value.first.IsScalar()) continue;
@@ -128,7 +128,7 @@ std::optional<std::pair<DocumentNode::Entry, std::size_t>> CaseDocument::longest
     const auto found = index->second.find(path.substr(0, length));
     if (found != index->second.end()) return std::pair(map.entry(found->second), length);
   }
-  return best;
+  return std::nullopt;
 }
 
 DocumentMark CaseDocument::locate(std::string_view path) const {
