@@ -16,11 +16,8 @@ namespace smacfit {
 
 namespace {
 
-// Never "-0.00" (core/units.h fixed_text).
-std::string fixed(double value, int decimals) { return fixed_text(value, decimals); }
-
 std::string degrees(double radians, int decimals = 1) {
-  return fixed(radians * kRadToDeg, decimals) + " deg";
+  return fixed_text(radians * kRadToDeg, decimals) + " deg";
 }
 
 // Time over which a brake table is averaged to give the lock fraction of the straight-rollout
@@ -345,8 +342,8 @@ void judge_best_run(const Vehicle& car, const Shooter& shooter, TrajectoryAnalys
   out.position_tolerance = shooter.position_tolerance(out.best);
   out.heading_tolerance = shooter.heading_tolerance();
   if (!out.best.valid) {
-    out.message =
-        "no trial run of " + car.id + " came to rest within " + fixed(out.run_time_limit, 0) + " s";
+    out.message = "no trial run of " + car.id + " came to rest within " +
+                  fixed_text(out.run_time_limit, 0) + " s";
     return;
   }
   out.position_miss = shooter.position_miss(out.best);
@@ -464,9 +461,9 @@ std::vector<VehicleSeparation> estimate_separations(const Scenario& scenario,
                                 ", sigma " + degrees(item->sigma_direction) + ")");
           if (item->yaw_rate) {
             entry.notes.push_back(car.id + ": departure yaw rate evidence " +
-                                  fixed(*item->yaw_rate * kRadToDeg, 1) +
+                                  fixed_text(*item->yaw_rate * kRadToDeg, 1) +
                                   " deg/s, trajectory analysis " +
-                                  fixed(analysis.best.yaw_rate * kRadToDeg, 1) + " deg/s");
+                                  fixed_text(analysis.best.yaw_rate * kRadToDeg, 1) + " deg/s");
           }
         }
       } else {
